@@ -1,0 +1,35 @@
+cmake_minimum_required(VERSION 3.25)
+project(asymov_studio VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "aSyMov Studio: hybrid task + motion + manipulation planning")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(ASYMOV_BUILD_UI "Build ui/ (renderer, editor). OFF builds the headless faces only." ON)
+option(ASYMOV_BUILD_TESTS "Build the tests" ON)
+option(ASYMOV_BUILD_BENCH "Build the benchmarks in tests/bench" ON)
+option(ASYMOV_WERROR "Treat warnings as errors (CI turns this on)" OFF)
+set(ASYMOV_SANITIZE "" CACHE STRING "Sanitizers: empty, 'address,undefined' or 'thread'")
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(AsymovWarnings)
+
+find_package(fmt REQUIRED)
+
+add_subdirectory(engine)
+if(ASYMOV_BUILD_UI)
+  add_subdirectory(ui)
+endif()
+add_subdirectory(app)
+
+if(ASYMOV_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

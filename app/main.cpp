@@ -1,0 +1,57 @@
+// `asymov`: the one executable of aSyMov Studio. Subcommands are the contract (DESIGN.md
+// "Faces"); exit codes follow common/diagnostic.hpp.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <exception>
+#include <map>
+#include <string>
+
+#include "commands.hpp"
+#include "common/diagnostic.hpp"
+
+#ifndef ASYMOV_VERSION
+#define ASYMOV_VERSION "0.0.0"
+#endif
+
+int main(int argc, char** argv) {
+  using asymov::ExitCode;
+  CLI::App app{"aSyMov Studio: hybrid task + motion + manipulation planning (PDDL 2.1 + roadmaps)",
+               "asymov"};
+  app.set_version_flag("--version", std::string("asymov ") + ASYMOV_VERSION);
+  app.require_subcommand(0, 1);
+  app.footer(
+      "Exit codes: 0 success; 10-19 no plan (10 proven unsolvable, 11 search space exhausted);\n"
+      "20-29 limits (20 time, 21 memory, 22 steps, 23 cancelled); 30-39 bad input (30 syntax or\n"
+      "semantic error, 31 unsupported construct, 32 missing file, 33 invalid plan, 34 input over a\n"
+      "limit, 35 bad command line); 40+ internal error.");
+  std::map<CLI::App*, asymov::app::Runner> runners;
+  {
+    CLI::App* sub = app.add_subcommand("pddl-plan", "Plan a PDDL 2.1 domain + problem (symbolic only)");
+    runners[sub] = asymov::app::add_pddl_plan(*sub);
+  }
+  {
+    CLI::App* sub = app.add_subcommand("validate", "Validate a plan against a PDDL domain + problem");
+    runners[sub] = asymov::app::add_validate(*sub);
+  }
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : static_cast<int>(ExitCode::Usage);
+  }
+  try {
+    for (auto& [sub, run] : runners) {
+      if (sub->parsed()) return run();
+    }
+    // No subcommand: the main job. Until the hybrid planner and the editor exist, it is the
+    // symbolic planner on the bundled example (README "Run").
+    std::fputs(app.help().c_str(), stdout);
+    return 0;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "asymov: out of memory\n");
+    return static_cast<int>(ExitCode::MemoryLimit);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "asymov: internal error: %s (please report it)\n", e.what());
+    return static_cast<int>(ExitCode::Internal);
+  }
+}

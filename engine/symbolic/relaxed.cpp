@@ -1,0 +1,333 @@
+#include "symbolic/relaxed.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+
+namespace asymov::symbolic {
+namespace {
+
+using Iv = std::pair<double, double>;
+
+double mul0(double a, double b) { return (a == 0 || b == 0) ? 0 : a * b; }
+
+}  // namespace
+
+RelaxedHeuristic::RelaxedHeuristic(const Transitions& tr, Kind kind, bool cost_plus_one, bool unit)
+    : tr_(tr), task_(tr.task()), kind_(kind), plus_one_(cost_plus_one), unit_(unit) {
+  num_facts_ = static_cast<int>(task_.facts.size());
+  num_nodes_ = num_facts_ + static_cast<int>(task_.num_conditions.size());
+  auto add_rop = [&](int op, const std::vector<int>& pre1, const std::vector<int>& num1,
+                     const std::vector<int>* pre2, const std::vector<int>* num2,
+                     const std::vector<int>& adds, const std::vector<task::NumEffect>* num) {
+    ROp r;
+    r.op = op;
+    r.pre_begin = static_cast<std::uint32_t>(pre_.size());
+    std::vector<int> p(pre1.begin(), pre1.end());
+    for (int c : num1) p.push_back(num_facts_ + c);
+    if (pre2) p.insert(p.end(), pre2->begin(), pre2->end());
+    if (num2) {
+      for (int c : *num2) p.push_back(num_facts_ + c);
+    }
+    std::sort(p.begin(), p.end());
+    p.erase(std::unique(p.begin(), p.end()), p.end());
+    pre_.insert(pre_.end(), p.begin(), p.end());
+    r.pre_end = static_cast<std::uint32_t>(pre_.size());
+    r.add_begin = static_cast<std::uint32_t>(add_.size());
+    add_.insert(add_.end(), adds.begin(), adds.end());
+    r.add_end = static_cast<std::uint32_t>(add_.size());
+    r.num = num && !num->empty() ? num : nullptr;
+    rops_.push_back(r);
+  };
+  for (std::size_t o = 0; o < task_.ops.size(); ++o) {
+    const auto& op = task_.ops[o];
+    const int oi = static_cast<int>(o);
+    if (!op.add.empty() || !op.num.empty()) {
+      add_rop(oi, op.pre, op.num_pre, nullptr, nullptr, op.add, &op.num);
+    }
+    for (const auto& ce : op.cond) {
+      if (ce.add.empty() && ce.num.empty()) continue;
+      add_rop(oi, op.pre, op.num_pre, &ce.cond, &ce.num_cond, ce.add, &ce.num);
+    }
+    if (!op.cost_is_const) var_cost_ops_.push_back(oi);
+  }
+  goal_rop_ = static_cast<int>(rops_.size());
+  add_rop(-1, task_.goal, task_.goal_num, nullptr, nullptr, {}, nullptr);
+
+  // CSR: node -> relaxed ops.
+  std::vector<std::uint32_t> count(num_nodes_ + 1, 0);
+  for (const ROp& r : rops_) {
+    for (std::uint32_t i = r.pre_begin; i < r.pre_end; ++i) ++count[pre_[i] + 1];
+  }
+  for (int n = 0; n < num_nodes_; ++n) count[n + 1] += count[n];
+  pre_of_begin_ = count;
+  pre_of_.assign(count[num_nodes_], 0);
+  std::vector<std::uint32_t> fill = count;
+  for (std::size_t ri = 0; ri < rops_.size(); ++ri) {
+    const ROp& r = rops_[ri];
+    if (r.pre_begin == r.pre_end) no_pre_rops_.push_back(static_cast<int>(ri));
+    for (std::uint32_t i = r.pre_begin; i < r.pre_end; ++i) pre_of_[fill[pre_[i]]++] = static_cast<int>(ri);
+  }
+  // CSR: numeric variable -> conditions reading it.
+  const std::size_t nv = task_.num_vars.size();
+  std::vector<std::vector<int>> by_var(nv);
+  std::vector<int> vars;
+  for (std::size_t c = 0; c < task_.num_conditions.size(); ++c) {
+    vars.clear();
+    task_.num_conditions[c].lhs.collect_vars(vars);
+    task_.num_conditions[c].rhs.collect_vars(vars);
+    std::sort(vars.begin(), vars.end());
+    vars.erase(std::unique(vars.begin(), vars.end()), vars.end());
+    for (int v : vars) by_var[v].push_back(num_facts_ + static_cast<int>(c));
+  }
+  cond_of_var_begin_.push_back(0);
+  for (const auto& l : by_var) {
+    cond_of_var_.insert(cond_of_var_.end(), l.begin(), l.end());
+    cond_of_var_begin_.push_back(static_cast<std::uint32_t>(cond_of_var_.size()));
+  }
+
+  cost_.assign(num_nodes_, kInfinity);
+  supporter_.assign(num_nodes_, -1);
+  unsat_.assign(rops_.size(), 0);
+  op_cost_.assign(task_.ops.size(), 0);
+  for (std::size_t o = 0; o < task_.ops.size(); ++o) {
+    const auto& op = task_.ops[o];
+    double c = unit_ ? (op.is_goal_op ? 0 : 1) : op.cost;
+    if (plus_one_ && !op.is_goal_op && !unit_) c += 1;
+    op_cost_[o] = c;
+  }
+  iv_.assign(nv, {0, 0});
+  mark_node_.assign(num_nodes_, 0);
+  mark_op_.assign(task_.ops.size(), 0);
+  heap_.reserve(1024);
+}
+
+double RelaxedHeuristic::op_cost(int op) const { return op < 0 ? 0 : op_cost_[op]; }
+
+void RelaxedHeuristic::push(double c, int node) {
+  heap_.emplace_back(c, node);
+  std::push_heap(heap_.begin(), heap_.end(), std::greater<>());
+}
+
+RelaxedHeuristic::Interval RelaxedHeuristic::eval_interval(const task::NumExpr& e) const {
+  Interval st[task::NumExpr::kMaxStack];
+  int sp = 0;
+  for (const auto& in : e.code) {
+    switch (in.op) {
+      case task::NumExpr::Op::Const:
+        st[sp++] = std::isnan(in.value) ? Interval{kInfinity, -kInfinity} : Interval{in.value, in.value};
+        break;
+      case task::NumExpr::Op::Var: st[sp++] = iv_[in.var]; break;
+      case task::NumExpr::Op::Neg: st[sp - 1] = {-st[sp - 1].hi, -st[sp - 1].lo}; break;
+      default: {
+        const Interval b = st[--sp];
+        const Interval a = st[sp - 1];
+        Interval r;
+        if (a.lo > a.hi || b.lo > b.hi) {
+          r = {kInfinity, -kInfinity};
+        } else if (in.op == task::NumExpr::Op::Add) {
+          r = {a.lo + b.lo, a.hi + b.hi};
+        } else if (in.op == task::NumExpr::Op::Sub) {
+          r = {a.lo - b.hi, a.hi - b.lo};
+        } else {
+          Interval bb = b;
+          if (in.op == task::NumExpr::Op::Div) {
+            if (b.lo <= 0 && b.hi >= 0) {
+              st[sp - 1] = {-kInfinity, kInfinity};
+              continue;
+            }
+            bb = {1.0 / b.hi, 1.0 / b.lo};
+          }
+          const double p[4] = {mul0(a.lo, bb.lo), mul0(a.lo, bb.hi), mul0(a.hi, bb.lo), mul0(a.hi, bb.hi)};
+          r = {*std::min_element(p, p + 4), *std::max_element(p, p + 4)};
+        }
+        st[sp - 1] = r;
+      }
+    }
+  }
+  return st[0];
+}
+
+bool RelaxedHeuristic::satisfiable(const task::NumCondition& c) const {
+  const Interval a = eval_interval(c.lhs), b = eval_interval(c.rhs);
+  if (a.lo > a.hi || b.lo > b.hi) return false;
+  switch (c.cmp) {
+    case pddl::CompareOp::Lt: return a.lo < b.hi;
+    case pddl::CompareOp::Le: return a.lo <= b.hi;
+    case pddl::CompareOp::Gt: return a.hi > b.lo;
+    case pddl::CompareOp::Ge: return a.hi >= b.lo;
+    case pddl::CompareOp::Eq: return a.lo <= b.hi && b.lo <= a.hi;
+  }
+  return false;
+}
+
+void RelaxedHeuristic::widen(int r, double c) {
+  for (const auto& e : *rops_[r].num) {
+    Interval& v = iv_[e.var];
+    const Interval old = v;
+    const Interval x = eval_interval(e.value);
+    if (x.lo > x.hi) continue;
+    switch (e.op) {
+      case pddl::AssignOp::Assign:
+        v.lo = std::min(v.lo, x.lo);
+        v.hi = std::max(v.hi, x.hi);
+        break;
+      case pddl::AssignOp::Increase:
+      case pddl::AssignOp::Decrease: {
+        if (v.lo > v.hi) break;  // undefined stays undefined
+        const double up = e.op == pddl::AssignOp::Increase ? x.hi : -x.lo;
+        const double down = e.op == pddl::AssignOp::Increase ? x.lo : -x.hi;
+        if (up > 0) v.hi = kInfinity;
+        if (down < 0) v.lo = -kInfinity;
+        break;
+      }
+      case pddl::AssignOp::ScaleUp:
+      case pddl::AssignOp::ScaleDown: {
+        if (v.lo > v.hi) break;
+        const bool grows = e.op == pddl::AssignOp::ScaleUp ? (x.hi > 1 || x.lo < -1)
+                                                           : (x.lo < 1 && x.hi > -1);
+        const bool flips = x.lo < 0;
+        if (grows || flips) {
+          if (v.hi > 0 || (flips && v.lo < 0)) v.hi = kInfinity;
+          if (v.lo < 0 || (flips && v.hi > 0)) v.lo = -kInfinity;
+        }
+        if (x.lo <= 0 && x.hi >= 0 && e.op == pddl::AssignOp::ScaleUp) {
+          v.lo = std::min(v.lo, 0.0);
+          v.hi = std::max(v.hi, 0.0);
+        }
+        break;
+      }
+    }
+    if (v.lo == old.lo && v.hi == old.hi) continue;
+    for (std::uint32_t i = cond_of_var_begin_[e.var]; i < cond_of_var_begin_[e.var + 1]; ++i) {
+      const int node = cond_of_var_[i];
+      if (cost_[node] <= c) continue;
+      if (satisfiable(task_.num_conditions[node - num_facts_])) {
+        cost_[node] = c;
+        supporter_[node] = r;
+        push(c, node);
+      }
+    }
+  }
+}
+
+void RelaxedHeuristic::fire(int r, double) {
+  const ROp& ro = rops_[r];
+  if (r == goal_rop_) {
+    goal_reached_ = true;
+    return;
+  }
+  double c = 0;
+  if (kind_ == Kind::Max) {
+    for (std::uint32_t i = ro.pre_begin; i < ro.pre_end; ++i) c = std::max(c, cost_[pre_[i]]);
+  } else {
+    for (std::uint32_t i = ro.pre_begin; i < ro.pre_end; ++i) c += cost_[pre_[i]];
+  }
+  c += op_cost(ro.op);
+  for (std::uint32_t i = ro.add_begin; i < ro.add_end; ++i) {
+    const int f = add_[i];
+    if (c < cost_[f]) {
+      cost_[f] = c;
+      supporter_[f] = r;
+      push(c, f);
+    }
+  }
+  if (ro.num) push(c, num_nodes_ + r);  // numeric effects take effect at cost c
+}
+
+double RelaxedHeuristic::evaluate(const std::uint64_t* s) {
+  ++evaluations_;
+  state_ = s;
+  const StateLayout& lay = tr_.layout();
+  std::fill(cost_.begin(), cost_.end(), kInfinity);
+  std::fill(supporter_.begin(), supporter_.end(), -1);
+  for (std::size_t r = 0; r < rops_.size(); ++r) unsat_[r] = static_cast<int>(rops_[r].pre_end - rops_[r].pre_begin);
+  for (int o : var_cost_ops_) {
+    double c = unit_ ? 1 : tr_.cost(s, o);
+    if (plus_one_ && !unit_) c += 1;
+    op_cost_[o] = c;
+  }
+  heap_.clear();
+  goal_reached_ = false;
+  for (std::size_t w = 0; w < lay.fact_words(); ++w) {
+    std::uint64_t bits = s[w];
+    while (bits) {
+      const int f = static_cast<int>(w * 64 + static_cast<std::size_t>(__builtin_ctzll(bits)));
+      bits &= bits - 1;
+      cost_[f] = 0;
+      push(0, f);
+    }
+  }
+  if (!task_.num_vars.empty() || !task_.num_conditions.empty()) {
+    const double* vals = lay.values(s);
+    for (std::size_t v = 0; v < iv_.size(); ++v) {
+      iv_[v] = std::isnan(vals[v]) ? Interval{kInfinity, -kInfinity} : Interval{vals[v], vals[v]};
+    }
+    for (std::size_t c = 0; c < task_.num_conditions.size(); ++c) {
+      if (task_.num_conditions[c].holds(vals)) {
+        const int node = num_facts_ + static_cast<int>(c);
+        cost_[node] = 0;
+        push(0, node);
+      }
+    }
+  }
+  for (int r : no_pre_rops_) fire(r, 0);
+  while (!heap_.empty() && !goal_reached_) {
+    std::pop_heap(heap_.begin(), heap_.end(), std::greater<>());
+    const auto [c, node] = heap_.back();
+    heap_.pop_back();
+    if (node >= num_nodes_) {
+      widen(node - num_nodes_, c);
+      continue;
+    }
+    if (c > cost_[node]) continue;
+    for (std::uint32_t i = pre_of_begin_[node]; i < pre_of_begin_[node + 1]; ++i) {
+      const int r = pre_of_[i];
+      if (--unsat_[r] == 0) {
+        fire(r, c);
+        if (goal_reached_) break;
+      }
+    }
+  }
+  preferred_.clear();
+  plan_ops_.clear();
+  if (!goal_reached_) return kInfinity;
+  const ROp& g = rops_[goal_rop_];
+  if (kind_ == Kind::Max || kind_ == Kind::Add) {
+    double h = 0;
+    for (std::uint32_t i = g.pre_begin; i < g.pre_end; ++i) {
+      h = kind_ == Kind::Max ? std::max(h, cost_[pre_[i]]) : h + cost_[pre_[i]];
+    }
+    return h;
+  }
+  // h_FF: the relaxed plan of best supporters.
+  if (++epoch_ == 0) {
+    std::fill(mark_node_.begin(), mark_node_.end(), 0);
+    std::fill(mark_op_.begin(), mark_op_.end(), 0);
+    epoch_ = 1;
+  }
+  double h = 0;
+  stack_.clear();
+  for (std::uint32_t i = g.pre_begin; i < g.pre_end; ++i) stack_.push_back(pre_[i]);
+  while (!stack_.empty()) {
+    const int n = stack_.back();
+    stack_.pop_back();
+    if (mark_node_[n] == epoch_ || cost_[n] == 0) continue;
+    mark_node_[n] = epoch_;
+    const int r = supporter_[n];
+    const ROp& ro = rops_[r];
+    if (mark_op_[ro.op] != epoch_) {
+      mark_op_[ro.op] = epoch_;
+      h += op_cost(ro.op);
+      plan_ops_.push_back(ro.op);
+    }
+    for (std::uint32_t i = ro.pre_begin; i < ro.pre_end; ++i) stack_.push_back(pre_[i]);
+  }
+  for (int o : plan_ops_) {
+    if (tr_.applicable(s, o)) preferred_.push_back(o);
+  }
+  std::sort(preferred_.begin(), preferred_.end());
+  return h;
+}
+
+}  // namespace asymov::symbolic

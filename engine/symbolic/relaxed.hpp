@@ -1,0 +1,89 @@
+// Delete-relaxation heuristics: h_max, h_add and h_FF (a relaxed plan with helpful actions),
+// with a numeric relaxation for numeric tasks.
+//
+// One generalised-Dijkstra exploration over "relaxed operators" (an operator's unconditional
+// part, and each conditional effect with the operator's precondition added) serves all three:
+// costs of facts combine by max (h_max) or by sum (h_add, and h_FF's best supporters). Numeric
+// conditions are nodes of the same exploration: each numeric variable carries an interval that
+// relaxed operators only widen (an increase by a positive amount may repeat, so it raises the
+// upper bound to +inf; an assign adds its value's interval; Metric-FF's monotone relaxation
+// made order-free), and a numeric condition becomes reached once some point of its intervals
+// satisfies it. Repeated evaluation is allocation-free: every buffer is sized once and reset.
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "symbolic/state.hpp"
+
+namespace asymov::symbolic {
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+class RelaxedHeuristic {
+ public:
+  enum class Kind { Max, Add, FF };
+
+  /// `cost_plus_one` counts each action as cost + 1 (for satisficing search on tasks with
+  /// zero-cost actions, as LAMA does); `unit` ignores costs (plan length).
+  RelaxedHeuristic(const Transitions& tr, Kind kind, bool cost_plus_one = false, bool unit = false);
+
+  /// The heuristic value of `s`, or kInfinity when the goal is relaxed-unreachable.
+  double evaluate(const std::uint64_t* s);
+
+  /// After evaluate() with Kind::FF: operators of the relaxed plan applicable in `s` (FF's
+  /// helpful actions), in increasing id order.
+  const std::vector<int>& preferred() const { return preferred_; }
+  /// After evaluate() with Kind::FF: the operators of the relaxed plan.
+  const std::vector<int>& relaxed_plan() const { return plan_ops_; }
+  Kind kind() const { return kind_; }
+  std::uint64_t evaluations() const { return evaluations_; }
+
+ private:
+  struct Interval {
+    double lo, hi;
+  };
+  struct ROp {
+    int op;
+    std::uint32_t pre_begin, pre_end;
+    std::uint32_t add_begin, add_end;
+    const std::vector<task::NumEffect>* num;  // may be null
+  };
+  void fire(int r, double c);
+  void push(double c, int node);
+  Interval eval_interval(const task::NumExpr& e) const;
+  bool satisfiable(const task::NumCondition& c) const;
+  void widen(int r, double c);
+  double op_cost(int op) const;
+
+  const Transitions& tr_;
+  const task::GroundTask& task_;
+  Kind kind_;
+  bool plus_one_, unit_;
+  int num_facts_, num_nodes_, goal_rop_;
+  std::vector<ROp> rops_;
+  std::vector<int> pre_, add_;
+  std::vector<std::uint32_t> pre_of_begin_;  // CSR: node -> relaxed ops it is a precondition of
+  std::vector<int> pre_of_;
+  std::vector<std::uint32_t> cond_of_var_begin_;  // CSR: numeric var -> condition nodes
+  std::vector<int> cond_of_var_;
+  std::vector<int> no_pre_rops_;
+  std::vector<int> var_cost_ops_;  // operators whose cost depends on the state
+
+  // per evaluation
+  std::vector<double> cost_;      // per node
+  std::vector<int> supporter_;    // per node: relaxed op
+  std::vector<int> unsat_;        // per relaxed op
+  std::vector<double> op_cost_;   // per operator, in this state
+  std::vector<Interval> iv_;      // per numeric var
+  std::vector<std::pair<double, int>> heap_;
+  std::vector<std::uint32_t> mark_node_, mark_op_;
+  std::uint32_t epoch_ = 0;
+  std::vector<int> stack_, preferred_, plan_ops_;
+  const std::uint64_t* state_ = nullptr;
+  bool goal_reached_ = false;
+  std::uint64_t evaluations_ = 0;
+};
+
+}  // namespace asymov::symbolic

@@ -1,0 +1,581 @@
+#include "symbolic/search.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <functional>
+
+namespace asymov::symbolic {
+
+const char* to_string(SearchStatus s) {
+  switch (s) {
+    case SearchStatus::Solved: return "solved";
+    case SearchStatus::Unsolvable: return "unsolvable";
+    case SearchStatus::Exhausted: return "exhausted";
+    case SearchStatus::TimeLimit: return "timeout";
+    case SearchStatus::MemoryLimit: return "memory-limit";
+    case SearchStatus::StepLimit: return "step-limit";
+    case SearchStatus::Cancelled: return "cancelled";
+  }
+  return "?";
+}
+
+const char* to_string(Algorithm a) {
+  switch (a) {
+    case Algorithm::Gbfs: return "gbfs";
+    case Algorithm::Ehc: return "ehc";
+    case Algorithm::Astar: return "astar";
+    case Algorithm::Wastar: return "wastar";
+  }
+  return "?";
+}
+
+const char* to_string(HeuristicKind h) {
+  switch (h) {
+    case HeuristicKind::FF: return "ff";
+    case HeuristicKind::Add: return "add";
+    case HeuristicKind::Max: return "max";
+    case HeuristicKind::Blind: return "blind";
+  }
+  return "?";
+}
+
+namespace {
+
+SearchStatus from_stop(Budget::Stop s) {
+  switch (s) {
+    case Budget::Stop::Time: return SearchStatus::TimeLimit;
+    case Budget::Stop::Memory: return SearchStatus::MemoryLimit;
+    case Budget::Stop::Work: return SearchStatus::StepLimit;
+    case Budget::Stop::Cancelled: return SearchStatus::Cancelled;
+    case Budget::Stop::None: break;
+  }
+  return SearchStatus::Exhausted;
+}
+
+struct LazyEntry {
+  double key;
+  std::uint64_t seq;
+  StateId parent;
+  int op;
+  bool operator>(const LazyEntry& o) const {
+    return key != o.key ? key > o.key : seq > o.seq;
+  }
+};
+
+struct EagerEntry {
+  double f, h;
+  std::uint64_t seq;
+  double g;
+  StateId id;
+  bool operator>(const EagerEntry& o) const {
+    if (f != o.f) return f > o.f;
+    if (h != o.h) return h > o.h;
+    return seq > o.seq;
+  }
+};
+
+template <class T>
+void heap_push(std::vector<T>& h, T e) {
+  h.push_back(e);
+  std::push_heap(h.begin(), h.end(), std::greater<>());
+}
+template <class T>
+T heap_pop(std::vector<T>& h) {
+  std::pop_heap(h.begin(), h.end(), std::greater<>());
+  T e = h.back();
+  h.pop_back();
+  return e;
+}
+
+enum : std::uint8_t { kNew = 0, kOpen = 1, kClosed = 2, kDead = 3 };
+
+}  // namespace
+
+struct Searcher::Impl {
+  const Transitions& tr;
+  const task::GroundTask& task;
+  std::size_t W;
+  StateRegistry reg;
+  std::vector<double> g, h;
+  std::vector<StateId> parent;
+  std::vector<int> pop;
+  std::vector<std::uint8_t> status;
+  Transitions::Scratch scratch;
+  std::vector<std::uint64_t> buf;
+  std::vector<int> ops, pref;
+  std::unique_ptr<RelaxedHeuristic> hff, hff1, hadd, hmax;
+  SearchStats stats;
+  std::uint64_t peak = 0;
+
+  explicit Impl(const Transitions& t) : tr(t), task(t.task()), W(t.layout().words()), reg(W) {
+    buf.resize(W);
+  }
+
+  RelaxedHeuristic* heuristic(HeuristicKind k, bool plus_one) {
+    const bool unit = task.unit_cost;
+    switch (k) {
+      case HeuristicKind::FF:
+        if (plus_one && !unit) {
+          if (!hff1) hff1 = std::make_unique<RelaxedHeuristic>(tr, RelaxedHeuristic::Kind::FF, true);
+          return hff1.get();
+        }
+        if (!hff) hff = std::make_unique<RelaxedHeuristic>(tr, RelaxedHeuristic::Kind::FF);
+        return hff.get();
+      case HeuristicKind::Add:
+        if (!hadd) hadd = std::make_unique<RelaxedHeuristic>(tr, RelaxedHeuristic::Kind::Add, plus_one && !unit);
+        return hadd.get();
+      case HeuristicKind::Max:
+        if (!hmax) hmax = std::make_unique<RelaxedHeuristic>(tr, RelaxedHeuristic::Kind::Max);
+        return hmax.get();
+      case HeuristicKind::Blind: return nullptr;
+    }
+    return nullptr;
+  }
+
+  double evaluate(RelaxedHeuristic* rh, const std::uint64_t* s) {
+    ++stats.evaluated;
+    if (!rh) return tr.is_goal(s) ? 0 : (task.unit_cost ? 1 : 0);
+    return rh->evaluate(s);
+  }
+
+  void reset() {
+    reg.clear();
+    g.clear();
+    h.clear();
+    parent.clear();
+    pop.clear();
+    status.clear();
+  }
+
+  StateId add_state(const std::uint64_t* s, bool& is_new) {
+    auto [id, fresh] = reg.insert(s);
+    is_new = fresh;
+    if (fresh) {
+      g.push_back(kInfinity);
+      h.push_back(0);
+      parent.push_back(kNoState);
+      pop.push_back(-1);
+      status.push_back(kNew);
+      ++stats.states;
+    }
+    return id;
+  }
+
+  std::uint64_t bytes(std::size_t open_entries, std::size_t entry_size) {
+    const std::uint64_t b = reg.bytes() + g.capacity() * 8 + h.capacity() * 8 +
+                            parent.capacity() * 4 + pop.capacity() * 4 + status.capacity() +
+                            open_entries * entry_size;
+    peak = std::max(peak, b);
+    return b;
+  }
+
+  std::vector<int> extract(StateId id) const {
+    std::vector<int> plan;
+    while (parent[id] != kNoState) {
+      plan.push_back(pop[id]);
+      id = parent[id];
+    }
+    std::reverse(plan.begin(), plan.end());
+    return plan;
+  }
+
+  // ----------------------------------------------------------------------------- lazy GBFS
+  SearchResult lazy_gbfs(const std::uint64_t* start, const SearchOptions& opt, Budget& budget) {
+    SearchResult res;
+    reset();
+    RelaxedHeuristic* rh = heuristic(opt.heuristic, true);
+    const bool use_pref = opt.preferred && rh && rh->kind() == RelaxedHeuristic::Kind::FF;
+    bool fresh;
+    const StateId s0 = add_state(start, fresh);
+    g[s0] = 0;
+    h[s0] = evaluate(rh, start);
+    stats.initial_h = h[s0];
+    if (h[s0] == kInfinity) {
+      res.status = SearchStatus::Unsolvable;
+      return res;
+    }
+    std::vector<LazyEntry> open[2];
+    int prio[2] = {0, 0};
+    std::uint64_t seq = 0;
+    double best_h = h[s0];
+    auto expand = [&](StateId id) {
+      status[id] = kClosed;
+      ++stats.expanded;
+      ops.clear();
+      tr.applicable_ops(reg.get(id), ops);
+      if (use_pref) pref.assign(rh->preferred().begin(), rh->preferred().end());
+      for (int o : ops) {
+        heap_push(open[0], LazyEntry{h[id], seq++, id, o});
+        ++stats.generated;
+      }
+      if (use_pref) {
+        for (int o : pref) heap_push(open[1], LazyEntry{h[id], seq++, id, o});
+      }
+    };
+    if (tr.is_goal(start)) {
+      res.status = SearchStatus::Solved;
+      return res;
+    }
+    expand(s0);
+    while (true) {
+      const Budget::Stop stop = budget.check(1, bytes(open[0].size() + open[1].size(), sizeof(LazyEntry)));
+      if (stop != Budget::Stop::None) {
+        res.status = from_stop(stop);
+        return res;
+      }
+      int q;
+      if (open[0].empty() && open[1].empty()) {
+        res.status = SearchStatus::Exhausted;
+        return res;
+      }
+      if (open[1].empty()) {
+        q = 0;
+      } else if (open[0].empty()) {
+        q = 1;
+      } else {
+        q = prio[1] < prio[0] ? 1 : 0;
+      }
+      ++prio[q];
+      const LazyEntry e = heap_pop(open[q]);
+      tr.apply(reg.get(e.parent), e.op, buf.data(), scratch);
+      const double ng = g[e.parent] + tr.cost(reg.get(e.parent), e.op);
+      const StateId id = add_state(buf.data(), fresh);
+      if (!fresh) continue;  // lazy search: registered states are closed or dead
+      g[id] = ng;
+      parent[id] = e.parent;
+      pop[id] = e.op;
+      h[id] = evaluate(rh, buf.data());
+      if (h[id] == kInfinity) {
+        status[id] = kDead;
+        continue;
+      }
+      if (tr.is_goal(buf.data())) {
+        res.status = SearchStatus::Solved;
+        res.plan = extract(id);
+        res.cost = ng;
+        return res;
+      }
+      if (h[id] < best_h) {
+        best_h = h[id];
+        if (use_pref) prio[1] -= 1000;  // boost preferred operators on progress
+      }
+      expand(id);
+    }
+  }
+
+  // ------------------------------------------------------------------- eager A* / wA*
+  /// f = g + w * h. States with g + (admissible ? h : 0) >= bound are pruned.
+  SearchResult eager(const std::uint64_t* start, HeuristicKind hk, bool plus_one, double w,
+                     double bound, std::uint64_t max_evaluations, Budget& budget) {
+    SearchResult res;
+    reset();
+    RelaxedHeuristic* rh = heuristic(hk, plus_one);
+    const bool admissible = hk == HeuristicKind::Max || hk == HeuristicKind::Blind;
+    bool fresh;
+    const StateId s0 = add_state(start, fresh);
+    g[s0] = 0;
+    h[s0] = evaluate(rh, start);
+    stats.initial_h = h[s0];
+    if (h[s0] == kInfinity) {
+      res.status = SearchStatus::Unsolvable;
+      return res;
+    }
+    std::vector<EagerEntry> open;
+    std::uint64_t seq = 0;
+    heap_push(open, EagerEntry{w * h[s0], h[s0], seq++, 0.0, s0});
+    status[s0] = kOpen;
+    const std::uint64_t evals0 = stats.evaluated;
+    while (!open.empty()) {
+      const Budget::Stop stop = budget.check(1, bytes(open.size(), sizeof(EagerEntry)));
+      if (stop != Budget::Stop::None) {
+        res.status = from_stop(stop);
+        return res;
+      }
+      if (stats.evaluated - evals0 >= max_evaluations) {
+        res.status = SearchStatus::StepLimit;
+        return res;
+      }
+      const EagerEntry e = heap_pop(open);
+      const StateId id = e.id;
+      if (e.g != g[id] || status[id] == kClosed) continue;  // stale
+      const std::uint64_t* s = reg.get(id);
+      if (tr.is_goal(s)) {
+        res.status = SearchStatus::Solved;
+        res.plan = extract(id);
+        res.cost = g[id];
+        return res;
+      }
+      status[id] = kClosed;
+      ++stats.expanded;
+      ops.clear();
+      tr.applicable_ops(s, ops);
+      for (int o : ops) {
+        s = reg.get(id);  // the registry may have grown
+        tr.apply(s, o, buf.data(), scratch);
+        const double ng = g[id] + tr.cost(s, o);
+        ++stats.generated;
+        if (ng >= bound) continue;
+        const StateId sid = add_state(buf.data(), fresh);
+        if (fresh) {
+          h[sid] = evaluate(rh, buf.data());
+          if (h[sid] == kInfinity) {
+            status[sid] = kDead;
+            continue;
+          }
+        } else {
+          if (status[sid] == kDead || ng >= g[sid]) continue;
+          if (status[sid] == kClosed) ++stats.reopened;
+        }
+        if (admissible && ng + h[sid] >= bound) continue;
+        g[sid] = ng;
+        parent[sid] = id;
+        pop[sid] = o;
+        status[sid] = kOpen;
+        heap_push(open, EagerEntry{ng + w * h[sid], h[sid], seq++, ng, sid});
+      }
+    }
+    res.status = SearchStatus::Exhausted;
+    return res;
+  }
+
+  // ------------------------------------------------------------------------------ EHC
+  SearchResult ehc(const std::uint64_t* start, const SearchOptions& opt, Budget& budget) {
+    SearchResult res;
+    reset();
+    RelaxedHeuristic* rh = heuristic(HeuristicKind::FF, true);
+    bool fresh;
+    StateId cur = add_state(start, fresh);
+    g[cur] = 0;
+    double hcur = evaluate(rh, start);
+    stats.initial_h = hcur;
+    if (hcur == kInfinity) {
+      res.status = SearchStatus::Unsolvable;
+      return res;
+    }
+    std::vector<int> cur_pref(rh->preferred().begin(), rh->preferred().end());
+    std::vector<int> plan;
+    std::vector<std::uint32_t> visited;
+    std::uint32_t epoch = 0;
+    std::vector<StateId> queue;
+    std::vector<std::uint32_t> pref_begin, pref_end;
+    std::vector<int> pref_pool;
+    while (!tr.is_goal(reg.get(cur))) {
+      ++epoch;
+      queue.clear();
+      pref_pool.clear();
+      auto remember_pref = [&](StateId id, const std::vector<int>& p) {
+        if (pref_begin.size() <= id) {
+          pref_begin.resize(id + 1, 0);
+          pref_end.resize(id + 1, 0);
+        }
+        pref_begin[id] = static_cast<std::uint32_t>(pref_pool.size());
+        pref_pool.insert(pref_pool.end(), p.begin(), p.end());
+        pref_end[id] = static_cast<std::uint32_t>(pref_pool.size());
+      };
+      auto visit = [&](StateId id) {
+        if (visited.size() <= id) visited.resize(id + 1, 0);
+        visited[id] = epoch;
+      };
+      visit(cur);
+      remember_pref(cur, cur_pref);
+      queue.push_back(cur);
+      StateId found = kNoState;
+      for (std::size_t qi = 0; qi < queue.size() && found == kNoState; ++qi) {
+        const StateId sid = queue[qi];
+        const Budget::Stop stop = budget.check(1, bytes(queue.size() + pref_pool.size(), 4));
+        if (stop != Budget::Stop::None) {
+          res.status = from_stop(stop);
+          return res;
+        }
+        ++stats.expanded;
+        ops.clear();
+        if (opt.preferred) {
+          ops.assign(pref_pool.begin() + pref_begin[sid], pref_pool.begin() + pref_end[sid]);
+        } else {
+          tr.applicable_ops(reg.get(sid), ops);
+        }
+        for (int o : ops) {
+          const std::uint64_t* s = reg.get(sid);
+          tr.apply(s, o, buf.data(), scratch);
+          ++stats.generated;
+          const double ng = g[sid] + tr.cost(s, o);
+          const StateId nid = add_state(buf.data(), fresh);
+          if (nid < visited.size() && visited[nid] == epoch) continue;
+          visit(nid);
+          if (!fresh && status[nid] == kDead) continue;
+          parent[nid] = sid;
+          pop[nid] = o;
+          g[nid] = ng;
+          const double hv = evaluate(rh, buf.data());
+          if (hv == kInfinity) {
+            status[nid] = kDead;
+            continue;
+          }
+          if (hv < hcur) {
+            found = nid;
+            hcur = hv;
+            cur_pref.assign(rh->preferred().begin(), rh->preferred().end());
+            break;
+          }
+          remember_pref(nid, rh->preferred());
+          queue.push_back(nid);
+        }
+      }
+      if (found == kNoState) {
+        // FF's fallback: complete best-first search from the start.
+        SearchOptions o2 = opt;
+        o2.algorithm = Algorithm::Gbfs;
+        return lazy_gbfs(start, o2, budget);
+      }
+      std::vector<int> seg;
+      for (StateId x = found; x != cur; x = parent[x]) seg.push_back(pop[x]);
+      plan.insert(plan.end(), seg.rbegin(), seg.rend());
+      cur = found;
+    }
+    res.status = SearchStatus::Solved;
+    res.plan = std::move(plan);
+    return res;
+  }
+
+  double plan_cost(const std::uint64_t* start, const std::vector<int>& plan) {
+    std::vector<std::uint64_t> a(start, start + W), b(W);
+    double c = 0;
+    for (int o : plan) {
+      if (!tr.applicable(a.data(), o)) return kInfinity;
+      c += tr.cost(a.data(), o);
+      tr.apply(a.data(), o, b.data(), scratch);
+      a.swap(b);
+    }
+    return c;
+  }
+
+  bool reaches(const std::uint64_t* start, const std::vector<int>& plan) {
+    std::vector<std::uint64_t> a(start, start + W), b(W);
+    for (int o : plan) {
+      if (!tr.applicable(a.data(), o)) return false;
+      tr.apply(a.data(), o, b.data(), scratch);
+      a.swap(b);
+    }
+    return tr.is_goal(a.data());
+  }
+
+  std::vector<int> eliminate(const std::uint64_t* start, std::vector<int> plan) {
+    double best = plan_cost(start, plan);
+    std::vector<std::uint64_t> a(W), b(W);
+    std::vector<int> cand;
+    for (std::size_t i = 0; i < plan.size();) {
+      // skip step i, then keep every later step that is still applicable
+      cand.assign(plan.begin(), plan.begin() + static_cast<std::ptrdiff_t>(i));
+      a.assign(start, start + W);
+      for (std::size_t k = 0; k < i; ++k) {
+        tr.apply(a.data(), plan[k], b.data(), scratch);
+        a.swap(b);
+      }
+      double c = plan_cost(start, cand);
+      for (std::size_t k = i + 1; k < plan.size(); ++k) {
+        if (!tr.applicable(a.data(), plan[k])) continue;
+        c += tr.cost(a.data(), plan[k]);
+        tr.apply(a.data(), plan[k], b.data(), scratch);
+        a.swap(b);
+        cand.push_back(plan[k]);
+      }
+      if (tr.is_goal(a.data()) && (c < best || (c == best && cand.size() < plan.size()))) {
+        plan = cand;
+        best = c;
+      } else {
+        ++i;
+      }
+    }
+    return plan;
+  }
+
+  SearchResult run(const std::uint64_t* start, const SearchOptions& opt, Budget& budget) {
+    stats = SearchStats{};
+    peak = 0;
+    const auto t0 = std::chrono::steady_clock::now();
+    if (opt.memory_limit) budget.set_memory_limit_bytes(opt.memory_limit);
+    auto seconds = [&] {
+      return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    };
+    SearchResult res;
+    switch (opt.algorithm) {
+      case Algorithm::Gbfs: res = lazy_gbfs(start, opt, budget); break;
+      case Algorithm::Ehc:
+        res = opt.heuristic == HeuristicKind::FF ? ehc(start, opt, budget) : lazy_gbfs(start, opt, budget);
+        break;
+      case Algorithm::Astar:
+        res = eager(start, opt.heuristic, false, 1.0, kInfinity, ~std::uint64_t{0}, budget);
+        break;
+      case Algorithm::Wastar:
+        res = eager(start, opt.heuristic, false, opt.weight, kInfinity, ~std::uint64_t{0}, budget);
+        break;
+    }
+    if (res.status == SearchStatus::Solved) {
+      res.cost = plan_cost(start, res.plan);
+      stats.first_plan_cost = res.cost;
+      stats.first_plan_seconds = seconds();
+    }
+    const bool anytime = opt.improve && (opt.algorithm == Algorithm::Gbfs || opt.algorithm == Algorithm::Ehc);
+    if (res.status == SearchStatus::Solved && anytime) {
+      res.plan = eliminate(start, std::move(res.plan));
+      res.cost = plan_cost(start, res.plan);
+      // One pool of heuristic evaluations, proportional to the first search's, shared by the
+      // phases in order: cheap tasks get a thorough improvement, hard ones a short one.
+      const std::uint64_t first = stats.evaluated;
+      std::uint64_t pool = static_cast<std::uint64_t>(opt.improve_factor * static_cast<double>(first));
+      pool = std::clamp(pool, opt.improve_min, std::max(opt.improve_min, opt.improve_max));
+      const HeuristicKind hk = opt.heuristic;
+      for (double w : {5.0, 3.0, 2.0, 1.5, 1.0}) {
+        if (res.cost <= 0 || pool == 0) break;
+        ++stats.improvement_phases;
+        const std::uint64_t before = stats.evaluated;
+        SearchResult r = eager(start, hk, false, w, res.cost, pool, budget);
+        pool -= std::min(pool, stats.evaluated - before);
+        if (r.status == SearchStatus::Solved) {
+          std::vector<int> p = eliminate(start, std::move(r.plan));
+          const double c = plan_cost(start, p);
+          if (c < res.cost) {
+            res.plan = std::move(p);
+            res.cost = c;
+          }
+        } else if (r.status == SearchStatus::Exhausted) {
+          break;  // nothing cheaper than the incumbent exists
+        } else if (r.status != SearchStatus::StepLimit) {
+          break;  // time, memory or cancel: keep the best plan so far
+        }
+      }
+    }
+    stats.search_seconds = seconds();
+    stats.peak_bytes = peak;
+    res.stats = stats;
+    return res;
+  }
+};
+
+Searcher::Searcher(const Transitions& tr) : impl_(std::make_unique<Impl>(tr)) {}
+Searcher::~Searcher() = default;
+
+SearchResult Searcher::solve(const SearchOptions& opt, Budget& budget) {
+  std::vector<std::uint64_t> s0;
+  impl_->tr.initial_state(s0);
+  return impl_->run(s0.data(), opt, budget);
+}
+
+SearchResult Searcher::solve_from(const std::uint64_t* start, const SearchOptions& opt, Budget& budget) {
+  return impl_->run(start, opt, budget);
+}
+
+double Searcher::plan_cost(const std::uint64_t* start, const std::vector<int>& plan) const {
+  return impl_->plan_cost(start, plan);
+}
+
+bool Searcher::reaches_goal(const std::uint64_t* start, const std::vector<int>& plan) const {
+  return impl_->reaches(start, plan);
+}
+
+std::vector<int> Searcher::eliminate_redundant(const std::uint64_t* start, std::vector<int> plan) const {
+  return impl_->eliminate(start, std::move(plan));
+}
+
+}  // namespace asymov::symbolic

@@ -1,0 +1,98 @@
+// Symbolic searches over a ground task: GBFS (lazy, with preferred operators), FF's enforced
+// hill-climbing with GBFS fallback, A* and weighted A*, plus an anytime improvement phase and
+// plan post-processing (action elimination).
+//
+// Everything is deterministic: ties break by insertion order, successors come in operator-id
+// order, and the budgets that end phases count expansions, never seconds. The wall-clock limit
+// in `Budget` only stops a run (reported as TimeLimit, or as the best plan so far when the
+// anytime phase is cut short).
+//
+// A `Searcher` keeps its registries and heuristics between runs, so planning from many states
+// of one task (the hybrid planner's symbolic heuristic, seed §5.2) reuses its memory.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "common/budget.hpp"
+#include "symbolic/relaxed.hpp"
+#include "symbolic/state.hpp"
+
+namespace asymov::symbolic {
+
+enum class Algorithm { Gbfs, Ehc, Astar, Wastar };
+enum class HeuristicKind { FF, Add, Max, Blind };
+
+struct SearchOptions {
+  Algorithm algorithm = Algorithm::Gbfs;
+  HeuristicKind heuristic = HeuristicKind::FF;
+  double weight = 3;            ///< wA*: f = g + weight * h
+  bool preferred = true;        ///< GBFS / EHC: use helpful actions (h_FF only)
+  /// After the first plan of GBFS / EHC: improve it by weighted A* phases (weights 5, 3, 2,
+  /// 1.5, 1) pruned by the best cost, sharing one budget of evaluations, and by action
+  /// elimination. A* results are already optimal (with an admissible heuristic).
+  bool improve = true;
+  /// Heuristic evaluations the improvement phases may use together:
+  /// clamp(improve_factor * evaluations of the first search, improve_min, improve_max).
+  std::uint64_t improve_min = 3'000;
+  double improve_factor = 2;
+  std::uint64_t improve_max = 100'000;
+  /// Memory limit for the search's own structures (bytes; 0 = none).
+  std::uint64_t memory_limit = 0;
+};
+
+enum class SearchStatus { Solved, Unsolvable, Exhausted, TimeLimit, MemoryLimit, StepLimit, Cancelled };
+
+const char* to_string(SearchStatus s);
+const char* to_string(Algorithm a);
+const char* to_string(HeuristicKind h);
+
+struct SearchStats {
+  std::uint64_t expanded = 0;
+  std::uint64_t generated = 0;
+  std::uint64_t evaluated = 0;
+  std::uint64_t reopened = 0;
+  std::uint64_t states = 0;      ///< registered, summed over phases
+  double initial_h = 0;
+  double search_seconds = 0;
+  double first_plan_cost = 0;
+  double first_plan_seconds = 0;
+  int improvement_phases = 0;
+  std::uint64_t peak_bytes = 0;
+};
+
+struct SearchResult {
+  SearchStatus status = SearchStatus::Exhausted;
+  std::vector<int> plan;  ///< operator ids (goal operators of disjunctive goals included)
+  double cost = 0;
+  SearchStats stats;
+};
+
+class Searcher {
+ public:
+  explicit Searcher(const Transitions& tr);
+  ~Searcher();
+  Searcher(const Searcher&) = delete;
+  Searcher& operator=(const Searcher&) = delete;
+
+  /// Plans from the task's initial state.
+  SearchResult solve(const SearchOptions& opt, Budget& budget);
+  /// Plans from `start` (a packed state of this task).
+  SearchResult solve_from(const std::uint64_t* start, const SearchOptions& opt, Budget& budget);
+
+  /// Cost of `plan` from `start`, or kInfinity when some step is inapplicable.
+  double plan_cost(const std::uint64_t* start, const std::vector<int>& plan) const;
+  /// Whether `plan` reaches the goal from `start`.
+  bool reaches_goal(const std::uint64_t* start, const std::vector<int>& plan) const;
+  /// Greedy action elimination: removes operators whose removal (with the steps that then become
+  /// inapplicable) still reaches the goal at a lower cost.
+  std::vector<int> eliminate_redundant(const std::uint64_t* start, std::vector<int> plan) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace asymov::symbolic

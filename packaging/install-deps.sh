@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package aSyMov Studio builds, tests or runs with.
+# Idempotent: apt-get skips what is already installed. Works as root without sudo
+# (a minimal Debian 12 has neither sudo nor package lists), or via sudo when not root.
+#
+#   bash packaging/install-deps.sh          # build + runtime + test packages
+#
+# Later parts of the product add their libraries here, never elsewhere.
+set -euo pipefail
+
+if [ "$(id -u)" -eq 0 ]; then
+  SUDO=""
+elif command -v sudo >/dev/null 2>&1; then
+  SUDO="sudo"
+else
+  echo "install-deps.sh: run as root (or install sudo)" >&2
+  exit 1
+fi
+
+PACKAGES=(
+  # toolchain and build
+  build-essential cmake ninja-build ccache pkg-config git clang-format
+  # command line, formatting, data files
+  libcli11-dev
+  # tests and benchmarks
+  libgtest-dev libgmock-dev libbenchmark-dev
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [ "${#missing[@]}" -eq 0 ]; then
+  echo "install-deps.sh: all ${#PACKAGES[@]} packages already installed"
+  exit 0
+fi
+
+echo "install-deps.sh: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
