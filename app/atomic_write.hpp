@@ -2,15 +2,16 @@
 // failure never leaves a half-written file and never destroys the previous one.
 #pragma once
 
+#include <unistd.h>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <string>
-#include <unistd.h>
 
 namespace asymov::app {
 
-inline bool write_file_atomic(const std::string& path, const std::string& content, std::string& error) {
+inline bool write_file_atomic(const std::string& path, const std::string& content,
+                              std::string& error) {
   const std::string tmp = path + ".tmp." + std::to_string(::getpid());
   std::FILE* f = std::fopen(tmp.c_str(), "wb");
   if (!f) {

@@ -21,7 +21,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+double since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
 
 int report(const Diagnostic& d) {
   std::fprintf(stderr, "%s\n", d.str().c_str());
@@ -49,7 +51,8 @@ struct Loaded {
   std::optional<pddl::Problem> problem;
 };
 
-int load(const std::string& dfile, const std::string& pfile, const pddl::ParseLimits& lim, Loaded& out) {
+int load(const std::string& dfile, const std::string& pfile, const pddl::ParseLimits& lim,
+         Loaded& out) {
   auto d = pddl::parse_domain_file(dfile, lim);
   if (!d.ok()) return report(d.error);
   out.domain = std::move(d.value);
@@ -82,14 +85,14 @@ int run_pddl_plan(const PlanArgs& a) {
   const double t_ground = since(t1);
 
   symbolic::SearchOptions opt;
-  opt.algorithm = a.search == "ehc"     ? symbolic::Algorithm::Ehc
-                  : a.search == "astar" ? symbolic::Algorithm::Astar
+  opt.algorithm = a.search == "ehc"      ? symbolic::Algorithm::Ehc
+                  : a.search == "astar"  ? symbolic::Algorithm::Astar
                   : a.search == "wastar" ? symbolic::Algorithm::Wastar
                                          : symbolic::Algorithm::Gbfs;
   std::string h = a.heuristic;
   if (h == "auto") h = opt.algorithm == symbolic::Algorithm::Astar ? "max" : "ff";
-  opt.heuristic = h == "add" ? symbolic::HeuristicKind::Add
-                  : h == "max" ? symbolic::HeuristicKind::Max
+  opt.heuristic = h == "add"     ? symbolic::HeuristicKind::Add
+                  : h == "max"   ? symbolic::HeuristicKind::Max
                   : h == "blind" ? symbolic::HeuristicKind::Blind
                                  : symbolic::HeuristicKind::FF;
   opt.weight = a.weight;
@@ -108,20 +111,23 @@ int run_pddl_plan(const PlanArgs& a) {
   auto print_stats = [&] {
     if (!a.stats) return;
     const auto& s = task.stats;
-    std::printf("; parse: %.4f s\n; ground: %.4f s\n; search: %.4f s\n", t_parse, t_ground, t_search);
+    std::printf("; parse: %.4f s\n; ground: %.4f s\n; search: %.4f s\n", t_parse, t_ground,
+                t_search);
     std::printf("; lifted actions: %zu\n; ground operators: %zu (pruned as unreachable: %zu)\n",
                 s.lifted_actions, s.ground_operators, s.pruned_unreachable_ops);
     std::printf("; facts: %zu (static facts folded: %zu, complement facts: %zu)\n", s.facts,
                 s.static_facts, s.complement_facts);
-    std::printf("; numeric variables: %zu (static folded: %zu, metric-only dropped: %zu), numeric "
-                "conditions: %zu\n",
-                s.numeric_vars, s.static_numeric, s.dropped_numeric, s.num_conditions);
+    std::printf(
+        "; numeric variables: %zu (static folded: %zu, metric-only dropped: %zu), numeric "
+        "conditions: %zu\n",
+        s.numeric_vars, s.static_numeric, s.dropped_numeric, s.num_conditions);
     std::printf("; cost model: %s\n", task.metric_description.c_str());
     const auto& r = res.stats;
     std::printf("; search: %s, heuristic %s, initial h = %s\n", symbolic::to_string(opt.algorithm),
                 symbolic::to_string(opt.heuristic), number(r.initial_h).c_str());
     std::printf("; expanded: %llu\n; generated: %llu\n; evaluated: %llu (%.0f per second)\n",
-                static_cast<unsigned long long>(r.expanded), static_cast<unsigned long long>(r.generated),
+                static_cast<unsigned long long>(r.expanded),
+                static_cast<unsigned long long>(r.generated),
                 static_cast<unsigned long long>(r.evaluated),
                 r.search_seconds > 0 ? static_cast<double>(r.evaluated) / r.search_seconds : 0.0);
     if (res.status == symbolic::SearchStatus::Solved) {
@@ -133,9 +139,11 @@ int run_pddl_plan(const PlanArgs& a) {
   };
 
   switch (res.status) {
-    case symbolic::SearchStatus::Solved: break;
+    case symbolic::SearchStatus::Solved:
+      break;
     case symbolic::SearchStatus::Unsolvable:
-      std::printf("; no plan: the goal is unreachable even when deletes are ignored (proven unsolvable)\n");
+      std::printf(
+          "; no plan: the goal is unreachable even when deletes are ignored (proven unsolvable)\n");
       print_stats();
       return static_cast<int>(ExitCode::Unsolvable);
     case symbolic::SearchStatus::Exhausted:
@@ -147,7 +155,8 @@ int run_pddl_plan(const PlanArgs& a) {
       print_stats();
       return static_cast<int>(ExitCode::TimeLimit);
     case symbolic::SearchStatus::MemoryLimit:
-      std::printf("; no plan: memory limit of %llu MB reached\n", static_cast<unsigned long long>(a.memory_mb));
+      std::printf("; no plan: memory limit of %llu MB reached\n",
+                  static_cast<unsigned long long>(a.memory_mb));
       print_stats();
       return static_cast<int>(ExitCode::MemoryLimit);
     case symbolic::SearchStatus::StepLimit:
@@ -171,8 +180,10 @@ int run_pddl_plan(const PlanArgs& a) {
   }
   const symbolic::Validation v = symbolic::validate_plan(*in.domain, *in.problem, steps, "<plan>");
   if (!v.valid) {
-    std::fprintf(stderr, "asymov: internal error: the plan found does not validate: %s%s (please report it)\n",
-                 v.message.c_str(), v.error.message.c_str());
+    std::fprintf(
+        stderr,
+        "asymov: internal error: the plan found does not validate: %s%s (please report it)\n",
+        v.message.c_str(), v.error.message.c_str());
     return static_cast<int>(ExitCode::Internal);
   }
   text += "; cost = " + number(v.has_metric ? v.metric : static_cast<double>(steps.size())) + " (" +
@@ -195,13 +206,15 @@ Runner add_pddl_plan(CLI::App& app) {
   auto a = std::make_shared<PlanArgs>();
   app.add_option("domain", a->domain, "PDDL domain file")->required();
   app.add_option("problem", a->problem, "PDDL problem file")->required();
-  app.add_option("--search", a->search, "gbfs (lazy greedy best-first with helpful actions, then "
-                                        "anytime improvement), ehc (FF's enforced hill-climbing), "
-                                        "astar, wastar")
+  app.add_option("--search", a->search,
+                 "gbfs (lazy greedy best-first with helpful actions, then "
+                 "anytime improvement), ehc (FF's enforced hill-climbing), "
+                 "astar, wastar")
       ->check(CLI::IsMember({"gbfs", "ehc", "astar", "wastar"}))
       ->capture_default_str();
-  app.add_option("--heuristic", a->heuristic, "ff, add, max (admissible), blind; auto = max for "
-                                              "astar, ff otherwise")
+  app.add_option("--heuristic", a->heuristic,
+                 "ff, add, max (admissible), blind; auto = max for "
+                 "astar, ff otherwise")
       ->check(CLI::IsMember({"auto", "ff", "add", "max", "blind"}))
       ->capture_default_str();
   app.add_option("--weight", a->weight, "weight of h in wastar (f = g + w h)")

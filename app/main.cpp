@@ -22,15 +22,18 @@ int main(int argc, char** argv) {
   app.footer(
       "Exit codes: 0 success; 10-19 no plan (10 proven unsolvable, 11 search space exhausted);\n"
       "20-29 limits (20 time, 21 memory, 22 steps, 23 cancelled); 30-39 bad input (30 syntax or\n"
-      "semantic error, 31 unsupported construct, 32 missing file, 33 invalid plan, 34 input over a\n"
+      "semantic error, 31 unsupported construct, 32 missing file, 33 invalid plan, 34 input over "
+      "a\n"
       "limit, 35 bad command line); 40+ internal error.");
   std::map<CLI::App*, asymov::app::Runner> runners;
   {
-    CLI::App* sub = app.add_subcommand("pddl-plan", "Plan a PDDL 2.1 domain + problem (symbolic only)");
+    CLI::App* sub =
+        app.add_subcommand("pddl-plan", "Plan a PDDL 2.1 domain + problem (symbolic only)");
     runners[sub] = asymov::app::add_pddl_plan(*sub);
   }
   {
-    CLI::App* sub = app.add_subcommand("validate", "Validate a plan against a PDDL domain + problem");
+    CLI::App* sub =
+        app.add_subcommand("validate", "Validate a plan against a PDDL domain + problem");
     runners[sub] = asymov::app::add_validate(*sub);
   }
   try {

@@ -13,19 +13,19 @@ namespace asymov {
 /// inside a range name the precise reason.
 enum class ExitCode : int {
   Ok = 0,
-  Unsolvable = 10,        ///< proven unsolvable (goal relaxed-unreachable from the start)
-  Exhausted = 11,         ///< search space exhausted without a plan
-  TimeLimit = 20,         ///< --timeout reached
-  MemoryLimit = 21,       ///< --memory-limit reached
-  StepLimit = 22,         ///< expansion / step budget reached
-  Cancelled = 23,         ///< cancelled by the caller
-  BadInput = 30,          ///< syntax or semantic error in an input file
-  Unsupported = 31,       ///< valid PDDL construct this product does not support
-  MissingFile = 32,       ///< a file could not be opened or read
-  InvalidPlan = 33,       ///< `validate`: the plan is not valid
-  InputTooLarge = 34,     ///< an input exceeds a documented limit (nesting, size, DNF width)
-  Usage = 35,             ///< bad command line
-  Internal = 40,          ///< a bug: please report it
+  Unsolvable = 10,     ///< proven unsolvable (goal relaxed-unreachable from the start)
+  Exhausted = 11,      ///< search space exhausted without a plan
+  TimeLimit = 20,      ///< --timeout reached
+  MemoryLimit = 21,    ///< --memory-limit reached
+  StepLimit = 22,      ///< expansion / step budget reached
+  Cancelled = 23,      ///< cancelled by the caller
+  BadInput = 30,       ///< syntax or semantic error in an input file
+  Unsupported = 31,    ///< valid PDDL construct this product does not support
+  MissingFile = 32,    ///< a file could not be opened or read
+  InvalidPlan = 33,    ///< `validate`: the plan is not valid
+  InputTooLarge = 34,  ///< an input exceeds a documented limit (nesting, size, DNF width)
+  Usage = 35,          ///< bad command line
+  Internal = 40,       ///< a bug: please report it
 };
 
 struct Diagnostic {
@@ -49,10 +49,14 @@ struct Diagnostic {
 
   ExitCode exit_code() const {
     switch (kind) {
-      case Kind::Syntax: return ExitCode::BadInput;
-      case Kind::Unsupported: return ExitCode::Unsupported;
-      case Kind::Io: return ExitCode::MissingFile;
-      case Kind::Limit: return ExitCode::InputTooLarge;
+      case Kind::Syntax:
+        return ExitCode::BadInput;
+      case Kind::Unsupported:
+        return ExitCode::Unsupported;
+      case Kind::Io:
+        return ExitCode::MissingFile;
+      case Kind::Limit:
+        return ExitCode::InputTooLarge;
     }
     return ExitCode::Internal;
   }

@@ -50,12 +50,12 @@ enum class CompareOp { Lt, Le, Eq, Ge, Gt };
 struct Condition {
   enum class Kind { True, False, Atom, Equals, Not, And, Or, Imply, Exists, Forall, Compare };
   Kind kind = Kind::True;
-  std::string predicate;         ///< Atom
-  std::vector<Term> args;        ///< Atom, Equals (two)
-  std::vector<Condition> kids;   ///< Not (one), And/Or (any), Imply (two), Exists/Forall (one)
-  std::vector<TypedName> vars;   ///< Exists/Forall
+  std::string predicate;          ///< Atom
+  std::vector<Term> args;         ///< Atom, Equals (two)
+  std::vector<Condition> kids;    ///< Not (one), And/Or (any), Imply (two), Exists/Forall (one)
+  std::vector<TypedName> vars;    ///< Exists/Forall
   CompareOp cmp = CompareOp::Eq;  ///< Compare
-  std::vector<NumExpr> exprs;    ///< Compare (two)
+  std::vector<NumExpr> exprs;     ///< Compare (two)
   Loc loc;
 };
 
@@ -64,13 +64,13 @@ enum class AssignOp { Assign, Increase, Decrease, ScaleUp, ScaleDown };
 struct Effect {
   enum class Kind { And, Add, Delete, Forall, When, Numeric };
   Kind kind = Kind::And;
-  std::string predicate;       ///< Add/Delete
-  std::vector<Term> args;      ///< Add/Delete
-  std::vector<TypedName> vars;  ///< Forall
-  std::vector<Condition> cond;  ///< When (one)
-  std::vector<Effect> kids;     ///< And (any), Forall/When (one)
+  std::string predicate;           ///< Add/Delete
+  std::vector<Term> args;          ///< Add/Delete
+  std::vector<TypedName> vars;     ///< Forall
+  std::vector<Condition> cond;     ///< When (one)
+  std::vector<Effect> kids;        ///< And (any), Forall/When (one)
   AssignOp op = AssignOp::Assign;  ///< Numeric
-  std::vector<NumExpr> exprs;   ///< Numeric: [0] the fluent assigned, [1] the value
+  std::vector<NumExpr> exprs;      ///< Numeric: [0] the fluent assigned, [1] the value
   Loc loc;
 };
 

@@ -125,8 +125,9 @@ std::vector<SNode> read_sexprs(std::string_view text, const std::string& file,
       if (d == '?' && !node.atom.empty() && node.atom[0] != '?') break;
       if (d >= 0x80) {
         fail(file, {line, col},
-             "non-ASCII byte " + printable(d) + " in a name; expected ASCII letters, digits, "
-             "'-' or '_'");
+             "non-ASCII byte " + printable(d) +
+                 " in a name; expected ASCII letters, digits, "
+                 "'-' or '_'");
       }
       node.atom.push_back(static_cast<char>(std::tolower(d)));
       advance(static_cast<char>(d));
@@ -172,19 +173,33 @@ bool is_name(const std::string& s) {
 }
 
 const std::set<std::string>& supported_requirements() {
-  static const std::set<std::string> r = {
-      ":strips", ":typing", ":negative-preconditions", ":disjunctive-preconditions",
-      ":equality", ":existential-preconditions", ":universal-preconditions",
-      ":quantified-preconditions", ":conditional-effects", ":adl", ":numeric-fluents",
-      ":fluents", ":action-costs"};
+  static const std::set<std::string> r = {":strips",
+                                          ":typing",
+                                          ":negative-preconditions",
+                                          ":disjunctive-preconditions",
+                                          ":equality",
+                                          ":existential-preconditions",
+                                          ":universal-preconditions",
+                                          ":quantified-preconditions",
+                                          ":conditional-effects",
+                                          ":adl",
+                                          ":numeric-fluents",
+                                          ":fluents",
+                                          ":action-costs"};
   return r;
 }
 
 const std::set<std::string>& unsupported_requirements() {
-  static const std::set<std::string> r = {
-      ":durative-actions", ":duration-inequalities", ":continuous-effects",
-      ":derived-predicates", ":timed-initial-literals", ":preferences", ":constraints",
-      ":object-fluents", ":time", ":numeric-fluents-in-durations"};
+  static const std::set<std::string> r = {":durative-actions",
+                                          ":duration-inequalities",
+                                          ":continuous-effects",
+                                          ":derived-predicates",
+                                          ":timed-initial-literals",
+                                          ":preferences",
+                                          ":constraints",
+                                          ":object-fluents",
+                                          ":time",
+                                          ":numeric-fluents-in-durations"};
   return r;
 }
 
@@ -349,8 +364,7 @@ class Reader {
 
   const SNode& expect_single_define(const std::vector<SNode>& top, const char* what) {
     if (top.empty()) {
-      fail(file_, {1, 1},
-           std::string("empty file; expected (define (") + what + " NAME) ...)");
+      fail(file_, {1, 1}, std::string("empty file; expected (define (") + what + " NAME) ...)");
     }
     const SNode& def = top[0];
     if (!def.is_list || def.kids.empty() || def.kids[0].is_list || def.kids[0].atom != "define") {
@@ -371,8 +385,7 @@ class Reader {
       std::string other = std::string(what) == "domain" ? "problem" : "domain";
       if (def.kids.size() >= 2 && def.kids[1].is_list && !def.kids[1].kids.empty() &&
           !def.kids[1].kids[0].is_list && def.kids[1].kids[0].atom == other) {
-        fail(file_, loc,
-             "this file defines a " + other + "; expected a " + what + " file here");
+        fail(file_, loc, "this file defines a " + other + "; expected a " + what + " file here");
       }
       fail(file_, loc, std::string("expected (") + what + " NAME) after define");
     }
@@ -406,7 +419,8 @@ class Reader {
       const SNode& item = list.kids[k];
       if (!item.is_list && item.atom == "-") {
         if (out.size() == pending_from) {
-          fail(file_, item.loc, std::string("'-' with no ") + what + " before it; expected NAME - TYPE");
+          fail(file_, item.loc,
+               std::string("'-' with no ") + what + " before it; expected NAME - TYPE");
         }
         if (k + 1 >= list.kids.size()) {
           fail(file_, item.loc, "'-' at the end of a typed list; expected a type after it");
@@ -418,8 +432,9 @@ class Reader {
         continue;
       }
       if (item.is_list) {
-        fail(file_, item.loc, std::string("unexpected list; expected a ") + what +
-                                  (variables ? " variable (?name)" : " name"));
+        fail(file_, item.loc,
+             std::string("unexpected list; expected a ") + what +
+                 (variables ? " variable (?name)" : " name"));
       }
       if (variables) {
         if (item.atom.size() < 2 || item.atom[0] != '?' || !is_name(item.atom.substr(1))) {
@@ -427,8 +442,9 @@ class Reader {
         }
       } else if (!is_name(item.atom)) {
         fail(file_, item.loc,
-             "'" + item.atom + "' is not a valid " + what + " name; expected a name starting "
-             "with a letter");
+             "'" + item.atom + "' is not a valid " + what +
+                 " name; expected a name starting "
+                 "with a letter");
       }
       for (const auto& prev : out) {
         if (prev.name == item.atom && !allow_duplicates) {
@@ -490,7 +506,8 @@ class Reader {
     std::map<std::string, std::size_t> index;
     for (auto& t : list) {
       if (t.name == "object") continue;
-      if (t.name == "number") fail(file_, t.loc, "'number' is reserved; expected another type name");
+      if (t.name == "number")
+        fail(file_, t.loc, "'number' is reserved; expected another type name");
       auto it = index.find(t.name);
       if (it != index.end()) {
         auto& ps = d.types[it->second].parents;
@@ -524,8 +541,10 @@ class Reader {
         if (it == parents.end()) continue;
         for (const auto& p : it->second) {
           if (p == td.name) {
-            fail(file_, td.loc, "type '" + td.name + "' is its own ancestor; expected a hierarchy "
-                                "without cycles");
+            fail(file_, td.loc,
+                 "type '" + td.name +
+                     "' is its own ancestor; expected a hierarchy "
+                     "without cycles");
           }
           if (seen.insert(p).second) todo.push_back(p);
         }
@@ -538,8 +557,9 @@ class Reader {
     if (it != objects_.end()) {
       if (it->second == o.types) return;  // re-declared as it was (common in IPC problems)
       fail(file_, o.loc,
-           std::string(what) + " '" + o.name + "' is already declared with another type; "
-           "expected one declaration");
+           std::string(what) + " '" + o.name +
+               "' is already declared with another type; "
+               "expected one declaration");
     }
     objects_[o.name] = o.types;
   }
@@ -553,9 +573,11 @@ class Reader {
       Predicate pred;
       pred.name = p.kids[0].atom;
       pred.loc = p.loc;
-      if (!is_name(pred.name)) fail(file_, p.kids[0].loc, "'" + pred.name + "' is not a valid predicate name");
+      if (!is_name(pred.name))
+        fail(file_, p.kids[0].loc, "'" + pred.name + "' is not a valid predicate name");
       if (predicates_.count(pred.name)) {
-        fail(file_, p.loc, "duplicate predicate '" + pred.name + "'; expected unique predicate names");
+        fail(file_, p.loc,
+             "duplicate predicate '" + pred.name + "'; expected unique predicate names");
       }
       // parameter names of a declaration are placeholders: `(in ?obj ?obj)` is accepted
       pred.params = read_typed_list(p, 1, true, "parameter", true);
@@ -589,7 +611,8 @@ class Reader {
       Function fn;
       fn.name = f.kids[0].atom;
       fn.loc = f.loc;
-      if (!is_name(fn.name)) fail(file_, f.kids[0].loc, "'" + fn.name + "' is not a valid function name");
+      if (!is_name(fn.name))
+        fail(file_, f.kids[0].loc, "'" + fn.name + "' is not a valid function name");
       if (functions_.count(fn.name)) {
         fail(file_, f.loc, "duplicate function '" + fn.name + "'; expected unique function names");
       }
@@ -606,10 +629,12 @@ class Reader {
     Action a;
     a.loc = sec.loc;
     if (sec.kids.size() < 2 || sec.kids[1].is_list) {
-      fail(file_, sec.loc, "expected (:action NAME :parameters (...) :precondition ... :effect ...)");
+      fail(file_, sec.loc,
+           "expected (:action NAME :parameters (...) :precondition ... :effect ...)");
     }
     a.name = sec.kids[1].atom;
-    if (!is_name(a.name)) fail(file_, sec.kids[1].loc, "'" + a.name + "' is not a valid action name");
+    if (!is_name(a.name))
+      fail(file_, sec.kids[1].loc, "'" + a.name + "' is not a valid action name");
     a.precondition.kind = Condition::Kind::True;
     a.effect.kind = Effect::Kind::And;
     bool have_params = false, have_pre = false, have_eff = false;
@@ -642,8 +667,9 @@ class Reader {
              Diagnostic::Kind::Unsupported);
       } else {
         fail(file_, key.loc,
-             "unknown action keyword '" + key.atom + "'; expected :parameters, :precondition or "
-             ":effect");
+             "unknown action keyword '" + key.atom +
+                 "'; expected :parameters, :precondition or "
+                 ":effect");
       }
     }
     scope_ = a.params;
@@ -655,8 +681,9 @@ class Reader {
 
   Term read_term(const SNode& n) {
     if (n.is_list) {
-      fail(file_, n.loc, "unexpected list; expected a variable or an object name "
-                         "(object fluents are not supported)");
+      fail(file_, n.loc,
+           "unexpected list; expected a variable or an object name "
+           "(object fluents are not supported)");
     }
     Term t;
     t.name = n.atom;
@@ -665,11 +692,16 @@ class Reader {
       t.is_var = true;
       bool found = false;
       for (const auto& v : scope_) found = found || v.name == n.atom;
-      if (!found) fail(file_, n.loc, "unbound variable '" + n.atom + "'; expected a parameter or a "
-                                     "quantified variable in scope");
+      if (!found)
+        fail(file_, n.loc,
+             "unbound variable '" + n.atom +
+                 "'; expected a parameter or a "
+                 "quantified variable in scope");
     } else if (!objects_.count(n.atom)) {
-      fail(file_, n.loc, "unknown object or constant '" + n.atom + "'; expected one declared in "
-                         ":constants or :objects");
+      fail(file_, n.loc,
+           "unknown object or constant '" + n.atom +
+               "'; expected one declared in "
+               ":constants or :objects");
     }
     return t;
   }
@@ -701,8 +733,10 @@ class Reader {
     Condition c;
     c.loc = n.loc;
     if (!n.is_list) {
-      fail(file_, n.loc, "'" + n.atom + "' is not a condition; expected (PREDICATE ...), (and ...), "
-                         "(not ...) or another goal description");
+      fail(file_, n.loc,
+           "'" + n.atom +
+               "' is not a condition; expected (PREDICATE ...), (and ...), "
+               "(not ...) or another goal description");
     }
     if (n.kids.empty()) {
       c.kind = Condition::Kind::True;
@@ -743,9 +777,10 @@ class Reader {
       return c;
     }
     if (head == "<" || head == "<=" || head == ">" || head == ">=" || head == "=") {
-      if (n.kids.size() != 3) fail(file_, n.loc, "expected (" + head + " ARG ARG) with two arguments");
-      const bool numeric = head != "=" || is_numeric_operand(n.kids[1]) ||
-                           is_numeric_operand(n.kids[2]);
+      if (n.kids.size() != 3)
+        fail(file_, n.loc, "expected (" + head + " ARG ARG) with two arguments");
+      const bool numeric =
+          head != "=" || is_numeric_operand(n.kids[1]) || is_numeric_operand(n.kids[2]);
       if (!numeric) {
         c.kind = Condition::Kind::Equals;
         c.args.push_back(read_term(n.kids[1]));
@@ -773,8 +808,10 @@ class Reader {
     }
     auto it = predicates_.find(head);
     if (it == predicates_.end()) {
-      fail(file_, n.kids[0].loc, "unknown predicate '" + head + "'; expected one declared in "
-                                 ":predicates");
+      fail(file_, n.kids[0].loc,
+           "unknown predicate '" + head +
+               "'; expected one declared in "
+               ":predicates");
     }
     (void)vars_allowed;
     c.kind = Condition::Kind::Atom;
@@ -816,11 +853,14 @@ class Reader {
         e.function = n.atom;
         return e;
       }
-      fail(file_, n.loc, "'" + n.atom + "' is not a number or a function; expected a numeric "
-                         "expression");
+      fail(file_, n.loc,
+           "'" + n.atom +
+               "' is not a number or a function; expected a numeric "
+               "expression");
     }
     if (n.kids.empty() || n.kids[0].is_list) {
-      fail(file_, n.loc, "expected a numeric expression: a number, (FUNCTION ...) or (+ - * / ...)");
+      fail(file_, n.loc,
+           "expected a numeric expression: a number, (FUNCTION ...) or (+ - * / ...)");
     }
     const std::string& h = n.kids[0].atom;
     if (h == "+" || h == "*" || h == "-" || h == "/") {
@@ -855,10 +895,13 @@ class Reader {
     auto it = functions_.find(h);
     if (it == functions_.end()) {
       if (predicates_.count(h)) {
-        fail(file_, n.kids[0].loc, "'" + h + "' is a predicate, not a function; expected a "
-                                   "numeric expression");
+        fail(file_, n.kids[0].loc,
+             "'" + h +
+                 "' is a predicate, not a function; expected a "
+                 "numeric expression");
       }
-      fail(file_, n.kids[0].loc, "unknown function '" + h + "'; expected one declared in :functions");
+      fail(file_, n.kids[0].loc,
+           "unknown function '" + h + "'; expected one declared in :functions");
     }
     e.kind = NumExpr::Kind::Fluent;
     e.function = h;
@@ -870,14 +913,17 @@ class Reader {
     Effect e;
     e.loc = n.loc;
     if (!n.is_list) {
-      fail(file_, n.loc, "'" + n.atom + "' is not an effect; expected (PREDICATE ...), (not ...), "
-                         "(and ...), (forall ...), (when ...) or a numeric effect");
+      fail(file_, n.loc,
+           "'" + n.atom +
+               "' is not an effect; expected (PREDICATE ...), (not ...), "
+               "(and ...), (forall ...), (when ...) or a numeric effect");
     }
     if (n.kids.empty()) {
       e.kind = Effect::Kind::And;
       return e;
     }
-    if (n.kids[0].is_list) fail(file_, n.kids[0].loc, "expected a predicate name or an effect keyword");
+    if (n.kids[0].is_list)
+      fail(file_, n.kids[0].loc, "expected a predicate name or an effect keyword");
     const std::string& head = n.kids[0].atom;
     if (head == "and") {
       e.kind = Effect::Kind::And;
@@ -892,8 +938,8 @@ class Reader {
       const SNode& atom = n.kids[1];
       auto it = predicates_.find(atom.kids[0].atom);
       if (it == predicates_.end()) {
-        fail(file_, atom.kids[0].loc, "unknown predicate '" + atom.kids[0].atom +
-                                          "'; expected one declared in :predicates");
+        fail(file_, atom.kids[0].loc,
+             "unknown predicate '" + atom.kids[0].atom + "'; expected one declared in :predicates");
       }
       e.kind = Effect::Kind::Delete;
       e.predicate = atom.kids[0].atom;
@@ -921,7 +967,8 @@ class Reader {
     }
     if (head == "assign" || head == "increase" || head == "decrease" || head == "scale-up" ||
         head == "scale-down") {
-      if (n.kids.size() != 3) fail(file_, n.loc, "expected (" + head + " (FUNCTION ...) EXPRESSION)");
+      if (n.kids.size() != 3)
+        fail(file_, n.loc, "expected (" + head + " (FUNCTION ...) EXPRESSION)");
       e.kind = Effect::Kind::Numeric;
       e.op = head == "assign"     ? AssignOp::Assign
              : head == "increase" ? AssignOp::Increase
@@ -930,12 +977,14 @@ class Reader {
                                   : AssignOp::ScaleDown;
       NumExpr lhs = read_num_expr(n.kids[1]);
       if (lhs.kind != NumExpr::Kind::Fluent) {
-        fail(file_, n.kids[1].loc, "the target of " + head + " must be a function (FUNCTION ARGS...)");
+        fail(file_, n.kids[1].loc,
+             "the target of " + head + " must be a function (FUNCTION ARGS...)");
       }
       e.exprs.push_back(std::move(lhs));
       const SNode& rhs = n.kids[2];
       if (!rhs.is_list && rhs.atom == "#t") {
-        fail(file_, rhs.loc, "#t (continuous effects) is not supported", Diagnostic::Kind::Unsupported);
+        fail(file_, rhs.loc, "#t (continuous effects) is not supported",
+             Diagnostic::Kind::Unsupported);
       }
       e.exprs.push_back(read_num_expr(rhs));
       return e;
@@ -945,8 +994,10 @@ class Reader {
     }
     auto it = predicates_.find(head);
     if (it == predicates_.end()) {
-      fail(file_, n.kids[0].loc, "unknown predicate '" + head + "'; expected one declared in "
-                                 ":predicates or an effect keyword");
+      fail(file_, n.kids[0].loc,
+           "unknown predicate '" + head +
+               "'; expected one declared in "
+               ":predicates or an effect keyword");
     }
     e.kind = Effect::Kind::Add;
     e.predicate = head;
@@ -985,7 +1036,8 @@ class Reader {
     for (std::size_t k = 1; k < sec.kids.size(); ++k) {
       const SNode& f = sec.kids[k];
       if (!f.is_list || f.kids.empty() || f.kids[0].is_list) {
-        fail(file_, f.loc, "expected an initial fact (PREDICATE OBJECT...) or (= (FUNCTION ...) NUMBER)");
+        fail(file_, f.loc,
+             "expected an initial fact (PREDICATE OBJECT...) or (= (FUNCTION ...) NUMBER)");
       }
       const std::string& head = f.kids[0].atom;
       if (head == "=") {
@@ -994,18 +1046,21 @@ class Reader {
         ni.loc = f.loc;
         const SNode& lhs = f.kids[1];
         if (lhs.is_list) {
-          if (lhs.kids.empty() || lhs.kids[0].is_list) fail(file_, lhs.loc, "expected (FUNCTION ARGS...)");
+          if (lhs.kids.empty() || lhs.kids[0].is_list)
+            fail(file_, lhs.loc, "expected (FUNCTION ARGS...)");
           auto it = functions_.find(lhs.kids[0].atom);
           if (it == functions_.end()) {
-            fail(file_, lhs.kids[0].loc, "unknown function '" + lhs.kids[0].atom +
-                                             "'; expected one declared in :functions");
+            fail(
+                file_, lhs.kids[0].loc,
+                "unknown function '" + lhs.kids[0].atom + "'; expected one declared in :functions");
           }
           ni.function = lhs.kids[0].atom;
           ni.args = ground_args(lhs, it->second, ni.function, "function");
         } else {
           auto it = functions_.find(lhs.atom);
           if (it == functions_.end() || !it->second.arg_types.empty()) {
-            fail(file_, lhs.loc, "unknown function '" + lhs.atom + "'; expected (FUNCTION ARGS...)");
+            fail(file_, lhs.loc,
+                 "unknown function '" + lhs.atom + "'; expected (FUNCTION ARGS...)");
           }
           ni.function = lhs.atom;
         }
@@ -1022,8 +1077,10 @@ class Reader {
       if (head == "not") continue;  // closed world: a negative initial fact says nothing new
       auto it = predicates_.find(head);
       if (it == predicates_.end()) {
-        fail(file_, f.kids[0].loc, "unknown predicate '" + head + "'; expected one declared in "
-                                   "the domain's :predicates");
+        fail(file_, f.kids[0].loc,
+             "unknown predicate '" + head +
+                 "'; expected one declared in "
+                 "the domain's :predicates");
       }
       GroundAtom a;
       a.predicate = head;

@@ -9,7 +9,9 @@ namespace {
 
 using Iv = std::pair<double, double>;
 
-double mul0(double a, double b) { return (a == 0 || b == 0) ? 0 : a * b; }
+double mul0(double a, double b) {
+  return (a == 0 || b == 0) ? 0 : a * b;
+}
 
 }  // namespace
 
@@ -66,7 +68,8 @@ RelaxedHeuristic::RelaxedHeuristic(const Transitions& tr, Kind kind, bool cost_p
   for (std::size_t ri = 0; ri < rops_.size(); ++ri) {
     const ROp& r = rops_[ri];
     if (r.pre_begin == r.pre_end) no_pre_rops_.push_back(static_cast<int>(ri));
-    for (std::uint32_t i = r.pre_begin; i < r.pre_end; ++i) pre_of_[fill[pre_[i]]++] = static_cast<int>(ri);
+    for (std::uint32_t i = r.pre_begin; i < r.pre_end; ++i)
+      pre_of_[fill[pre_[i]]++] = static_cast<int>(ri);
   }
   // CSR: numeric variable -> conditions reading it.
   const std::size_t nv = task_.num_vars.size();
@@ -102,7 +105,9 @@ RelaxedHeuristic::RelaxedHeuristic(const Transitions& tr, Kind kind, bool cost_p
   heap_.reserve(1024);
 }
 
-double RelaxedHeuristic::op_cost(int op) const { return op < 0 ? 0 : op_cost_[op]; }
+double RelaxedHeuristic::op_cost(int op) const {
+  return op < 0 ? 0 : op_cost_[op];
+}
 
 void RelaxedHeuristic::push(double c, int node) {
   heap_.emplace_back(c, node);
@@ -115,10 +120,15 @@ RelaxedHeuristic::Interval RelaxedHeuristic::eval_interval(const task::NumExpr& 
   for (const auto& in : e.code) {
     switch (in.op) {
       case task::NumExpr::Op::Const:
-        st[sp++] = std::isnan(in.value) ? Interval{kInfinity, -kInfinity} : Interval{in.value, in.value};
+        st[sp++] =
+            std::isnan(in.value) ? Interval{kInfinity, -kInfinity} : Interval{in.value, in.value};
         break;
-      case task::NumExpr::Op::Var: st[sp++] = iv_[in.var]; break;
-      case task::NumExpr::Op::Neg: st[sp - 1] = {-st[sp - 1].hi, -st[sp - 1].lo}; break;
+      case task::NumExpr::Op::Var:
+        st[sp++] = iv_[in.var];
+        break;
+      case task::NumExpr::Op::Neg:
+        st[sp - 1] = {-st[sp - 1].hi, -st[sp - 1].lo};
+        break;
       default: {
         const Interval b = st[--sp];
         const Interval a = st[sp - 1];
@@ -138,7 +148,8 @@ RelaxedHeuristic::Interval RelaxedHeuristic::eval_interval(const task::NumExpr& 
             }
             bb = {1.0 / b.hi, 1.0 / b.lo};
           }
-          const double p[4] = {mul0(a.lo, bb.lo), mul0(a.lo, bb.hi), mul0(a.hi, bb.lo), mul0(a.hi, bb.hi)};
+          const double p[4] = {mul0(a.lo, bb.lo), mul0(a.lo, bb.hi), mul0(a.hi, bb.lo),
+                               mul0(a.hi, bb.hi)};
           r = {*std::min_element(p, p + 4), *std::max_element(p, p + 4)};
         }
         st[sp - 1] = r;
@@ -152,11 +163,16 @@ bool RelaxedHeuristic::satisfiable(const task::NumCondition& c) const {
   const Interval a = eval_interval(c.lhs), b = eval_interval(c.rhs);
   if (a.lo > a.hi || b.lo > b.hi) return false;
   switch (c.cmp) {
-    case pddl::CompareOp::Lt: return a.lo < b.hi;
-    case pddl::CompareOp::Le: return a.lo <= b.hi;
-    case pddl::CompareOp::Gt: return a.hi > b.lo;
-    case pddl::CompareOp::Ge: return a.hi >= b.lo;
-    case pddl::CompareOp::Eq: return a.lo <= b.hi && b.lo <= a.hi;
+    case pddl::CompareOp::Lt:
+      return a.lo < b.hi;
+    case pddl::CompareOp::Le:
+      return a.lo <= b.hi;
+    case pddl::CompareOp::Gt:
+      return a.hi > b.lo;
+    case pddl::CompareOp::Ge:
+      return a.hi >= b.lo;
+    case pddl::CompareOp::Eq:
+      return a.lo <= b.hi && b.lo <= a.hi;
   }
   return false;
 }
@@ -184,8 +200,8 @@ void RelaxedHeuristic::widen(int r, double c) {
       case pddl::AssignOp::ScaleUp:
       case pddl::AssignOp::ScaleDown: {
         if (v.lo > v.hi) break;
-        const bool grows = e.op == pddl::AssignOp::ScaleUp ? (x.hi > 1 || x.lo < -1)
-                                                           : (x.lo < 1 && x.hi > -1);
+        const bool grows =
+            e.op == pddl::AssignOp::ScaleUp ? (x.hi > 1 || x.lo < -1) : (x.lo < 1 && x.hi > -1);
         const bool flips = x.lo < 0;
         if (grows || flips) {
           if (v.hi > 0 || (flips && v.lo < 0)) v.hi = kInfinity;
@@ -241,7 +257,8 @@ double RelaxedHeuristic::evaluate(const std::uint64_t* s) {
   const StateLayout& lay = tr_.layout();
   std::fill(cost_.begin(), cost_.end(), kInfinity);
   std::fill(supporter_.begin(), supporter_.end(), -1);
-  for (std::size_t r = 0; r < rops_.size(); ++r) unsat_[r] = static_cast<int>(rops_[r].pre_end - rops_[r].pre_begin);
+  for (std::size_t r = 0; r < rops_.size(); ++r)
+    unsat_[r] = static_cast<int>(rops_[r].pre_end - rops_[r].pre_begin);
   for (int o : var_cost_ops_) {
     double c = unit_ ? 1 : tr_.cost(s, o);
     if (plus_one_ && !unit_) c += 1;

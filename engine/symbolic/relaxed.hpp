@@ -72,11 +72,11 @@ class RelaxedHeuristic {
   std::vector<int> var_cost_ops_;  // operators whose cost depends on the state
 
   // per evaluation
-  std::vector<double> cost_;      // per node
-  std::vector<int> supporter_;    // per node: relaxed op
-  std::vector<int> unsat_;        // per relaxed op
-  std::vector<double> op_cost_;   // per operator, in this state
-  std::vector<Interval> iv_;      // per numeric var
+  std::vector<double> cost_;     // per node
+  std::vector<int> supporter_;   // per node: relaxed op
+  std::vector<int> unsat_;       // per relaxed op
+  std::vector<double> op_cost_;  // per operator, in this state
+  std::vector<Interval> iv_;     // per numeric var
   std::vector<std::pair<double, int>> heap_;
   std::vector<std::uint32_t> mark_node_, mark_op_;
   std::uint32_t epoch_ = 0;

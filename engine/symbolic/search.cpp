@@ -1,41 +1,60 @@
 #include "symbolic/search.hpp"
 
+#include "symbolic/landmarks.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <functional>
+#include <random>
+#include <unordered_map>
 
 namespace asymov::symbolic {
 
 const char* to_string(SearchStatus s) {
   switch (s) {
-    case SearchStatus::Solved: return "solved";
-    case SearchStatus::Unsolvable: return "unsolvable";
-    case SearchStatus::Exhausted: return "exhausted";
-    case SearchStatus::TimeLimit: return "timeout";
-    case SearchStatus::MemoryLimit: return "memory-limit";
-    case SearchStatus::StepLimit: return "step-limit";
-    case SearchStatus::Cancelled: return "cancelled";
+    case SearchStatus::Solved:
+      return "solved";
+    case SearchStatus::Unsolvable:
+      return "unsolvable";
+    case SearchStatus::Exhausted:
+      return "exhausted";
+    case SearchStatus::TimeLimit:
+      return "timeout";
+    case SearchStatus::MemoryLimit:
+      return "memory-limit";
+    case SearchStatus::StepLimit:
+      return "step-limit";
+    case SearchStatus::Cancelled:
+      return "cancelled";
   }
   return "?";
 }
 
 const char* to_string(Algorithm a) {
   switch (a) {
-    case Algorithm::Gbfs: return "gbfs";
-    case Algorithm::Ehc: return "ehc";
-    case Algorithm::Astar: return "astar";
-    case Algorithm::Wastar: return "wastar";
+    case Algorithm::Gbfs:
+      return "gbfs";
+    case Algorithm::Ehc:
+      return "ehc";
+    case Algorithm::Astar:
+      return "astar";
+    case Algorithm::Wastar:
+      return "wastar";
   }
   return "?";
 }
 
 const char* to_string(HeuristicKind h) {
   switch (h) {
-    case HeuristicKind::FF: return "ff";
-    case HeuristicKind::Add: return "add";
-    case HeuristicKind::Max: return "max";
-    case HeuristicKind::Blind: return "blind";
+    case HeuristicKind::FF:
+      return "ff";
+    case HeuristicKind::Add:
+      return "add";
+    case HeuristicKind::Max:
+      return "max";
+    case HeuristicKind::Blind:
+      return "blind";
   }
   return "?";
 }
@@ -44,11 +63,16 @@ namespace {
 
 SearchStatus from_stop(Budget::Stop s) {
   switch (s) {
-    case Budget::Stop::Time: return SearchStatus::TimeLimit;
-    case Budget::Stop::Memory: return SearchStatus::MemoryLimit;
-    case Budget::Stop::Work: return SearchStatus::StepLimit;
-    case Budget::Stop::Cancelled: return SearchStatus::Cancelled;
-    case Budget::Stop::None: break;
+    case Budget::Stop::Time:
+      return SearchStatus::TimeLimit;
+    case Budget::Stop::Memory:
+      return SearchStatus::MemoryLimit;
+    case Budget::Stop::Work:
+      return SearchStatus::StepLimit;
+    case Budget::Stop::Cancelled:
+      return SearchStatus::Cancelled;
+    case Budget::Stop::None:
+      break;
   }
   return SearchStatus::Exhausted;
 }
@@ -58,9 +82,7 @@ struct LazyEntry {
   std::uint64_t seq;
   StateId parent;
   int op;
-  bool operator>(const LazyEntry& o) const {
-    return key != o.key ? key > o.key : seq > o.seq;
-  }
+  bool operator>(const LazyEntry& o) const { return key != o.key ? key > o.key : seq > o.seq; }
 };
 
 struct EagerEntry {
@@ -90,6 +112,56 @@ T heap_pop(std::vector<T>& h) {
 
 enum : std::uint8_t { kNew = 0, kOpen = 1, kClosed = 2, kDead = 3 };
 
+/// Type-based exploration (Xie, Mueller & Holte 2014): entries bucketed by (h, g) of their
+/// parent; a pop takes a uniformly random bucket, then a uniformly random entry of it. It
+/// escapes the plateaus and local minima where the h-ordered queues get stuck. Seeded: runs
+/// stay deterministic.
+class TypeQueue {
+ public:
+  explicit TypeQueue(std::uint64_t seed) : rng_(seed) {}
+  bool empty() const { return buckets_.empty(); }
+  std::size_t size() const { return size_; }
+  void push(double h, double g, const LazyEntry& e) {
+    const auto key = std::make_pair(h, g);
+    auto it = index_.find(key);
+    if (it == index_.end()) {
+      it = index_.emplace(key, buckets_.size()).first;
+      buckets_.push_back({key, {}});
+    }
+    buckets_[it->second].second.push_back(e);
+    ++size_;
+  }
+  LazyEntry pop() {
+    const std::size_t b = std::uniform_int_distribution<std::size_t>(0, buckets_.size() - 1)(rng_);
+    auto& entries = buckets_[b].second;
+    const std::size_t i = std::uniform_int_distribution<std::size_t>(0, entries.size() - 1)(rng_);
+    const LazyEntry e = entries[i];
+    entries[i] = entries.back();
+    entries.pop_back();
+    --size_;
+    if (entries.empty()) {
+      index_.erase(buckets_[b].first);
+      if (b + 1 != buckets_.size()) {
+        buckets_[b] = std::move(buckets_.back());
+        index_[buckets_[b].first] = b;
+      }
+      buckets_.pop_back();
+    }
+    return e;
+  }
+
+ private:
+  struct KeyHash {
+    std::size_t operator()(const std::pair<double, double>& k) const {
+      return std::hash<double>()(k.first) * 31 + std::hash<double>()(k.second);
+    }
+  };
+  std::mt19937_64 rng_;
+  std::vector<std::pair<std::pair<double, double>, std::vector<LazyEntry>>> buckets_;
+  std::unordered_map<std::pair<double, double>, std::size_t, KeyHash> index_;
+  std::size_t size_ = 0;
+};
+
 }  // namespace
 
 struct Searcher::Impl {
@@ -117,18 +189,22 @@ struct Searcher::Impl {
     switch (k) {
       case HeuristicKind::FF:
         if (plus_one && !unit) {
-          if (!hff1) hff1 = std::make_unique<RelaxedHeuristic>(tr, RelaxedHeuristic::Kind::FF, true);
+          if (!hff1)
+            hff1 = std::make_unique<RelaxedHeuristic>(tr, RelaxedHeuristic::Kind::FF, true);
           return hff1.get();
         }
         if (!hff) hff = std::make_unique<RelaxedHeuristic>(tr, RelaxedHeuristic::Kind::FF);
         return hff.get();
       case HeuristicKind::Add:
-        if (!hadd) hadd = std::make_unique<RelaxedHeuristic>(tr, RelaxedHeuristic::Kind::Add, plus_one && !unit);
+        if (!hadd)
+          hadd = std::make_unique<RelaxedHeuristic>(tr, RelaxedHeuristic::Kind::Add,
+                                                    plus_one && !unit);
         return hadd.get();
       case HeuristicKind::Max:
         if (!hmax) hmax = std::make_unique<RelaxedHeuristic>(tr, RelaxedHeuristic::Kind::Max);
         return hmax.get();
-      case HeuristicKind::Blind: return nullptr;
+      case HeuristicKind::Blind:
+        return nullptr;
     }
     return nullptr;
   }
@@ -181,11 +257,22 @@ struct Searcher::Impl {
   }
 
   // ----------------------------------------------------------------------------- lazy GBFS
-  SearchResult lazy_gbfs(const std::uint64_t* start, const SearchOptions& opt, Budget& budget) {
+  SearchResult lazy_gbfs(const std::uint64_t* start, const SearchOptions& opt, Budget& budget,
+                         std::uint64_t max_expansions = ~std::uint64_t{0}) {
     SearchResult res;
+    const std::uint64_t expanded0 = stats.expanded;
     reset();
     RelaxedHeuristic* rh = heuristic(opt.heuristic, true);
     const bool use_pref = opt.preferred && rh && rh->kind() == RelaxedHeuristic::Kind::FF;
+    // LAMA's second heuristic: landmark counts, in queues of their own.
+    std::unique_ptr<Landmarks> lms;
+    if (opt.landmarks && rh) {
+      lms = std::make_unique<Landmarks>(tr, start);
+      if (lms->size() == 0) lms.reset();
+    }
+    const std::size_t LW = lms ? lms->words() : 0;
+    std::vector<std::uint64_t> acc;
+    std::vector<double> hl;
     bool fresh;
     const StateId s0 = add_state(start, fresh);
     g[s0] = 0;
@@ -195,10 +282,17 @@ struct Searcher::Impl {
       res.status = SearchStatus::Unsolvable;
       return res;
     }
-    std::vector<LazyEntry> open[2];
-    int prio[2] = {0, 0};
+    if (lms) {
+      acc.resize(LW);
+      lms->accept(nullptr, start, acc.data());
+      hl.push_back(lms->count(start, acc.data()));
+    }
+    // Queues: 0 h_FF, 1 h_FF preferred, 2 landmarks, 3 landmarks preferred, 4 type-based.
+    std::vector<LazyEntry> open[4];
+    TypeQueue typed(0x5eed);
+    int prio[5] = {0, 0, 0, 0, 0};
     std::uint64_t seq = 0;
-    double best_h = h[s0];
+    double best_h = h[s0], best_l = lms ? hl[s0] : 0;
     auto expand = [&](StateId id) {
       status[id] = kClosed;
       ++stats.expanded;
@@ -206,11 +300,18 @@ struct Searcher::Impl {
       tr.applicable_ops(reg.get(id), ops);
       if (use_pref) pref.assign(rh->preferred().begin(), rh->preferred().end());
       for (int o : ops) {
-        heap_push(open[0], LazyEntry{h[id], seq++, id, o});
+        const LazyEntry e{h[id], seq++, id, o};
+        heap_push(open[0], e);
+        if (lms) heap_push(open[2], LazyEntry{hl[id], e.seq, id, o});
+        if (opt.type_exploration) typed.push(h[id], g[id], e);
         ++stats.generated;
       }
       if (use_pref) {
-        for (int o : pref) heap_push(open[1], LazyEntry{h[id], seq++, id, o});
+        for (int o : pref) {
+          heap_push(open[1], LazyEntry{h[id], seq, id, o});
+          if (lms) heap_push(open[3], LazyEntry{hl[id], seq, id, o});
+          ++seq;
+        }
       }
     };
     if (tr.is_goal(start)) {
@@ -219,25 +320,31 @@ struct Searcher::Impl {
     }
     expand(s0);
     while (true) {
-      const Budget::Stop stop = budget.check(1, bytes(open[0].size() + open[1].size(), sizeof(LazyEntry)));
+      const std::size_t entries =
+          open[0].size() + open[1].size() + open[2].size() + open[3].size() + typed.size();
+      const Budget::Stop stop =
+          budget.check(1, bytes(entries, sizeof(LazyEntry) + 8) + acc.capacity() * 8);
       if (stop != Budget::Stop::None) {
         res.status = from_stop(stop);
         return res;
       }
-      int q;
-      if (open[0].empty() && open[1].empty()) {
+      if (stats.expanded - expanded0 >= max_expansions) {
+        res.status = SearchStatus::StepLimit;
+        return res;
+      }
+      // Alternate between the non-empty queues: the one popped least often goes next (the
+      // preferred queues' counts drop by 1000 whenever a heuristic improves).
+      int q = -1;
+      for (int k = 0; k < 5; ++k) {
+        const bool nonempty = k == 4 ? !typed.empty() : !open[k].empty();
+        if (nonempty && (q < 0 || prio[k] < prio[q])) q = k;
+      }
+      if (q < 0) {
         res.status = SearchStatus::Exhausted;
         return res;
       }
-      if (open[1].empty()) {
-        q = 0;
-      } else if (open[0].empty()) {
-        q = 1;
-      } else {
-        q = prio[1] < prio[0] ? 1 : 0;
-      }
       ++prio[q];
-      const LazyEntry e = heap_pop(open[q]);
+      const LazyEntry e = q == 4 ? typed.pop() : heap_pop(open[q]);
       tr.apply(reg.get(e.parent), e.op, buf.data(), scratch);
       const double ng = g[e.parent] + tr.cost(reg.get(e.parent), e.op);
       const StateId id = add_state(buf.data(), fresh);
@@ -246,6 +353,12 @@ struct Searcher::Impl {
       parent[id] = e.parent;
       pop[id] = e.op;
       h[id] = evaluate(rh, buf.data());
+      if (lms) {
+        acc.resize((std::size_t{id} + 1) * LW);
+        lms->accept(acc.data() + std::size_t{e.parent} * LW, buf.data(),
+                    acc.data() + std::size_t{id} * LW);
+        hl.push_back(lms->count(buf.data(), acc.data() + std::size_t{id} * LW));
+      }
       if (h[id] == kInfinity) {
         status[id] = kDead;
         continue;
@@ -256,9 +369,18 @@ struct Searcher::Impl {
         res.cost = ng;
         return res;
       }
+      bool progress = false;
       if (h[id] < best_h) {
         best_h = h[id];
-        if (use_pref) prio[1] -= 1000;  // boost preferred operators on progress
+        progress = true;
+      }
+      if (lms && hl[id] < best_l) {
+        best_l = hl[id];
+        progress = true;
+      }
+      if (progress && use_pref) {
+        prio[1] -= 1000;  // boost the preferred queues on progress
+        prio[3] -= 1000;
       }
       expand(id);
     }
@@ -500,9 +622,23 @@ struct Searcher::Impl {
     };
     SearchResult res;
     switch (opt.algorithm) {
-      case Algorithm::Gbfs: res = lazy_gbfs(start, opt, budget); break;
+      case Algorithm::Gbfs:
+        if (opt.landmarks && opt.landmark_expansions > 0) {
+          // A two-configuration portfolio: landmarks + h_FF first (strong where the relaxed
+          // plan misleads), then h_FF alone (landmark counts can mislead too) with no limit.
+          res = lazy_gbfs(start, opt, budget, opt.landmark_expansions);
+          if (res.status == SearchStatus::StepLimit && budget.stopped() == Budget::Stop::None) {
+            SearchOptions o2 = opt;
+            o2.landmarks = false;
+            res = lazy_gbfs(start, o2, budget);
+          }
+        } else {
+          res = lazy_gbfs(start, opt, budget);
+        }
+        break;
       case Algorithm::Ehc:
-        res = opt.heuristic == HeuristicKind::FF ? ehc(start, opt, budget) : lazy_gbfs(start, opt, budget);
+        res = opt.heuristic == HeuristicKind::FF ? ehc(start, opt, budget)
+                                                 : lazy_gbfs(start, opt, budget);
         break;
       case Algorithm::Astar:
         res = eager(start, opt.heuristic, false, 1.0, kInfinity, ~std::uint64_t{0}, budget);
@@ -516,14 +652,16 @@ struct Searcher::Impl {
       stats.first_plan_cost = res.cost;
       stats.first_plan_seconds = seconds();
     }
-    const bool anytime = opt.improve && (opt.algorithm == Algorithm::Gbfs || opt.algorithm == Algorithm::Ehc);
+    const bool anytime =
+        opt.improve && (opt.algorithm == Algorithm::Gbfs || opt.algorithm == Algorithm::Ehc);
     if (res.status == SearchStatus::Solved && anytime) {
       res.plan = eliminate(start, std::move(res.plan));
       res.cost = plan_cost(start, res.plan);
       // One pool of heuristic evaluations, proportional to the first search's, shared by the
       // phases in order: cheap tasks get a thorough improvement, hard ones a short one.
       const std::uint64_t first = stats.evaluated;
-      std::uint64_t pool = static_cast<std::uint64_t>(opt.improve_factor * static_cast<double>(first));
+      std::uint64_t pool =
+          static_cast<std::uint64_t>(opt.improve_factor * static_cast<double>(first));
       pool = std::clamp(pool, opt.improve_min, std::max(opt.improve_min, opt.improve_max));
       const HeuristicKind hk = opt.heuristic;
       for (double w : {5.0, 3.0, 2.0, 1.5, 1.0}) {
@@ -562,7 +700,8 @@ SearchResult Searcher::solve(const SearchOptions& opt, Budget& budget) {
   return impl_->run(s0.data(), opt, budget);
 }
 
-SearchResult Searcher::solve_from(const std::uint64_t* start, const SearchOptions& opt, Budget& budget) {
+SearchResult Searcher::solve_from(const std::uint64_t* start, const SearchOptions& opt,
+                                  Budget& budget) {
   return impl_->run(start, opt, budget);
 }
 
@@ -574,7 +713,8 @@ bool Searcher::reaches_goal(const std::uint64_t* start, const std::vector<int>& 
   return impl_->reaches(start, plan);
 }
 
-std::vector<int> Searcher::eliminate_redundant(const std::uint64_t* start, std::vector<int> plan) const {
+std::vector<int> Searcher::eliminate_redundant(const std::uint64_t* start,
+                                               std::vector<int> plan) const {
   return impl_->eliminate(start, std::move(plan));
 }
 

@@ -28,8 +28,15 @@ enum class HeuristicKind { FF, Add, Max, Blind };
 struct SearchOptions {
   Algorithm algorithm = Algorithm::Gbfs;
   HeuristicKind heuristic = HeuristicKind::FF;
-  double weight = 3;            ///< wA*: f = g + weight * h
-  bool preferred = true;        ///< GBFS / EHC: use helpful actions (h_FF only)
+  double weight = 3;      ///< wA*: f = g + weight * h
+  bool preferred = true;  ///< GBFS / EHC: use helpful actions (h_FF only)
+  /// GBFS: a third queue of type-based exploration (random over (h, g) buckets, seeded).
+  bool type_exploration = true;
+  /// GBFS: landmark-count queues beside the h_FF ones, as LAMA (symbolic/landmarks.hpp).
+  bool landmarks = true;
+  /// Expansions the landmark configuration gets before GBFS restarts without landmarks
+  /// (0: landmarks for the whole search).
+  std::uint64_t landmark_expansions = 30'000;
   /// After the first plan of GBFS / EHC: improve it by weighted A* phases (weights 5, 3, 2,
   /// 1.5, 1) pruned by the best cost, sharing one budget of evaluations, and by action
   /// elimination. A* results are already optimal (with an admissible heuristic).
@@ -43,7 +50,15 @@ struct SearchOptions {
   std::uint64_t memory_limit = 0;
 };
 
-enum class SearchStatus { Solved, Unsolvable, Exhausted, TimeLimit, MemoryLimit, StepLimit, Cancelled };
+enum class SearchStatus {
+  Solved,
+  Unsolvable,
+  Exhausted,
+  TimeLimit,
+  MemoryLimit,
+  StepLimit,
+  Cancelled
+};
 
 const char* to_string(SearchStatus s);
 const char* to_string(Algorithm a);
@@ -54,7 +69,7 @@ struct SearchStats {
   std::uint64_t generated = 0;
   std::uint64_t evaluated = 0;
   std::uint64_t reopened = 0;
-  std::uint64_t states = 0;      ///< registered, summed over phases
+  std::uint64_t states = 0;  ///< registered, summed over phases
   double initial_h = 0;
   double search_seconds = 0;
   double first_plan_cost = 0;

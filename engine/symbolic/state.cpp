@@ -135,11 +135,16 @@ void Transitions::applicable_ops(const std::uint64_t* s, std::vector<int>& out) 
 namespace {
 double apply_num(pddl::AssignOp op, double cur, double v) {
   switch (op) {
-    case pddl::AssignOp::Assign: return v;
-    case pddl::AssignOp::Increase: return cur + v;
-    case pddl::AssignOp::Decrease: return cur - v;
-    case pddl::AssignOp::ScaleUp: return cur * v;
-    case pddl::AssignOp::ScaleDown: return v == 0 ? std::nan("") : cur / v;
+    case pddl::AssignOp::Assign:
+      return v;
+    case pddl::AssignOp::Increase:
+      return cur + v;
+    case pddl::AssignOp::Decrease:
+      return cur - v;
+    case pddl::AssignOp::ScaleUp:
+      return cur * v;
+    case pddl::AssignOp::ScaleDown:
+      return v == 0 ? std::nan("") : cur / v;
   }
   return cur;
 }
@@ -160,7 +165,8 @@ void Transitions::apply(const std::uint64_t* s, int o, std::uint64_t* out, Scrat
   sc.add.assign(op.add.begin(), op.add.end());
   sc.del.assign(op.del.begin(), op.del.end());
   sc.num.clear();
-  for (const auto& e : op.num) sc.num.emplace_back(e.var, apply_num(e.op, vals[e.var], e.value.eval(vals)));
+  for (const auto& e : op.num)
+    sc.num.emplace_back(e.var, apply_num(e.op, vals[e.var], e.value.eval(vals)));
   for (const auto& ce : op.cond) {
     bool fires = true;
     for (int f : ce.cond) fires = fires && StateLayout::test(s, f);
@@ -168,7 +174,8 @@ void Transitions::apply(const std::uint64_t* s, int o, std::uint64_t* out, Scrat
     if (!fires) continue;
     sc.add.insert(sc.add.end(), ce.add.begin(), ce.add.end());
     sc.del.insert(sc.del.end(), ce.del.begin(), ce.del.end());
-    for (const auto& e : ce.num) sc.num.emplace_back(e.var, apply_num(e.op, vals[e.var], e.value.eval(vals)));
+    for (const auto& e : ce.num)
+      sc.num.emplace_back(e.var, apply_num(e.op, vals[e.var], e.value.eval(vals)));
   }
   for (int f : sc.del) StateLayout::reset(out, f);
   for (int f : sc.add) StateLayout::set(out, f);

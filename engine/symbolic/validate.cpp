@@ -42,7 +42,8 @@ PlanParse parse_plan_text(std::string_view text, const std::string& file) {
     if (p < ln.size()) {
       for (char c : ln) {
         if (c == '\0' || (static_cast<unsigned char>(c) < 0x20 && c != '\t' && c != '\r')) {
-          r.error = {Diagnostic::Kind::Syntax, file, line, 1, "binary data; expected a plan in IPC format"};
+          r.error = {Diagnostic::Kind::Syntax, file, line, 1,
+                     "binary data; expected a plan in IPC format"};
           return r;
         }
       }
@@ -67,7 +68,8 @@ PlanParse parse_plan_text(std::string_view text, const std::string& file) {
         if (std::isspace(static_cast<unsigned char>(c))) {
           if (!tok.empty()) toks.push_back(tok), tok.clear();
         } else if (c == '(') {
-          r.error = {Diagnostic::Kind::Syntax, file, line, st.col, "nested '(' in plan step; expected (action arg ...)"};
+          r.error = {Diagnostic::Kind::Syntax, file, line, st.col,
+                     "nested '(' in plan step; expected (action arg ...)"};
           return r;
         } else {
           tok.push_back(static_cast<char>(std::tolower(static_cast<unsigned char>(c))));
@@ -75,7 +77,8 @@ PlanParse parse_plan_text(std::string_view text, const std::string& file) {
       }
       if (!tok.empty()) toks.push_back(tok);
       if (toks.empty()) {
-        r.error = {Diagnostic::Kind::Syntax, file, line, st.col, "empty plan step (); expected (action arg ...)"};
+        r.error = {Diagnostic::Kind::Syntax, file, line, st.col,
+                   "empty plan step (); expected (action arg ...)"};
         return r;
       }
       st.action = toks[0];
@@ -261,7 +264,8 @@ class Checker {
     return t.name;
   }
 
-  std::string atom_key(const std::string& pred, const std::vector<pddl::Term>& args, const Binding& b) const {
+  std::string atom_key(const std::string& pred, const std::vector<pddl::Term>& args,
+                       const Binding& b) const {
     std::string k = pred;
     for (const auto& a : args) k += " " + resolve(a, b);
     return k;
@@ -269,16 +273,22 @@ class Checker {
 
   double eval(const NumExpr& e, const Binding& b) const {
     switch (e.kind) {
-      case NumExpr::Kind::Const: return e.value;
-      case NumExpr::Kind::TotalTime: return static_cast<double>(steps_);
+      case NumExpr::Kind::Const:
+        return e.value;
+      case NumExpr::Kind::TotalTime:
+        return static_cast<double>(steps_);
       case NumExpr::Kind::Fluent: {
         auto it = fluents_.find(atom_key(e.function, e.args, b));
         return it == fluents_.end() ? std::nan("") : it->second;
       }
-      case NumExpr::Kind::Neg: return -eval(e.kids[0], b);
-      case NumExpr::Kind::Add: return eval(e.kids[0], b) + eval(e.kids[1], b);
-      case NumExpr::Kind::Sub: return eval(e.kids[0], b) - eval(e.kids[1], b);
-      case NumExpr::Kind::Mul: return eval(e.kids[0], b) * eval(e.kids[1], b);
+      case NumExpr::Kind::Neg:
+        return -eval(e.kids[0], b);
+      case NumExpr::Kind::Add:
+        return eval(e.kids[0], b) + eval(e.kids[1], b);
+      case NumExpr::Kind::Sub:
+        return eval(e.kids[0], b) - eval(e.kids[1], b);
+      case NumExpr::Kind::Mul:
+        return eval(e.kids[0], b) * eval(e.kids[1], b);
       case NumExpr::Kind::Div: {
         const double den = eval(e.kids[1], b);
         return den == 0 ? std::nan("") : eval(e.kids[0], b) / den;
@@ -293,31 +303,46 @@ class Checker {
       case NumExpr::Kind::Const:
         std::snprintf(buf, sizeof buf, "%g", e.value);
         return buf;
-      case NumExpr::Kind::TotalTime: return "(total-time)";
-      case NumExpr::Kind::Fluent: return "(" + atom_key(e.function, e.args, b) + ")";
-      case NumExpr::Kind::Neg: return "(- " + expr_str(e.kids[0], b) + ")";
+      case NumExpr::Kind::TotalTime:
+        return "(total-time)";
+      case NumExpr::Kind::Fluent:
+        return "(" + atom_key(e.function, e.args, b) + ")";
+      case NumExpr::Kind::Neg:
+        return "(- " + expr_str(e.kids[0], b) + ")";
       default: {
-        const char* op = e.kind == NumExpr::Kind::Add ? "+" : e.kind == NumExpr::Kind::Sub ? "-" : e.kind == NumExpr::Kind::Mul ? "*" : "/";
-        return std::string("(") + op + " " + expr_str(e.kids[0], b) + " " + expr_str(e.kids[1], b) + ")";
+        const char* op = e.kind == NumExpr::Kind::Add   ? "+"
+                         : e.kind == NumExpr::Kind::Sub ? "-"
+                         : e.kind == NumExpr::Kind::Mul ? "*"
+                                                        : "/";
+        return std::string("(") + op + " " + expr_str(e.kids[0], b) + " " + expr_str(e.kids[1], b) +
+               ")";
       }
     }
   }
 
   std::string cond_str(const Condition& c, const Binding& b) const {
     switch (c.kind) {
-      case Condition::Kind::True: return "()";
-      case Condition::Kind::False: return "(false)";
-      case Condition::Kind::Atom: return "(" + atom_key(c.predicate, c.args, b) + ")";
-      case Condition::Kind::Equals: return "(= " + resolve(c.args[0], b) + " " + resolve(c.args[1], b) + ")";
-      case Condition::Kind::Not: return "(not " + cond_str(c.kids[0], b) + ")";
+      case Condition::Kind::True:
+        return "()";
+      case Condition::Kind::False:
+        return "(false)";
+      case Condition::Kind::Atom:
+        return "(" + atom_key(c.predicate, c.args, b) + ")";
+      case Condition::Kind::Equals:
+        return "(= " + resolve(c.args[0], b) + " " + resolve(c.args[1], b) + ")";
+      case Condition::Kind::Not:
+        return "(not " + cond_str(c.kids[0], b) + ")";
       case Condition::Kind::Compare: {
         static const char* ops[] = {"<", "<=", "=", ">=", ">"};
-        return std::string("(") + ops[static_cast<int>(c.cmp)] + " " + expr_str(c.exprs[0], b) + " " +
-               expr_str(c.exprs[1], b) + ")";
+        return std::string("(") + ops[static_cast<int>(c.cmp)] + " " + expr_str(c.exprs[0], b) +
+               " " + expr_str(c.exprs[1], b) + ")";
       }
       default: {
-        const char* k = c.kind == Condition::Kind::And ? "and" : c.kind == Condition::Kind::Or ? "or"
-                      : c.kind == Condition::Kind::Imply ? "imply" : c.kind == Condition::Kind::Exists ? "exists" : "forall";
+        const char* k = c.kind == Condition::Kind::And      ? "and"
+                        : c.kind == Condition::Kind::Or     ? "or"
+                        : c.kind == Condition::Kind::Imply  ? "imply"
+                        : c.kind == Condition::Kind::Exists ? "exists"
+                                                            : "forall";
         std::string s = std::string("(") + k;
         for (const auto& x : c.kids) s += " " + cond_str(x, b);
         return s + ")";
@@ -342,7 +367,8 @@ class Checker {
   bool holds(const Condition& c, const Binding& b0, std::string* why) {
     Binding b = b0;
     switch (c.kind) {
-      case Condition::Kind::True: return true;
+      case Condition::Kind::True:
+        return true;
       case Condition::Kind::False:
         if (why) *why = "(false) never holds";
         return false;
@@ -358,11 +384,21 @@ class Checker {
         const double x = eval(c.exprs[0], b), y = eval(c.exprs[1], b);
         bool ok = false;
         switch (c.cmp) {
-          case pddl::CompareOp::Lt: ok = x < y; break;
-          case pddl::CompareOp::Le: ok = x <= y; break;
-          case pddl::CompareOp::Eq: ok = x == y; break;
-          case pddl::CompareOp::Ge: ok = x >= y; break;
-          case pddl::CompareOp::Gt: ok = x > y; break;
+          case pddl::CompareOp::Lt:
+            ok = x < y;
+            break;
+          case pddl::CompareOp::Le:
+            ok = x <= y;
+            break;
+          case pddl::CompareOp::Eq:
+            ok = x == y;
+            break;
+          case pddl::CompareOp::Ge:
+            ok = x >= y;
+            break;
+          case pddl::CompareOp::Gt:
+            ok = x > y;
+            break;
         }
         if (!ok && why) {
           char buf[96];
@@ -418,8 +454,12 @@ class Checker {
           if (!collect(k, b, u, why)) return false;
         }
         return true;
-      case Effect::Kind::Add: u.add.push_back(atom_key(e.predicate, e.args, b)); return true;
-      case Effect::Kind::Delete: u.del.push_back(atom_key(e.predicate, e.args, b)); return true;
+      case Effect::Kind::Add:
+        u.add.push_back(atom_key(e.predicate, e.args, b));
+        return true;
+      case Effect::Kind::Delete:
+        u.del.push_back(atom_key(e.predicate, e.args, b));
+        return true;
       case Effect::Kind::When:
         if (holds(e.cond[0], b, nullptr)) return collect(e.kids[0], b, u, why);
         return true;
@@ -438,11 +478,21 @@ class Checker {
         const double cur = it == fluents_.end() ? std::nan("") : it->second;
         double nv = v;
         switch (e.op) {
-          case pddl::AssignOp::Assign: nv = v; break;
-          case pddl::AssignOp::Increase: nv = cur + v; break;
-          case pddl::AssignOp::Decrease: nv = cur - v; break;
-          case pddl::AssignOp::ScaleUp: nv = cur * v; break;
-          case pddl::AssignOp::ScaleDown: nv = v == 0 ? std::nan("") : cur / v; break;
+          case pddl::AssignOp::Assign:
+            nv = v;
+            break;
+          case pddl::AssignOp::Increase:
+            nv = cur + v;
+            break;
+          case pddl::AssignOp::Decrease:
+            nv = cur - v;
+            break;
+          case pddl::AssignOp::ScaleUp:
+            nv = cur * v;
+            break;
+          case pddl::AssignOp::ScaleDown:
+            nv = v == 0 ? std::nan("") : cur / v;
+            break;
         }
         if (std::isnan(nv)) {
           if (why) *why = "numeric effect on (" + k + ") uses an undefined value";

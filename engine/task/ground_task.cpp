@@ -10,12 +10,27 @@ double NumExpr::eval(const double* values) const {
   int sp = 0;
   for (const Instr& in : code) {
     switch (in.op) {
-      case Op::Const: stack[sp++] = in.value; break;
-      case Op::Var: stack[sp++] = values[in.var]; break;
-      case Op::Neg: stack[sp - 1] = -stack[sp - 1]; break;
-      case Op::Add: --sp; stack[sp - 1] += stack[sp]; break;
-      case Op::Sub: --sp; stack[sp - 1] -= stack[sp]; break;
-      case Op::Mul: --sp; stack[sp - 1] *= stack[sp]; break;
+      case Op::Const:
+        stack[sp++] = in.value;
+        break;
+      case Op::Var:
+        stack[sp++] = values[in.var];
+        break;
+      case Op::Neg:
+        stack[sp - 1] = -stack[sp - 1];
+        break;
+      case Op::Add:
+        --sp;
+        stack[sp - 1] += stack[sp];
+        break;
+      case Op::Sub:
+        --sp;
+        stack[sp - 1] -= stack[sp];
+        break;
+      case Op::Mul:
+        --sp;
+        stack[sp - 1] *= stack[sp];
+        break;
       case Op::Div:
         --sp;
         stack[sp - 1] = stack[sp] == 0 ? std::nan("") : stack[sp - 1] / stack[sp];
@@ -41,12 +56,19 @@ std::string NumExpr::str(const std::vector<std::string>& var_names) const {
         st.emplace_back(buf);
         break;
       }
-      case Op::Var: st.push_back(var_names[in.var]); break;
-      case Op::Neg: st.back() = "(- " + st.back() + ")"; break;
+      case Op::Var:
+        st.push_back(var_names[in.var]);
+        break;
+      case Op::Neg:
+        st.back() = "(- " + st.back() + ")";
+        break;
       default: {
         std::string b = st.back();
         st.pop_back();
-        const char* sym = in.op == Op::Add ? "+" : in.op == Op::Sub ? "-" : in.op == Op::Mul ? "*" : "/";
+        const char* sym = in.op == Op::Add   ? "+"
+                          : in.op == Op::Sub ? "-"
+                          : in.op == Op::Mul ? "*"
+                                             : "/";
         st.back() = std::string("(") + sym + " " + st.back() + " " + b + ")";
       }
     }
@@ -57,11 +79,16 @@ std::string NumExpr::str(const std::vector<std::string>& var_names) const {
 bool NumCondition::holds(const double* values) const {
   const double a = lhs.eval(values), b = rhs.eval(values);
   switch (cmp) {
-    case pddl::CompareOp::Lt: return a < b;
-    case pddl::CompareOp::Le: return a <= b;
-    case pddl::CompareOp::Eq: return a == b;
-    case pddl::CompareOp::Ge: return a >= b;
-    case pddl::CompareOp::Gt: return a > b;
+    case pddl::CompareOp::Lt:
+      return a < b;
+    case pddl::CompareOp::Le:
+      return a <= b;
+    case pddl::CompareOp::Eq:
+      return a == b;
+    case pddl::CompareOp::Ge:
+      return a >= b;
+    case pddl::CompareOp::Gt:
+      return a > b;
   }
   return false;
 }

@@ -62,17 +62,17 @@ struct CondEffect {
 };
 
 struct Operator {
-  std::string name;  ///< "(schema arg ...)" as printed in plans
-  std::vector<int> pre;      ///< facts (negative preconditions are complement facts)
-  std::vector<int> num_pre;  ///< indices into GroundTask::num_conditions
+  std::string name;           ///< "(schema arg ...)" as printed in plans
+  std::vector<int> pre;       ///< facts (negative preconditions are complement facts)
+  std::vector<int> num_pre;   ///< indices into GroundTask::num_conditions
   std::vector<int> add, del;  ///< unconditional; add and del are disjoint
   std::vector<NumEffect> num;
   std::vector<CondEffect> cond;
-  double cost = 1;           ///< constant cost, when !cost_expr_used
+  double cost = 1;  ///< constant cost, when !cost_expr_used
   bool cost_is_const = true;
-  NumExpr cost_expr;         ///< state-dependent cost (metric delta), when !cost_is_const
-  bool is_goal_op = false;   ///< artificial: reaches the goal fact of a disjunctive goal
-  int schema = -1;           ///< index of the PDDL action
+  NumExpr cost_expr;        ///< state-dependent cost (metric delta), when !cost_is_const
+  bool is_goal_op = false;  ///< artificial: reaches the goal fact of a disjunctive goal
+  int schema = -1;          ///< index of the PDDL action
 };
 
 struct GroundStats {
@@ -80,7 +80,7 @@ struct GroundStats {
   std::size_t ground_operators = 0;
   std::size_t pruned_unreachable_ops = 0;  ///< instantiations dropped as relaxed-unreachable
   std::size_t facts = 0;
-  std::size_t static_facts = 0;            ///< folded away
+  std::size_t static_facts = 0;  ///< folded away
   std::size_t complement_facts = 0;
   std::size_t numeric_vars = 0;
   std::size_t static_numeric = 0;
@@ -89,16 +89,16 @@ struct GroundStats {
 };
 
 struct GroundTask {
-  std::vector<std::string> facts;        ///< "(pred a b)" or "(not (pred a b))"
-  std::vector<int> complement;           ///< complement fact, or -1
-  std::vector<std::string> num_vars;     ///< "(fn a b)"
+  std::vector<std::string> facts;     ///< "(pred a b)" or "(not (pred a b))"
+  std::vector<int> complement;        ///< complement fact, or -1
+  std::vector<std::string> num_vars;  ///< "(fn a b)"
   std::vector<NumCondition> num_conditions;
   std::vector<Operator> ops;
-  std::vector<int> init;                 ///< facts true initially
-  std::vector<double> init_values;       ///< numeric values (NaN = undefined)
+  std::vector<int> init;            ///< facts true initially
+  std::vector<double> init_values;  ///< numeric values (NaN = undefined)
   std::vector<int> goal;
-  std::vector<int> goal_num;             ///< indices into num_conditions
-  bool unit_cost = true;                 ///< all operator costs are 1 (plan length)
+  std::vector<int> goal_num;  ///< indices into num_conditions
+  bool unit_cost = true;      ///< all operator costs are 1 (plan length)
   bool has_numeric = false;
   /// How the plan cost is reported: the metric expression, made of total-time and fluents.
   std::string metric_description;

@@ -30,9 +30,15 @@ struct Fail {
 };
 
 /// Terms in rules: >= 0 a variable index, < 0 the object -(t + 1).
-inline int obj_term(int obj) { return -obj - 1; }
-inline bool is_var_term(int t) { return t >= 0; }
-inline int term_obj(int t) { return -t - 1; }
+inline int obj_term(int obj) {
+  return -obj - 1;
+}
+inline bool is_var_term(int t) {
+  return t >= 0;
+}
+inline int term_obj(int t) {
+  return -t - 1;
+}
 
 struct RAtom {
   int pred = -1;
@@ -59,7 +65,7 @@ struct LEffect {
   std::vector<std::string> extra_names;
   std::vector<int> extra_types;
   std::vector<LLit> cond;
-  RAtom atom;                     // Add/Delete
+  RAtom atom;                       // Add/Delete
   const Effect* numeric = nullptr;  // Numeric leaf (after substitution)
 };
 
@@ -67,7 +73,7 @@ struct LAction {
   std::string name;
   int params = 0;
   Loc loc;
-  std::vector<LConj> pre;                    // DNF disjuncts
+  std::vector<LConj> pre;                     // DNF disjuncts
   std::vector<std::vector<LEffect>> effects;  // per disjunct
 };
 
@@ -152,7 +158,8 @@ class Grounder {
   std::vector<Instance> instances_;
   bool goal_is_action_ = false;
 
-  [[noreturn]] void fail(Loc loc, const std::string& msg, Diagnostic::Kind k, const std::string& file) {
+  [[noreturn]] void fail(Loc loc, const std::string& msg, Diagnostic::Kind k,
+                         const std::string& file) {
     throw Fail{Diagnostic{k, file, loc.line, loc.col, msg}};
   }
 
@@ -209,8 +216,12 @@ class Grounder {
                                    std::set<std::string>& funcs) {
     switch (e.kind) {
       case Effect::Kind::Add:
-      case Effect::Kind::Delete: preds.insert(e.predicate); break;
-      case Effect::Kind::Numeric: funcs.insert(e.exprs[0].function); break;
+      case Effect::Kind::Delete:
+        preds.insert(e.predicate);
+        break;
+      case Effect::Kind::Numeric:
+        funcs.insert(e.exprs[0].function);
+        break;
       default:
         for (const auto& k : e.kids) collect_effect_preds(k, preds, funcs);
     }
@@ -378,10 +389,18 @@ class Grounder {
         if (!neg) return a;
         using pddl::CompareOp;
         switch (c.cmp) {
-          case CompareOp::Lt: a.cmp = CompareOp::Ge; return a;
-          case CompareOp::Le: a.cmp = CompareOp::Gt; return a;
-          case CompareOp::Gt: a.cmp = CompareOp::Le; return a;
-          case CompareOp::Ge: a.cmp = CompareOp::Lt; return a;
+          case CompareOp::Lt:
+            a.cmp = CompareOp::Ge;
+            return a;
+          case CompareOp::Le:
+            a.cmp = CompareOp::Gt;
+            return a;
+          case CompareOp::Gt:
+            a.cmp = CompareOp::Le;
+            return a;
+          case CompareOp::Ge:
+            a.cmp = CompareOp::Lt;
+            return a;
           case CompareOp::Eq: {
             Condition o = make(CKind::Or, c.loc);
             Condition lt = a, gt = a;
@@ -394,7 +413,8 @@ class Grounder {
         }
         return a;
       }
-      case CKind::Not: return nnf(c.kids[0], !neg, s);
+      case CKind::Not:
+        return nnf(c.kids[0], !neg, s);
       case CKind::And:
       case CKind::Or: {
         const bool is_and = (c.kind == CKind::And) != neg;
@@ -425,7 +445,8 @@ class Grounder {
         if (r.kids[0].kind == CKind::False || r.kids[0].kind == CKind::True) {
           // exists over an empty type is false; over a non-empty one, the body decides
           bool nonempty = true;
-          for (const auto& v : r.vars) nonempty = nonempty && !type_objs_[type_index(v.types)].empty();
+          for (const auto& v : r.vars)
+            nonempty = nonempty && !type_objs_[type_index(v.types)].empty();
           if (!nonempty) return make(CKind::False, c.loc);
           return std::move(r.kids[0]);
         }
@@ -437,8 +458,10 @@ class Grounder {
 
   std::vector<Conj> dnf(const Condition& c, const std::string& file) {
     switch (c.kind) {
-      case CKind::True: return {Conj{}};
-      case CKind::False: return {};
+      case CKind::True:
+        return {Conj{}};
+      case CKind::False:
+        return {};
       case CKind::Or: {
         std::vector<Conj> out;
         for (const auto& k : c.kids) {
@@ -471,7 +494,8 @@ class Grounder {
         for (auto& x : sub) x.vars.insert(x.vars.begin(), c.vars.begin(), c.vars.end());
         return sub;
       }
-      default: return {Conj{{&c}, {}}};
+      default:
+        return {Conj{{&c}, {}}};
     }
   }
 
@@ -577,7 +601,8 @@ class Grounder {
 
     for (std::size_t ai = 0; ai < action_src_.size(); ++ai) {
       const pddl::Action& a = *action_src_[ai];
-      const std::string& file = goal_is_action_ && ai + 1 == action_src_.size() ? prob_.file : dom_.file;
+      const std::string& file =
+          goal_is_action_ && ai + 1 == action_src_.size() ? prob_.file : dom_.file;
       LAction la;
       la.name = a.name;
       la.params = static_cast<int>(a.params.size());
@@ -705,7 +730,8 @@ class Grounder {
   }
 
   int intern_atom(int pred, const std::vector<int>& args) {
-    auto [it, inserted] = atom_id_.emplace(atom_key(pred, args), static_cast<int>(atom_pred_.size()));
+    auto [it, inserted] =
+        atom_id_.emplace(atom_key(pred, args), static_cast<int>(atom_pred_.size()));
     if (inserted) {
       atom_pred_.push_back(pred);
       atom_args_.push_back(args);
@@ -731,7 +757,8 @@ class Grounder {
     return is_var_term(term) ? b[term] : term_obj(term);
   }
 
-  bool match(const Rule& r, const RAtom& a, int atom, std::vector<int>& b, std::vector<int>& trail) {
+  bool match(const Rule& r, const RAtom& a, int atom, std::vector<int>& b,
+             std::vector<int>& trail) {
     const std::vector<int>& args = atom_args_[atom];
     for (std::size_t i = 0; i < a.args.size(); ++i) {
       const int t = a.args[i];
@@ -935,8 +962,12 @@ class Grounder {
     using K = pddl::NumExpr::Kind;
     using Op = NumExpr::Op;
     switch (e.kind) {
-      case K::Const: out.code.push_back({Op::Const, -1, e.value}); return;
-      case K::TotalTime: out.code.push_back({Op::Const, -1, 0}); return;
+      case K::Const:
+        out.code.push_back({Op::Const, -1, e.value});
+        return;
+      case K::TotalTime:
+        out.code.push_back({Op::Const, -1, 0});
+        return;
       case K::Fluent: {
         const std::string key = ground_fluent_key(e);
         if (func_static_.at(e.function)) {
@@ -961,7 +992,10 @@ class Grounder {
         ground_expr(e.kids[0], out);
         const std::size_t mid = out.code.size();
         ground_expr(e.kids[1], out);
-        const Op op = e.kind == K::Add ? Op::Add : e.kind == K::Sub ? Op::Sub : e.kind == K::Mul ? Op::Mul : Op::Div;
+        const Op op = e.kind == K::Add   ? Op::Add
+                      : e.kind == K::Sub ? Op::Sub
+                      : e.kind == K::Mul ? Op::Mul
+                                         : Op::Div;
         if (mid == start + 1 && out.code.size() == mid + 1 && out.code[start].op == Op::Const &&
             out.code[mid].op == Op::Const) {
           NumExpr tmp;
@@ -992,8 +1026,9 @@ class Grounder {
     NumExpr out;
     ground_expr(e, out);
     if (stack_depth(out) >= NumExpr::kMaxStack) {
-      fail(loc, "numeric expression too deeply nested; expected fewer than " +
-                    std::to_string(NumExpr::kMaxStack) + " pending operands",
+      fail(loc,
+           "numeric expression too deeply nested; expected fewer than " +
+               std::to_string(NumExpr::kMaxStack) + " pending operands",
            Diagnostic::Kind::Limit, cur_file_);
     }
     return out;
@@ -1061,8 +1096,12 @@ class Grounder {
   bool linearize(const pddl::NumExpr& e, double scale) {
     using K = pddl::NumExpr::Kind;
     switch (e.kind) {
-      case K::Const: metric_offset_ += scale * e.value; return true;
-      case K::TotalTime: metric_time_weight_ += scale; return true;
+      case K::Const:
+        metric_offset_ += scale * e.value;
+        return true;
+      case K::TotalTime:
+        metric_time_weight_ += scale;
+        return true;
       case K::Fluent: {
         std::string k = e.function;
         for (const auto& t : e.args) k += " " + t.name;
@@ -1074,9 +1113,12 @@ class Grounder {
         }
         return true;
       }
-      case K::Neg: return linearize(e.kids[0], -scale);
-      case K::Add: return linearize(e.kids[0], scale) && linearize(e.kids[1], scale);
-      case K::Sub: return linearize(e.kids[0], scale) && linearize(e.kids[1], -scale);
+      case K::Neg:
+        return linearize(e.kids[0], -scale);
+      case K::Add:
+        return linearize(e.kids[0], scale) && linearize(e.kids[1], scale);
+      case K::Sub:
+        return linearize(e.kids[0], scale) && linearize(e.kids[1], -scale);
       case K::Mul:
       case K::Div: {
         cur_names_.clear();
@@ -1167,7 +1209,8 @@ class Grounder {
               NumEffect me = ne;
               me.var = -1;
               metric_eff.push_back(me);
-              metric_eff.back().value.code.push_back({NumExpr::Op::Const, -1, metric_weights_[key]});
+              metric_eff.back().value.code.push_back(
+                  {NumExpr::Op::Const, -1, metric_weights_[key]});
               metric_eff.back().value.code.push_back({NumExpr::Op::Mul, -1, 0});
             }
             ne.var = num_var(key);
@@ -1262,8 +1305,9 @@ class Grounder {
           op.cost = op.is_goal_op ? 0 : 1;
           op.cost_is_const = true;
         }
-        task_.metric_description = "plan length (the metric gives some action a negative or "
-                                   "undefined cost)";
+        task_.metric_description =
+            "plan length (the metric gives some action a negative or "
+            "undefined cost)";
       } else {
         task_.metric_description = "metric";
       }
@@ -1354,7 +1398,8 @@ class Grounder {
 
     // Initial state.
     for (std::size_t a = 0; a < atom_pred_.size(); ++a) {
-      if (atom_init_[a] && !pred_static_[atom_pred_[a]]) t.init.push_back(fact(static_cast<int>(a)));
+      if (atom_init_[a] && !pred_static_[atom_pred_[a]])
+        t.init.push_back(fact(static_cast<int>(a)));
     }
     // Complement facts for negated conditions.
     const int base = static_cast<int>(t.facts.size());
@@ -1425,14 +1470,17 @@ class Grounder {
     double possible = 0;
     for (const auto& a : dom_.actions) {
       double n = 1;
-      for (const auto& p : a.params) n *= static_cast<double>(type_objs_[type_index(p.types)].size());
+      for (const auto& p : a.params)
+        n *= static_cast<double>(type_objs_[type_index(p.types)].size());
       possible += n;
     }
     const double pruned = possible - static_cast<double>(t.ops.size());
-    t.stats.pruned_unreachable_ops = pruned > 0 ? static_cast<std::size_t>(std::min(pruned, 1e18)) : 0;
+    t.stats.pruned_unreachable_ops =
+        pruned > 0 ? static_cast<std::size_t>(std::min(pruned, 1e18)) : 0;
     t.stats.facts = t.facts.size();
     std::size_t statics = 0;
-    for (std::size_t a = 0; a < atom_pred_.size(); ++a) statics += pred_static_[atom_pred_[a]] ? 1 : 0;
+    for (std::size_t a = 0; a < atom_pred_.size(); ++a)
+      statics += pred_static_[atom_pred_[a]] ? 1 : 0;
     t.stats.static_facts = statics;
     t.stats.complement_facts = negated_facts_.size();
     t.stats.numeric_vars = t.num_vars.size();

@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# Install, build and pass the tests, from a fresh Debian 12 machine (CI runs exactly this).
+#  1. the CI build (warnings are errors) and every test: unit, CLI end-to-end, shared suite;
+#  2. the headless build (ASYMOV_BUILD_UI=OFF) of the CLI, as the test of the layer boundary;
+#  3. the unit tests again under ASan + UBSan.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash packaging/install-deps.sh
+export CCACHE_DIR="${CCACHE_DIR:-$PWD/build/ccache}"
+
+cmake --preset ci
+cmake --build --preset ci
+ctest --preset ci
+
+cmake --preset headless -DASYMOV_BUILD_TESTS=OFF -DASYMOV_BUILD_BENCH=OFF
+cmake --build --preset headless --target asymov
+./build/headless/app/asymov pddl-plan assets/pddl/forklifts/domain.pddl assets/pddl/forklifts/problem.pddl >/dev/null
+
+cmake --preset asan
+cmake --build --preset asan --target asymov_unit_tests
+ctest --preset asan

@@ -1,0 +1,142 @@
+// The PDDL benchmark: every instance of the shared suite (MANIFEST.tsv), each in a child
+// process so peak resident memory is per instance. Prints parse / ground / search times,
+// expansions, h_FF evaluations per second, plan cost next to the manifest's costs, and RSS.
+//
+//   asymov_bench_pddl [--suite DIR] [--filter SUBSTRING] [--timeout S]
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "pddl/parser.hpp"
+#include "symbolic/search.hpp"
+#include "task/grounder.hpp"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+struct Entry {
+  std::string dir, domain, problem, features, optimal, reference;
+};
+
+std::vector<std::string> split_tabs(const std::string& line) {
+  std::vector<std::string> out(1);
+  for (char c : line) {
+    if (c == '\t') {
+      out.emplace_back();
+    } else if (c != '\r') {
+      out.back().push_back(c);
+    }
+  }
+  return out;
+}
+
+int run_one(const std::string& suite, const Entry& e, double timeout) {
+  using namespace asymov;
+  const auto t0 = Clock::now();
+  auto d = pddl::parse_domain_file(suite + "/" + e.dir + "/" + e.domain);
+  if (!d.ok()) {
+    std::printf("%-24s %-24s PARSE ERROR %s\n", e.dir.c_str(), e.problem.c_str(),
+                d.error.str().c_str());
+    return 1;
+  }
+  auto p = pddl::parse_problem_file(suite + "/" + e.dir + "/" + e.problem, *d.value);
+  if (!p.ok()) {
+    std::printf("%-24s %-24s PARSE ERROR %s\n", e.dir.c_str(), e.problem.c_str(),
+                p.error.str().c_str());
+    return 1;
+  }
+  const double tp = since(t0);
+  const auto t1 = Clock::now();
+  auto g = task::ground(*d.value, *p.value);
+  if (!g.ok()) {
+    std::printf("%-24s %-24s GROUND ERROR %s\n", e.dir.c_str(), e.problem.c_str(),
+                g.error.str().c_str());
+    return 1;
+  }
+  const double tg = since(t1);
+  symbolic::Transitions tr(*g.task);
+  symbolic::Searcher s(tr);
+  Budget budget;
+  budget.set_timeout(timeout);
+  const auto t2 = Clock::now();
+  auto r = s.solve(symbolic::SearchOptions{}, budget);
+  const double ts = since(t2);
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  std::string cost = r.status == symbolic::SearchStatus::Solved
+                         ? std::to_string(static_cast<long>(r.cost + 0.5))
+                         : symbolic::to_string(r.status);
+  std::printf("%-24s %-24s %8.4f %8.4f %8.4f %8.4f %9llu %10.0f %8s %6s %6s %8ld\n", e.dir.c_str(),
+              e.problem.c_str(), tp, tg, ts, since(t0),
+              static_cast<unsigned long long>(r.stats.expanded),
+              ts > 0 ? static_cast<double>(r.stats.evaluated) / ts : 0.0, cost.c_str(),
+              e.reference.empty() ? "-" : e.reference.c_str(),
+              e.optimal.empty() ? "-" : e.optimal.c_str(), u.ru_maxrss / 1024);
+  std::fflush(stdout);
+  return r.status == symbolic::SearchStatus::Solved ? 0 : 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string suite = std::string(ASYMOV_SOURCE_DIR) + "/../shared/benchmarks/pddl";
+  std::string filter;
+  double timeout = 60;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--suite" && i + 1 < argc)
+      suite = argv[++i];
+    else if (a == "--filter" && i + 1 < argc)
+      filter = argv[++i];
+    else if (a == "--timeout" && i + 1 < argc)
+      timeout = std::atof(argv[++i]);
+    else {
+      std::fprintf(stderr, "usage: %s [--suite DIR] [--filter SUBSTRING] [--timeout S]\n", argv[0]);
+      return 35;
+    }
+  }
+  std::ifstream in(suite + "/MANIFEST.tsv");
+  if (!in) {
+    std::fprintf(stderr,
+                 "SKIPPED: %s/MANIFEST.tsv not found (the shared benchmark suite is absent)\n",
+                 suite.c_str());
+    return 0;
+  }
+  std::vector<Entry> entries;
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    auto f = split_tabs(line);
+    f.resize(6);
+    if ((f[0] + "/" + f[2]).find(filter) == std::string::npos) continue;
+    entries.push_back({f[0], f[1], f[2], f[3], f[4], f[5]});
+  }
+  std::printf("%-24s %-24s %8s %8s %8s %8s %9s %10s %8s %6s %6s %8s\n", "domain", "problem",
+              "parse_s", "ground_s", "search_s", "total_s", "expanded", "evals/s", "cost", "ref",
+              "opt", "rss_MB");
+  int solved = 0, failed = 0;
+  for (const Entry& e : entries) {
+    std::fflush(stdout);
+    const pid_t pid = fork();
+    if (pid == 0) _exit(run_one(suite, e, timeout));
+    int status = 0;
+    waitpid(pid, &status, 0);
+    if (WIFEXITED(status) && WEXITSTATUS(status) == 0)
+      ++solved;
+    else
+      ++failed;
+  }
+  std::printf("solved %d of %zu instances (%d failed)\n", solved, entries.size(), failed);
+  return 0;
+}
