@@ -100,7 +100,8 @@ int run_pddl_plan(const PlanArgs& a) {
   opt.preferred = !a.no_preferred;
   Budget budget;
   budget.set_timeout(a.timeout > 0 ? std::max(0.0, a.timeout - since(t0)) + 1e-9 : 0);
-  if (a.memory_mb) budget.set_memory_limit_bytes(a.memory_mb << 20);
+  if (a.memory_mb && a.memory_mb < (std::uint64_t{1} << 40))
+    budget.set_memory_limit_bytes(a.memory_mb << 20);
 
   symbolic::Transitions tr(task);
   symbolic::Searcher searcher(tr);
@@ -227,7 +228,7 @@ Runner add_pddl_plan(CLI::App& app) {
   app.add_option("--memory-limit", a->memory_mb, "limit for the search's memory, in MB (0 = none)")
       ->capture_default_str();
   app.add_option("--max-nesting", a->max_nesting, "deepest parenthesis nesting accepted in PDDL")
-      ->check(CLI::Range(8, 100000))
+      ->check(CLI::Range(8, 1000))
       ->capture_default_str();
   app.add_flag("--stats", a->stats, "print sizes, times, expansions and memory as ';' comments");
   app.add_flag("--no-improve", a->no_improve, "stop at the first plan (no anytime improvement)");

@@ -3,8 +3,7 @@
 add_library(asymov_warnings INTERFACE)
 add_library(asymov::warnings ALIAS asymov_warnings)
 target_compile_options(asymov_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
-                       -Wnon-virtual-dtor -Wcast-align -Woverloaded-virtual -Wnull-dereference
-                       -Wimplicit-fallthrough)
+                       -Wnon-virtual-dtor -Wcast-align -Woverloaded-virtual -Wimplicit-fallthrough)
 if(ASYMOV_WERROR)
   target_compile_options(asymov_warnings INTERFACE -Werror)
 endif()

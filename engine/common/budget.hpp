@@ -21,7 +21,7 @@ class Budget {
   Budget() = default;
 
   void set_timeout(double seconds) {
-    if (seconds > 0) {
+    if (seconds > 0 && seconds < 1e9) {  // longer than ~30 years: no deadline at all
       has_deadline_ = true;
       deadline_ = std::chrono::steady_clock::now() +
                   std::chrono::duration_cast<std::chrono::steady_clock::duration>(

@@ -5,6 +5,7 @@
 #include <cerrno>
 #include <charconv>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <set>
@@ -83,9 +84,10 @@ std::vector<SNode> read_sexprs(std::string_view text, const std::string& file,
       continue;
     }
     if (c == '(') {
-      if (static_cast<int>(stack.size()) >= limits.max_nesting) {
+      if (static_cast<int>(stack.size()) >= std::min(limits.max_nesting, 1000)) {
         fail(file, {line, col},
-             "parentheses nested deeper than " + std::to_string(limits.max_nesting) +
+             "parentheses nested deeper than " +
+                 std::to_string(std::min(limits.max_nesting, 1000)) +
                  " levels (the documented limit); expected flatter PDDL",
              Diagnostic::Kind::Limit);
       }
@@ -356,6 +358,7 @@ class Reader {
  private:
   std::string file_;
   std::set<std::string> types_;
+  std::map<std::string, std::vector<std::string>> type_parents_;
   std::unordered_map<std::string, std::vector<std::string>> objects_;  // name -> types
   std::unordered_map<std::string, Signature> predicates_;
   std::unordered_map<std::string, Signature> functions_;
@@ -530,6 +533,7 @@ class Reader {
         }
       }
     }
+    type_parents_ = parents;
     // Reject cycles.
     for (const auto& td : d.types) {
       std::set<std::string> seen;
@@ -725,7 +729,10 @@ class Reader {
                std::to_string(n) + "; expected the declared arity");
     }
     std::vector<Term> args;
-    for (std::size_t k = 1; k < list.kids.size(); ++k) args.push_back(read_term(list.kids[k]));
+    for (std::size_t k = 1; k < list.kids.size(); ++k) {
+      args.push_back(read_term(list.kids[k]));
+      check_arg_type(args.back(), sig.arg_types[k - 1], name, k, what);
+    }
     return args;
   }
 
@@ -818,6 +825,44 @@ class Reader {
     c.predicate = head;
     c.args = read_args(n, head, it->second, "predicate");
     return c;
+  }
+
+  bool is_subtype(const std::string& t, const std::string& want) const {
+    if (want == "object" || t == want) return true;
+    std::vector<std::string> todo = {t};
+    std::set<std::string> seen;
+    while (!todo.empty()) {
+      const std::string x = todo.back();
+      todo.pop_back();
+      if (x == want) return true;
+      if (!seen.insert(x).second) continue;
+      auto it = type_parents_.find(x);
+      if (it != type_parents_.end()) todo.insert(todo.end(), it->second.begin(), it->second.end());
+    }
+    return false;
+  }
+
+  static std::string type_str(const std::vector<std::string>& ts) {
+    if (ts.size() == 1) return ts[0];
+    std::string s = "(either";
+    for (const auto& t : ts) s += " " + t;
+    return s + ")";
+  }
+
+  /// An object must be of the parameter's type; a variable's type must be related to it
+  /// (either way: IPC domains often pass a supertype-typed variable, which grounding narrows).
+  void check_arg_type(const Term& t, const std::vector<std::string>& want, const std::string& name,
+                      std::size_t pos, const char* what) {
+    const std::vector<std::string> have = term_types(t);
+    for (const auto& h : have) {
+      for (const auto& w : want) {
+        if (is_subtype(h, w) || (t.is_var && is_subtype(w, h))) return;
+      }
+    }
+    fail(file_, t.loc,
+         std::string(t.is_var ? "variable '" : "object '") + t.name + "' is of type " +
+             type_str(have) + " but argument " + std::to_string(pos) + " of " + what + " '" + name +
+             "' expects " + type_str(want));
   }
 
   bool is_numeric_operand(const SNode& n) const {
@@ -1007,7 +1052,10 @@ class Reader {
 
   void load_domain(const Domain& dom) {
     types_ = {"object"};
-    for (const auto& t : dom.types) types_.insert(t.name);
+    for (const auto& t : dom.types) {
+      types_.insert(t.name);
+      type_parents_[t.name] = t.parents;
+    }
     for (const auto& c : dom.constants) objects_[c.name] = c.types;
     for (const auto& p : dom.predicates) {
       Signature s;
@@ -1107,6 +1155,11 @@ ParseResult<T> guarded(F&& f) {
 
 std::optional<std::string> read_text_file(const std::string& path, std::size_t max_bytes,
                                           Diagnostic& error) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    error = {Diagnostic::Kind::Io, path, 0, 0, "cannot read: it is a directory; expected a file"};
+    return std::nullopt;
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     error = {Diagnostic::Kind::Io, path, 0, 0, "cannot open file; expected a readable file"};

@@ -21,7 +21,7 @@ namespace asymov::pddl {
 struct ParseLimits {
   /// Deepest parenthesis nesting accepted; deeper input is an error located at the '(' that
   /// crosses it. Real IPC domains stay under 20.
-  int max_nesting = 256;
+  int max_nesting = 256;  ///< values above 1000 are treated as 1000 (stack safety)
   /// Largest file read, in bytes.
   std::size_t max_file_bytes = std::size_t{512} << 20;
 };

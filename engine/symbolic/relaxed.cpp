@@ -89,6 +89,25 @@ RelaxedHeuristic::RelaxedHeuristic(const Transitions& tr, Kind kind, bool cost_p
     cond_of_var_begin_.push_back(static_cast<std::uint32_t>(cond_of_var_.size()));
   }
 
+  // CSR: numeric variable -> relaxed ops whose numeric effect values read it.
+  {
+    std::vector<std::vector<int>> rd(nv);
+    for (std::size_t r = 0; r < rops_.size(); ++r) {
+      if (!rops_[r].num) continue;
+      vars.clear();
+      for (const auto& e : *rops_[r].num) e.value.collect_vars(vars);
+      std::sort(vars.begin(), vars.end());
+      vars.erase(std::unique(vars.begin(), vars.end()), vars.end());
+      for (int v : vars) rd[v].push_back(static_cast<int>(r));
+    }
+    readers_begin_.push_back(0);
+    for (const auto& l : rd) {
+      readers_.insert(readers_.end(), l.begin(), l.end());
+      readers_begin_.push_back(static_cast<std::uint32_t>(readers_.size()));
+    }
+    fired_.assign(rops_.size(), 0);
+    refired_.assign(rops_.size(), 0);
+  }
   cost_.assign(num_nodes_, kInfinity);
   supporter_.assign(num_nodes_, -1);
   unsat_.assign(rops_.size(), 0);
@@ -177,6 +196,18 @@ bool RelaxedHeuristic::satisfiable(const task::NumCondition& c) const {
   return false;
 }
 
+void RelaxedHeuristic::recheck(int var, int r, double c) {
+  for (std::uint32_t i = cond_of_var_begin_[var]; i < cond_of_var_begin_[var + 1]; ++i) {
+    const int node = cond_of_var_[i];
+    if (cost_[node] <= c) continue;
+    if (satisfiable(task_.num_conditions[node - num_facts_])) {
+      cost_[node] = c;
+      supporter_[node] = r;
+      push(c, node);
+    }
+  }
+}
+
 void RelaxedHeuristic::widen(int r, double c) {
   for (const auto& e : *rops_[r].num) {
     Interval& v = iv_[e.var];
@@ -200,14 +231,27 @@ void RelaxedHeuristic::widen(int r, double c) {
       case pddl::AssignOp::ScaleUp:
       case pddl::AssignOp::ScaleDown: {
         if (v.lo > v.hi) break;
-        const bool grows =
-            e.op == pddl::AssignOp::ScaleUp ? (x.hi > 1 || x.lo < -1) : (x.lo < 1 && x.hi > -1);
-        const bool flips = x.lo < 0;
-        if (grows || flips) {
-          if (v.hi > 0 || (flips && v.lo < 0)) v.hi = kInfinity;
-          if (v.lo < 0 || (flips && v.hi > 0)) v.lo = -kInfinity;
+        // the factor applied, repeatable: |f| > 1 grows towards ±inf, |f| < 1 shrinks
+        // towards 0, f < 0 flips the sign
+        Interval f = x;
+        if (e.op == pddl::AssignOp::ScaleDown) {
+          if (x.lo <= 0 && x.hi >= 0) {
+            f = {-kInfinity, kInfinity};
+          } else {
+            f = {1.0 / x.hi, 1.0 / x.lo};
+          }
         }
-        if (x.lo <= 0 && x.hi >= 0 && e.op == pddl::AssignOp::ScaleUp) {
+        const double p[4] = {mul0(v.lo, f.lo), mul0(v.lo, f.hi), mul0(v.hi, f.lo),
+                             mul0(v.hi, f.hi)};
+        v.lo = std::min(v.lo, *std::min_element(p, p + 4));
+        v.hi = std::max(v.hi, *std::max_element(p, p + 4));
+        const bool grows = f.hi > 1 || f.lo < -1;
+        const bool shrinks = f.lo < 1 && f.hi > -1;
+        if (grows) {
+          if (v.hi > 0) v.hi = kInfinity;
+          if (v.lo < 0) v.lo = -kInfinity;
+        }
+        if (shrinks) {
           v.lo = std::min(v.lo, 0.0);
           v.hi = std::max(v.hi, 0.0);
         }
@@ -215,15 +259,24 @@ void RelaxedHeuristic::widen(int r, double c) {
       }
     }
     if (v.lo == old.lo && v.hi == old.hi) continue;
-    for (std::uint32_t i = cond_of_var_begin_[e.var]; i < cond_of_var_begin_[e.var + 1]; ++i) {
-      const int node = cond_of_var_[i];
-      if (cost_[node] <= c) continue;
-      if (satisfiable(task_.num_conditions[node - num_facts_])) {
-        cost_[node] = c;
-        supporter_[node] = r;
-        push(c, node);
+    // relaxed operators whose numeric effects read this variable apply again with the wider
+    // interval; past a few rounds the variable is widened fully (cycles such as x := y + 1,
+    // y := x + 1 would otherwise never settle)
+    for (std::uint32_t i = readers_begin_[e.var]; i < readers_begin_[e.var + 1]; ++i) {
+      const int r2 = readers_[i];
+      if (!fired_[r2]) continue;
+      if (refired_[r2] >= 8) {
+        for (const auto& e2 : *rops_[r2].num) {
+          if (iv_[e2.var].lo == -kInfinity && iv_[e2.var].hi == kInfinity) continue;
+          iv_[e2.var] = {-kInfinity, kInfinity};
+          recheck(e2.var, r2, c);
+        }
+        continue;
       }
+      ++refired_[r2];
+      push(c, num_nodes_ + r2);
     }
+    recheck(e.var, r, c);
   }
 }
 
@@ -248,7 +301,10 @@ void RelaxedHeuristic::fire(int r, double) {
       push(c, f);
     }
   }
-  if (ro.num) push(c, num_nodes_ + r);  // numeric effects take effect at cost c
+  if (ro.num) {
+    fired_[r] = 1;
+    push(c, num_nodes_ + r);  // numeric effects take effect at cost c
+  }
 }
 
 double RelaxedHeuristic::evaluate(const std::uint64_t* s) {
@@ -266,6 +322,10 @@ double RelaxedHeuristic::evaluate(const std::uint64_t* s) {
   }
   heap_.clear();
   goal_reached_ = false;
+  if (!readers_.empty()) {
+    std::fill(fired_.begin(), fired_.end(), 0);
+    std::fill(refired_.begin(), refired_.end(), 0);
+  }
   for (std::size_t w = 0; w < lay.fact_words(); ++w) {
     std::uint64_t bits = s[w];
     while (bits) {

@@ -37,6 +37,9 @@ class RelaxedHeuristic {
   const std::vector<int>& preferred() const { return preferred_; }
   /// After evaluate() with Kind::FF: the operators of the relaxed plan.
   const std::vector<int>& relaxed_plan() const { return plan_ops_; }
+  /// After evaluate() with Kind::FF: whether `fact` is a subgoal of the relaxed plan (false in
+  /// the evaluated state and needed by the plan). FF's helpful actions add such facts.
+  bool is_subgoal(int fact) const { return mark_node_[fact] == epoch_; }
   Kind kind() const { return kind_; }
   std::uint64_t evaluations() const { return evaluations_; }
 
@@ -55,6 +58,7 @@ class RelaxedHeuristic {
   Interval eval_interval(const task::NumExpr& e) const;
   bool satisfiable(const task::NumCondition& c) const;
   void widen(int r, double c);
+  void recheck(int var, int r, double c);
   double op_cost(int op) const;
 
   const Transitions& tr_;
@@ -69,7 +73,11 @@ class RelaxedHeuristic {
   std::vector<std::uint32_t> cond_of_var_begin_;  // CSR: numeric var -> condition nodes
   std::vector<int> cond_of_var_;
   std::vector<int> no_pre_rops_;
-  std::vector<int> var_cost_ops_;  // operators whose cost depends on the state
+  std::vector<int> var_cost_ops_;             // operators whose cost depends on the state
+  std::vector<std::uint32_t> readers_begin_;  // CSR: numeric var -> relaxed ops reading it
+  std::vector<int> readers_;
+  std::vector<std::uint8_t> fired_;  // per relaxed op, this evaluation
+  std::vector<std::uint8_t> refired_;
 
   // per evaluation
   std::vector<double> cost_;     // per node

@@ -298,7 +298,21 @@ struct Searcher::Impl {
       ++stats.expanded;
       ops.clear();
       tr.applicable_ops(reg.get(id), ops);
-      if (use_pref) pref.assign(rh->preferred().begin(), rh->preferred().end());
+      if (use_pref && opt.helpful_achievers) {
+        // FF's helpful actions: applicable operators adding a relaxed-plan subgoal
+        pref.clear();
+        for (int o : ops) {
+          const auto& op = task.ops[o];
+          bool helpful = false;
+          for (int f : op.add) helpful = helpful || rh->is_subgoal(f);
+          for (const auto& ce : op.cond) {
+            for (int f : ce.add) helpful = helpful || rh->is_subgoal(f);
+          }
+          if (helpful) pref.push_back(o);
+        }
+      } else if (use_pref) {
+        pref.assign(rh->preferred().begin(), rh->preferred().end());
+      }
       for (int o : ops) {
         const LazyEntry e{h[id], seq++, id, o};
         heap_push(open[0], e);
@@ -623,13 +637,15 @@ struct Searcher::Impl {
     SearchResult res;
     switch (opt.algorithm) {
       case Algorithm::Gbfs:
-        if (opt.landmarks && opt.landmark_expansions > 0) {
-          // A two-configuration portfolio: landmarks + h_FF first (strong where the relaxed
-          // plan misleads), then h_FF alone (landmark counts can mislead too) with no limit.
-          res = lazy_gbfs(start, opt, budget, opt.landmark_expansions);
+        if (opt.first_expansions > 0 && !opt.helpful_achievers) {
+          // A two-configuration portfolio, both with landmark and h_FF queues: first the
+          // relaxed plan's applicable operators are preferred (few, sharp); then, with no
+          // limit, every applicable achiever of a relaxed-plan subgoal (FF's wider helpful
+          // actions, which escape plateaus such as depot's).
+          res = lazy_gbfs(start, opt, budget, opt.first_expansions);
           if (res.status == SearchStatus::StepLimit && budget.stopped() == Budget::Stop::None) {
             SearchOptions o2 = opt;
-            o2.landmarks = false;
+            o2.helpful_achievers = true;
             res = lazy_gbfs(start, o2, budget);
           }
         } else {

@@ -30,13 +30,16 @@ struct SearchOptions {
   HeuristicKind heuristic = HeuristicKind::FF;
   double weight = 3;      ///< wA*: f = g + weight * h
   bool preferred = true;  ///< GBFS / EHC: use helpful actions (h_FF only)
+  /// GBFS: helpful actions are all applicable achievers of relaxed-plan subgoals (FF) rather
+  /// than only the relaxed plan's applicable operators (Fast Downward).
+  bool helpful_achievers = false;
   /// GBFS: a third queue of type-based exploration (random over (h, g) buckets, seeded).
   bool type_exploration = true;
   /// GBFS: landmark-count queues beside the h_FF ones, as LAMA (symbolic/landmarks.hpp).
   bool landmarks = true;
-  /// Expansions the landmark configuration gets before GBFS restarts without landmarks
-  /// (0: landmarks for the whole search).
-  std::uint64_t landmark_expansions = 30'000;
+  /// GBFS portfolio: expansions the first configuration (relaxed-plan helpful actions) gets
+  /// before the search restarts preferring all achievers (0: no restart).
+  std::uint64_t first_expansions = 30'000;
   /// After the first plan of GBFS / EHC: improve it by weighted A* phases (weights 5, 3, 2,
   /// 1.5, 1) pruned by the best cost, sharing one budget of evaluations, and by action
   /// elimination. A* results are already optimal (with an admissible heuristic).
@@ -44,7 +47,7 @@ struct SearchOptions {
   /// Heuristic evaluations the improvement phases may use together:
   /// clamp(improve_factor * evaluations of the first search, improve_min, improve_max).
   std::uint64_t improve_min = 3'000;
-  double improve_factor = 2;
+  double improve_factor = 1;
   std::uint64_t improve_max = 100'000;
   /// Memory limit for the search's own structures (bytes; 0 = none).
   std::uint64_t memory_limit = 0;

@@ -1093,6 +1093,14 @@ class Grounder {
   // negative preconditions are kept as "-(f+1)" until complements exist
   static int neg_mark(int f) { return -f - 1; }
 
+  static bool has_total_time(const pddl::NumExpr& e) {
+    if (e.kind == pddl::NumExpr::Kind::TotalTime) return true;
+    for (const auto& k : e.kids) {
+      if (has_total_time(k)) return true;
+    }
+    return false;
+  }
+
   bool linearize(const pddl::NumExpr& e, double scale) {
     using K = pddl::NumExpr::Kind;
     switch (e.kind) {
@@ -1121,15 +1129,18 @@ class Grounder {
         return linearize(e.kids[0], scale) && linearize(e.kids[1], -scale);
       case K::Mul:
       case K::Div: {
+        if (has_total_time(e.kids[0]) && has_total_time(e.kids[1])) return false;
         cur_names_.clear();
         NumExpr a, b;
         ground_expr(e.kids[0], a);
         ground_expr(e.kids[1], b);
-        if (b.is_const()) {
+        if (b.is_const() && !has_total_time(e.kids[1])) {
           const double k = e.kind == K::Mul ? b.const_value() : 1.0 / b.const_value();
           return linearize(e.kids[0], scale * k);
         }
-        if (a.is_const() && e.kind == K::Mul) return linearize(e.kids[1], scale * a.const_value());
+        if (a.is_const() && !has_total_time(e.kids[0]) && e.kind == K::Mul) {
+          return linearize(e.kids[1], scale * a.const_value());
+        }
         return false;
       }
     }

@@ -1,0 +1,338 @@
+# tests: unit (GoogleTest, label "unit"), CLI end-to-end (label "cli"), the shared-suite
+# regression (label "suite"). Benchmarks in bench/ are added by the top-level CMakeLists.txt
+# (built, not run by ctest).
+#
+#   ctest --test-dir build/<preset> -L 'unit|cli'   # fast: well under a minute on 2 cores
+#   ctest --test-dir build/<preset> -L suite        # ../shared/benchmarks/pddl, a few minutes
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+set(ASYMOV_TEST_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data")
+
+# ------------------------------------------------------------------------------------ unit
+add_executable(asymov_unit_tests
+  unit/test_parser.cpp
+  unit/test_grounder.cpp
+  unit/test_heuristics.cpp
+  unit/test_search.cpp
+  unit/test_validate.cpp)
+target_link_libraries(asymov_unit_tests PRIVATE asymov::engine GTest::gtest_main asymov::warnings)
+target_compile_definitions(asymov_unit_tests PRIVATE
+  ASYMOV_TEST_DATA="${ASYMOV_TEST_DATA_DIR}"
+  ASYMOV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(asymov_unit_tests
+  TEST_PREFIX "unit."
+  WORKING_DIRECTORY "${ASYMOV_TEST_DATA_DIR}"
+  DISCOVERY_TIMEOUT 60
+  NO_PRETTY_VALUES
+  PROPERTIES LABELS unit TIMEOUT 60)
+
+# ----------------------------------------------------------------------------------- suite
+# One test per instance of ../shared/benchmarks/pddl/MANIFEST.tsv (found relative to the
+# project root; skipped with a loud message when absent). Each instance test writes its plan
+# cost to suite-results/; suite.tally, run after them (a fixture cleanup test, so it runs even
+# when some instances fail), sums those against the reference costs.
+set(ASYMOV_SUITE_RESULTS_DIR "${CMAKE_CURRENT_BINARY_DIR}/suite-results")
+add_executable(asymov_suite_tests unit/test_suite.cpp)
+target_link_libraries(asymov_suite_tests PRIVATE asymov::engine GTest::gtest_main asymov::warnings)
+target_compile_definitions(asymov_suite_tests PRIVATE
+  ASYMOV_TEST_DATA="${ASYMOV_TEST_DATA_DIR}"
+  ASYMOV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  ASYMOV_SUITE_RESULTS_DIR="${ASYMOV_SUITE_RESULTS_DIR}")
+# PRE_TEST: the instance list is read from the manifest when ctest runs, not when we build.
+gtest_discover_tests(asymov_suite_tests
+  TEST_PREFIX "suite."
+  TEST_FILTER "-SuiteTally.*"
+  DISCOVERY_MODE PRE_TEST
+  DISCOVERY_TIMEOUT 60
+  NO_PRETTY_VALUES
+  PROPERTIES LABELS suite TIMEOUT 600 FIXTURES_REQUIRED asymov_suite_results)
+# A cleanup test of the fixture: ctest runs it after every instance test, passed or failed.
+add_test(NAME suite.tally COMMAND asymov_suite_tests --gtest_filter=SuiteTally.*)
+set_tests_properties(suite.tally PROPERTIES LABELS suite TIMEOUT 60
+                     FIXTURES_CLEANUP asymov_suite_results)
+
+# ------------------------------------------------------------------------------------- cli
+# asymov_cli_test(NAME [SCRIPT-OPTIONS...] EXPECTED_RC REGEX -- ARGS...)
+# runs tests/cli/run_cli_test.sh [SCRIPT-OPTIONS...] EXPECTED_RC REGEX -- asymov ARGS...
+# in tests/data (so paths are short and relative). REGEX "-" checks nothing; @TMP@ in any
+# argument is a per-test temporary directory. See the script's header for the options.
+# CMake splits arguments at ';', so a regex here writes '.' where the output has a ';'.
+set(ASYMOV_CLI_SCRIPT "${CMAKE_CURRENT_SOURCE_DIR}/cli/run_cli_test.sh")
+function(asymov_cli_test name)
+  set(before "")
+  set(after "")
+  set(seen_sep FALSE)
+  foreach(arg IN LISTS ARGN)
+    if(NOT seen_sep AND arg STREQUAL "--")
+      set(seen_sep TRUE)
+    elseif(seen_sep)
+      list(APPEND after "${arg}")
+    else()
+      list(APPEND before "${arg}")
+    endif()
+  endforeach()
+  if(NOT seen_sep)
+    message(FATAL_ERROR "asymov_cli_test(${name}): missing -- before the asymov arguments")
+  endif()
+  add_test(NAME cli.${name}
+           COMMAND bash "${ASYMOV_CLI_SCRIPT}" ${before} -- "$<TARGET_FILE:asymov>" ${after}
+           WORKING_DIRECTORY "${ASYMOV_TEST_DATA_DIR}")
+  set_tests_properties(cli.${name} PROPERTIES LABELS cli TIMEOUT 60)
+endfunction()
+
+set(G_DOM gripper/domain.pddl)
+set(G_P01 gripper/p01.pddl)
+# Extended regexes for the plan-cost line printed after a plan.
+set(COST5 [=[^. cost = 5 \(plan length\)$]=])
+
+# --- plans found and checked
+asymov_cli_test(pddl_plan.gripper_ok --stdout [=[^\(pick b1 ra left\)$]=] 0 "${COST5}"
+                -- pddl-plan ${G_DOM} ${G_P01})
+asymov_cli_test(pddl_plan.gripper_p02_ok 0 [=[^. cost = 10 \(plan length\)]=]
+                -- pddl-plan ${G_DOM} gripper/p02.pddl)
+asymov_cli_test(pddl_plan.goal_already_true --no-match [=[^\(]=] 0 [=[^. cost = 0 \(plan length\)]=]
+                -- pddl-plan ${G_DOM} gripper/at-goal.pddl)
+asymov_cli_test(pddl_plan.briefcase_conditional_forall --stdout [=[\(move-briefcase home office\)]=]
+                0 [=[^. cost = 3 \(plan length\)]=]
+                -- pddl-plan briefcase/domain.pddl briefcase/p01.pddl)
+asymov_cli_test(pddl_plan.lights_negative_preconditions 0 [=[^. cost = 2 \(plan length\)]=]
+                -- pddl-plan lights/domain.pddl lights/p01.pddl)
+asymov_cli_test(pddl_plan.doors_adl --stdout [=[^\(escape\)$]=] 0 [=[^. cost = 6 \(plan length\)]=]
+                -- pddl-plan doors/domain.pddl doors/p01.pddl)
+asymov_cli_test(pddl_plan.doors_disjunctive_goal --no-match __goal__ 0 [=[^. cost = 2 \(plan length\)]=]
+                -- pddl-plan doors/domain.pddl doors/p02.pddl)
+asymov_cli_test(pddl_plan.fuel_numeric_metric 0 [=[^. cost = 8 \(metric\)]=]
+                -- pddl-plan fuel/domain.pddl fuel/p01.pddl)
+asymov_cli_test(pddl_plan.bank_assign_scale 0 [=[^. cost = 4 \(plan length\)]=]
+                -- pddl-plan bank/domain.pddl bank/p01.pddl)
+asymov_cli_test(pddl_plan.roads_action_costs --no-match [=[\(drive s g\)]=] 0 [=[^. cost = 3 \(metric\)]=]
+                -- pddl-plan roads/domain.pddl roads/p01.pddl)
+asymov_cli_test(pddl_plan.blocks_untyped 0 [=[^. cost = 6 \(plan length\)]=]
+                -- pddl-plan blocks/domain.pddl blocks/p01.pddl)
+asymov_cli_test(pddl_plan.amphibian_either --stdout [=[\(sail duck port island\)]=]
+                0 [=[^. cost = 4 \(plan length\)]=]
+                -- pddl-plan amphibian/domain.pddl amphibian/p01.pddl)
+asymov_cli_test(pddl_plan.crlf_line_ends --gen crlf @TMP@/crlf.pddl 0 "${COST5}"
+                -- pddl-plan @TMP@/crlf.pddl ${G_P01})
+asymov_cli_test(pddl_plan.deep_domain_200_levels
+                --gen deep-domain-200 @TMP@/deep.pddl --gen deep-domain-problem @TMP@/p.pddl
+                0 [=[^\(a\)$]=] -- pddl-plan @TMP@/deep.pddl @TMP@/p.pddl)
+asymov_cli_test(pddl_plan.deep_goal_253_levels --gen deep-problem-253 @TMP@/p.pddl
+                0 [=[^. cost = 3 \(plan length\)]=] -- pddl-plan ${G_DOM} @TMP@/p.pddl)
+asymov_cli_test(pddl_plan.plan_file_written --file-match @TMP@/out.plan [=[^\(move ra rb\)$]=]
+                --validate ${G_DOM} ${G_P01} @TMP@/out.plan
+                0 "${COST5}" -- pddl-plan ${G_DOM} ${G_P01} --plan @TMP@/out.plan)
+asymov_cli_test(pddl_plan.plan_file_unwritable 32 - -- pddl-plan ${G_DOM} ${G_P01}
+                --plan @TMP@/no/such/dir/out.plan)
+asymov_cli_test(pddl_plan.no_plan_file_without_plan --no-file @TMP@/out.plan 10 - --
+                pddl-plan ${G_DOM} gripper/unreachable.pddl --plan @TMP@/out.plan)
+asymov_cli_test(pddl_plan.stats --stdout [=[^. expanded: [0-9]+$]=] --stdout [=[^. ground operators: 18 ]=]
+                --stdout [=[^. search: gbfs, heuristic ff, initial h = 5$]=] 0 "${COST5}"
+                -- pddl-plan ${G_DOM} ${G_P01} --stats)
+asymov_cli_test(pddl_plan.deterministic --repeat-same 0 [=[^. cost = 10 ]=]
+                -- pddl-plan ${G_DOM} gripper/p02.pddl)
+asymov_cli_test(pddl_plan.generous_timeout 0 "${COST5}" -- pddl-plan ${G_DOM} ${G_P01} --timeout 30)
+
+# --- every search and heuristic
+foreach(search gbfs ehc wastar)
+  foreach(h auto ff add blind)
+    asymov_cli_test(search.${search}_${h} --validate ${G_DOM} gripper/p02.pddl @TMP@/p.plan
+                    0 [=[^. cost = [0-9]+ \(plan length\)]=]
+                    -- pddl-plan ${G_DOM} gripper/p02.pddl --search ${search} --heuristic ${h}
+                    --plan @TMP@/p.plan)
+  endforeach()
+endforeach()
+# A* is optimal with the admissible heuristics (auto = max).
+foreach(h auto max blind)
+  asymov_cli_test(search.astar_${h}_optimal 0 [=[^. cost = 10 \(plan length\)]=]
+                  -- pddl-plan ${G_DOM} gripper/p02.pddl --search astar --heuristic ${h})
+endforeach()
+asymov_cli_test(search.astar_metric_optimal 0 [=[^. cost = 8 \(metric\)]=]
+                -- pddl-plan fuel/domain.pddl fuel/p01.pddl --search astar)
+asymov_cli_test(search.astar_time_weighted_metric --stdout [=[^\(drive s g\)$]=]
+                0 [=[^. cost = 20 \(metric\)$]=]
+                -- pddl-plan roads/domain.pddl roads/p03.pddl --search astar)
+# Regression (fixed bug): written (* 10 (total-time)) instead of (* (total-time) 10), the time term of the metric
+# is dropped from the action costs, and A* prints the 3-step plan with "cost = 33 (metric)".
+asymov_cli_test(search.astar_time_weighted_metric_factor_first --stdout [=[^\(drive s g\)$]=]
+                0 [=[^. cost = 20 \(metric\)$]=]
+                -- pddl-plan roads/domain.pddl roads/p02.pddl --search astar)
+asymov_cli_test(search.no_improve 0 [=[^. cost = [0-9]+ \(plan length\)]=]
+                -- pddl-plan ${G_DOM} gripper/p02.pddl --no-improve)
+asymov_cli_test(search.no_preferred 0 [=[^. cost = [0-9]+ \(plan length\)]=]
+                -- pddl-plan ${G_DOM} gripper/p02.pddl --no-preferred --search ehc)
+asymov_cli_test(search.wastar_weight 0 [=[^. cost = [0-9]+ \(plan length\)]=]
+                -- pddl-plan ${G_DOM} gripper/p02.pddl --search wastar --weight 1.5)
+
+# --- no plan (10-19) and limits (20-29)
+asymov_cli_test(no_plan.unsolvable_static 10 [=[proven unsolvable]=]
+                -- pddl-plan ${G_DOM} gripper/unreachable.pddl)
+asymov_cli_test(no_plan.unsolvable_numeric 10 [=[proven unsolvable]=]
+                -- pddl-plan fuel/domain.pddl fuel/p02.pddl)
+# Numeric tasks the relaxation gets wrong (see test_heuristics.cpp): blind A* solves them...
+asymov_cli_test(no_plan.halving_blind_astar 0 [=[^. cost = 2 \(plan length\)$]=]
+                -- pddl-plan halving/domain.pddl halving/p01.pddl --search astar --heuristic blind)
+asymov_cli_test(no_plan.copy_blind_astar 0 [=[^. cost = 4 \(plan length\)$]=]
+                -- pddl-plan copy/domain.pddl copy/p01.pddl --search astar --heuristic blind)
+# ...Regression (fixed bug): but the default search calls them "proven unsolvable" (exit 10): scale-down by 2
+# never shrinks a relaxed value, and (assign (y) (x)) is not re-evaluated once (x) grows.
+asymov_cli_test(no_plan.halving_default 0 [=[^. cost = 2 \(plan length\)$]=]
+                -- pddl-plan halving/domain.pddl halving/p01.pddl)
+asymov_cli_test(no_plan.copy_default 0 [=[^. cost = 4 \(plan length\)$]=]
+                -- pddl-plan copy/domain.pddl copy/p01.pddl)
+asymov_cli_test(no_plan.exhausted 11 [=[search space exhausted]=]
+                -- pddl-plan trap/domain.pddl trap/p03.pddl)
+foreach(search ehc astar wastar)
+  asymov_cli_test(no_plan.exhausted_${search} 11 [=[search space exhausted]=]
+                  -- pddl-plan trap/domain.pddl trap/p03.pddl --search ${search})
+endforeach()
+asymov_cli_test(limits.timeout 20 [=[time limit of 0.3 s reached]=]
+                -- pddl-plan trap/domain.pddl trap/p22.pddl --timeout 0.3)
+asymov_cli_test(limits.timeout_astar 20 [=[time limit]=]
+                -- pddl-plan trap/domain.pddl trap/p22.pddl --timeout 0.3 --search astar)
+asymov_cli_test(limits.memory 21 [=[memory limit of 1 MB reached]=]
+                -- pddl-plan trap/domain.pddl trap/p22.pddl --memory-limit 1)
+# Regression (fixed bug): Budget::set_timeout overflows for timeouts past ~9.2e9 s (int64 nanoseconds): the
+# deadline lands in the past and the run stops at once, "time limit of 1e+10 s reached" (20).
+asymov_cli_test(limits.huge_timeout 11 [=[search space exhausted]=]
+                -- pddl-plan trap/domain.pddl trap/p10.pddl --timeout 1e10)
+asymov_cli_test(limits.large_timeout 11 [=[search space exhausted]=]
+                -- pddl-plan trap/domain.pddl trap/p10.pddl --timeout 1e9)
+# Regression (fixed bug): cmd_pddl.cpp computes `memory_mb << 20` unchecked: 2^44 MB wraps to a limit of 0 bytes,
+# so gripper stops at once with "memory limit of 17592186044416 MB reached" (21).
+asymov_cli_test(limits.huge_memory_limit 0 "${COST5}"
+                -- pddl-plan ${G_DOM} ${G_P01} --memory-limit 17592186044416)
+asymov_cli_test(limits.no_memory_limit 0 "${COST5}" -- pddl-plan ${G_DOM} ${G_P01} --memory-limit 0)
+
+# --- bad input (30-39), each located as FILE:LINE:COL
+asymov_cli_test(errors.truncated 30 [=[^errors/truncated\.pddl:8:13: unclosed '\('.*]=]
+                -- pddl-plan errors/truncated.pddl ${G_P01})
+asymov_cli_test(errors.unbalanced_paren 30 [=[^errors/unbalanced-close\.pddl:5:1: unbalanced '\)']=]
+                -- pddl-plan errors/unbalanced-close.pddl ${G_P01})
+asymov_cli_test(errors.unclosed_paren 30 [=[^errors/unclosed-open\.pddl:1:1: unclosed '\('.*]=]
+                -- pddl-plan errors/unclosed-open.pddl ${G_P01})
+asymov_cli_test(errors.nul_byte --gen nul @TMP@/nul.pddl 30 [=[/nul\.pddl:3:6: binary data]=]
+                -- pddl-plan @TMP@/nul.pddl ${G_P01})
+asymov_cli_test(errors.control_byte --gen ctrl @TMP@/ctrl.pddl 30 [=[/ctrl\.pddl:2:3: binary data]=]
+                -- pddl-plan @TMP@/ctrl.pddl ${G_P01})
+asymov_cli_test(errors.non_ascii_name --gen utf8-name @TMP@/u.pddl 30 [=[/u\.pddl:3:20: non-ASCII]=]
+                -- pddl-plan @TMP@/u.pddl ${G_P01})
+asymov_cli_test(errors.empty_domain --gen empty @TMP@/empty.pddl 30 [=[/empty\.pddl:1:1: empty file]=]
+                -- pddl-plan @TMP@/empty.pddl ${G_P01})
+asymov_cli_test(errors.empty_problem --gen empty @TMP@/empty.pddl 30 [=[/empty\.pddl:1:1: empty file]=]
+                -- pddl-plan ${G_DOM} @TMP@/empty.pddl)
+asymov_cli_test(errors.wrong_arity 30
+                [=[^errors/wrong-arity\.pddl:7:35: predicate 'connected' takes 2 arguments but is given 1]=]
+                -- pddl-plan errors/wrong-arity.pddl ${G_P01})
+asymov_cli_test(errors.wrong_arity_init 30
+                [=[^errors/problem-wrong-arity\.pddl:4:24: predicate 'at' takes 2 arguments]=]
+                -- pddl-plan ${G_DOM} errors/problem-wrong-arity.pddl)
+asymov_cli_test(errors.unknown_predicate 30 [=[^errors/unknown-predicate\.pddl:8:19: unknown predicate 'r']=]
+                -- pddl-plan errors/unknown-predicate.pddl ${G_P01})
+asymov_cli_test(errors.unknown_predicate_goal 30
+                [=[^errors/problem-unknown-predicate\.pddl:5:27: unknown predicate 'painted']=]
+                -- pddl-plan ${G_DOM} errors/problem-unknown-predicate.pddl)
+asymov_cli_test(errors.unknown_object 30 [=[^errors/unknown-object\.pddl:7:19: unknown object or constant 'b2']=]
+                -- pddl-plan ${G_DOM} errors/unknown-object.pddl)
+asymov_cli_test(errors.unknown_type 30 [=[^errors/unknown-type\.pddl:6:47: unknown type 'hallway']=]
+                -- pddl-plan errors/unknown-type.pddl ${G_P01})
+asymov_cli_test(errors.unknown_type_objects 30
+                [=[^errors/problem-unknown-type\.pddl:5:20: unknown type 'hand']=]
+                -- pddl-plan ${G_DOM} errors/problem-unknown-type.pddl)
+asymov_cli_test(errors.duplicate_parameter 30
+                [=[^errors/duplicate-parameter\.pddl:5:24: duplicate parameter '\?a']=]
+                -- pddl-plan errors/duplicate-parameter.pddl ${G_P01})
+asymov_cli_test(errors.unbound_variable 30 [=[^errors/unbound-variable\.pddl:7:16: unbound variable '\?y']=]
+                -- pddl-plan errors/unbound-variable.pddl ${G_P01})
+asymov_cli_test(errors.type_cycle 30 [=[^errors/type-cycle\.pddl:3:11: type 'a' is its own ancestor]=]
+                -- pddl-plan errors/type-cycle.pddl ${G_P01})
+asymov_cli_test(errors.unknown_requirement 30
+                [=[^errors/unknown-requirement\.pddl:2:26: unknown requirement ':teleportation']=]
+                -- pddl-plan errors/unknown-requirement.pddl ${G_P01})
+asymov_cli_test(errors.domain_name_mismatch 30
+                [=[^errors/domain-mismatch\.pddl:2:12: problem is for domain 'tiny-grabber']=]
+                -- pddl-plan ${G_DOM} errors/domain-mismatch.pddl)
+asymov_cli_test(errors.problem_as_domain 30 [=[^gripper/p01\.pddl:2:9: this file defines a problem]=]
+                -- pddl-plan ${G_P01} ${G_P01})
+asymov_cli_test(errors.domain_as_problem 30 [=[^gripper/domain\.pddl:3:9: this file defines a domain]=]
+                -- pddl-plan ${G_DOM} ${G_DOM})
+asymov_cli_test(errors.missing_goal 30 [=[^errors/problem-missing-goal\.pddl:1:1: missing \(:goal]=]
+                -- pddl-plan ${G_DOM} errors/problem-missing-goal.pddl)
+asymov_cli_test(errors.trailing_text 30 [=[^errors/trailing-text\.pddl:4:1: text after the end]=]
+                -- pddl-plan errors/trailing-text.pddl ${G_P01})
+asymov_cli_test(errors.durative_action 31
+                [=[^errors/durative\.pddl:6:3: durative actions \(:durative-action\) are not supported]=]
+                -- pddl-plan errors/durative.pddl ${G_P01})
+asymov_cli_test(errors.derived 31 [=[^errors/derived\.pddl:4:3: derived predicates \(:derived\) are not supported]=]
+                -- pddl-plan errors/derived.pddl ${G_P01})
+asymov_cli_test(errors.durative_requirement 31
+                [=[^errors/durative-requirement\.pddl:3:18: requirement :durative-actions is not supported]=]
+                -- pddl-plan errors/durative-requirement.pddl ${G_P01})
+asymov_cli_test(errors.missing_domain_file 32 [=[^no/such/domain\.pddl: cannot open]=]
+                -- pddl-plan no/such/domain.pddl ${G_P01})
+asymov_cli_test(errors.missing_problem_file 32 [=[^no/such/problem\.pddl: cannot open]=]
+                -- pddl-plan ${G_DOM} no/such/problem.pddl)
+# Regression (fixed bug): a directory given as a file is reported as "file is 9223372036854775807 bytes, over the
+# limit of 536870912" with exit 34; read_text_file means to say "cannot read file (is it a
+# directory?)" (exit 32) but on Linux an ifstream opens a directory and tellg() returns
+# LLONG_MAX, not -1.
+asymov_cli_test(errors.directory_as_problem 32 [=[^gripper: cannot read]=] -- pddl-plan ${G_DOM} gripper)
+asymov_cli_test(errors.nesting_domain --gen deep-domain-300 @TMP@/deep.pddl
+                34 [=[/deep\.pddl:261:1: parentheses nested deeper than 256 levels]=]
+                -- pddl-plan @TMP@/deep.pddl ${G_P01})
+asymov_cli_test(errors.nesting_problem --gen deep-problem-300 @TMP@/deep.pddl
+                34 [=[/deep\.pddl:260:1: parentheses nested deeper than 256 levels]=]
+                -- pddl-plan ${G_DOM} @TMP@/deep.pddl)
+asymov_cli_test(errors.nesting_option --gen deep-problem-20 @TMP@/deep.pddl
+                34 [=[/deep\.pddl:20:1: parentheses nested deeper than 16 levels]=]
+                -- pddl-plan ${G_DOM} @TMP@/deep.pddl --max-nesting 16)
+# --max-nesting is capped at 1000 (the recursive reader's stack safety): 30000 levels are
+# refused with a located limit error, and a larger flag value is a usage error.
+asymov_cli_test(errors.nesting_option_max --gen deep-problem-30000 @TMP@/deep.pddl
+                34 [=[deep.pddl:[0-9]+:[0-9]+: parentheses nested deeper than 1000]=]
+                -- pddl-plan ${G_DOM} @TMP@/deep.pddl --max-nesting 1000)
+asymov_cli_test(errors.nesting_option_huge 35 -
+                -- pddl-plan ${G_DOM} gripper/p01.pddl --max-nesting 100000)
+
+# --- validate
+asymov_cli_test(validate.ok --stdout [=[^plan valid: 5 steps, plan length = 5$]=] 0 -
+                -- validate ${G_DOM} ${G_P01} plans/gripper-p01-valid.plan)
+asymov_cli_test(validate.ipc_timed_format 0 [=[^plan valid: 5 steps]=]
+                -- validate ${G_DOM} ${G_P01} plans/gripper-p01-timed.plan)
+asymov_cli_test(validate.metric 0 [=[^plan valid: 3 steps, metric = 8$]=]
+                -- validate fuel/domain.pddl fuel/p01.pddl plans/fuel-p01-valid.plan)
+asymov_cli_test(validate.bad_precondition 33
+                [=[^plans/gripper-p01-bad-pre\.plan:3:1: plan invalid at step 2 \(pick b2 ra left\): precondition \(free left\) is false]=]
+                -- validate ${G_DOM} ${G_P01} plans/gripper-p01-bad-pre.plan)
+asymov_cli_test(validate.goal_not_reached 33 [=[plan invalid: the goal does not hold.*\(at b2 rb\)]=]
+                -- validate ${G_DOM} ${G_P01} plans/gripper-p01-short.plan)
+asymov_cli_test(validate.empty_plan 33 [=[the goal does not hold]=]
+                -- validate ${G_DOM} ${G_P01} plans/gripper-p01-empty.plan)
+asymov_cli_test(validate.unknown_action 33 [=[^plans/gripper-p01-unknown-action\.plan:2:1: unknown action 'teleport']=]
+                -- validate ${G_DOM} ${G_P01} plans/gripper-p01-unknown-action.plan)
+asymov_cli_test(validate.wrong_arity 33 [=[^plans/gripper-p01-wrong-arity\.plan:1:1: action 'pick' takes 3 arguments]=]
+                -- validate ${G_DOM} ${G_P01} plans/gripper-p01-wrong-arity.plan)
+asymov_cli_test(validate.unknown_object 33 [=[^plans/gripper-p01-unknown-object\.plan:2:1: unknown object 'b9']=]
+                -- validate ${G_DOM} ${G_P01} plans/gripper-p01-unknown-object.plan)
+asymov_cli_test(validate.wrong_type 33 [=[^plans/gripper-p01-wrong-type\.plan:2:1: object 'b2' is not of type room]=]
+                -- validate ${G_DOM} ${G_P01} plans/gripper-p01-wrong-type.plan)
+asymov_cli_test(validate.plan_syntax 30 [=[^plans/gripper-p01-syntax\.plan:2:1: expected '\('.*]=]
+                -- validate ${G_DOM} ${G_P01} plans/gripper-p01-syntax.plan)
+asymov_cli_test(validate.missing_plan 32 [=[^no-such\.plan: cannot open]=]
+                -- validate ${G_DOM} ${G_P01} no-such.plan)
+asymov_cli_test(validate.bad_domain 30 [=[^errors/truncated\.pddl:8:13:]=]
+                -- validate errors/truncated.pddl ${G_P01} plans/gripper-p01-valid.plan)
+
+# --- the command line itself (35)
+asymov_cli_test(usage.version 0 [=[^asymov [0-9]+\.[0-9]+\.[0-9]+]=] -- --version)
+asymov_cli_test(usage.help 0 [=[pddl-plan]=] -- --help)
+asymov_cli_test(usage.no_subcommand 0 [=[Exit codes]=] --)
+asymov_cli_test(usage.unknown_subcommand 35 - -- frobnicate)
+asymov_cli_test(usage.missing_problem 35 - -- pddl-plan ${G_DOM})
+asymov_cli_test(usage.bad_search 35 [=[--search]=] -- pddl-plan ${G_DOM} ${G_P01} --search dfs)
+asymov_cli_test(usage.bad_heuristic 35 [=[--heuristic]=] -- pddl-plan ${G_DOM} ${G_P01} --heuristic lmcut)
+asymov_cli_test(usage.negative_timeout 35 [=[--timeout]=] -- pddl-plan ${G_DOM} ${G_P01} --timeout -1)
+asymov_cli_test(usage.bad_weight 35 [=[--weight]=] -- pddl-plan ${G_DOM} ${G_P01} --weight 0.5)
+asymov_cli_test(usage.unknown_option 35 - -- pddl-plan ${G_DOM} ${G_P01} --frobnicate)
+asymov_cli_test(usage.validate_missing_plan_arg 35 - -- validate ${G_DOM} ${G_P01})

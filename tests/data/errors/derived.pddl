@@ -1,0 +1,6 @@
+(define (domain derived)
+  (:requirements :strips)
+  (:predicates (p ?x) (q ?x) (edge ?x ?y))
+  (:derived (q ?x)
+    (exists (?y) (and (edge ?x ?y) (p ?y))))
+  (:action a :parameters (?x) :precondition (q ?x) :effect (p ?x)))

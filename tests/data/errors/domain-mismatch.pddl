@@ -1,0 +1,5 @@
+(define (problem domain-mismatch)
+  (:domain tiny-grabber)
+  (:objects ra - room)
+  (:init (at-robby ra))
+  (:goal (at-robby ra)))

@@ -1,0 +1,5 @@
+(define (domain duplicate-action)
+  (:requirements :strips)
+  (:predicates (p))
+  (:action a :parameters () :precondition () :effect (p))
+  (:action a :parameters () :precondition (p) :effect (not (p))))

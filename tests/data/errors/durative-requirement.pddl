@@ -1,0 +1,4 @@
+(define (domain durative-requirement)
+  (:requirements :strips
+                 :durative-actions)
+  (:predicates (p)))

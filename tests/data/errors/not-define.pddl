@@ -1,0 +1,2 @@
+(domain oops
+  (:predicates (p)))

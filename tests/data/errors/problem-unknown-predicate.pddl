@@ -1,0 +1,5 @@
+(define (problem problem-unknown-predicate)
+  (:domain tiny-gripper)
+  (:objects ra rb - room b1 - ball left - gripper)
+  (:init (at-robby ra) (at b1 ra) (free left))
+  (:goal (and (at b1 rb) (painted b1))))

@@ -1,0 +1,5 @@
+(define (problem problem-wrong-arity)
+  (:domain tiny-gripper)
+  (:objects ra rb - room b1 - ball left - gripper)
+  (:init (at-robby ra) (at b1) (free left))
+  (:goal (at b1 rb)))

@@ -1,0 +1,6 @@
+(define (problem problem-wrong-type)
+  (:domain tiny-gripper)
+  (:objects ra rb - room b1 - ball left - gripper)
+  (:init (at-robby ra) (at b1 ra) (free left)
+         (connected ra b1))
+  (:goal (at b1 rb)))

@@ -1,0 +1,4 @@
+(define (domain trailing)
+  (:requirements :strips)
+  (:predicates (p)))
+(:action stray :parameters () :effect (p))

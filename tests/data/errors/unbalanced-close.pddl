@@ -1,0 +1,5 @@
+(define (domain extra-close)
+  (:requirements :strips)
+  (:predicates (p))
+  (:action a :parameters () :precondition (p) :effect (not (p))))
+)

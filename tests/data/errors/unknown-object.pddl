@@ -1,0 +1,7 @@
+(define (problem unknown-object)
+  (:domain tiny-gripper)
+  (:objects ra rb - room b1 - ball left - gripper)
+  (:init (at-robby ra) (at b1 ra) (free left)
+         (connected ra rb) (connected rb ra))
+  (:goal (and (at b1 rb)
+              (at b2 rb))))

@@ -1,0 +1,3 @@
+(define (domain unknown-requirement)
+  (:requirements :strips :teleportation)
+  (:predicates (p)))

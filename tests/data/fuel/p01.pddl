@@ -1,0 +1,15 @@
+; a --4-- b --4-- c, and a --10-- c directly; the tank holds 6 and has 5; the only station is
+; at b. Optimal: drive a b, refuel at b, drive b c; fuel used 8.
+(define (problem fuel-1)
+  (:domain fuel-trucks)
+  (:objects t1 - truck a b c - city)
+  (:init (at t1 a)
+         (road a b) (road b a) (road b c) (road c b) (road a c) (road c a)
+         (station b)
+         (= (fuel t1) 5) (= (capacity t1) 6)
+         (= (distance a b) 4) (= (distance b a) 4)
+         (= (distance b c) 4) (= (distance c b) 4)
+         (= (distance a c) 10) (= (distance c a) 10)
+         (= (fuel-used) 0))
+  (:goal (at t1 c))
+  (:metric minimize (fuel-used)))

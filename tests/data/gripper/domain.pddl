@@ -1,0 +1,25 @@
+; A tiny typed gripper-like domain, written for the asymov tests.
+; One robot with grippers moves balls between connected rooms.
+(define (domain tiny-gripper)
+  (:requirements :strips :typing)
+  (:types room ball gripper)
+  (:predicates (at-robby ?r - room)
+               (at ?b - ball ?r - room)
+               (free ?g - gripper)
+               (carry ?b - ball ?g - gripper)
+               (connected ?from - room ?to - room))
+
+  (:action move
+    :parameters (?from - room ?to - room)
+    :precondition (and (at-robby ?from) (connected ?from ?to))
+    :effect (and (at-robby ?to) (not (at-robby ?from))))
+
+  (:action pick
+    :parameters (?b - ball ?r - room ?g - gripper)
+    :precondition (and (at ?b ?r) (at-robby ?r) (free ?g))
+    :effect (and (carry ?b ?g) (not (at ?b ?r)) (not (free ?g))))
+
+  (:action drop
+    :parameters (?b - ball ?r - room ?g - gripper)
+    :precondition (and (carry ?b ?g) (at-robby ?r))
+    :effect (and (at ?b ?r) (free ?g) (not (carry ?b ?g)))))

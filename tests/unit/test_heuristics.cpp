@@ -1,0 +1,360 @@
+// Delete-relaxation heuristics: values computed by hand on tiny tasks, h_max <= h_add (and
+// h_max <= h*), dead ends, goal states, preferred operators, costs, numeric relaxation.
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "symbolic/relaxed.hpp"
+#include "symbolic/search.hpp"
+#include "symbolic/state.hpp"
+#include "test_util.hpp"
+
+namespace asymov::test {
+namespace {
+
+using symbolic::kInfinity;
+using symbolic::RelaxedHeuristic;
+using symbolic::Transitions;
+using HK = RelaxedHeuristic::Kind;
+
+struct Task {
+  std::unique_ptr<Loaded> l;
+  std::unique_ptr<Transitions> tr;
+};
+
+Task make(const std::string& dir, const std::string& problem = "p01.pddl") {
+  Task t;
+  t.l = load_dir(dir, problem);
+  if (t.l) t.tr = std::make_unique<Transitions>(t.l->task);
+  return t;
+}
+
+double h(const Transitions& tr, HK kind, const std::vector<std::uint64_t>& s, bool plus_one = false,
+         bool unit = false) {
+  RelaxedHeuristic rh(tr, kind, plus_one, unit);
+  return rh.evaluate(s.data());
+}
+
+std::vector<std::uint64_t> init(const Transitions& tr) {
+  return initial_state(tr);
+}
+
+// ------------------------------------------------------------------ hand-computed values
+
+TEST(Heuristics, GripperInitialValues) {
+  auto t = make("gripper");
+  ASSERT_TRUE(t.l);
+  const auto s0 = init(*t.tr);
+  // Goal (at b1 rb), (at b2 rb). Each needs drop(b, rb, g): pre (carry b g) [1: a pick] and
+  // (at-robby rb) [1: a move], plus the drop itself.
+  //   h_max = max(1, 1) + 1 = 2
+  //   h_add = 2 * (1 + 1 + 1) = 6
+  //   h_FF  = pick b1, pick b2, move, drop b1, drop b2 = 5 (the move is shared)
+  EXPECT_DOUBLE_EQ(h(*t.tr, HK::Max, s0), 2);
+  EXPECT_DOUBLE_EQ(h(*t.tr, HK::Add, s0), 6);
+  EXPECT_DOUBLE_EQ(h(*t.tr, HK::FF, s0), 5);
+}
+
+TEST(Heuristics, GripperAfterMovingEmptyHanded) {
+  auto t = make("gripper");
+  ASSERT_TRUE(t.l);
+  // After (move ra rb): picks need (at-robby ra) again, so each (carry b g) costs 2, drops 3.
+  //   h_max = max(2, 0) + 1 = 3; h_add = 2 * (2 + 0 + 1) = 6;
+  //   h_FF = move back, pick, pick, drop, drop = 5.
+  const auto s = state_after(*t.tr, ops_by_name(t.l->task, {"(move ra rb)"}));
+  EXPECT_DOUBLE_EQ(h(*t.tr, HK::Max, s), 3);
+  EXPECT_DOUBLE_EQ(h(*t.tr, HK::Add, s), 6);
+  EXPECT_DOUBLE_EQ(h(*t.tr, HK::FF, s), 5);
+}
+
+TEST(Heuristics, BriefcaseConditionalEffects) {
+  auto t = make("briefcase");
+  ASSERT_TRUE(t.l);
+  // (at dictionary office) comes from the conditional effect of (move-briefcase home office)
+  // under (in dictionary), which (put-in dictionary home) gives at cost 1. (at paycheck home)
+  // holds already (deletes are ignored). All three heuristics: 2.
+  const auto s0 = init(*t.tr);
+  EXPECT_DOUBLE_EQ(h(*t.tr, HK::Max, s0), 2);
+  EXPECT_DOUBLE_EQ(h(*t.tr, HK::Add, s0), 2);
+  RelaxedHeuristic ff(*t.tr, HK::FF);
+  EXPECT_DOUBLE_EQ(ff.evaluate(s0.data()), 2);
+  // Both operators of the relaxed plan apply in the initial state.
+  EXPECT_EQ(plan_names(t.l->task, ff.preferred()),
+            (std::vector<std::string>{"(move-briefcase home office)", "(put-in dictionary home)"}));
+}
+
+TEST(Heuristics, NegativeGoalThroughComplements) {
+  auto t = make("lights");
+  ASSERT_TRUE(t.l);
+  const auto s0 = init(*t.tr);
+  // (on a) by switch-on a, (not (on b)) by switch-off b: independent, 1 each.
+  EXPECT_DOUBLE_EQ(h(*t.tr, HK::Max, s0), 1);
+  EXPECT_DOUBLE_EQ(h(*t.tr, HK::Add, s0), 2);
+  EXPECT_DOUBLE_EQ(h(*t.tr, HK::FF, s0), 2);
+}
+
+TEST(Heuristics, ActionCostsCount) {
+  auto t = make("roads");
+  ASSERT_TRUE(t.l);
+  const auto s0 = init(*t.tr);
+  // (at g): directly at cost 10, or via m1 and m2 at 1 + 1 + 1.
+  EXPECT_DOUBLE_EQ(h(*t.tr, HK::Max, s0), 3);
+  EXPECT_DOUBLE_EQ(h(*t.tr, HK::Add, s0), 3);
+  EXPECT_DOUBLE_EQ(h(*t.tr, HK::FF, s0), 3);
+  // unit: plan length, so the direct road (1 step) wins.
+  EXPECT_DOUBLE_EQ(h(*t.tr, HK::Max, s0, false, true), 1);
+  EXPECT_DOUBLE_EQ(h(*t.tr, HK::FF, s0, false, true), 1);
+  // cost + 1: direct 11, around (1+1) * 3 = 6.
+  EXPECT_DOUBLE_EQ(h(*t.tr, HK::Add, s0, true, false), 6);
+  EXPECT_DOUBLE_EQ(h(*t.tr, HK::FF, s0, true, false), 6);
+}
+
+TEST(Heuristics, ZeroCostActionsWithPlusOne) {
+  auto t = make("fuel");
+  ASSERT_TRUE(t.l);
+  const auto s0 = init(*t.tr);
+  // (at t1 c): drive a c (10) or drive a b (4) + drive b c (4). The relaxation keeps fuel in
+  // [5, 5] until a drive fires: (>= fuel 4) holds, (>= fuel 10) needs the refuel... which only
+  // assigns 6. Once drive a b fires (decrease: fuel may drop to -inf, never rise), refuel at b
+  // (cost 0) widens it to [-inf, 6]: still no 10. So the cheapest relaxed route is 4 + 4.
+  EXPECT_DOUBLE_EQ(h(*t.tr, HK::Max, s0), 8);
+  EXPECT_DOUBLE_EQ(h(*t.tr, HK::Add, s0), 8);
+  EXPECT_DOUBLE_EQ(h(*t.tr, HK::FF, s0), 8);
+}
+
+// --------------------------------------------------------------- goals and dead ends
+
+TEST(Heuristics, ZeroOnGoalStates) {
+  struct Case {
+    const char* dir;
+    const char* problem;
+    std::vector<std::string> plan;
+  };
+  const Case cases[] = {
+      {"gripper",
+       "p01.pddl",
+       {"(pick b1 ra left)", "(pick b2 ra right)", "(move ra rb)", "(drop b1 rb left)",
+        "(drop b2 rb right)"}},
+      {"gripper", "at-goal.pddl", {}},
+      {"lights", "p01.pddl", {"(switch-on a)", "(switch-off b)"}},
+      {"bank", "p01.pddl", {"(double)", "(double)", "(double)", "(double)"}},
+      {"fuel", "p01.pddl", {"(drive t1 a b)", "(refuel t1 b)", "(drive t1 b c)"}},
+  };
+  for (const Case& c : cases) {
+    auto t = make(c.dir, c.problem);
+    ASSERT_TRUE(t.l);
+    const auto s = state_after(*t.tr, ops_by_name(t.l->task, c.plan));
+    ASSERT_TRUE(t.tr->is_goal(s.data())) << c.dir;
+    for (HK k : {HK::Max, HK::Add, HK::FF}) {
+      RelaxedHeuristic rh(*t.tr, k);
+      EXPECT_DOUBLE_EQ(rh.evaluate(s.data()), 0) << c.dir << " kind " << static_cast<int>(k);
+      EXPECT_TRUE(rh.preferred().empty());
+      EXPECT_TRUE(rh.relaxed_plan().empty());
+    }
+  }
+}
+
+TEST(Heuristics, DeadEndIsInfinity) {
+  auto t = make("gripper", "unreachable.pddl");
+  ASSERT_TRUE(t.l);
+  const auto s0 = init(*t.tr);
+  for (HK k : {HK::Max, HK::Add, HK::FF}) {
+    RelaxedHeuristic rh(*t.tr, k);
+    EXPECT_EQ(rh.evaluate(s0.data()), kInfinity);
+    EXPECT_TRUE(rh.preferred().empty());
+  }
+}
+
+TEST(Heuristics, DeadEndAfterAnIrreversibleStep) {
+  auto t = make("trap", "p03.pddl");
+  ASSERT_TRUE(t.l);
+  const auto s0 = init(*t.tr);
+  // Initially relaxed-solvable: flip-on s1 and finish, in any order: 2.
+  EXPECT_DOUBLE_EQ(h(*t.tr, HK::FF, s0), 2);
+  EXPECT_DOUBLE_EQ(h(*t.tr, HK::Max, s0), 1);
+  // After (finish) nothing can flip s1 any more.
+  const auto s = state_after(*t.tr, ops_by_name(t.l->task, {"(finish)"}));
+  for (HK k : {HK::Max, HK::Add, HK::FF}) EXPECT_EQ(h(*t.tr, k, s), kInfinity);
+}
+
+TEST(Heuristics, NumericDeadEnd) {
+  auto t = make("fuel", "p02.pddl");
+  ASSERT_TRUE(t.l);
+  const auto s0 = init(*t.tr);
+  // Fuel never exceeds 3, every road is 4 long.
+  for (HK k : {HK::Max, HK::Add, HK::FF}) EXPECT_EQ(h(*t.tr, k, s0), kInfinity);
+}
+
+TEST(Heuristics, NumericGoal) {
+  auto t = make("bank");
+  ASSERT_TRUE(t.l);
+  const auto s0 = init(*t.tr);
+  // One increase (deposit) makes the upper bound of money infinite: one step relaxed.
+  EXPECT_DOUBLE_EQ(h(*t.tr, HK::Max, s0), 1);
+  EXPECT_DOUBLE_EQ(h(*t.tr, HK::FF, s0), 1);
+}
+
+TEST(Heuristics, ScalingTowardZeroIsRelaxedReachable) {
+  // Regression (fixed bug): the numeric relaxation (RelaxedHeuristic::widen) widens a variable for
+  // scale-up / scale-down only when the factor makes values grow (or flips the sign), so a value
+  // that can only shrink toward 0 keeps its initial interval. tests/data/halving/p01.pddl: money =
+  // 16, goal (<= (money) 5), (halve) = (scale-down (money) 2). Observed: h = infinity for max, add
+  // and FF (and `asymov pddl-plan` says "proven unsolvable", exit 10). Expected: a finite h (the
+  // plan (halve) (halve) is valid, so h_max <= 2). Same with (scale-up (money) 0.5) in
+  // halving/p02.pddl.
+  for (const char* problem : {"p01.pddl", "p02.pddl"}) {
+    auto t = make("halving", problem);
+    ASSERT_TRUE(t.l);
+    const auto s0 = init(*t.tr);
+    for (HK k : {HK::Max, HK::Add, HK::FF}) EXPECT_LT(h(*t.tr, k, s0), kInfinity) << problem;
+    EXPECT_LE(h(*t.tr, HK::Max, s0), 2) << problem;
+  }
+}
+
+TEST(Heuristics, AssignFromAFluentFollowsItsSource) {
+  // Regression (fixed bug): a numeric effect whose value reads another fluent is evaluated once,
+  // when its relaxed operator first fires; when the source fluent widens later, the effect is not
+  // applied again. tests/data/copy/p01.pddl: (copy) = (assign (y) (x)) is declared before (bump) =
+  // (increase (x) 1); x = y = 0; goal (>= (y) 3). Observed: h = infinity (exit 10 from the
+  // CLI). Expected: finite (bump bump bump copy is valid, so h_max <= 4). Declaring bump
+  // first hides the bug.
+  auto t = make("copy");
+  ASSERT_TRUE(t.l);
+  const auto s0 = init(*t.tr);
+  for (HK k : {HK::Max, HK::Add, HK::FF}) EXPECT_LT(h(*t.tr, k, s0), kInfinity);
+  EXPECT_LE(h(*t.tr, HK::Max, s0), 4);
+}
+
+// ------------------------------------------------------------------ preferred operators
+
+TEST(Heuristics, PreferredOperatorsAreApplicableRelaxedPlanOps) {
+  for (const char* dir : {"gripper", "briefcase", "doors", "blocks", "amphibian", "fuel", "bank",
+                          "roads", "lights"}) {
+    auto t = make(dir);
+    ASSERT_TRUE(t.l);
+    const auto s0 = init(*t.tr);
+    RelaxedHeuristic ff(*t.tr, HK::FF);
+    const double v = ff.evaluate(s0.data());
+    ASSERT_LT(v, kInfinity) << dir;
+    ASSERT_GT(v, 0) << dir;
+    const auto& pref = ff.preferred();
+    const auto& plan = ff.relaxed_plan();
+    EXPECT_FALSE(pref.empty()) << dir;
+    EXPECT_TRUE(std::is_sorted(pref.begin(), pref.end())) << dir;
+    for (int o : pref) {
+      EXPECT_TRUE(t.tr->applicable(s0.data(), o)) << dir << " " << t.l->task.ops[o].name;
+      EXPECT_NE(std::find(plan.begin(), plan.end(), o), plan.end()) << dir;
+    }
+    // Every applicable operator of the relaxed plan is preferred.
+    for (int o : plan) {
+      if (t.tr->applicable(s0.data(), o)) {
+        EXPECT_NE(std::find(pref.begin(), pref.end(), o), pref.end()) << dir;
+      }
+    }
+  }
+}
+
+TEST(Heuristics, GripperPreferredOperators) {
+  auto t = make("gripper");
+  ASSERT_TRUE(t.l);
+  const auto s0 = init(*t.tr);
+  RelaxedHeuristic ff(*t.tr, HK::FF);
+  ASSERT_DOUBLE_EQ(ff.evaluate(s0.data()), 5);
+  EXPECT_EQ(ff.relaxed_plan().size(), 5u);
+  // The two picks and the move apply now; the drops do not.
+  const auto names = plan_names(t.l->task, ff.preferred());
+  ASSERT_EQ(names.size(), 3u);
+  EXPECT_NE(std::find(names.begin(), names.end(), "(move ra rb)"), names.end());
+  int picks = 0;
+  for (const auto& n : names) picks += n.rfind("(pick b", 0) == 0 ? 1 : 0;
+  EXPECT_EQ(picks, 2);
+}
+
+// ------------------------------------------------------------- properties over states
+
+/// States of a deterministic random walk from the initial state.
+std::vector<std::vector<std::uint64_t>> walk(const Transitions& tr, int steps, unsigned seed) {
+  std::vector<std::vector<std::uint64_t>> out;
+  std::mt19937 rng(seed);
+  auto s = init(tr);
+  std::vector<std::uint64_t> next(s.size());
+  Transitions::Scratch scratch;
+  std::vector<int> ops;
+  out.push_back(s);
+  for (int i = 0; i < steps; ++i) {
+    ops.clear();
+    tr.applicable_ops(s.data(), ops);
+    if (ops.empty()) break;
+    const int o = ops[rng() % ops.size()];
+    tr.apply(s.data(), o, next.data(), scratch);
+    s.swap(next);
+    out.push_back(s);
+  }
+  return out;
+}
+
+TEST(Heuristics, MaxAtMostAddAtMostOnDeleteFreeTasks) {
+  for (const char* dir :
+       {"gripper", "briefcase", "doors", "blocks", "amphibian", "lights", "roads", "trap"}) {
+    auto t = make(dir, std::string(dir) == "trap" ? "p03.pddl" : "p01.pddl");
+    ASSERT_TRUE(t.l);
+    RelaxedHeuristic hmax(*t.tr, HK::Max), hadd(*t.tr, HK::Add), hff(*t.tr, HK::FF);
+    for (const auto& s : walk(*t.tr, 60, 7)) {
+      const double m = hmax.evaluate(s.data()), a = hadd.evaluate(s.data());
+      const double f = hff.evaluate(s.data());
+      EXPECT_LE(m, a) << dir;
+      // The relaxed plan counts each operator once, h_add once per use.
+      EXPECT_LE(f, a) << dir;
+      EXPECT_LE(m, f) << dir;
+      EXPECT_EQ(m == kInfinity, a == kInfinity) << dir;
+      EXPECT_EQ(m == kInfinity, f == kInfinity) << dir;
+      EXPECT_EQ(m == 0, t.tr->is_goal(s.data())) << dir;
+    }
+  }
+}
+
+TEST(Heuristics, MaxIsAdmissibleAlongOptimalPlans) {
+  for (const char* dir : {"gripper", "briefcase", "doors", "blocks", "amphibian", "lights", "roads",
+                          "fuel", "bank"}) {
+    auto t = make(dir);
+    ASSERT_TRUE(t.l);
+    symbolic::Searcher searcher(*t.tr);
+    symbolic::SearchOptions opt;
+    opt.algorithm = symbolic::Algorithm::Astar;
+    opt.heuristic = symbolic::HeuristicKind::Blind;
+    Budget b;
+    auto res = searcher.solve(opt, b);
+    ASSERT_EQ(res.status, symbolic::SearchStatus::Solved) << dir;
+    // h*(s_i) is the cost of the rest of the optimal plan.
+    RelaxedHeuristic hmax(*t.tr, HK::Max);
+    std::vector<int> prefix;
+    for (std::size_t i = 0; i <= res.plan.size(); ++i) {
+      const auto s = state_after(*t.tr, prefix);
+      const std::vector<int> rest(res.plan.begin() + static_cast<std::ptrdiff_t>(i),
+                                  res.plan.end());
+      const double hstar = searcher.plan_cost(s.data(), rest);
+      EXPECT_LE(hmax.evaluate(s.data()), hstar + 1e-9) << dir << " step " << i;
+      if (i < res.plan.size()) prefix.push_back(res.plan[i]);
+    }
+  }
+}
+
+TEST(Heuristics, EvaluationsAreCountedAndRepeatable) {
+  auto t = make("gripper", "p02.pddl");
+  ASSERT_TRUE(t.l);
+  RelaxedHeuristic ff(*t.tr, HK::FF);
+  const auto states = walk(*t.tr, 20, 3);
+  std::vector<double> first;
+  for (const auto& s : states) first.push_back(ff.evaluate(s.data()));
+  for (std::size_t i = 0; i < states.size(); ++i) {
+    EXPECT_DOUBLE_EQ(ff.evaluate(states[i].data()), first[i]);
+  }
+  EXPECT_EQ(ff.evaluations(), 2 * states.size());
+  EXPECT_EQ(ff.kind(), HK::FF);
+}
+
+}  // namespace
+}  // namespace asymov::test

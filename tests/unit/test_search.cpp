@@ -1,0 +1,595 @@
+// Searches: every algorithm solves every tiny task with a plan the independent validator
+// accepts; A* with admissible heuristics is optimal; runs are deterministic; budgets stop
+// runs with the right status; planning from a non-initial state.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "common/budget.hpp"
+#include "symbolic/search.hpp"
+#include "symbolic/validate.hpp"
+#include "test_util.hpp"
+
+namespace asymov::test {
+namespace {
+
+using symbolic::Algorithm;
+using symbolic::HeuristicKind;
+using symbolic::Searcher;
+using symbolic::SearchOptions;
+using symbolic::SearchResult;
+using symbolic::SearchStatus;
+using symbolic::Transitions;
+
+struct Task {
+  std::unique_ptr<Loaded> l;
+  std::unique_ptr<Transitions> tr;
+  std::unique_ptr<Searcher> searcher;
+};
+
+Task make(const std::string& dir, const std::string& problem = "p01.pddl") {
+  Task t;
+  t.l = load_dir(dir, problem);
+  if (!t.l) return t;
+  t.tr = std::make_unique<Transitions>(t.l->task);
+  t.searcher = std::make_unique<Searcher>(*t.tr);
+  return t;
+}
+
+SearchOptions options(Algorithm a, HeuristicKind h) {
+  SearchOptions o;
+  o.algorithm = a;
+  o.heuristic = h;
+  return o;
+}
+
+/// Validates `res.plan` against the PDDL and checks the search's cost against the metric
+/// (or the plan length). Returns the validated cost.
+double validated_cost(const Task& t, const SearchResult& res) {
+  const auto steps = plan_steps(t.l->task, res.plan);
+  const auto v = symbolic::validate_plan(t.l->domain, t.l->problem, steps, "<plan>");
+  EXPECT_TRUE(v.valid) << v.message << v.error.str();
+  if (!v.valid) return -1;
+  const double cost = v.has_metric ? v.metric : static_cast<double>(steps.size());
+  EXPECT_NEAR(res.cost, cost, 1e-9) << "search cost differs from the validated cost";
+  return cost;
+}
+
+struct Instance {
+  const char* name;
+  const char* dir;
+  const char* problem;
+  double optimal;  ///< optimal cost (metric, or plan length), derived by hand in the PDDL
+};
+
+const Instance kInstances[] = {
+    {"gripper_p01", "gripper", "p01.pddl", 5},
+    {"gripper_p02", "gripper", "p02.pddl", 10},
+    {"briefcase", "briefcase", "p01.pddl", 3},
+    {"lights", "lights", "p01.pddl", 2},
+    {"doors", "doors", "p01.pddl", 6},
+    {"doors_disjunctive_goal", "doors", "p02.pddl", 2},
+    {"fuel_metric", "fuel", "p01.pddl", 8},
+    {"bank_numeric", "bank", "p01.pddl", 4},
+    {"roads_action_costs", "roads", "p01.pddl", 3},
+    {"blocks_untyped", "blocks", "p01.pddl", 6},
+    {"amphibian_either", "amphibian", "p01.pddl", 4},
+    {"goal_at_start", "gripper", "at-goal.pddl", 0},
+};
+
+struct Config {
+  const char* name;
+  Algorithm algorithm;
+  HeuristicKind heuristic;
+  bool preferred, improve;
+  bool optimal;  ///< guaranteed optimal
+};
+
+const Config kConfigs[] = {
+    {"gbfs_ff", Algorithm::Gbfs, HeuristicKind::FF, true, true, false},
+    {"gbfs_ff_first_plan", Algorithm::Gbfs, HeuristicKind::FF, true, false, false},
+    {"gbfs_ff_no_preferred", Algorithm::Gbfs, HeuristicKind::FF, false, true, false},
+    {"gbfs_add", Algorithm::Gbfs, HeuristicKind::Add, true, true, false},
+    {"gbfs_max", Algorithm::Gbfs, HeuristicKind::Max, true, false, false},
+    {"gbfs_blind", Algorithm::Gbfs, HeuristicKind::Blind, true, false, false},
+    {"ehc_ff", Algorithm::Ehc, HeuristicKind::FF, true, true, false},
+    {"ehc_ff_no_preferred", Algorithm::Ehc, HeuristicKind::FF, false, false, false},
+    {"ehc_add", Algorithm::Ehc, HeuristicKind::Add, true, false, false},
+    {"astar_max", Algorithm::Astar, HeuristicKind::Max, true, true, true},
+    {"astar_blind", Algorithm::Astar, HeuristicKind::Blind, true, true, true},
+    {"astar_ff", Algorithm::Astar, HeuristicKind::FF, true, true, false},
+    {"wastar_ff", Algorithm::Wastar, HeuristicKind::FF, true, true, false},
+    {"wastar_add", Algorithm::Wastar, HeuristicKind::Add, true, true, false},
+};
+
+class EveryAlgorithm : public ::testing::TestWithParam<std::tuple<Instance, Config>> {};
+
+TEST_P(EveryAlgorithm, SolvesWithAValidPlan) {
+  const auto& [inst, cfg] = GetParam();
+  auto t = make(inst.dir, inst.problem);
+  ASSERT_TRUE(t.l);
+  SearchOptions opt = options(cfg.algorithm, cfg.heuristic);
+  opt.preferred = cfg.preferred;
+  opt.improve = cfg.improve;
+  Budget budget;
+  budget.set_timeout(60);  // a safety net only
+  const SearchResult res = t.searcher->solve(opt, budget);
+  ASSERT_EQ(res.status, SearchStatus::Solved) << symbolic::to_string(res.status);
+  const double cost = validated_cost(t, res);
+  EXPECT_GE(cost, inst.optimal - 1e-9)
+      << "cheaper than the optimum: the validator or the PDDL is wrong";
+  if (cfg.optimal) {
+    EXPECT_DOUBLE_EQ(cost, inst.optimal);
+  }
+  EXPECT_DOUBLE_EQ(t.searcher->plan_cost(initial_state(*t.tr).data(), res.plan), res.cost);
+  EXPECT_TRUE(t.searcher->reaches_goal(initial_state(*t.tr).data(), res.plan));
+}
+
+std::string every_algorithm_name(const ::testing::TestParamInfo<std::tuple<Instance, Config>>& p) {
+  return std::string(std::get<0>(p.param).name) + "_" + std::get<1>(p.param).name;
+}
+
+INSTANTIATE_TEST_SUITE_P(Search, EveryAlgorithm,
+                         ::testing::Combine(::testing::ValuesIn(kInstances),
+                                            ::testing::ValuesIn(kConfigs)),
+                         every_algorithm_name);
+
+// ------------------------------------------------------------------------ no plan
+
+class NoPlan : public ::testing::TestWithParam<Config> {};
+
+TEST_P(NoPlan, StaticallyUnreachableGoal) {
+  const Config& cfg = GetParam();
+  auto t = make("gripper", "unreachable.pddl");
+  ASSERT_TRUE(t.l);
+  SearchOptions opt = options(cfg.algorithm, cfg.heuristic);
+  opt.preferred = cfg.preferred;
+  Budget budget;
+  const SearchResult res = t.searcher->solve(opt, budget);
+  // A relaxation proves it at the start; without one the (small) space is exhausted.
+  EXPECT_EQ(res.status, cfg.heuristic == HeuristicKind::Blind ? SearchStatus::Exhausted
+                                                              : SearchStatus::Unsolvable)
+      << symbolic::to_string(res.status);
+  EXPECT_TRUE(res.plan.empty());
+}
+
+TEST_P(NoPlan, RelaxedReachableButUnreachable) {
+  const Config& cfg = GetParam();
+  auto t = make("trap", "p03.pddl");
+  ASSERT_TRUE(t.l);
+  SearchOptions opt = options(cfg.algorithm, cfg.heuristic);
+  opt.preferred = cfg.preferred;
+  Budget budget;
+  const SearchResult res = t.searcher->solve(opt, budget);
+  EXPECT_EQ(res.status, SearchStatus::Exhausted) << symbolic::to_string(res.status);
+  EXPECT_TRUE(res.plan.empty());
+  // All 2^3 switch settings with (ready) were reached (and the dead one after finish, unless
+  // the heuristic pruned it at generation).
+  EXPECT_GE(res.stats.states, 8u);
+}
+
+std::string config_name(const ::testing::TestParamInfo<Config>& p) {
+  return p.param.name;
+}
+INSTANTIATE_TEST_SUITE_P(Search, NoPlan, ::testing::ValuesIn(kConfigs), config_name);
+
+TEST(Search, NumericDeadEndIsUnsolvable) {
+  auto t = make("fuel", "p02.pddl");
+  ASSERT_TRUE(t.l);
+  Budget budget;
+  EXPECT_EQ(t.searcher->solve({}, budget).status, SearchStatus::Unsolvable);
+}
+
+TEST(Search, BlindSearchSolvesNumericShrinkAndCopy) {
+  // Without a relaxation, the tasks of the two numeric-relaxation bugs below are solved.
+  const std::pair<const char*, const char*> tasks[] = {
+      {"halving", "p01.pddl"}, {"halving", "p02.pddl"}, {"copy", "p01.pddl"}};
+  const double optimal[] = {2, 2, 4};
+  for (std::size_t i = 0; i < 3; ++i) {
+    auto t = make(tasks[i].first, tasks[i].second);
+    ASSERT_TRUE(t.l);
+    Budget budget;
+    const SearchResult res =
+        t.searcher->solve(options(Algorithm::Astar, HeuristicKind::Blind), budget);
+    ASSERT_EQ(res.status, SearchStatus::Solved) << tasks[i].first << "/" << tasks[i].second;
+    EXPECT_DOUBLE_EQ(validated_cost(t, res), optimal[i]) << tasks[i].first;
+  }
+}
+
+TEST(Search, DefaultSearchSolvesNumericShrink) {
+  // Regression (fixed bug): the default search (GBFS with h_FF) reports Unsolvable on
+  // tests/data/halving/p01.pddl (16 -> (<= (money) 5) by scale-down 2) and halving/p02.pddl
+  // (scale-up 0.5), because the numeric relaxation never lets a scaled value shrink toward 0 (see
+  // Heuristics.ScalingTowardZeroIsRelaxedReachable). Expected: Solved with 2 steps.
+  for (const char* problem : {"p01.pddl", "p02.pddl"}) {
+    auto t = make("halving", problem);
+    ASSERT_TRUE(t.l);
+    Budget budget;
+    const SearchResult res = t.searcher->solve({}, budget);
+    ASSERT_EQ(res.status, SearchStatus::Solved)
+        << problem << ": " << symbolic::to_string(res.status);
+    EXPECT_DOUBLE_EQ(validated_cost(t, res), 2);
+  }
+}
+
+TEST(Search, DefaultSearchSolvesAssignFromAFluent) {
+  // Regression (fixed bug): the default search reports Unsolvable on tests/data/copy/p01.pddl,
+  // because the relaxation evaluates (assign (y) (x)) only before (x) is widened by (bump) (see
+  // Heuristics.AssignFromAFluentFollowsItsSource). Expected: Solved, 4 steps.
+  auto t = make("copy");
+  ASSERT_TRUE(t.l);
+  Budget budget;
+  const SearchResult res = t.searcher->solve({}, budget);
+  ASSERT_EQ(res.status, SearchStatus::Solved) << symbolic::to_string(res.status);
+  EXPECT_DOUBLE_EQ(validated_cost(t, res), 4);
+}
+
+// ------------------------------------------------------------------- optimality & costs
+
+TEST(Search, AstarUsesActionCostsNotPlanLength) {
+  auto t = make("roads");
+  ASSERT_TRUE(t.l);
+  for (HeuristicKind h : {HeuristicKind::Max, HeuristicKind::Blind}) {
+    Budget budget;
+    const SearchResult res = t.searcher->solve(options(Algorithm::Astar, h), budget);
+    ASSERT_EQ(res.status, SearchStatus::Solved);
+    EXPECT_DOUBLE_EQ(res.cost, 3);
+    EXPECT_EQ(plan_names(t.l->task, res.plan),
+              (std::vector<std::string>{"(drive s m1)", "(drive m1 m2)", "(drive m2 g)"}));
+  }
+}
+
+TEST(Search, AstarOptimalUnderATimeWeightedMetric) {
+  auto t = make("roads", "p03.pddl");  // 10 * (total-time) + (total-cost)
+  ASSERT_TRUE(t.l);
+  Budget budget;
+  const SearchResult res = t.searcher->solve(options(Algorithm::Astar, HeuristicKind::Max), budget);
+  ASSERT_EQ(res.status, SearchStatus::Solved);
+  EXPECT_DOUBLE_EQ(validated_cost(t, res), 20);
+  EXPECT_EQ(plan_names(t.l->task, res.plan), std::vector<std::string>{"(drive s g)"});
+}
+
+TEST(Search, AstarOptimalUnderATimeWeightedMetricWithTheFactorFirst) {
+  // Regression (fixed bug): with the metric written (+ (* 10 (total-time)) (total-cost))
+  // (roads/p02.pddl) the time term is lost in grounding (see
+  // Grounder.TimeWeightedMetricWithTheFactorFirst): A* returns (drive s m1) (drive m1 m2) (drive m2
+  // g), whose validated metric is 33, and reports cost 3. Expected: (drive s g), metric 20.
+  auto t = make("roads", "p02.pddl");
+  ASSERT_TRUE(t.l);
+  Budget budget;
+  const SearchResult res = t.searcher->solve(options(Algorithm::Astar, HeuristicKind::Max), budget);
+  ASSERT_EQ(res.status, SearchStatus::Solved);
+  EXPECT_DOUBLE_EQ(validated_cost(t, res), 20);
+}
+
+TEST(Search, StateDependentCosts) {
+  // buy costs 2 * price; inflate is free but raises the price: buying at once (10) is optimal.
+  auto d = pddl::parse_domain_text(R"((define (domain varcost)
+  (:requirements :numeric-fluents :action-costs)
+  (:predicates (done))
+  (:functions (price) (total-cost))
+  (:action inflate :parameters () :precondition (< (price) 8) :effect (increase (price) 1))
+  (:action deflate :parameters () :precondition (> (price) 3) :effect (and (decrease (price) 1)
+                                                                           (increase (total-cost) 3)))
+  (:action buy :parameters () :precondition ()
+     :effect (and (done) (increase (total-cost) (* 2 (price)))))))",
+                                   "vc.pddl");
+  ASSERT_TRUE(d.ok()) << d.error.str();
+  auto p = pddl::parse_problem_text(
+      "(define (problem q) (:domain varcost) (:init (= (price) 5) (= (total-cost) 0))\n"
+      " (:goal (done)) (:metric minimize (total-cost)))",
+      "q.pddl", *d.value);
+  ASSERT_TRUE(p.ok()) << p.error.str();
+  auto g = task::ground(*d.value, *p.value);
+  ASSERT_TRUE(g.ok()) << g.error.str();
+  Transitions tr(*g.task);
+  Searcher searcher(tr);
+  // deflate then buy: 3 + 8 = 11 > 10; buy at once: 10.
+  for (HeuristicKind h : {HeuristicKind::Max, HeuristicKind::Blind}) {
+    Budget budget;
+    const SearchResult res = searcher.solve(options(Algorithm::Astar, h), budget);
+    ASSERT_EQ(res.status, SearchStatus::Solved);
+    EXPECT_DOUBLE_EQ(res.cost, 10);
+    EXPECT_EQ(plan_names(*g.task, res.plan), std::vector<std::string>{"(buy)"});
+  }
+  Budget budget;
+  const SearchResult res = searcher.solve({}, budget);
+  ASSERT_EQ(res.status, SearchStatus::Solved);
+  const auto v =
+      symbolic::validate_plan(*d.value, *p.value, plan_steps(*g.task, res.plan), "<plan>");
+  ASSERT_TRUE(v.valid) << v.message;
+  EXPECT_DOUBLE_EQ(v.metric, res.cost);
+}
+
+TEST(Search, ImprovementNeverWorsensTheFirstPlan) {
+  for (const Instance& inst : kInstances) {
+    auto t = make(inst.dir, inst.problem);
+    ASSERT_TRUE(t.l);
+    Budget budget;
+    const SearchResult res = t.searcher->solve({}, budget);
+    ASSERT_EQ(res.status, SearchStatus::Solved) << inst.name;
+    EXPECT_LE(res.cost, res.stats.first_plan_cost + 1e-9) << inst.name;
+  }
+}
+
+TEST(Search, StatsAreFilledIn) {
+  auto t = make("gripper");
+  ASSERT_TRUE(t.l);
+  Budget b1;
+  SearchOptions opt;
+  opt.improve = false;
+  const SearchResult g = t.searcher->solve(opt, b1);
+  ASSERT_EQ(g.status, SearchStatus::Solved);
+  EXPECT_DOUBLE_EQ(g.stats.initial_h, 5);  // h_FF, see test_heuristics
+  EXPECT_GT(g.stats.expanded, 0u);
+  EXPECT_GE(g.stats.generated, g.stats.expanded);
+  EXPECT_GT(g.stats.evaluated, 0u);
+  EXPECT_GT(g.stats.states, 0u);
+  EXPECT_DOUBLE_EQ(g.stats.first_plan_cost, 5);
+  EXPECT_EQ(g.stats.improvement_phases, 0);
+  Budget b2;
+  const SearchResult a = t.searcher->solve(options(Algorithm::Astar, HeuristicKind::Max), b2);
+  ASSERT_EQ(a.status, SearchStatus::Solved);
+  EXPECT_DOUBLE_EQ(a.stats.initial_h, 2);  // h_max
+}
+
+TEST(Search, EmptyPlanWhenTheGoalHoldsInitially) {
+  auto t = make("gripper", "at-goal.pddl");
+  ASSERT_TRUE(t.l);
+  for (const Config& cfg : kConfigs) {
+    Budget budget;
+    const SearchResult res = t.searcher->solve(options(cfg.algorithm, cfg.heuristic), budget);
+    ASSERT_EQ(res.status, SearchStatus::Solved) << cfg.name;
+    EXPECT_TRUE(res.plan.empty()) << cfg.name;
+    EXPECT_DOUBLE_EQ(res.cost, 0) << cfg.name;
+  }
+}
+
+TEST(Search, NamesOfEnums) {
+  EXPECT_STREQ(symbolic::to_string(SearchStatus::Solved), "solved");
+  EXPECT_STREQ(symbolic::to_string(SearchStatus::Unsolvable), "unsolvable");
+  EXPECT_STREQ(symbolic::to_string(SearchStatus::Exhausted), "exhausted");
+  EXPECT_STREQ(symbolic::to_string(SearchStatus::TimeLimit), "timeout");
+  EXPECT_STREQ(symbolic::to_string(SearchStatus::StepLimit), "step-limit");
+  EXPECT_STREQ(symbolic::to_string(Algorithm::Gbfs), "gbfs");
+  EXPECT_STREQ(symbolic::to_string(Algorithm::Ehc), "ehc");
+  EXPECT_STREQ(symbolic::to_string(Algorithm::Astar), "astar");
+  EXPECT_STREQ(symbolic::to_string(Algorithm::Wastar), "wastar");
+  EXPECT_STREQ(symbolic::to_string(HeuristicKind::FF), "ff");
+  EXPECT_STREQ(symbolic::to_string(HeuristicKind::Max), "max");
+}
+
+// ----------------------------------------------------------------------- determinism
+
+TEST(Search, Deterministic) {
+  for (const Config& cfg : kConfigs) {
+    auto t = make("gripper", "p02.pddl");
+    ASSERT_TRUE(t.l);
+    SearchOptions opt = options(cfg.algorithm, cfg.heuristic);
+    opt.preferred = cfg.preferred;
+    opt.improve = cfg.improve;
+    Budget b1, b2, b3;
+    const SearchResult r1 = t.searcher->solve(opt, b1);
+    const SearchResult r2 = t.searcher->solve(opt, b2);  // the same Searcher, reused
+    Searcher fresh(*t.tr);
+    const SearchResult r3 = fresh.solve(opt, b3);
+    ASSERT_EQ(r1.status, SearchStatus::Solved) << cfg.name;
+    EXPECT_EQ(r1.plan, r2.plan) << cfg.name;
+    EXPECT_EQ(r1.plan, r3.plan) << cfg.name;
+    EXPECT_EQ(r1.stats.expanded, r2.stats.expanded) << cfg.name;
+    EXPECT_EQ(r1.stats.expanded, r3.stats.expanded) << cfg.name;
+    EXPECT_EQ(r1.stats.evaluated, r3.stats.evaluated) << cfg.name;
+    // A second grounding of the same files gives the same plan, by name.
+    auto t2 = make("gripper", "p02.pddl");
+    Budget b4;
+    const SearchResult r4 = t2.searcher->solve(opt, b4);
+    EXPECT_EQ(plan_names(t.l->task, r1.plan), plan_names(t2.l->task, r4.plan)) << cfg.name;
+  }
+}
+
+// --------------------------------------------------------------------------- budgets
+
+class Budgets : public ::testing::TestWithParam<Config> {
+ protected:
+  void SetUp() override {
+    t_ = make("trap", "p22.pddl");  // 4 million states: no run here finishes on its own
+    ASSERT_TRUE(t_.l);
+  }
+  SearchResult run(Budget& budget, std::uint64_t memory_limit = 0) {
+    SearchOptions opt = options(GetParam().algorithm, GetParam().heuristic);
+    opt.preferred = GetParam().preferred;
+    opt.memory_limit = memory_limit;
+    return t_.searcher->solve(opt, budget);
+  }
+  Task t_;
+};
+
+TEST_P(Budgets, WorkLimitIsStepLimit) {
+  Budget budget;
+  budget.set_work_limit(200);
+  const SearchResult res = run(budget);
+  EXPECT_EQ(res.status, SearchStatus::StepLimit) << symbolic::to_string(res.status);
+  EXPECT_EQ(budget.stopped(), Budget::Stop::Work);
+  EXPECT_LE(budget.work(), 201u);
+  EXPECT_TRUE(res.plan.empty());
+}
+
+TEST_P(Budgets, TimeoutIsTimeLimit) {
+  Budget budget;
+  budget.set_timeout(1e-6);  // read every 256 checks: over long before the space is
+  const SearchResult res = run(budget);
+  EXPECT_EQ(res.status, SearchStatus::TimeLimit) << symbolic::to_string(res.status);
+  EXPECT_EQ(budget.stopped(), Budget::Stop::Time);
+}
+
+TEST_P(Budgets, CancelFlagIsCancelled) {
+  std::atomic<bool> cancel{true};
+  Budget budget;
+  budget.set_cancel_flag(&cancel);
+  const SearchResult res = run(budget);
+  EXPECT_EQ(res.status, SearchStatus::Cancelled) << symbolic::to_string(res.status);
+}
+
+TEST_P(Budgets, MemoryLimitIsMemoryLimit) {
+  Budget budget;
+  const SearchResult res = run(budget, 64 << 10);
+  EXPECT_EQ(res.status, SearchStatus::MemoryLimit) << symbolic::to_string(res.status);
+  EXPECT_GT(res.stats.peak_bytes, 0u);
+}
+
+INSTANTIATE_TEST_SUITE_P(Search, Budgets, ::testing::ValuesIn(kConfigs), config_name);
+
+TEST(Search, WorkLimitDuringImprovementKeepsTheFirstPlan) {
+  auto t = make("gripper", "p02.pddl");
+  ASSERT_TRUE(t.l);
+  SearchOptions first;
+  first.improve = false;
+  Budget b1;
+  const SearchResult r1 = t.searcher->solve(first, b1);
+  ASSERT_EQ(r1.status, SearchStatus::Solved);
+  Budget b2;
+  b2.set_work_limit(b1.work() + 3);  // enough for the first plan only
+  const SearchResult r2 = t.searcher->solve({}, b2);
+  ASSERT_EQ(r2.status, SearchStatus::Solved) << symbolic::to_string(r2.status);
+  EXPECT_GE(r2.stats.improvement_phases, 1);  // started, then cut short
+  EXPECT_EQ(b2.stopped(), Budget::Stop::Work);
+  EXPECT_LE(r2.cost, r1.cost);
+  validated_cost(t, r2);
+}
+
+TEST(Search, BudgetStopsAreSticky) {
+  Budget b;
+  b.set_work_limit(2);
+  EXPECT_EQ(b.check(), Budget::Stop::None);
+  EXPECT_EQ(b.check(), Budget::Stop::None);
+  EXPECT_EQ(b.check(), Budget::Stop::Work);
+  EXPECT_EQ(b.check(), Budget::Stop::Work);
+  EXPECT_EQ(b.stopped(), Budget::Stop::Work);
+  b.grant_work(10);
+  EXPECT_EQ(b.check(), Budget::Stop::None);
+  Budget m;
+  m.set_memory_limit_bytes(100);
+  EXPECT_EQ(m.check(1, 101), Budget::Stop::Memory);
+  m.clear_work_limit();
+  EXPECT_EQ(m.check(), Budget::Stop::Memory);  // memory stops stay
+  Budget t;
+  t.set_timeout(1e-9);
+  EXPECT_EQ(t.check_now(), Budget::Stop::Time);
+}
+
+TEST(Search, HugeTimeoutIsNoTimeout) {
+  // Regression (fixed bug): Budget::set_timeout(seconds) converts seconds to steady_clock ticks
+  // (int64 nanoseconds) without a bound: 1e10 s (or `asymov pddl-plan --timeout 1e10`, which the
+  // CLI accepts) overflows (undefined behaviour; on x86-64 the deadline lands in the past) and the
+  // run stops at once with TimeLimit ("time limit of 1e+10 s reached", exit 20). Expected: a limit
+  // that far away never fires.
+  Budget b;
+  b.set_timeout(1e10);
+  EXPECT_EQ(b.check_now(), Budget::Stop::None);
+  Budget c;
+  c.set_timeout(1e300);
+  EXPECT_EQ(c.check_now(), Budget::Stop::None);
+}
+
+TEST(Search, ReasonableTimeoutDoesNotFire) {
+  Budget b;
+  b.set_timeout(3600);
+  EXPECT_EQ(b.check_now(), Budget::Stop::None);
+  auto t = make("gripper", "p02.pddl");
+  ASSERT_TRUE(t.l);
+  EXPECT_EQ(t.searcher->solve({}, b).status, SearchStatus::Solved);
+}
+
+// -------------------------------------------------------------------- other start states
+
+TEST(Search, SolveFromANonInitialState) {
+  auto t = make("gripper");
+  ASSERT_TRUE(t.l);
+  const std::vector<int> prefix =
+      ops_by_name(t.l->task, {"(pick b1 ra left)", "(pick b2 ra right)"});
+  const auto s = state_after(*t.tr, prefix);
+  for (const Config& cfg : kConfigs) {
+    Budget budget;
+    const SearchResult res =
+        t.searcher->solve_from(s.data(), options(cfg.algorithm, cfg.heuristic), budget);
+    ASSERT_EQ(res.status, SearchStatus::Solved) << cfg.name;
+    EXPECT_TRUE(t.searcher->reaches_goal(s.data(), res.plan)) << cfg.name;
+    if (cfg.optimal) {
+      EXPECT_DOUBLE_EQ(res.cost, 3) << cfg.name;  // move, drop, drop
+    }
+    // The prefix and this plan together are a valid plan from the initial state.
+    std::vector<int> whole = prefix;
+    whole.insert(whole.end(), res.plan.begin(), res.plan.end());
+    const auto v =
+        symbolic::validate_plan(t.l->domain, t.l->problem, plan_steps(t.l->task, whole), "<plan>");
+    EXPECT_TRUE(v.valid) << cfg.name << ": " << v.message;
+  }
+}
+
+TEST(Search, SolveFromEveryStateOfAnOptimalPlan) {
+  auto t = make("gripper", "p02.pddl");
+  ASSERT_TRUE(t.l);
+  const SearchOptions astar = options(Algorithm::Astar, HeuristicKind::Max);
+  Budget b0;
+  const SearchResult opt = t.searcher->solve(astar, b0);
+  ASSERT_EQ(opt.status, SearchStatus::Solved);
+  ASSERT_EQ(opt.plan.size(), 10u);
+  std::vector<int> prefix;
+  for (std::size_t i = 0; i <= opt.plan.size(); ++i) {
+    const auto s = state_after(*t.tr, prefix);
+    Budget b;
+    const SearchResult r = t.searcher->solve_from(s.data(), astar, b);  // one Searcher, reused
+    ASSERT_EQ(r.status, SearchStatus::Solved) << "from step " << i;
+    EXPECT_DOUBLE_EQ(r.cost, static_cast<double>(opt.plan.size() - i)) << "from step " << i;
+    if (i < opt.plan.size()) prefix.push_back(opt.plan[i]);
+  }
+}
+
+TEST(Search, SolveFromADeadState) {
+  auto t = make("trap", "p03.pddl");
+  ASSERT_TRUE(t.l);
+  const auto s = state_after(*t.tr, ops_by_name(t.l->task, {"(finish)"}));
+  Budget budget;
+  EXPECT_EQ(t.searcher->solve_from(s.data(), {}, budget).status, SearchStatus::Unsolvable);
+}
+
+// ------------------------------------------------------------------ plan utilities
+
+TEST(Search, PlanCostAndReachesGoal) {
+  auto t = make("roads");
+  ASSERT_TRUE(t.l);
+  const auto s0 = initial_state(*t.tr);
+  const auto direct = ops_by_name(t.l->task, {"(drive s g)"});
+  const auto around = ops_by_name(t.l->task, {"(drive s m1)", "(drive m1 m2)", "(drive m2 g)"});
+  EXPECT_DOUBLE_EQ(t.searcher->plan_cost(s0.data(), direct), 10);
+  EXPECT_DOUBLE_EQ(t.searcher->plan_cost(s0.data(), around), 3);
+  EXPECT_DOUBLE_EQ(t.searcher->plan_cost(s0.data(), {}), 0);
+  EXPECT_TRUE(t.searcher->reaches_goal(s0.data(), direct));
+  EXPECT_FALSE(t.searcher->reaches_goal(s0.data(), {}));
+  EXPECT_FALSE(t.searcher->reaches_goal(s0.data(), {around[0], around[1]}));
+  // Inapplicable: m1 -> m2 from s.
+  EXPECT_EQ(t.searcher->plan_cost(s0.data(), {around[1]}), symbolic::kInfinity);
+  EXPECT_FALSE(t.searcher->reaches_goal(s0.data(), {around[1], around[2]}));
+}
+
+TEST(Search, EliminateRedundantSteps) {
+  auto t = make("gripper");
+  ASSERT_TRUE(t.l);
+  const auto s0 = initial_state(*t.tr);
+  const auto plan = ops_by_name(
+      t.l->task, {"(move ra rb)", "(move rb ra)", "(pick b1 ra left)", "(pick b2 ra right)",
+                  "(move ra rb)", "(drop b1 rb left)", "(drop b2 rb right)"});
+  ASSERT_TRUE(t.searcher->reaches_goal(s0.data(), plan));
+  const auto shorter = t.searcher->eliminate_redundant(s0.data(), plan);
+  EXPECT_TRUE(t.searcher->reaches_goal(s0.data(), shorter));
+  EXPECT_EQ(shorter.size(), 5u);
+  EXPECT_DOUBLE_EQ(t.searcher->plan_cost(s0.data(), shorter), 5);
+  // A plan with nothing to remove stays as it is.
+  EXPECT_EQ(t.searcher->eliminate_redundant(s0.data(), shorter), shorter);
+}
+
+}  // namespace
+}  // namespace asymov::test

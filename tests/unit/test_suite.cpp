@@ -1,0 +1,329 @@
+// Regression over the shared IPC suite (../shared/benchmarks/pddl/MANIFEST.tsv, relative to
+// the project root): every instance parses, grounds, is solved by the default search and
+// its plan validates; instances with a known optimum of at most 14 are solved optimally by
+// A* with h_max. Each instance test writes its plan cost to ASYMOV_SUITE_RESULTS_DIR, and
+// SuiteTally sums them against the manifest's reference costs (ctest runs it last).
+//
+// The manifest is tab-separated with '#' comment lines: domain_dir, domain_file,
+// problem_file, features_used, optimal_cost (may be empty), reference_cost (may be empty).
+#include <gtest/gtest.h>
+
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "common/budget.hpp"
+#include "pddl/parser.hpp"
+#include "symbolic/search.hpp"
+#include "symbolic/validate.hpp"
+#include "task/grounder.hpp"
+
+#ifndef ASYMOV_SOURCE_DIR
+#error "ASYMOV_SOURCE_DIR (the project root) must be defined by the build"
+#endif
+#ifndef ASYMOV_SUITE_RESULTS_DIR
+#error "ASYMOV_SUITE_RESULTS_DIR must be defined by the build"
+#endif
+
+namespace asymov::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// Largest optimal cost for which A* with h_max is asked to prove the optimum.
+constexpr double kMaxOptimalForAstar = 14;
+
+const std::string& suite_dir() {
+  static const std::string d = std::string(ASYMOV_SOURCE_DIR) + "/../shared/benchmarks/pddl";
+  return d;
+}
+std::string manifest_path() {
+  return suite_dir() + "/MANIFEST.tsv";
+}
+
+std::string skip_message() {
+  return "SKIPPED: ../shared/benchmarks not found (looked for " + manifest_path() +
+         "); the IPC regression suite did not run";
+}
+
+struct Instance {
+  std::string dir, domain, problem, features;
+  std::optional<double> optimal, reference;
+  int line = 0;
+  std::string name;  ///< dir_problem, as a test name
+};
+
+std::vector<std::string> split_tabs(const std::string& line) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t tab = line.find('\t', start);
+    out.push_back(line.substr(start, tab == std::string::npos ? std::string::npos : tab - start));
+    if (tab == std::string::npos) break;
+    start = tab + 1;
+  }
+  return out;
+}
+
+std::optional<double> number(const std::string& s) {
+  if (s.empty()) return std::nullopt;
+  std::size_t used = 0;
+  const double v = std::stod(s, &used);
+  if (used != s.size()) throw std::runtime_error("not a number: '" + s + "'");
+  return v;
+}
+
+std::string test_name(const std::string& dir, const std::string& problem) {
+  std::string stem = problem;
+  if (stem.size() > 5 && stem.compare(stem.size() - 5, 5, ".pddl") == 0)
+    stem.resize(stem.size() - 5);
+  std::string n;
+  for (char c : dir + "_" + stem) n += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+  return n;
+}
+
+/// The instances of the manifest; empty when it is absent. Malformed lines throw.
+std::vector<Instance> read_manifest() {
+  std::vector<Instance> out;
+  std::ifstream in(manifest_path());
+  if (!in) return out;
+  std::string line;
+  std::map<std::string, int> names;
+  for (int no = 1; std::getline(in, line); ++no) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<std::string> f = split_tabs(line);
+    if (f.size() < 3 || f.size() > 6) {
+      throw std::runtime_error(manifest_path() + ":" + std::to_string(no) +
+                               ": expected 3 to 6 "
+                               "tab-separated fields, got " +
+                               std::to_string(f.size()));
+    }
+    f.resize(6);
+    Instance i;
+    i.dir = f[0];
+    i.domain = f[1];
+    i.problem = f[2];
+    i.features = f[3];
+    i.optimal = number(f[4]);
+    i.reference = number(f[5]);
+    i.line = no;
+    i.name = test_name(i.dir, i.problem);
+    if (int k = ++names[i.name]; k > 1) i.name += "_" + std::to_string(k);
+    out.push_back(std::move(i));
+  }
+  return out;
+}
+
+const std::vector<Instance>& instances() {
+  static const std::vector<Instance> all = read_manifest();
+  return all;
+}
+
+std::vector<Instance> small_optimal_instances() {
+  std::vector<Instance> out;
+  for (const auto& i : instances()) {
+    if (i.optimal && *i.optimal <= kMaxOptimalForAstar) out.push_back(i);
+  }
+  return out;
+}
+
+std::string result_path(const Instance& i) {
+  return std::string(ASYMOV_SUITE_RESULTS_DIR) + "/" + i.name + ".tsv";
+}
+
+/// Everything one instance needs, kept alive together (Transitions refer to the task).
+struct Solved {
+  pddl::Domain domain;
+  pddl::Problem problem;
+  task::GroundTask task;
+};
+
+std::unique_ptr<Solved> load(const Instance& i) {
+  const std::string base = suite_dir() + "/" + i.dir + "/";
+  auto d = pddl::parse_domain_file(base + i.domain);
+  if (!d.ok()) {
+    ADD_FAILURE() << "domain does not parse: " << d.error.str();
+    return nullptr;
+  }
+  auto p = pddl::parse_problem_file(base + i.problem, *d.value);
+  if (!p.ok()) {
+    ADD_FAILURE() << "problem does not parse: " << p.error.str();
+    return nullptr;
+  }
+  auto g = task::ground(*d.value, *p.value);
+  if (!g.ok()) {
+    ADD_FAILURE() << "task does not ground: " << g.error.str();
+    return nullptr;
+  }
+  auto s = std::make_unique<Solved>();
+  s->domain = std::move(*d.value);
+  s->problem = std::move(*p.value);
+  s->task = std::move(*g.task);
+  return s;
+}
+
+/// Validates the plan (goal operators dropped, steps parsed from operator names, as the CLI
+/// does) and returns its metric (or length); adds a failure when it is invalid.
+std::optional<double> validate(const Solved& s, const std::vector<int>& plan) {
+  std::vector<symbolic::PlanStep> steps;
+  for (int o : plan) {
+    const task::Operator& op = s.task.ops[static_cast<std::size_t>(o)];
+    if (op.is_goal_op) continue;
+    auto parsed = symbolic::parse_plan_text(op.name, "<plan>");
+    if (!parsed.steps || parsed.steps->size() != 1) {
+      ADD_FAILURE() << "operator name is not a plan step: " << op.name;
+      return std::nullopt;
+    }
+    steps.push_back((*parsed.steps)[0]);
+  }
+  const symbolic::Validation v = symbolic::validate_plan(s.domain, s.problem, steps, "<plan>");
+  if (!v.valid) {
+    ADD_FAILURE() << "plan does not validate: " << v.message << v.error.str();
+    return std::nullopt;
+  }
+  return v.has_metric ? v.metric : static_cast<double>(steps.size());
+}
+
+std::string str(const std::optional<double>& v) {
+  if (!v) return "-";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", *v);
+  return buf;
+}
+
+std::string describe(const Instance& i) {
+  return "MANIFEST.tsv:" + std::to_string(i.line) + ": " + i.dir + "/" + i.problem + " [" +
+         i.features + "]";
+}
+
+// ------------------------------------------------------------------------- the suite
+
+TEST(SuiteManifest, Present) {
+  if (instances().empty()) GTEST_SKIP() << skip_message();
+  for (const auto& i : instances()) {
+    EXPECT_TRUE(fs::exists(suite_dir() + "/" + i.dir + "/" + i.domain)) << describe(i);
+    EXPECT_TRUE(fs::exists(suite_dir() + "/" + i.dir + "/" + i.problem)) << describe(i);
+    if (i.optimal && i.reference) {
+      EXPECT_LE(*i.optimal, *i.reference) << describe(i);
+    }
+  }
+  std::printf("[ suite    ] %zu instances, %zu with an optimum <= %g\n", instances().size(),
+              small_optimal_instances().size(), kMaxOptimalForAstar);
+}
+
+class SuiteInstance : public ::testing::TestWithParam<Instance> {};
+
+TEST_P(SuiteInstance, SolvedAndValid) {
+  const Instance& inst = GetParam();
+  SCOPED_TRACE(describe(inst));
+  std::error_code ec;
+  fs::create_directories(ASYMOV_SUITE_RESULTS_DIR, ec);
+  fs::remove(result_path(inst), ec);  // a failure must not leave an old result behind
+
+  auto s = load(inst);
+  ASSERT_TRUE(s);
+  symbolic::Transitions tr(s->task);
+  symbolic::Searcher searcher(tr);
+  Budget budget;
+  budget.set_timeout(60);  // a safety net, not a claim about speed
+  const symbolic::SearchResult res = searcher.solve(symbolic::SearchOptions{}, budget);
+  ASSERT_EQ(res.status, symbolic::SearchStatus::Solved) << symbolic::to_string(res.status);
+  const std::optional<double> cost = validate(*s, res.plan);
+  ASSERT_TRUE(cost.has_value());
+  if (s->task.metric_description == "metric" ||
+      s->problem.metric.sense == pddl::Metric::Sense::None) {
+    EXPECT_NEAR(res.cost, *cost, 1e-6) << "the search's cost differs from the validated one";
+  }
+  if (inst.optimal) {
+    EXPECT_GE(*cost, *inst.optimal - 1e-6) << "a plan cheaper than the proven optimum";
+  }
+  std::ofstream out(result_path(inst));
+  out << inst.name << '\t' << *cost << '\n';
+  std::printf("[ cost     ] %s: %g (reference %s, optimal %s)\n", inst.name.c_str(), *cost,
+              str(inst.reference).c_str(), str(inst.optimal).c_str());
+}
+
+class SuiteOptimal : public ::testing::TestWithParam<Instance> {};
+
+TEST_P(SuiteOptimal, AstarMaxFindsTheOptimum) {
+  const Instance& inst = GetParam();
+  SCOPED_TRACE(describe(inst));
+  auto s = load(inst);
+  ASSERT_TRUE(s);
+  symbolic::Transitions tr(s->task);
+  symbolic::Searcher searcher(tr);
+  symbolic::SearchOptions opt;
+  opt.algorithm = symbolic::Algorithm::Astar;
+  opt.heuristic = symbolic::HeuristicKind::Max;
+  Budget budget;
+  budget.set_timeout(60);
+  const symbolic::SearchResult res = searcher.solve(opt, budget);
+  ASSERT_EQ(res.status, symbolic::SearchStatus::Solved) << symbolic::to_string(res.status);
+  EXPECT_DOUBLE_EQ(res.cost, *inst.optimal);
+  const std::optional<double> cost = validate(*s, res.plan);
+  ASSERT_TRUE(cost.has_value());
+  EXPECT_DOUBLE_EQ(*cost, *inst.optimal);
+}
+
+std::string instance_name(const ::testing::TestParamInfo<Instance>& p) {
+  return p.param.name;
+}
+
+GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(SuiteInstance);
+GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(SuiteOptimal);
+INSTANTIATE_TEST_SUITE_P(Ipc, SuiteInstance, ::testing::ValuesIn(instances()), instance_name);
+INSTANTIATE_TEST_SUITE_P(Ipc, SuiteOptimal, ::testing::ValuesIn(small_optimal_instances()),
+                         instance_name);
+
+// ----------------------------------------------------------------------------- tally
+
+TEST(SuiteTally, CostsVersusReference) {
+  if (instances().empty()) GTEST_SKIP() << skip_message();
+  double ours = 0, reference = 0;
+  int compared = 0, better = 0, worse = 0, missing = 0;
+  std::map<std::string, std::pair<double, double>> by_domain;
+  for (const auto& i : instances()) {
+    std::ifstream in(result_path(i));
+    std::string name;
+    double cost = 0;
+    if (!(in >> name >> cost)) {
+      ++missing;
+      continue;
+    }
+    if (!i.reference) continue;
+    ++compared;
+    ours += cost;
+    reference += *i.reference;
+    better += cost < *i.reference - 1e-9 ? 1 : 0;
+    worse += cost > *i.reference + 1e-9 ? 1 : 0;
+    by_domain[i.dir].first += cost;
+    by_domain[i.dir].second += *i.reference;
+  }
+  if (compared == 0 && missing > 0) {
+    GTEST_SKIP() << "no results in " << ASYMOV_SUITE_RESULTS_DIR
+                 << ": run the suite instance tests first (ctest -L suite does)";
+  }
+  std::printf("[ tally    ] %-26s %10s %10s\n", "domain", "ours", "reference");
+  for (const auto& [dom, c] : by_domain) {
+    std::printf("[ tally    ] %-26s %10g %10g\n", dom.c_str(), c.first, c.second);
+  }
+  std::printf(
+      "[ tally    ] %-26s %10g %10g  (%d instances with both; %d cheaper, %d dearer than "
+      "the reference; %d without a result)\n",
+      "total", ours, reference, compared, better, worse, missing);
+  RecordProperty("our_cost_sum", std::to_string(ours));
+  RecordProperty("reference_cost_sum", std::to_string(reference));
+  RecordProperty("instances_compared", compared);
+  RecordProperty("instances_without_result", missing);
+}
+
+}  // namespace
+}  // namespace asymov::test
