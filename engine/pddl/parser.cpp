@@ -1,4 +1,5 @@
 #include "pddl/parser.hpp"
+#include "pddl/types.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -358,7 +359,7 @@ class Reader {
  private:
   std::string file_;
   std::set<std::string> types_;
-  std::map<std::string, std::vector<std::string>> type_parents_;
+  pddl::TypeParents type_parents_;
   std::unordered_map<std::string, std::vector<std::string>> objects_;  // name -> types
   std::unordered_map<std::string, Signature> predicates_;
   std::unordered_map<std::string, Signature> functions_;
@@ -828,18 +829,7 @@ class Reader {
   }
 
   bool is_subtype(const std::string& t, const std::string& want) const {
-    if (want == "object" || t == want) return true;
-    std::vector<std::string> todo = {t};
-    std::set<std::string> seen;
-    while (!todo.empty()) {
-      const std::string x = todo.back();
-      todo.pop_back();
-      if (x == want) return true;
-      if (!seen.insert(x).second) continue;
-      auto it = type_parents_.find(x);
-      if (it != type_parents_.end()) todo.insert(todo.end(), it->second.begin(), it->second.end());
-    }
-    return false;
+    return pddl::is_subtype(type_parents_, t, want);
   }
 
   static std::string type_str(const std::vector<std::string>& ts) {

@@ -1,4 +1,5 @@
 #include "symbolic/validate.hpp"
+#include "pddl/types.hpp"
 
 #include <cctype>
 #include <cmath>
@@ -200,7 +201,7 @@ class Checker {
 
   const pddl::Domain& d_;
   const pddl::Problem& p_;
-  std::map<std::string, std::vector<std::string>> parents_;
+  pddl::TypeParents parents_;
   std::map<std::string, std::vector<std::string>> objs_;
   std::vector<std::string> obj_order_;
   std::unordered_set<std::string> facts_;
@@ -226,18 +227,7 @@ class Checker {
   }
 
   bool is_subtype(const std::string& t, const std::string& want) const {
-    if (want == "object" || t == want) return true;
-    std::vector<std::string> todo = {t};
-    std::set<std::string> seen;
-    while (!todo.empty()) {
-      const std::string x = todo.back();
-      todo.pop_back();
-      if (x == want) return true;
-      if (!seen.insert(x).second) continue;
-      auto it = parents_.find(x);
-      if (it != parents_.end()) todo.insert(todo.end(), it->second.begin(), it->second.end());
-    }
-    return false;
+    return pddl::is_subtype(parents_, t, want);
   }
 
   bool has_any_type(const std::string& obj, const std::vector<std::string>& types) const {
