@@ -111,6 +111,7 @@ RelaxedHeuristic::RelaxedHeuristic(const Transitions& tr, Kind kind, bool cost_p
   cost_.assign(num_nodes_, kInfinity);
   supporter_.assign(num_nodes_, -1);
   unsat_.assign(rops_.size(), 0);
+  acc_.assign(rops_.size(), 0.0);
   op_cost_.assign(task_.ops.size(), 0);
   for (std::size_t o = 0; o < task_.ops.size(); ++o) {
     const auto& op = task_.ops[o];
@@ -286,13 +287,9 @@ void RelaxedHeuristic::fire(int r, double) {
     goal_reached_ = true;
     return;
   }
-  double c = 0;
-  if (kind_ == Kind::Max) {
-    for (std::uint32_t i = ro.pre_begin; i < ro.pre_end; ++i) c = std::max(c, cost_[pre_[i]]);
-  } else {
-    for (std::uint32_t i = ro.pre_begin; i < ro.pre_end; ++i) c += cost_[pre_[i]];
-  }
-  c += op_cost(ro.op);
+  // acc_ holds the max (h_max) or sum (h_add) of the precondition costs, accumulated as each
+  // precondition was popped: no second pass over the preconditions here
+  const double c = acc_[r] + op_cost(ro.op);
   for (std::uint32_t i = ro.add_begin; i < ro.add_end; ++i) {
     const int f = add_[i];
     if (c < cost_[f]) {
@@ -313,8 +310,10 @@ double RelaxedHeuristic::evaluate(const std::uint64_t* s) {
   const StateLayout& lay = tr_.layout();
   std::fill(cost_.begin(), cost_.end(), kInfinity);
   std::fill(supporter_.begin(), supporter_.end(), -1);
-  for (std::size_t r = 0; r < rops_.size(); ++r)
+  for (std::size_t r = 0; r < rops_.size(); ++r) {
     unsat_[r] = static_cast<int>(rops_[r].pre_end - rops_[r].pre_begin);
+  }
+  std::fill(acc_.begin(), acc_.end(), 0.0);
   for (int o : var_cost_ops_) {
     double c = unit_ ? 1 : tr_.cost(s, o);
     if (plus_one_ && !unit_) c += 1;
@@ -358,8 +357,10 @@ double RelaxedHeuristic::evaluate(const std::uint64_t* s) {
       continue;
     }
     if (c > cost_[node]) continue;
+    const bool is_max = kind_ == Kind::Max;
     for (std::uint32_t i = pre_of_begin_[node]; i < pre_of_begin_[node + 1]; ++i) {
       const int r = pre_of_[i];
+      acc_[r] = is_max ? std::max(acc_[r], c) : acc_[r] + c;
       if (--unsat_[r] == 0) {
         fire(r, c);
         if (goal_reached_) break;

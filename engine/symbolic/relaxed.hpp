@@ -83,6 +83,7 @@ class RelaxedHeuristic {
   std::vector<double> cost_;     // per node
   std::vector<int> supporter_;   // per node: relaxed op
   std::vector<int> unsat_;       // per relaxed op
+  std::vector<double> acc_;      // per relaxed op: max / sum of popped precondition costs
   std::vector<double> op_cost_;  // per operator, in this state
   std::vector<Interval> iv_;     // per numeric var
   std::vector<std::pair<double, int>> heap_;

@@ -77,12 +77,48 @@ SearchStatus from_stop(Budget::Stop s) {
   return SearchStatus::Exhausted;
 }
 
-struct LazyEntry {
-  double key;
-  std::uint64_t seq;
-  StateId parent;
-  int op;
-  bool operator>(const LazyEntry& o) const { return key != o.key ? key > o.key : seq > o.seq; }
+/// The lazy search's open list: FIFO buckets indexed by the (integral) heuristic value, so an
+/// entry is just (parent, operator), 8 bytes, and push / pop are O(1) amortised.
+class BucketQueue {
+ public:
+  struct Item {
+    StateId parent;
+    int op;
+  };
+  bool empty() const { return size_ == 0; }
+  std::size_t size() const { return size_; }
+  std::size_t bytes() const { return bytes_; }
+  void push(double h, Item it) {
+    const std::size_t k = h >= 1e8 ? 100'000'000 : static_cast<std::size_t>(h < 0 ? 0 : h);
+    if (k >= buckets_.size()) {
+      buckets_.resize(k + 1);
+      heads_.resize(k + 1, 0);
+    }
+    auto& b = buckets_[k];
+    if (b.size() == b.capacity()) bytes_ += b.capacity() * sizeof(Item);
+    b.push_back(it);
+    if (k < min_) min_ = k;
+    ++size_;
+  }
+  Item pop() {
+    while (heads_[min_] == buckets_[min_].size()) ++min_;
+    auto& b = buckets_[min_];
+    const Item it = b[heads_[min_]++];
+    if (heads_[min_] == b.size()) {
+      bytes_ -= b.capacity() * sizeof(Item);
+      std::vector<Item>().swap(b);
+      heads_[min_] = 0;
+    }
+    --size_;
+    return it;
+  }
+
+ private:
+  std::vector<std::vector<Item>> buckets_;
+  std::vector<std::size_t> heads_;
+  std::size_t min_ = ~std::size_t{0};
+  std::size_t size_ = 0;
+  std::size_t bytes_ = 0;
 };
 
 struct EagerEntry {
@@ -121,7 +157,7 @@ class TypeQueue {
   explicit TypeQueue(std::uint64_t seed) : rng_(seed) {}
   bool empty() const { return buckets_.empty(); }
   std::size_t size() const { return size_; }
-  void push(double h, double g, const LazyEntry& e) {
+  void push(double h, double g, const BucketQueue::Item& e) {
     const auto key = std::make_pair(h, g);
     auto it = index_.find(key);
     if (it == index_.end()) {
@@ -131,11 +167,11 @@ class TypeQueue {
     buckets_[it->second].second.push_back(e);
     ++size_;
   }
-  LazyEntry pop() {
+  BucketQueue::Item pop() {
     const std::size_t b = std::uniform_int_distribution<std::size_t>(0, buckets_.size() - 1)(rng_);
     auto& entries = buckets_[b].second;
     const std::size_t i = std::uniform_int_distribution<std::size_t>(0, entries.size() - 1)(rng_);
-    const LazyEntry e = entries[i];
+    const BucketQueue::Item e = entries[i];
     entries[i] = entries.back();
     entries.pop_back();
     --size_;
@@ -157,7 +193,7 @@ class TypeQueue {
     }
   };
   std::mt19937_64 rng_;
-  std::vector<std::pair<std::pair<double, double>, std::vector<LazyEntry>>> buckets_;
+  std::vector<std::pair<std::pair<double, double>, std::vector<BucketQueue::Item>>> buckets_;
   std::unordered_map<std::pair<double, double>, std::size_t, KeyHash> index_;
   std::size_t size_ = 0;
 };
@@ -288,10 +324,9 @@ struct Searcher::Impl {
       hl.push_back(lms->count(start, acc.data()));
     }
     // Queues: 0 h_FF, 1 h_FF preferred, 2 landmarks, 3 landmarks preferred, 4 type-based.
-    std::vector<LazyEntry> open[4];
+    BucketQueue open[4];
     TypeQueue typed(0x5eed);
     int prio[5] = {0, 0, 0, 0, 0};
-    std::uint64_t seq = 0;
     double best_h = h[s0], best_l = lms ? hl[s0] : 0;
     auto expand = [&](StateId id) {
       status[id] = kClosed;
@@ -314,17 +349,16 @@ struct Searcher::Impl {
         pref.assign(rh->preferred().begin(), rh->preferred().end());
       }
       for (int o : ops) {
-        const LazyEntry e{h[id], seq++, id, o};
-        heap_push(open[0], e);
-        if (lms) heap_push(open[2], LazyEntry{hl[id], e.seq, id, o});
+        const BucketQueue::Item e{id, o};
+        open[0].push(h[id], e);
+        if (lms) open[2].push(hl[id], e);
         if (opt.type_exploration) typed.push(h[id], g[id], e);
         ++stats.generated;
       }
       if (use_pref) {
         for (int o : pref) {
-          heap_push(open[1], LazyEntry{h[id], seq, id, o});
-          if (lms) heap_push(open[3], LazyEntry{hl[id], seq, id, o});
-          ++seq;
+          open[1].push(h[id], {id, o});
+          if (lms) open[3].push(hl[id], {id, o});
         }
       }
     };
@@ -334,10 +368,10 @@ struct Searcher::Impl {
     }
     expand(s0);
     while (true) {
-      const std::size_t entries =
-          open[0].size() + open[1].size() + open[2].size() + open[3].size() + typed.size();
-      const Budget::Stop stop =
-          budget.check(1, bytes(entries, sizeof(LazyEntry) + 8) + acc.capacity() * 8);
+      const std::size_t queue_bytes = open[0].bytes() + open[1].bytes() + open[2].bytes() +
+                                      open[3].bytes() +
+                                      typed.size() * 2 * sizeof(BucketQueue::Item);
+      const Budget::Stop stop = budget.check(1, bytes(0, 0) + queue_bytes + acc.capacity() * 8);
       if (stop != Budget::Stop::None) {
         res.status = from_stop(stop);
         return res;
@@ -358,7 +392,7 @@ struct Searcher::Impl {
         return res;
       }
       ++prio[q];
-      const LazyEntry e = q == 4 ? typed.pop() : heap_pop(open[q]);
+      const BucketQueue::Item e = q == 4 ? typed.pop() : open[q].pop();
       tr.apply(reg.get(e.parent), e.op, buf.data(), scratch);
       const double ng = g[e.parent] + tr.cost(reg.get(e.parent), e.op);
       const StateId id = add_state(buf.data(), fresh);
