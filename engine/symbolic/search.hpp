@@ -48,7 +48,7 @@ struct SearchOptions {
   /// clamp(improve_factor * evaluations of the first search, improve_min, improve_max).
   std::uint64_t improve_min = 3'000;
   double improve_factor = 1;
-  std::uint64_t improve_max = 100'000;
+  std::uint64_t improve_max = 30'000;
   /// Memory limit for the search's own structures (bytes; 0 = none).
   std::uint64_t memory_limit = 0;
 };
