@@ -170,15 +170,11 @@ int run_pddl_plan(const PlanArgs& a) {
   }
 
   // The plan, checked by the independent validator before anyone sees it.
-  std::vector<symbolic::PlanStep> steps;
   std::string text;
   for (int o : res.plan) {
-    const auto& op = task.ops[o];
-    if (op.is_goal_op) continue;
-    text += op.name + "\n";
-    auto parsed = symbolic::parse_plan_text(op.name, "<plan>");
-    steps.push_back((*parsed.steps)[0]);
+    if (!task.ops[o].is_goal_op) text += task.ops[o].name + "\n";
   }
+  const std::vector<symbolic::PlanStep> steps = *symbolic::parse_plan_text(text, "<plan>").steps;
   const symbolic::Validation v = symbolic::validate_plan(*in.domain, *in.problem, steps, "<plan>");
   if (!v.valid) {
     std::fprintf(

@@ -333,7 +333,7 @@ class Reader {
     {
       const SNode& sec = *goal_it->second;
       if (sec.kids.size() != 2) fail(file_, sec.loc, "expected (:goal CONDITION)");
-      p.goal = read_condition(sec.kids[1], false);
+      p.goal = read_condition(sec.kids[1]);
     }
     if (auto it = seen.find(":metric"); it != seen.end()) {
       const SNode& sec = *it->second;
@@ -678,7 +678,7 @@ class Reader {
       }
     }
     scope_ = a.params;
-    if (pre) a.precondition = read_condition(*pre, true);
+    if (pre) a.precondition = read_condition(*pre);
     if (eff) a.effect = read_effect(*eff);
     scope_.clear();
     return a;
@@ -737,7 +737,7 @@ class Reader {
     return args;
   }
 
-  Condition read_condition(const SNode& n, bool vars_allowed) {
+  Condition read_condition(const SNode& n) {
     Condition c;
     c.loc = n.loc;
     if (!n.is_list) {
@@ -755,21 +755,21 @@ class Reader {
     if (head == "and" || head == "or") {
       c.kind = head == "and" ? Condition::Kind::And : Condition::Kind::Or;
       for (std::size_t k = 1; k < n.kids.size(); ++k) {
-        c.kids.push_back(read_condition(n.kids[k], vars_allowed));
+        c.kids.push_back(read_condition(n.kids[k]));
       }
       return c;
     }
     if (head == "not") {
       if (n.kids.size() != 2) fail(file_, n.loc, "expected (not CONDITION) with one argument");
       c.kind = Condition::Kind::Not;
-      c.kids.push_back(read_condition(n.kids[1], vars_allowed));
+      c.kids.push_back(read_condition(n.kids[1]));
       return c;
     }
     if (head == "imply") {
       if (n.kids.size() != 3) fail(file_, n.loc, "expected (imply CONDITION CONDITION)");
       c.kind = Condition::Kind::Imply;
-      c.kids.push_back(read_condition(n.kids[1], vars_allowed));
-      c.kids.push_back(read_condition(n.kids[2], vars_allowed));
+      c.kids.push_back(read_condition(n.kids[1]));
+      c.kids.push_back(read_condition(n.kids[2]));
       return c;
     }
     if (head == "exists" || head == "forall") {
@@ -780,7 +780,7 @@ class Reader {
       c.vars = read_typed_list(n.kids[1], 0, true, "variable");
       const std::size_t mark = scope_.size();
       for (const auto& v : c.vars) scope_.push_back(v);
-      c.kids.push_back(read_condition(n.kids[2], vars_allowed));
+      c.kids.push_back(read_condition(n.kids[2]));
       scope_.resize(mark);
       return c;
     }
@@ -821,7 +821,6 @@ class Reader {
                "'; expected one declared in "
                ":predicates");
     }
-    (void)vars_allowed;
     c.kind = Condition::Kind::Atom;
     c.predicate = head;
     c.args = read_args(n, head, it->second, "predicate");
@@ -996,7 +995,7 @@ class Reader {
     if (head == "when") {
       if (n.kids.size() != 3) fail(file_, n.loc, "expected (when CONDITION EFFECT)");
       e.kind = Effect::Kind::When;
-      e.cond.push_back(read_condition(n.kids[1], true));
+      e.cond.push_back(read_condition(n.kids[1]));
       e.kids.push_back(read_effect(n.kids[2]));
       return e;
     }

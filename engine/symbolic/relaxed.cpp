@@ -281,7 +281,7 @@ void RelaxedHeuristic::widen(int r, double c) {
   }
 }
 
-void RelaxedHeuristic::fire(int r, double) {
+void RelaxedHeuristic::fire(int r) {
   const ROp& ro = rops_[r];
   if (r == goal_rop_) {
     goal_reached_ = true;
@@ -347,7 +347,7 @@ double RelaxedHeuristic::evaluate(const std::uint64_t* s) {
       }
     }
   }
-  for (int r : no_pre_rops_) fire(r, 0);
+  for (int r : no_pre_rops_) fire(r);
   while (!heap_.empty() && !goal_reached_) {
     std::pop_heap(heap_.begin(), heap_.end(), std::greater<>());
     const auto [c, node] = heap_.back();
@@ -362,7 +362,7 @@ double RelaxedHeuristic::evaluate(const std::uint64_t* s) {
       const int r = pre_of_[i];
       acc_[r] = is_max ? std::max(acc_[r], c) : acc_[r] + c;
       if (--unsat_[r] == 0) {
-        fire(r, c);
+        fire(r);
         if (goal_reached_) break;
       }
     }

@@ -53,7 +53,7 @@ class RelaxedHeuristic {
     std::uint32_t add_begin, add_end;
     const std::vector<task::NumEffect>* num;  // may be null
   };
-  void fire(int r, double c);
+  void fire(int r);
   void push(double c, int node);
   Interval eval_interval(const task::NumExpr& e) const;
   bool satisfiable(const task::NumCondition& c) const;

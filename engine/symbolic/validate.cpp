@@ -177,7 +177,8 @@ class Checker {
       ++steps_;
     }
     std::string why;
-    if (!holds(p_.goal, {}, &why)) {
+    Binding none;
+    if (!holds(p_.goal, none, &why)) {
       v.failed_step = static_cast<int>(plan.size());
       v.message = "the goal does not hold after the plan: " + why;
       return v;
@@ -354,8 +355,8 @@ class Checker {
   }
 
   /// Whether `c` holds; when not and `why` is given, names the first failing part.
-  bool holds(const Condition& c, const Binding& b0, std::string* why) {
-    Binding b = b0;
+  /// `b` is extended and restored by the quantifiers; it is unchanged on return.
+  bool holds(const Condition& c, Binding& b, std::string* why) {
     switch (c.kind) {
       case Condition::Kind::True:
         return true;

@@ -1185,17 +1185,14 @@ class Grounder {
       for (int i = 0; i < la.params; ++i) op.name += " " + obj_names_[inst.binding[i]];
       op.name += ")";
       std::vector<NumEffect> metric_eff;
-      bool dead = false;
       for (const LEffect& le : la.effects[inst.disjunct]) {
-        Rule r;
-        r.num_vars = static_cast<int>(lc.var_types.size() + le.extra_types.size());
-        r.var_types = lc.var_types;
-        r.var_types.insert(r.var_types.end(), le.extra_types.begin(), le.extra_types.end());
-        std::vector<LLit> static_part;
-        Rule cr = rule_from(le.cond, r.var_types);
-        cr.num_vars = r.num_vars;
+        // the effect's own variables are enumerated by a join over its condition, with the
+        // operator's binding fixed
+        std::vector<int> types = lc.var_types;
+        types.insert(types.end(), le.extra_types.begin(), le.extra_types.end());
+        const Rule cr = rule_from(le.cond, types);
         std::vector<int> b = inst.binding;
-        b.resize(r.num_vars, -1);
+        b.resize(cr.num_vars, -1);
         std::vector<std::uint8_t> done(cr.atoms.size(), 0);
         std::vector<std::string> names = lc.var_names;
         names.insert(names.end(), le.extra_names.begin(), le.extra_names.end());
@@ -1245,7 +1242,6 @@ class Grounder {
         cur_names_ = lc.var_names;
         cur_binding_ = &inst.binding;
       }
-      if (dead) continue;
       sort_unique(op.add);
       sort_unique(op.del);
       std::vector<int> del;
