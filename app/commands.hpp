@@ -11,5 +11,6 @@ using Runner = std::function<int()>;
 
 Runner add_pddl_plan(CLI::App& app);
 Runner add_validate(CLI::App& app);
+Runner add_check(CLI::App& app);
 
 }  // namespace asymov::app

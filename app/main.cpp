@@ -36,6 +36,11 @@ int main(int argc, char** argv) {
         app.add_subcommand("validate", "Validate a plan against a PDDL domain + problem");
     runners[sub] = asymov::app::add_validate(*sub);
   }
+  {
+    CLI::App* sub = app.add_subcommand(
+        "check", "Load and validate a scenario or an OMPL.app .cfg (--path: check a path)");
+    runners[sub] = asymov::app::add_check(*sub);
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

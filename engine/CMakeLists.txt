@@ -13,7 +13,24 @@ add_library(asymov_symbolic STATIC symbolic/state.cpp symbolic/relaxed.cpp symbo
                                    symbolic/validate.cpp symbolic/landmarks.cpp)
 target_link_libraries(asymov_symbolic PUBLIC asymov_task asymov_pddl)
 
+# World model and its loaders (Eigen, yaml-cpp, assimp, urdfdom). No FCL here.
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(assimp REQUIRED)
+find_package(urdfdom REQUIRED)
+add_library(asymov_world STATIC world/world.cpp world/kinematics.cpp world/composition.cpp
+                                world/mesh_loader.cpp world/urdf_loader.cpp
+                                world/scenario_loader.cpp world/omplapp.cpp)
+target_link_libraries(asymov_world PUBLIC asymov_common Eigen3::Eigen
+                                   PRIVATE yaml-cpp assimp::assimp ${urdfdom_LIBRARIES})
+target_include_directories(asymov_world SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
+
+# Collision on FCL 0.7: geometry, broad phase, validity / motion / distance queries.
+find_package(fcl REQUIRED)
+add_library(asymov_collision STATIC collision/collision.cpp)
+target_link_libraries(asymov_collision PUBLIC asymov_world PRIVATE fcl)
+
 # Everything the faces link.
 add_library(asymov_engine INTERFACE)
 add_library(asymov::engine ALIAS asymov_engine)
-target_link_libraries(asymov_engine INTERFACE asymov_symbolic)
+target_link_libraries(asymov_engine INTERFACE asymov_symbolic asymov_world asymov_collision)

@@ -21,7 +21,11 @@ PACKAGES=(
   # toolchain and build
   build-essential cmake ninja-build ccache pkg-config git clang-format
   # command line, formatting, data files
-  libcli11-dev
+  libcli11-dev libyaml-cpp-dev nlohmann-json3-dev libfmt-dev
+  # geometry: linear algebra, meshes, robot descriptions, collision
+  libeigen3-dev libassimp-dev liburdfdom-dev liburdfdom-headers-dev libfcl-dev libccd-dev
+  # motion planning (OMPL needs these Boost parts beside it)
+  libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
 )

@@ -2,7 +2,8 @@
 # Install, build and pass the tests, from a fresh Debian 12 machine (CI runs exactly this).
 #  1. the CI build (warnings are errors) and every test: unit, CLI end-to-end, shared suite;
 #  2. the headless build (ASYMOV_BUILD_UI=OFF) of the CLI, as the test of the layer boundary;
-#  3. the unit tests again under ASan + UBSan.
+#  3. the unit tests again under ASan + UBSan;
+#  4. the tests that share one collision checker between threads, under TSan.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash packaging/install-deps.sh
@@ -15,7 +16,12 @@ ctest --preset ci
 cmake --preset headless -DASYMOV_BUILD_TESTS=OFF -DASYMOV_BUILD_BENCH=OFF
 cmake --build --preset headless --target asymov
 ./build/headless/app/asymov pddl-plan assets/pddl/forklifts/domain.pddl assets/pddl/forklifts/problem.pddl >/dev/null
+./build/headless/app/asymov check assets/scenarios/forklifts-blocked/scenario.yaml >/dev/null
 
 cmake --preset asan
-cmake --build --preset asan --target asymov_unit_tests
+cmake --build --preset asan --target asymov_unit_tests asymov_geometry_tests
 ctest --preset asan
+
+cmake --preset tsan -DASYMOV_BUILD_UI=OFF
+cmake --build --preset tsan --target asymov_thread_tests
+ctest --preset tsan

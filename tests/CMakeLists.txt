@@ -27,6 +27,40 @@ gtest_discover_tests(asymov_unit_tests
   NO_PRETTY_VALUES
   PROPERTIES LABELS unit TIMEOUT 60)
 
+# World model, loaders and collision (FCL): a binary of their own, label "unit".
+add_executable(asymov_geometry_tests
+  unit/test_world.cpp
+  unit/test_scenario.cpp
+  unit/test_collision.cpp
+  unit/test_omplapp.cpp
+  unit/test_urdf.cpp
+  unit/test_assets.cpp)
+target_link_libraries(asymov_geometry_tests PRIVATE asymov::engine GTest::gtest_main
+                      asymov::warnings)
+target_compile_definitions(asymov_geometry_tests PRIVATE
+  ASYMOV_TEST_DATA="${ASYMOV_TEST_DATA_DIR}"
+  ASYMOV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(asymov_geometry_tests
+  TEST_PREFIX "unit."
+  WORKING_DIRECTORY "${ASYMOV_TEST_DATA_DIR}"
+  DISCOVERY_TIMEOUT 60
+  NO_PRETTY_VALUES
+  PROPERTIES LABELS unit TIMEOUT 120)
+
+# Tests that use two threads at once (label "threads": the tsan preset runs these).
+add_executable(asymov_thread_tests unit/test_threads.cpp)
+target_link_libraries(asymov_thread_tests PRIVATE asymov::engine GTest::gtest_main
+                      asymov::warnings)
+target_compile_definitions(asymov_thread_tests PRIVATE
+  ASYMOV_TEST_DATA="${ASYMOV_TEST_DATA_DIR}"
+  ASYMOV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(asymov_thread_tests
+  TEST_PREFIX "threads."
+  WORKING_DIRECTORY "${ASYMOV_TEST_DATA_DIR}"
+  DISCOVERY_TIMEOUT 60
+  NO_PRETTY_VALUES
+  PROPERTIES LABELS "threads" TIMEOUT 300)
+
 # ----------------------------------------------------------------------------------- suite
 # One test per instance of ../shared/benchmarks/pddl/MANIFEST.tsv (found relative to the
 # project root; skipped with a loud message when absent). Each instance test writes its plan
@@ -336,3 +370,81 @@ asymov_cli_test(usage.negative_timeout 35 [=[--timeout]=] -- pddl-plan ${G_DOM} 
 asymov_cli_test(usage.bad_weight 35 [=[--weight]=] -- pddl-plan ${G_DOM} ${G_P01} --weight 0.5)
 asymov_cli_test(usage.unknown_option 35 - -- pddl-plan ${G_DOM} ${G_P01} --frobnicate)
 asymov_cli_test(usage.validate_missing_plan_arg 35 - -- validate ${G_DOM} ${G_P01})
+
+# --------------------------------------------------------------------------------- check
+# `asymov check` on the world files of tests/data/worlds (test_scenario.cpp loads the same
+# files), and on OMPL.app's problems and paths when ../shared is there at configure time.
+asymov_cli_test(check.world_ok
+                --stdout [=[^scenario workshop \(worlds/valid\.yaml\)$]=]
+                --stdout [=[^  static bodies: 3 \(5 shapes\), triangles: 36$]=]
+                --stdout [=[^  robots: 2 \(5 dofs in all\)$]=]
+                --stdout [=[^    cart: planar base, 2 links, 1 joints, 4 dofs$]=]
+                --stdout [=[^    arm: fixed base, 3 links, 2 joints, 1 dofs$]=]
+                --stdout [=[^  objects: 3 \(crate, tray, cup\)$]=]
+                --stdout [=[^  grasps: 3, placements: 5, supports: 4, zones: 1, allowed-collision pairs: 2$]=]
+                --no-match [=[invalid|error|cannot]=]
+                0 [=[^  initial state( and grasps)?: collision-free$]=] -- check worlds/valid.yaml)
+asymov_cli_test(check.scenario_bundle_ok
+                --stdout [=[^scenario workshop-scene \(worlds/scene\.yaml\)$]=]
+                --stdout [=[^  static bodies: 3 \(5 shapes\), triangles: 36$]=]
+                0 [=[^  initial state( and grasps)?: collision-free$]=] -- check worlds/scene.yaml)
+# Malformed worlds: exit 30 (bad input) or 32 (a file missing), each error as FILE:LINE:COL.
+asymov_cli_test(check.negative_box_size 30
+                [=[^worlds/bad-negative-size\.yaml:6:18: box size -2 is not positive]=]
+                -- check worlds/bad-negative-size.yaml)
+asymov_cli_test(check.missing_mesh 32
+                [=[^worlds/bad-missing-mesh\.yaml:6:15: cannot load mesh '\.\./meshes/no-such-mesh\.stl'.*mesh file not found]=]
+                -- check worlds/bad-missing-mesh.yaml)
+asymov_cli_test(check.garbage_mesh 30
+                [=[^worlds/bad-garbage-mesh\.yaml:6:15: cannot load mesh '\.\./meshes/garbage\.stl'.*cannot read mesh]=]
+                -- check worlds/bad-garbage-mesh.yaml)
+asymov_cli_test(check.yaml_syntax 30 [=[^worlds/bad-syntax\.yaml:7:4: malformed YAML]=]
+                -- check worlds/bad-syntax.yaml)
+asymov_cli_test(check.every_error_reported
+                --stderr [=[^worlds/bad-several\.yaml:7:9: unknown key 'colour' in a shape]=]
+                --stderr [=[^worlds/bad-several\.yaml:13:27: sphere radius is -0\.5. expected a positive number]=]
+                --stderr [=[^worlds/bad-several\.yaml:17:28: unknown support 'shelf']=]
+                --stdout-empty
+                30 - -- check worlds/bad-several.yaml)
+asymov_cli_test(check.initial_collision 30
+                [=[initial configuration of robot 'cart' is invalid: link 'cart/chassis' collides with static body 'wall']=]
+                -- check worlds/bad-initial-collision.yaml)
+asymov_cli_test(check.grasp_too_deep 30
+                [=[grasp 'sunk' of object 'crate' by robot 'cart' .* is invalid]=]
+                -- check worlds/bad-grasp.yaml)
+asymov_cli_test(check.missing_file 32 [=[^worlds/no-such-world\.yaml: cannot open file$]=]
+                -- check worlds/no-such-world.yaml)
+asymov_cli_test(check.directory 32 [=[^worlds: is a directory]=] -- check worlds)
+asymov_cli_test(check.path_needs_omplapp 31 [=[path is supported for OMPL\.app problems]=]
+                -- check worlds/valid.yaml --path worlds/omplapp/Easy-six-numbers.path)
+asymov_cli_test(check.no_scenario 35 - -- check)
+
+set(ASYMOV_OMPLAPP_DIR "${PROJECT_SOURCE_DIR}/../shared/benchmarks/omplapp")
+if(EXISTS "${ASYMOV_OMPLAPP_DIR}/Easy.cfg")
+  foreach(p Easy Twistycool cubicles)
+    asymov_cli_test(check.omplapp_${p}_path_ok
+                    --stdout "^scenario ${p} "
+                    --stdout [=[^  robots: 1 \(7 dofs in all\)$]=]
+                    --stdout [=[^    robot: free base, 1 links, 0 joints, 7 dofs$]=]
+                    0 [=[^path .*: [0-9]+ waypoints, [0-9]+ motions, [0-9]+ configurations checked in [0-9.]+ s: collision-free$]=]
+                    -- check "${ASYMOV_OMPLAPP_DIR}/${p}.cfg" --path "${ASYMOV_OMPLAPP_DIR}/${p}.path")
+  endforeach()
+  asymov_cli_test(check.omplapp_Easy_counts 0 [=[^path .*/Easy\.path: 40 waypoints, 39 motions, ]=]
+                  -- check "${ASYMOV_OMPLAPP_DIR}/Easy.cfg" --path "${ASYMOV_OMPLAPP_DIR}/Easy.path")
+  asymov_cli_test(check.omplapp_cfg_only --no-match [=[^path ]=]
+                  0 [=[^  initial state( and grasps)?: collision-free$]=]
+                  -- check "${ASYMOV_OMPLAPP_DIR}/Easy.cfg")
+  asymov_cli_test(check.omplapp_shifted_path_collides 33
+                  [=[^path worlds/omplapp/Easy-shifted-y30\.path: (waypoint|motion) .* is invalid.*collides with static body 'environment']=]
+                  -- check "${ASYMOV_OMPLAPP_DIR}/Easy.cfg" --path worlds/omplapp/Easy-shifted-y30.path)
+  asymov_cli_test(check.omplapp_path_six_numbers 30
+                  [=[^worlds/omplapp/Easy-six-numbers\.path:3:1: expected 7 numbers 'x y z qx qy qz qw', got 6]=]
+                  -- check "${ASYMOV_OMPLAPP_DIR}/Easy.cfg" --path worlds/omplapp/Easy-six-numbers.path)
+  asymov_cli_test(check.omplapp_missing_path 32 [=[^worlds/omplapp/no-such\.path: cannot open file]=]
+                  -- check "${ASYMOV_OMPLAPP_DIR}/Easy.cfg" --path worlds/omplapp/no-such.path)
+else()
+  # Loud, and counted as skipped (not passed) by ctest.
+  add_test(NAME cli.check.omplapp_SKIPPED
+           COMMAND bash -c "echo 'SKIPPED: ../shared is missing (looked for ${ASYMOV_OMPLAPP_DIR}/Easy.cfg): the OMPL.app check tests did NOT run' >&2; exit 77")
+  set_tests_properties(cli.check.omplapp_SKIPPED PROPERTIES LABELS cli SKIP_RETURN_CODE 77)
+endif()

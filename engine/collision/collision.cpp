@@ -1,0 +1,855 @@
+// The only translation unit that includes FCL (its headers are heavy; DESIGN.md asks for few).
+#include "collision/collision.hpp"
+
+#include <fcl/fcl.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <sstream>
+#include <tuple>
+
+namespace asymov::collision {
+
+using world::Geom;
+using world::World;
+
+const char* to_string(MeshBV bv) {
+  switch (bv) {
+    case MeshBV::OBBRSS:
+      return "OBBRSS";
+    case MeshBV::RSS:
+      return "RSS";
+    case MeshBV::OBB:
+      return "OBB";
+    case MeshBV::AABB:
+      return "AABB";
+    case MeshBV::kIOS:
+      return "kIOS";
+  }
+  return "?";
+}
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+/// One collision shape of a body, in the body's frame.
+struct Part {
+  std::shared_ptr<fcl::CollisionGeometryd> geom;
+  /// For distance queries: geom, or an OBBRSS twin when geom's BV type cannot give distances
+  /// (FCL computes mesh distances with RSS-based volumes only).
+  std::shared_ptr<fcl::CollisionGeometryd> dist_geom;
+  bool is_box = false;  ///< a box: tested by our own separating-axis test, no FCL call
+  Eigen::Vector3d box_half = Eigen::Vector3d::Zero();
+  Pose local = Pose::Identity();
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();  ///< body-frame AABB
+  Eigen::Vector3d half = Eigen::Vector3d::Zero();
+};
+
+struct Box3 {
+  Eigen::Vector3d lo, hi;
+  bool overlaps(const Box3& o) const {
+    return (lo.array() <= o.hi.array()).all() && (o.lo.array() <= hi.array()).all();
+  }
+  double distance(const Box3& o) const {
+    const Eigen::Vector3d gap = (o.lo - hi).cwiseMax(lo - o.hi).cwiseMax(Eigen::Vector3d::Zero());
+    return gap.norm();
+  }
+};
+
+Box3 world_box(const Part& p, const Pose& body) {
+  const Eigen::Vector3d c = body * p.center;
+  const Eigen::Vector3d h = body.linear().cwiseAbs() * p.half;
+  return {c - h, c + h};
+}
+
+struct Tessellated {
+  std::vector<Eigen::Vector3d> v;
+  std::vector<std::array<std::uint32_t, 3>> t;
+};
+
+// A closed convex mesh: rings of points at the given heights and radii, capped at both ends.
+Tessellated revolve(const std::vector<std::pair<double, double>>& rings, int segs) {
+  Tessellated m;
+  const auto n = static_cast<std::uint32_t>(segs);
+  for (const auto& [z, r] : rings)
+    for (int i = 0; i < segs; ++i) {
+      const double a = 2 * kPi * i / segs;
+      // Circumscribe the circle so the mesh contains the true shape.
+      const double rr = r / std::cos(kPi / segs);
+      m.v.emplace_back(rr * std::cos(a), rr * std::sin(a), z);
+    }
+  const auto bottom = static_cast<std::uint32_t>(m.v.size());
+  m.v.emplace_back(0, 0, rings.front().first);
+  const auto top = static_cast<std::uint32_t>(m.v.size());
+  m.v.emplace_back(0, 0, rings.back().first);
+  for (std::uint32_t k = 0; k + 1 < rings.size(); ++k)
+    for (std::uint32_t i = 0; i < n; ++i) {
+      const std::uint32_t a = k * n + i, b = k * n + (i + 1) % n;
+      m.t.push_back({a, b, b + n});
+      m.t.push_back({a, b + n, a + n});
+    }
+  const auto last = static_cast<std::uint32_t>(rings.size() - 1) * n;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    m.t.push_back({bottom, (i + 1) % n, i});
+    m.t.push_back({top, last + i, last + (i + 1) % n});
+  }
+  return m;
+}
+
+/// Do two boxes (half extents ha, hb, poses ta, tb) overlap? The separating-axis test over the
+/// 15 axes (3 + 3 face normals, 9 edge cross products). Touching counts as overlapping, as in
+/// FCL; near-parallel edges get a small epsilon so a degenerate cross product cannot separate.
+bool boxes_overlap(const Eigen::Vector3d& ha, const Pose& ta, const Eigen::Vector3d& hb,
+                   const Pose& tb) {
+  const Eigen::Matrix3d& ra = ta.linear();
+  // b's axes and centre in a's frame
+  const Eigen::Matrix3d r = ra.transpose() * tb.linear();
+  const Eigen::Vector3d t = ra.transpose() * (tb.translation() - ta.translation());
+  Eigen::Matrix3d ar = r.cwiseAbs();
+  ar.array() += 1e-12;
+  for (int i = 0; i < 3; ++i)
+    if (std::abs(t[i]) > ha[i] + ar.row(i).dot(hb)) return false;
+  for (int j = 0; j < 3; ++j)
+    if (std::abs(t.dot(r.col(j))) > ar.col(j).dot(ha) + hb[j]) return false;
+  for (int i = 0; i < 3; ++i) {
+    const int i1 = (i + 1) % 3, i2 = (i + 2) % 3;
+    for (int j = 0; j < 3; ++j) {
+      const int j1 = (j + 1) % 3, j2 = (j + 2) % 3;
+      const double dist = std::abs(t[i2] * r(i1, j) - t[i1] * r(i2, j));
+      const double rad =
+          ha[i1] * ar(i2, j) + ha[i2] * ar(i1, j) + hb[j1] * ar(i, j2) + hb[j2] * ar(i, j1);
+      if (dist > rad) return false;
+    }
+  }
+  return true;
+}
+
+template <class BV>
+std::shared_ptr<fcl::CollisionGeometryd> bvh(const std::vector<Eigen::Vector3d>& v,
+                                             const std::vector<std::array<std::uint32_t, 3>>& t) {
+  auto m = std::make_shared<fcl::BVHModel<BV>>();
+  std::vector<fcl::Vector3d> ps(v.begin(), v.end());
+  std::vector<fcl::Triangle> ts;
+  ts.reserve(t.size());
+  for (const auto& tri : t) ts.emplace_back(tri[0], tri[1], tri[2]);
+  m->beginModel(static_cast<int>(ts.size()), static_cast<int>(ps.size()));
+  m->addSubModel(ps, ts);
+  m->endModel();
+  m->computeLocalAABB();
+  return m;
+}
+
+std::shared_ptr<fcl::CollisionGeometryd> bvh(MeshBV bv, const std::vector<Eigen::Vector3d>& v,
+                                             const std::vector<std::array<std::uint32_t, 3>>& t) {
+  switch (bv) {
+    case MeshBV::OBBRSS:
+      return bvh<fcl::OBBRSSd>(v, t);
+    case MeshBV::RSS:
+      return bvh<fcl::RSSd>(v, t);
+    case MeshBV::OBB:
+      return bvh<fcl::OBBd>(v, t);
+    case MeshBV::AABB:
+      return bvh<fcl::AABBd>(v, t);
+    case MeshBV::kIOS:
+      return bvh<fcl::kIOSd>(v, t);
+  }
+  return bvh<fcl::OBBRSSd>(v, t);
+}
+
+}  // namespace
+
+struct CollisionModel::Impl {
+  struct StaticPart {
+    Part part;
+    Pose pose;  ///< world pose of the part (body pose * local)
+    Box3 box;
+    int body = -1;
+  };
+  struct Node {
+    Box3 box;
+    int left = -1, right = -1, first = 0, count = 0;
+  };
+  std::vector<StaticPart> statics;
+  std::vector<Node> tree;
+  std::vector<int> order;
+  std::vector<std::vector<std::vector<Part>>> links;         // [robot][link]
+  std::vector<std::vector<std::pair<int, int>>> self_pairs;  // [robot]
+  std::vector<std::vector<Part>> objects;
+  fcl::CollisionRequestd request;
+  std::map<std::tuple<const void*, double, double, double>,
+           std::shared_ptr<fcl::CollisionGeometryd>>
+      mesh_cache;
+
+  Part make_part(const Geom& g, const ModelOptions& opts) {
+    Part p;
+    p.local = g.origin;
+    std::vector<Eigen::Vector3d> pts;  // points whose hull bounds the shape, in part frame
+    auto box_corners = [&](const Eigen::Vector3d& h) {
+      for (int i = 0; i < 8; ++i)
+        pts.emplace_back(i & 1 ? h.x() : -h.x(), i & 2 ? h.y() : -h.y(), i & 4 ? h.z() : -h.z());
+    };
+    std::visit(
+        [&](const auto& s) {
+          using T = std::decay_t<decltype(s)>;
+          if constexpr (std::is_same_v<T, world::Box>) {
+            p.geom = std::make_shared<fcl::Boxd>(s.size);
+            p.is_box = true;
+            p.box_half = 0.5 * s.size;
+            box_corners(0.5 * s.size);
+          } else if constexpr (std::is_same_v<T, world::Sphere>) {
+            p.geom = std::make_shared<fcl::Sphered>(s.radius);
+            box_corners(Eigen::Vector3d::Constant(s.radius));
+          } else if constexpr (std::is_same_v<T, world::Cylinder>) {
+            if (opts.cylinders_as_meshes) {
+              const Tessellated m =
+                  revolve({{-0.5 * s.length, s.radius}, {0.5 * s.length, s.radius}}, 32);
+              p.geom = bvh(opts.mesh_bv, m.v, m.t);
+              if (opts.mesh_bv == MeshBV::OBB || opts.mesh_bv == MeshBV::AABB)
+                p.dist_geom = bvh(MeshBV::OBBRSS, m.v, m.t);
+              pts = m.v;
+            } else {
+              p.geom = std::make_shared<fcl::Cylinderd>(s.radius, s.length);
+              box_corners(Eigen::Vector3d(s.radius, s.radius, 0.5 * s.length));
+            }
+          } else if constexpr (std::is_same_v<T, world::Capsule>) {
+            if (opts.cylinders_as_meshes) {
+              std::vector<std::pair<double, double>> rings;
+              for (int k = 0; k <= 8; ++k) {  // lower hemisphere, then upper
+                const double a = -kPi / 2 + k * kPi / 16;
+                rings.emplace_back(-0.5 * s.length + s.radius * std::sin(a),
+                                   s.radius * std::cos(a) + 1e-9);
+              }
+              for (int k = 8; k <= 16; ++k) {
+                const double a = -kPi / 2 + k * kPi / 16;
+                rings.emplace_back(0.5 * s.length + s.radius * std::sin(a),
+                                   s.radius * std::cos(a) + 1e-9);
+              }
+              // Widen each ring by the cosine of the half step so the mesh contains the cap.
+              for (auto& r : rings) r.second /= std::cos(kPi / 32);
+              const Tessellated m = revolve(rings, 32);
+              p.geom = bvh(opts.mesh_bv, m.v, m.t);
+              if (opts.mesh_bv == MeshBV::OBB || opts.mesh_bv == MeshBV::AABB)
+                p.dist_geom = bvh(MeshBV::OBBRSS, m.v, m.t);
+              pts = m.v;
+            } else {
+              p.geom = std::make_shared<fcl::Capsuled>(s.radius, s.length);
+              box_corners(Eigen::Vector3d(s.radius, s.radius, 0.5 * s.length + s.radius));
+            }
+          } else if constexpr (std::is_same_v<T, world::Mesh>) {
+            const auto key = std::make_tuple(static_cast<const void*>(s.mesh.get()), s.scale.x(),
+                                             s.scale.y(), s.scale.z());
+            std::vector<Eigen::Vector3d> v;
+            v.reserve(s.mesh->vertices.size());
+            for (const auto& x : s.mesh->vertices) v.push_back(x.cwiseProduct(s.scale));
+            auto it = mesh_cache.find(key);
+            if (it == mesh_cache.end())
+              it = mesh_cache.emplace(key, bvh(opts.mesh_bv, v, s.mesh->triangles)).first;
+            p.geom = it->second;
+            if (opts.mesh_bv == MeshBV::OBB || opts.mesh_bv == MeshBV::AABB)
+              p.dist_geom = bvh(MeshBV::OBBRSS, v, s.mesh->triangles);
+            pts = std::move(v);
+          }
+        },
+        g.shape);
+    p.geom->computeLocalAABB();
+    if (!p.dist_geom) p.dist_geom = p.geom;
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
+    for (const auto& x : pts) {
+      const Eigen::Vector3d y = g.origin * x;
+      lo = lo.cwiseMin(y);
+      hi = hi.cwiseMax(y);
+    }
+    p.center = 0.5 * (lo + hi);
+    p.half = 0.5 * (hi - lo) + Eigen::Vector3d::Constant(1e-9);
+    return p;
+  }
+
+  int build_tree(int first, int count) {
+    Node n;
+    n.box = statics[order[first]].box;
+    for (int i = first; i < first + count; ++i) {
+      n.box.lo = n.box.lo.cwiseMin(statics[order[i]].box.lo);
+      n.box.hi = n.box.hi.cwiseMax(statics[order[i]].box.hi);
+    }
+    const int id = static_cast<int>(tree.size());
+    tree.push_back(n);
+    if (count <= 2) {
+      tree[id].first = first;
+      tree[id].count = count;
+      return id;
+    }
+    int axis;
+    (n.box.hi - n.box.lo).maxCoeff(&axis);
+    const int mid = first + count / 2;
+    std::nth_element(order.begin() + first, order.begin() + mid, order.begin() + first + count,
+                     [&](int a, int b) {
+                       return statics[a].box.lo[axis] + statics[a].box.hi[axis] <
+                              statics[b].box.lo[axis] + statics[b].box.hi[axis];
+                     });
+    const int l = build_tree(first, mid - first);
+    const int r = build_tree(mid, first + count - mid);
+    tree[id].left = l;
+    tree[id].right = r;
+    return id;
+  }
+
+  template <class F>
+  void query_tree(const Box3& b, F&& f) const {
+    if (tree.empty()) return;
+    int stack[64];
+    int top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+      const Node& n = tree[stack[--top]];
+      if (!n.box.overlaps(b)) continue;
+      if (n.left < 0) {
+        for (int i = n.first; i < n.first + n.count; ++i)
+          if (statics[order[i]].box.overlaps(b) && f(order[i])) return;
+        continue;
+      }
+      stack[top++] = n.left;
+      stack[top++] = n.right;
+    }
+  }
+};
+
+CollisionModel::CollisionModel(const World& w, ModelOptions opts)
+    : world_(w), opts_(opts), impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.request.num_max_contacts = 1;
+  m.request.enable_contact = false;
+  for (int b = 0; b < static_cast<int>(w.statics.size()); ++b)
+    for (const Geom& g : w.statics[b].collision) {
+      Impl::StaticPart s;
+      s.part = m.make_part(g, opts);
+      s.body = b;
+      s.pose = w.statics[b].pose * s.part.local;
+      s.box = world_box(s.part, w.statics[b].pose);
+      m.statics.push_back(std::move(s));
+    }
+  for (int i = 0; i < static_cast<int>(m.statics.size()); ++i) m.order.push_back(i);
+  // Balanced tree of at most 2 parts per leaf: depth <= log2(n) + 1, far under the stack of 64.
+  if (!m.statics.empty()) m.build_tree(0, static_cast<int>(m.statics.size()));
+  for (int r = 0; r < static_cast<int>(w.robots.size()); ++r) {
+    const world::Robot& robot = w.robots[r];
+    auto& links = m.links.emplace_back();
+    for (const world::Link& l : robot.links) {
+      auto& parts = links.emplace_back();
+      for (const Geom& g : l.collision) parts.push_back(m.make_part(g, opts));
+    }
+    auto& pairs = m.self_pairs.emplace_back();
+    const int n = static_cast<int>(robot.links.size());
+    for (int a = 0; a < n; ++a)
+      for (int b = a + 1; b < n; ++b) {
+        if (links[a].empty() || links[b].empty()) continue;
+        bool adjacent = false;
+        for (const world::Joint& j : robot.joints)
+          adjacent = adjacent || (j.parent == a && j.child == b) || (j.parent == b && j.child == a);
+        if (adjacent) continue;
+        if (w.collision_allowed({BodyRef::Kind::Link, r, a}, {BodyRef::Kind::Link, r, b})) continue;
+        pairs.emplace_back(a, b);
+      }
+  }
+  for (const world::Object& o : w.objects) {
+    auto& parts = m.objects.emplace_back();
+    for (const Geom& g : o.collision) parts.push_back(m.make_part(g, opts));
+  }
+}
+
+CollisionModel::~CollisionModel() = default;
+
+// ------------------------------------------------------------------------------ queries
+namespace {
+
+using Impl = CollisionModel::Impl;
+
+struct Moving {
+  const Part* part;
+  Pose pose;  ///< world pose of the part
+  Box3 box;
+  BodyRef ref;
+};
+
+void add_body(std::vector<Moving>& out, const std::vector<Part>& parts, const Pose& body,
+              BodyRef ref) {
+  for (const Part& p : parts) out.push_back({&p, body * p.local, world_box(p, body), ref});
+}
+
+/// Per-thread buffers reused by every query of that thread (queries stay allocation-free once
+/// warm; thread_local keeps concurrent queries apart).
+struct Scratch {
+  std::vector<Moving> mine, others;
+  std::vector<Pose> links, att;
+  std::vector<ContactAllowance> contacts;
+  std::vector<int> first;
+};
+Scratch& scratch() {
+  thread_local Scratch s;
+  return s;
+}
+
+/// Parts of a composition at q (links, then attachments), and its automatic contacts.
+void compose(const Impl& m, const World& w, const world::Composition& c, const Config& q,
+             std::vector<Moving>& out, std::vector<ContactAllowance>* contacts, double tol) {
+  const world::Robot& r = w.robots[c.robot];
+  Scratch& sc = scratch();
+  std::vector<Pose>& links = sc.links;
+  world::forward_kinematics(r, q, links);
+  for (int l = 0; l < static_cast<int>(links.size()); ++l)
+    add_body(out, m.links[c.robot][l], links[l], {BodyRef::Kind::Link, c.robot, l});
+  std::vector<Pose>& att = sc.att;
+  world::attachment_poses(c, links, att);
+  for (std::size_t i = 0; i < c.attachments.size(); ++i) {
+    const world::Attachment& a = c.attachments[i];
+    const BodyRef obj{BodyRef::Kind::Object, a.object, -1};
+    add_body(out, m.objects[a.object], att[i], obj);
+    if (contacts) {
+      const bool on_link = a.parent_attachment < 0;
+      const BodyRef parent =
+          on_link ? BodyRef{BodyRef::Kind::Link, c.robot, a.link}
+                  : BodyRef{BodyRef::Kind::Object, c.attachments[a.parent_attachment].object, -1};
+      // Rigidly attached, the object touches its parent the same way at every configuration:
+      // that contact is checked once per attachment (attachment_valid), not per query.
+      (void)tol;
+      contacts->push_back({parent, obj, -1.0, Eigen::Vector3d::UnitZ()});
+    }
+  }
+}
+
+struct Ctx {
+  const Impl& m;
+  const World& w;
+  std::vector<ContactAllowance>& contacts;
+  std::uint64_t narrow = 0, culled = 0;
+
+  bool hit(const Part& a, const Pose& ta, const Part& b, const Pose& tb) {
+    ++narrow;
+    if (a.is_box && b.is_box) return boxes_overlap(a.box_half, ta, b.box_half, tb);
+    fcl::CollisionResultd res;
+    fcl::collide(a.geom.get(), ta, b.geom.get(), tb, m.request, res);
+    return res.isCollision();
+  }
+
+  /// Does part a (ref ra) collide with part b (ref rb), contacts allowed?
+  bool pair(const Part& pa, const Pose& ta, const BodyRef& ra, const Part& pb, const Pose& tb,
+            const BodyRef& rb) {
+    const ContactAllowance* c = nullptr;
+    double sign = 1;
+    for (const ContactAllowance& x : contacts) {
+      if (x.a == ra && x.b == rb) {
+        c = &x;
+        break;
+      }
+      if (x.a == rb && x.b == ra) {
+        c = &x;
+        sign = -1;
+        break;
+      }
+    }
+    if (c && c->tolerance < 0) return false;  // exempt: no narrow phase at all
+    if (!hit(pa, ta, pb, tb)) return false;
+    if (c) {
+      // Move the allowance's b side (rb when sign > 0, ra otherwise) by tolerance.
+      Eigen::Vector3d dirs[7] = {c->preferred.normalized(), Eigen::Vector3d::UnitZ(),
+                                 -Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitX(),
+                                 -Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(),
+                                 -Eigen::Vector3d::UnitY()};
+      for (const auto& d : dirs) {
+        if (!d.allFinite()) continue;
+        Pose shifted_b = tb, shifted_a = ta;
+        if (sign > 0)
+          shifted_b.pretranslate(c->tolerance * d);
+        else
+          shifted_a.pretranslate(c->tolerance * d);
+        if (!hit(pa, shifted_a, pb, shifted_b)) return false;
+      }
+      return true;
+    }
+    return true;
+  }
+
+  /// AABB cull, then pair(): does moving part a touch moving part b?
+  bool moving(const Moving& a, const Moving& b) {
+    if (!a.box.overlaps(b.box)) {
+      ++culled;
+      return false;
+    }
+    return pair(*a.part, a.pose, a.ref, *b.part, b.pose, b.ref);
+  }
+
+  /// Does moving part a touch a static body? The first one found goes to *hit.
+  bool statics(const Moving& a, BodyRef* hit) {
+    bool found = false;
+    m.query_tree(a.box, [&](int si) {
+      const auto& s = m.statics[si];
+      const BodyRef sref{BodyRef::Kind::Static, s.body, -1};
+      if (w.collision_allowed(a.ref, sref)) return false;
+      if (!pair(*a.part, a.pose, a.ref, s.part, s.pose, sref)) return false;
+      *hit = sref;
+      found = true;
+      return true;
+    });
+    return found;
+  }
+};
+
+}  // namespace
+
+std::string CollisionReport::describe(const World& w) const {
+  if (out_of_bounds) return bounds_message;
+  if (!collision) return "no collision";
+  auto name = [&](const BodyRef& r) -> std::string {
+    switch (r.kind) {
+      case BodyRef::Kind::Static:
+        return "static body '" + w.statics.at(r.index).name + "'";
+      case BodyRef::Kind::Object:
+        return "object '" + w.objects.at(r.index).name + "'";
+      case BodyRef::Kind::Link:
+        return "link '" + w.robots.at(r.index).name + "/" +
+               w.robots.at(r.index).links.at(r.link).name + "'";
+    }
+    return "?";
+  };
+  return name(a) + " collides with " + name(b);
+}
+
+Query query_for(int robot, Config q) {
+  Query out;
+  out.composition.robot = robot;
+  out.q = std::move(q);
+  return out;
+}
+
+std::vector<ObjectAt> initial_objects(const World& w) {
+  std::vector<Pose> poses;
+  for (const auto& o : w.objects) poses.push_back(o.initial);
+  std::vector<ObjectAt> out;
+  for (int i = 0; i < static_cast<int>(w.objects.size()); ++i) {
+    const int p = w.resting_placement(i, poses[i], poses);
+    out.push_back({i, poses[i], p >= 0 ? w.placements[p].support : -1});
+  }
+  return out;
+}
+
+Query initial_query(const World& w, int robot, Config q) {
+  Query out = query_for(robot, std::move(q));
+  out.objects = initial_objects(w);
+  for (int r = 0; r < static_cast<int>(w.robots.size()); ++r)
+    if (r != robot) out.robots.push_back({world::Composition{r, {}}, w.robots[r].initial});
+  return out;
+}
+
+namespace {
+/// The contact allowance an object resting on support s has with the support's carrier.
+void resting_contacts(const World& w, const ObjectAt& o, const std::vector<ObjectAt>& all,
+                      double tol, std::vector<ContactAllowance>& out) {
+  if (o.support < 0) return;
+  const world::Support& s = w.supports.at(o.support);
+  std::vector<Pose> poses(w.objects.size(), Pose::Identity());
+  for (std::size_t i = 0; i < w.objects.size(); ++i) poses[i] = w.objects[i].initial;
+  for (const ObjectAt& p : all) poses.at(p.object) = p.pose;
+  const Eigen::Vector3d up = w.support_pose(o.support, poses).linear().col(2);
+  const BodyRef ref{BodyRef::Kind::Object, o.object, -1};
+  if (s.body >= 0) out.push_back({{BodyRef::Kind::Static, s.body, -1}, ref, tol, up});
+  if (s.object >= 0) out.push_back({{BodyRef::Kind::Object, s.object, -1}, ref, tol, up});
+}
+}  // namespace
+
+bool Checker::object_valid(const ObjectAt& o, const std::vector<ObjectAt>& others,
+                           CollisionReport* report, double tol) const {
+  const Impl& m = model_.impl();
+  const World& w = model_.world();
+  configurations_.fetch_add(1, std::memory_order_relaxed);
+  CollisionReport local;
+  CollisionReport& rep = report ? *report : local;
+  rep = CollisionReport{};
+  std::vector<ContactAllowance> contacts;
+  Ctx ctx{m, w, contacts};
+  std::vector<ObjectAt> all = others;
+  all.push_back(o);
+  resting_contacts(w, o, all, tol, ctx.contacts);
+  for (const ObjectAt& x : others)
+    if (x.object != o.object) resting_contacts(w, x, all, tol, ctx.contacts);
+  std::vector<Moving> mine, rest;
+  const BodyRef ref{BodyRef::Kind::Object, o.object, -1};
+  add_body(mine, m.objects.at(o.object), o.pose, ref);
+  for (const ObjectAt& x : others)
+    if (x.object != o.object)
+      add_body(rest, m.objects.at(x.object), x.pose, {BodyRef::Kind::Object, x.object, -1});
+  bool ok = true;
+  for (const Moving& a : mine) {
+    BodyRef other;
+    bool hit = ctx.statics(a, &other);
+    for (std::size_t k = 0; !hit && k < rest.size(); ++k)
+      if (!w.collision_allowed(a.ref, rest[k].ref) && ctx.moving(a, rest[k])) {
+        hit = true;
+        other = rest[k].ref;
+      }
+    if (hit) {
+      rep.collision = true;
+      rep.a = a.ref;
+      rep.b = other;
+      ok = false;
+      break;
+    }
+  }
+  narrow_.fetch_add(ctx.narrow, std::memory_order_relaxed);
+  return ok;
+}
+
+bool Checker::valid(const Query& q, CollisionReport* report) const {
+  const Impl& m = model_.impl();
+  const World& w = model_.world();
+  configurations_.fetch_add(1, std::memory_order_relaxed);
+  CollisionReport local;
+  CollisionReport& rep = report ? *report : local;
+  rep = CollisionReport{};
+  const world::Robot& robot = w.robots.at(q.composition.robot);
+  if (q.check_bounds) {
+    const std::string why = world::check_bounds(robot, q.q);
+    if (!why.empty()) {
+      rep.out_of_bounds = true;
+      rep.bounds_message = why;
+      return false;
+    }
+  }
+  Scratch& sc = scratch();
+  sc.contacts.assign(q.contacts.begin(), q.contacts.end());
+  Ctx ctx{m, w, sc.contacts};
+  std::vector<Moving>& mine = sc.mine;
+  std::vector<Moving>& others = sc.others;
+  mine.clear();
+  others.clear();
+  compose(m, w, q.composition, q.q, mine, &ctx.contacts, q.contact_tolerance);
+  // The objects' own resting contacts do not matter here: only the queried robot's parts are
+  // tested against them.
+  for (const ObjectAt& o : q.objects)
+    add_body(others, m.objects.at(o.object), o.pose, {BodyRef::Kind::Object, o.object, -1});
+  for (const RobotAt& r : q.robots) compose(m, w, r.composition, r.q, others, nullptr, 0);
+
+  auto found = [&](const BodyRef& a, const BodyRef& b) {
+    rep.collision = true;
+    rep.a = a;
+    rep.b = b;
+    narrow_.fetch_add(ctx.narrow, std::memory_order_relaxed);
+    culled_.fetch_add(ctx.culled, std::memory_order_relaxed);
+    return false;
+  };
+  // Self-collision first: it needs no broad phase and fails fast on folded arms.
+  if (q.self_collision) {
+    const int nl = static_cast<int>(robot.links.size());
+    std::vector<int>& first = sc.first;
+    first.assign(nl + 1, 0);  // parts of link l: mine[first[l] .. first[l+1])
+    for (int l = 0, k = 0; l <= nl; ++l) {
+      first[l] = k;
+      if (l < nl) k += static_cast<int>(m.links[q.composition.robot][l].size());
+    }
+    for (const auto& [la, lb] : m.self_pairs[q.composition.robot])
+      for (int i = first[la]; i < first[la + 1]; ++i)
+        for (int j = first[lb]; j < first[lb + 1]; ++j)
+          if (ctx.moving(mine[i], mine[j])) return found(mine[i].ref, mine[j].ref);
+    // Carried objects against the robot's links and each other.
+    for (int i = first[nl]; i < static_cast<int>(mine.size()); ++i)
+      for (int j = 0; j < i; ++j) {
+        if (mine[j].ref == mine[i].ref || w.collision_allowed(mine[i].ref, mine[j].ref)) continue;
+        if (ctx.moving(mine[j], mine[i])) return found(mine[i].ref, mine[j].ref);
+      }
+  }
+  for (const Moving& a : mine) {
+    BodyRef other;
+    if (ctx.statics(a, &other)) return found(a.ref, other);
+    for (const Moving& b : others)
+      if (!w.collision_allowed(a.ref, b.ref) && ctx.moving(a, b)) return found(a.ref, b.ref);
+  }
+  narrow_.fetch_add(ctx.narrow, std::memory_order_relaxed);
+  culled_.fetch_add(ctx.culled, std::memory_order_relaxed);
+  return true;
+}
+
+MotionResult Checker::motion_valid(const Query& q, const Config& a, const Config& b,
+                                   const MotionOptions& opts) const {
+  motions_.fetch_add(1, std::memory_order_relaxed);
+  const World& w = model_.world();
+  const world::Robot& r = w.robots.at(q.composition.robot);
+  MotionResult res;
+  int n = opts.segments;
+  if (n <= 0) {
+    const std::vector<double> extra = world::attachment_reach(w, q.composition);
+    const double d = world::swept_bound(r, a, b, &extra);
+    n = std::max(1, static_cast<int>(std::ceil(d / std::max(opts.resolution, 1e-9))));
+  }
+  Query probe = q;
+  if (opts.continuous) {
+    const std::vector<double> extra = world::attachment_reach(w, q.composition);
+    const double bound = world::swept_bound(r, a, b, &extra);
+    double s = 0;
+    int guard = 0;
+    while (true) {
+      probe.q = world::interpolate(r, a, b, s);
+      ++res.checked;
+      if (!valid(probe, &res.report)) {  // self-collision, bounds, or already touching
+        res.valid = false;
+        res.first_invalid = s;
+        return res;
+      }
+      if (s >= 1) break;
+      const double d = distance(probe);
+      if (d < opts.clearance || ++guard > 1000000) {
+        res.valid = false;
+        res.first_invalid = s;
+        res.report.collision = true;  // closer than the clearance: name the pair by sampling
+        valid(probe, &res.report);
+        return res;
+      }
+      s = bound <= 0 ? 1.0 : std::min(1.0, s + d / bound);
+    }
+    // Self-collision between the advancement points, at the resolution (when there is any).
+    if (!q.self_collision || (model_.impl().self_pairs[q.composition.robot].empty() &&
+                              q.composition.attachments.empty()))
+      return res;
+    const int self_n =
+        std::max(1, static_cast<int>(std::ceil(bound / std::max(opts.resolution, 1e-9))));
+    for (int k = 1; k < self_n; ++k) {
+      probe.q = world::interpolate(r, a, b, static_cast<double>(k) / self_n);
+      ++res.checked;
+      if (!valid(probe, &res.report)) {
+        res.valid = false;
+        res.first_invalid = static_cast<double>(k) / self_n;
+        return res;
+      }
+    }
+    return res;
+  }
+  auto check = [&](int k) {
+    probe.q = world::interpolate(r, a, b, static_cast<double>(k) / n);
+    ++res.checked;
+    if (valid(probe, &res.report)) return true;
+    res.valid = false;
+    res.first_invalid = static_cast<double>(k) / n;
+    return false;
+  };
+  if (opts.in_order) {
+    for (int k = 0; k <= n; ++k)
+      if (!check(k)) return res;
+    return res;
+  }
+  if (!check(0) || !check(n)) return res;
+  // Bisection order: midpoints of ever finer intervals (OMPL's DiscreteMotionValidator).
+  std::vector<std::pair<int, int>> todo{{0, n}};
+  for (std::size_t i = 0; i < todo.size(); ++i) {
+    const auto [lo, hi] = todo[i];
+    if (hi - lo < 2) continue;
+    const int mid = (lo + hi) / 2;
+    if (!check(mid)) return res;
+    todo.emplace_back(lo, mid);
+    todo.emplace_back(mid, hi);
+  }
+  return res;
+}
+
+double Checker::distance(const Query& q) const {
+  distances_.fetch_add(1, std::memory_order_relaxed);
+  const Impl& m = model_.impl();
+  const World& w = model_.world();
+  std::vector<Moving> mine, others;
+  compose(m, w, q.composition, q.q, mine, nullptr, 0);
+  for (const ObjectAt& o : q.objects)
+    add_body(others, m.objects.at(o.object), o.pose, {BodyRef::Kind::Object, o.object, -1});
+  for (const RobotAt& r : q.robots) compose(m, w, r.composition, r.q, others, nullptr, 0);
+  for (const auto& s : m.statics)
+    others.push_back({&s.part, s.pose, s.box, {BodyRef::Kind::Static, s.body, -1}});
+  double best = std::numeric_limits<double>::infinity();
+  auto pair_distance = [&](const Moving& a, const Moving& b) {
+    for (auto solver : {fcl::GST_INDEP, fcl::GST_LIBCCD}) {
+      try {
+        fcl::DistanceRequestd req;
+        req.gjk_solver_type = solver;
+        fcl::DistanceResultd res;
+        fcl::distance(a.part->dist_geom.get(), a.pose, b.part->dist_geom.get(), b.pose, req, res);
+        return std::max(0.0, res.min_distance);
+      } catch (const std::exception&) {
+        // libccd's EPA throws on degenerate simplices (fcl #319); try the other solver.
+      }
+    }
+    fcl::CollisionResultd res;
+    fcl::collide(a.part->geom.get(), a.pose, b.part->geom.get(), b.pose, m.request, res);
+    return res.isCollision() ? 0.0 : a.box.distance(b.box);
+  };
+  auto in_contact = [&](const BodyRef& x, const BodyRef& y) {
+    for (const ContactAllowance& c : q.contacts)
+      if ((c.a == x && c.b == y) || (c.a == y && c.b == x)) return true;
+    return false;
+  };
+  for (const Moving& a : mine)
+    for (const Moving& b : others) {
+      if (a.ref == b.ref || w.collision_allowed(a.ref, b.ref) || in_contact(a.ref, b.ref)) continue;
+      if (a.box.distance(b.box) >= best) continue;
+      best = std::min(best, pair_distance(a, b));
+      if (best <= 0) return 0;
+    }
+  return best;
+}
+
+bool Checker::attachment_valid(const world::Composition& c, CollisionReport* report,
+                               double tol) const {
+  const Impl& m = model_.impl();
+  const World& w = model_.world();
+  CollisionReport local;
+  CollisionReport& rep = report ? *report : local;
+  rep = CollisionReport{};
+  const world::Robot& r = w.robots.at(c.robot);
+  std::vector<Moving> parts;
+  compose(m, w, c, world::home_config(r), parts, nullptr, 0);
+  std::vector<Pose> links = world::forward_kinematics(r, world::home_config(r)), att;
+  world::attachment_poses(c, links, att);
+  std::vector<ContactAllowance> contacts;
+  Ctx ctx{m, w, contacts};
+  for (std::size_t i = 0; i < c.attachments.size(); ++i) {
+    const world::Attachment& a = c.attachments[i];
+    const bool on_link = a.parent_attachment < 0;
+    const BodyRef parent =
+        on_link ? BodyRef{BodyRef::Kind::Link, c.robot, a.link}
+                : BodyRef{BodyRef::Kind::Object, c.attachments[a.parent_attachment].object, -1};
+    const Pose& pp = on_link ? links[a.link] : att[a.parent_attachment];
+    ctx.contacts.push_back(
+        {parent, {BodyRef::Kind::Object, a.object, -1}, tol, pp.linear().col(2)});
+  }
+  for (const Moving& x : parts) {
+    if (x.ref.kind != BodyRef::Kind::Object) continue;
+    for (const ContactAllowance& ca : ctx.contacts) {
+      if (!(ca.b == x.ref)) continue;
+      for (const Moving& y : parts)
+        if (y.ref == ca.a && ctx.moving(y, x)) {
+          rep.collision = true;
+          rep.a = x.ref;
+          rep.b = y.ref;
+          narrow_.fetch_add(ctx.narrow, std::memory_order_relaxed);
+          return false;
+        }
+    }
+  }
+  narrow_.fetch_add(ctx.narrow, std::memory_order_relaxed);
+  return true;
+}
+
+Counters Checker::counters() const {
+  Counters c;
+  c.configurations = configurations_.load(std::memory_order_relaxed);
+  c.motions = motions_.load(std::memory_order_relaxed);
+  c.narrow_phase = narrow_.load(std::memory_order_relaxed);
+  c.culled = culled_.load(std::memory_order_relaxed);
+  c.distances = distances_.load(std::memory_order_relaxed);
+  return c;
+}
+
+void Checker::reset_counters() {
+  configurations_ = 0;
+  motions_ = 0;
+  narrow_ = 0;
+  culled_ = 0;
+  distances_ = 0;
+}
+
+}  // namespace asymov::collision

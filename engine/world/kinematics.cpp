@@ -1,0 +1,193 @@
+#include "world/kinematics.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace asymov::world {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+
+double wrap(double a) {
+  a = std::fmod(a + kPi, 2 * kPi);
+  if (a <= 0) a += 2 * kPi;
+  return a - kPi;
+}
+
+Eigen::Quaterniond quat(const Config& q) {
+  return Eigen::Quaterniond(q[6], q[3], q[4], q[5]);  // stored x y z w
+}
+
+double shape_radius(const Geom& g) {
+  const double off = g.origin.translation().norm();
+  return std::visit(
+      [&](const auto& s) -> double {
+        using T = std::decay_t<decltype(s)>;
+        if constexpr (std::is_same_v<T, Box>) return off + 0.5 * s.size.norm();
+        if constexpr (std::is_same_v<T, Cylinder>)
+          return off + std::hypot(s.radius, 0.5 * s.length);
+        if constexpr (std::is_same_v<T, Sphere>) return off + s.radius;
+        if constexpr (std::is_same_v<T, Capsule>) return off + s.radius + 0.5 * s.length;
+        if constexpr (std::is_same_v<T, Mesh>) {
+          double r = 0;
+          for (const auto& v : s.mesh->vertices)
+            r = std::max(r, (g.origin * v.cwiseProduct(s.scale)).norm());
+          return r;
+        }
+      },
+      g.shape);
+}
+}  // namespace
+
+double link_radius(const Link& l) {
+  double r = 0;
+  for (const Geom& g : l.collision) r = std::max(r, shape_radius(g));
+  return r;
+}
+
+Pose base_pose(const Robot& r, const Config& q) {
+  Pose p = r.base_origin;
+  if (r.base == BaseType::Planar) {
+    p.translate(Eigen::Vector3d(q[0], q[1], 0));
+    p.rotate(Eigen::AngleAxisd(q[2], Eigen::Vector3d::UnitZ()));
+  } else if (r.base == BaseType::Free) {
+    p.translate(Eigen::Vector3d(q[0], q[1], q[2]));
+    p.rotate(quat(q).normalized());
+  }
+  return p;
+}
+
+void forward_kinematics(const Robot& r, const Config& q, std::vector<Pose>& out) {
+  out.resize(r.links.size());
+  out[0] = base_pose(r, q);
+  std::size_t k = static_cast<std::size_t>(base_coords(r.base));
+  for (const Joint& j : r.joints) {
+    Pose p = out[j.parent] * j.origin;
+    if (j.type == JointType::Revolute) {
+      p.rotate(Eigen::AngleAxisd(q[k++], j.axis));
+    } else if (j.type == JointType::Prismatic) {
+      p.translate(q[k++] * j.axis);
+    }
+    out[j.child] = p;
+  }
+}
+
+std::vector<Pose> forward_kinematics(const Robot& r, const Config& q) {
+  std::vector<Pose> out;
+  forward_kinematics(r, q, out);
+  return out;
+}
+
+Config home_config(const Robot& r) {
+  Config q(static_cast<std::size_t>(r.dof()), 0.0);
+  if (r.base == BaseType::Planar) {
+    q[0] = std::clamp(0.0, r.position_min.x(), r.position_max.x());
+    q[1] = std::clamp(0.0, r.position_min.y(), r.position_max.y());
+  } else if (r.base == BaseType::Free) {
+    for (int i = 0; i < 3; ++i) q[i] = std::clamp(0.0, r.position_min[i], r.position_max[i]);
+    q[6] = 1;
+  }
+  std::size_t k = static_cast<std::size_t>(base_coords(r.base));
+  for (int ji : r.movable_joints()) {
+    const Joint& j = r.joints[ji];
+    q[k++] = std::clamp(0.0, j.lower, j.upper);
+  }
+  return q;
+}
+
+std::string check_bounds(const Robot& r, const Config& q) {
+  std::ostringstream os;
+  if (static_cast<int>(q.size()) != r.dof()) {
+    os << "robot '" << r.name << "' has " << r.dof() << " configuration coordinates, got "
+       << q.size();
+    return os.str();
+  }
+  for (std::size_t i = 0; i < q.size(); ++i)
+    if (!std::isfinite(q[i])) {
+      os << "coordinate " << i << " of robot '" << r.name << "' is not a finite number";
+      return os.str();
+    }
+  const double tol = 1e-9;
+  if (r.base == BaseType::Planar || r.base == BaseType::Free) {
+    const int n = r.base == BaseType::Planar ? 2 : 3;
+    for (int i = 0; i < n; ++i)
+      if (q[i] < r.position_min[i] - tol || q[i] > r.position_max[i] + tol) {
+        os << "base "
+           << "xyz"[i] << " = " << q[i] << " of robot '" << r.name << "' is outside its bounds ["
+           << r.position_min[i] << ", " << r.position_max[i] << "]";
+        return os.str();
+      }
+  }
+  if (r.base == BaseType::Free && std::abs(quat(q).norm() - 1) > 1e-6) {
+    os << "base orientation of robot '" << r.name << "' is not a unit quaternion";
+    return os.str();
+  }
+  std::size_t k = static_cast<std::size_t>(base_coords(r.base));
+  for (int ji : r.movable_joints()) {
+    const Joint& j = r.joints[ji];
+    if (q[k] < j.lower - tol || q[k] > j.upper + tol) {
+      os << "joint '" << j.name << "' of robot '" << r.name << "' = " << q[k]
+         << " is outside its limits [" << j.lower << ", " << j.upper << "]";
+      return os.str();
+    }
+    ++k;
+  }
+  return {};
+}
+
+void normalize(const Robot& r, Config& q) {
+  if (r.base == BaseType::Planar) q[2] = wrap(q[2]);
+  if (r.base == BaseType::Free) {
+    Eigen::Quaterniond o = quat(q).normalized();
+    q[3] = o.x(), q[4] = o.y(), q[5] = o.z(), q[6] = o.w();
+  }
+}
+
+Config interpolate(const Robot& r, const Config& a, const Config& b, double s) {
+  Config out(a.size());
+  for (std::size_t i = 0; i < a.size(); ++i) out[i] = a[i] + s * (b[i] - a[i]);
+  if (r.base == BaseType::Planar) out[2] = wrap(a[2] + s * wrap(b[2] - a[2]));
+  if (r.base == BaseType::Free) {
+    const Eigen::Quaterniond o = quat(a).normalized().slerp(s, quat(b).normalized());
+    out[3] = o.x(), out[4] = o.y(), out[5] = o.z(), out[6] = o.w();
+  }
+  return out;
+}
+
+double swept_bound(const Robot& r, const Config& a, const Config& b,
+                   const std::vector<double>* link_extra) {
+  // reach[l]: largest distance from link l's frame to any point of l or its descendants,
+  // over all joint values (prismatic joints counted at their largest extension).
+  std::vector<double> reach(r.links.size(), 0.0);
+  for (std::size_t l = 0; l < r.links.size(); ++l)
+    reach[l] = link_radius(r.links[l]) + (link_extra ? (*link_extra)[l] : 0.0);
+  std::vector<double> joint_lever(r.joints.size(), 0.0);
+  for (int ji = static_cast<int>(r.joints.size()) - 1; ji >= 0; --ji) {
+    const Joint& j = r.joints[ji];
+    const double ext =
+        j.type == JointType::Prismatic ? std::max(std::abs(j.lower), std::abs(j.upper)) : 0.0;
+    joint_lever[ji] = reach[j.child] + ext;
+    reach[j.parent] = std::max(reach[j.parent], j.origin.translation().norm() + joint_lever[ji]);
+  }
+  double d = 0;
+  if (r.base == BaseType::Planar) {
+    d += std::hypot(b[0] - a[0], b[1] - a[1]) + std::abs(wrap(b[2] - a[2])) * reach[0];
+  } else if (r.base == BaseType::Free) {
+    d += (Eigen::Vector3d(b[0], b[1], b[2]) - Eigen::Vector3d(a[0], a[1], a[2])).norm();
+    d += quat(a).normalized().angularDistance(quat(b).normalized()) * reach[0];
+  }
+  // A joint's motion moves its subtree; its lever is measured from its own frame, and the
+  // base rotation above already covers how far that frame itself travels.
+  std::size_t k = static_cast<std::size_t>(base_coords(r.base));
+  for (int ji = 0; ji < static_cast<int>(r.joints.size()); ++ji) {
+    const Joint& j = r.joints[ji];
+    if (j.type == JointType::Fixed) continue;
+    const double dq = std::abs(b[k] - a[k]);
+    d += j.type == JointType::Revolute ? dq * joint_lever[ji] : dq;
+    ++k;
+  }
+  return d;
+}
+
+}  // namespace asymov::world

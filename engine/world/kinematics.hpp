@@ -1,0 +1,46 @@
+// Forward kinematics and configuration arithmetic for one robot.
+//
+// A configuration is a flat std::vector<double> laid out as world.hpp says (base coordinates,
+// then movable joints). Every function here is pure and thread-safe.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "world/world.hpp"
+
+namespace asymov::world {
+
+using Config = std::vector<double>;
+
+/// Pose of the base link in the world for the base coordinates of q.
+Pose base_pose(const Robot& r, const Config& q);
+
+/// Pose of every link in the world (size r.links.size()), in link order.
+void forward_kinematics(const Robot& r, const Config& q, std::vector<Pose>& link_poses);
+std::vector<Pose> forward_kinematics(const Robot& r, const Config& q);
+
+/// The zero configuration clamped into bounds (free base: identity orientation).
+Config home_config(const Robot& r);
+
+/// Empty when q is a valid configuration of r (right size, finite, within bounds, unit
+/// quaternion within 1e-6); otherwise what is wrong.
+std::string check_bounds(const Robot& r, const Config& q);
+
+/// Wraps planar θ into (-π, π] and renormalises a free base's quaternion.
+void normalize(const Robot& r, Config& q);
+
+/// Shortest interpolation from a to b at s ∈ [0, 1] (θ the short way round, quaternions slerp).
+Config interpolate(const Robot& r, const Config& a, const Config& b, double s);
+
+/// Upper bound, in metres, on how far any point of the robot's collision geometry moves
+/// between a and b along interpolate(): translation + rotation × lever arm, summed over the
+/// chain. `link_extra` (optional, one entry per link) widens each link's radius, for objects
+/// carried by it. Motion checks sample at this metric, so their resolution is a distance.
+double swept_bound(const Robot& r, const Config& a, const Config& b,
+                   const std::vector<double>* link_extra = nullptr);
+
+/// Largest distance from a link frame's origin to any point of its collision geometry.
+double link_radius(const Link& l);
+
+}  // namespace asymov::world
