@@ -18,6 +18,9 @@ cmake --build --preset headless --target asymov
 ./build/headless/app/asymov pddl-plan assets/pddl/forklifts/domain.pddl assets/pddl/forklifts/problem.pddl >/dev/null
 ./build/headless/app/asymov check assets/scenarios/forklifts-blocked/scenario.yaml >/dev/null
 
+# The asan test preset sets ASAN_OPTIONS=alloc_dealloc_mismatch=0: libfcl 0.7's RSS mesh
+# collision frees, through a BVHModel destructor instantiated in our code, memory libfcl
+# allocated with malloc (inside FCL, not ours; everything else stays checked).
 cmake --preset asan
 cmake --build --preset asan --target asymov_unit_tests asymov_geometry_tests
 ctest --preset asan
