@@ -1,4 +1,9 @@
-add_executable(asymov main.cpp cmd_pddl.cpp cmd_check.cpp)
+add_executable(asymov main.cpp cmd_pddl.cpp cmd_check.cpp cmd_plan.cpp cmd_bench.cpp)
 target_compile_definitions(asymov PRIVATE ASYMOV_VERSION="${PROJECT_VERSION}")
 find_package(CLI11 REQUIRED)
-target_link_libraries(asymov PRIVATE asymov::engine CLI11::CLI11)
+find_package(nlohmann_json REQUIRED)
+target_link_libraries(asymov PRIVATE asymov::engine CLI11::CLI11 nlohmann_json::nlohmann_json)
+# OMPL's planners, for `asymov bench roadmap` only (cmd_bench.cpp).
+find_package(ompl REQUIRED)
+target_include_directories(asymov SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+target_link_libraries(asymov PRIVATE ${OMPL_LIBRARIES})

@@ -12,5 +12,7 @@ using Runner = std::function<int()>;
 Runner add_pddl_plan(CLI::App& app);
 Runner add_validate(CLI::App& app);
 Runner add_check(CLI::App& app);
+Runner add_plan(CLI::App& app);
+Runner add_bench(CLI::App& app);
 
 }  // namespace asymov::app

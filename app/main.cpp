@@ -38,6 +38,16 @@ int main(int argc, char** argv) {
   }
   {
     CLI::App* sub = app.add_subcommand(
+        "plan", "Motion planning with a roadmap: an OMPL.app .cfg, or one scenario robot");
+    runners[sub] = asymov::app::add_plan(*sub);
+  }
+  {
+    CLI::App* sub = app.add_subcommand(
+        "bench", "Reproducible benchmark tables: roadmap (vs OMPL PRM, RRTConnect)");
+    runners[sub] = asymov::app::add_bench(*sub);
+  }
+  {
+    CLI::App* sub = app.add_subcommand(
         "check", "Load and validate a scenario or an OMPL.app .cfg (--path: check a path)");
     runners[sub] = asymov::app::add_check(*sub);
   }

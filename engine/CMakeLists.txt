@@ -30,7 +30,14 @@ find_package(fcl REQUIRED)
 add_library(asymov_collision STATIC collision/collision.cpp)
 target_link_libraries(asymov_collision PUBLIC asymov_world PRIVATE fcl)
 
+# Roadmaps on OMPL's sampling and nearest-neighbour pieces (no OMPL planner inside).
+find_package(ompl REQUIRED)
+add_library(asymov_roadmap STATIC roadmap/roadmap.cpp roadmap/grasp_placement.cpp)
+target_link_libraries(asymov_roadmap PUBLIC asymov_collision PRIVATE ${OMPL_LIBRARIES})
+target_include_directories(asymov_roadmap SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+
 # Everything the faces link.
 add_library(asymov_engine INTERFACE)
 add_library(asymov::engine ALIAS asymov_engine)
-target_link_libraries(asymov_engine INTERFACE asymov_symbolic asymov_world asymov_collision)
+target_link_libraries(asymov_engine INTERFACE asymov_symbolic asymov_world asymov_collision
+                                            asymov_roadmap)

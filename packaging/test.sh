@@ -2,7 +2,8 @@
 # Install, build and pass the tests, from a fresh Debian 12 machine (CI runs exactly this).
 #  1. the CI build (warnings are errors) and every test: unit, CLI end-to-end, shared suite;
 #  2. the headless build (ASYMOV_BUILD_UI=OFF) of the CLI, as the test of the layer boundary;
-#  3. the unit tests again under ASan + UBSan;
+#  3. the unit tests again under ASan + UBSan (at -O1: the Eigen-heavy roadmap tests are
+#     minutes slower at -O0);
 #  4. the tests that share one collision checker between threads, under TSan.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -22,7 +23,7 @@ cmake --build --preset headless --target asymov
 # collision frees, through a BVHModel destructor instantiated in our code, memory libfcl
 # allocated with malloc (inside FCL, not ours; everything else stays checked).
 cmake --preset asan
-cmake --build --preset asan --target asymov_unit_tests asymov_geometry_tests
+cmake --build --preset asan --target asymov_unit_tests asymov_geometry_tests asymov_roadmap_tests
 ctest --preset asan
 
 cmake --preset tsan -DASYMOV_BUILD_UI=OFF

@@ -47,6 +47,20 @@ gtest_discover_tests(asymov_geometry_tests
   NO_PRETTY_VALUES
   PROPERTIES LABELS unit TIMEOUT 120)
 
+# Roadmaps (OMPL-based): a binary of their own, label "unit".
+add_executable(asymov_roadmap_tests unit/test_roadmap.cpp unit/test_grasp_placement.cpp)
+target_link_libraries(asymov_roadmap_tests PRIVATE asymov::engine GTest::gtest_main
+                      asymov::warnings)
+target_compile_definitions(asymov_roadmap_tests PRIVATE
+  ASYMOV_TEST_DATA="${ASYMOV_TEST_DATA_DIR}"
+  ASYMOV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(asymov_roadmap_tests
+  TEST_PREFIX "unit."
+  WORKING_DIRECTORY "${ASYMOV_TEST_DATA_DIR}"
+  DISCOVERY_TIMEOUT 60
+  NO_PRETTY_VALUES
+  PROPERTIES LABELS unit TIMEOUT 300)
+
 # Tests that use two threads at once (label "threads": the tsan preset runs these).
 add_executable(asymov_thread_tests unit/test_threads.cpp)
 target_link_libraries(asymov_thread_tests PRIVATE asymov::engine GTest::gtest_main
@@ -447,4 +461,34 @@ else()
   add_test(NAME cli.check.omplapp_SKIPPED
            COMMAND bash -c "echo 'SKIPPED: ../shared is missing (looked for ${ASYMOV_OMPLAPP_DIR}/Easy.cfg): the OMPL.app check tests did NOT run' >&2; exit 77")
   set_tests_properties(cli.check.omplapp_SKIPPED PROPERTIES LABELS cli SKIP_RETURN_CODE 77)
+endif()
+
+# --- asymov plan (single-robot motion planning with our roadmap)
+set(FB ${PROJECT_SOURCE_DIR}/assets/scenarios/forklifts-blocked/scenario.yaml)
+asymov_cli_test(plan.scenario_robot_solved --file-match @TMP@/p.json [=["status": "solved"]=]
+                0 [=[^forklifts-blocked: solved. path of [0-9]+ waypoints]=]
+                -- plan ${FB} --robot forklift-1 --goal "-3 2.0 1.57 0" --json @TMP@/p.json)
+# The big-box blocks the passage: the roadmap grows (static world) but never reaches the goal.
+asymov_cli_test(plan.scenario_blocked_times_out 20 [=[: timeout. ]=]
+                -- plan ${FB} --robot forklift-1 --goal "3 -2.35 0 0" --timeout 1)
+asymov_cli_test(plan.scenario_blocked_node_limit 22 [=[: node-limit. ]=]
+                -- plan ${FB} --robot forklift-1 --goal "3 -2.35 0 0" --max-nodes 300)
+asymov_cli_test(plan.goal_in_collision 30 [=[goal configuration is invalid: link 'forklift-1/.*' collides with static body 'wall']=]
+                -- plan ${FB} --robot forklift-1 --goal "0 0 0 0")
+asymov_cli_test(plan.goal_wrong_size 35 [=[--goal needs 4 numbers]=]
+                -- plan ${FB} --robot forklift-1 --goal "1 2")
+asymov_cli_test(plan.unknown_robot 35 [=[unknown robot 'forklift-9']=]
+                -- plan ${FB} --robot forklift-9 --goal "1 2 0 0")
+asymov_cli_test(plan.scenario_needs_robot 31 [=[hybrid planning of a whole scenario is not built yet]=]
+                -- plan ${FB})
+asymov_cli_test(plan.missing_roadmap 32 [=[no-such\.rm: cannot open roadmap file]=]
+                -- plan ${FB} --robot forklift-1 --goal "-3 2.0 1.57 0" --roadmap-in no-such.rm)
+asymov_cli_test(plan.roadmap_not_a_roadmap 30 [=[: not an aSyMov roadmap file]=]
+                -- plan ${FB} --robot forklift-1 --goal "-3 2.0 1.57 0" --roadmap-in gripper/domain.pddl)
+asymov_cli_test(plan.deterministic --repeat-same 0 [=[solved]=]
+                -- plan ${FB} --robot forklift-1 --goal "-4.0 -0.5 1.57 0" --seed 7)
+if(EXISTS "${ASYMOV_OMPLAPP_DIR}/Easy.cfg")
+  asymov_cli_test(plan.omplapp_easy_solved --file-match @TMP@/e.json [=["status": "solved"]=]
+                  0 [=[^Easy: solved. ]=]
+                  -- plan "${ASYMOV_OMPLAPP_DIR}/Easy.cfg" --json @TMP@/e.json --roadmap-out @TMP@/e.rm)
 endif()

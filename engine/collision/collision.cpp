@@ -499,6 +499,7 @@ struct Ctx {
 
 std::string CollisionReport::describe(const World& w) const {
   if (out_of_bounds) return bounds_message;
+  if (!message.empty()) return message;
   if (!collision) return "no collision";
   auto name = [&](const BodyRef& r) -> std::string {
     switch (r.kind) {
@@ -659,7 +660,7 @@ bool Checker::valid(const Query& q, CollisionReport* report) const {
   }
   for (const Moving& a : mine) {
     BodyRef other;
-    if (ctx.statics(a, &other)) return found(a.ref, other);
+    if (q.statics && ctx.statics(a, &other)) return found(a.ref, other);
     for (const Moving& b : others)
       if (!w.collision_allowed(a.ref, b.ref) && ctx.moving(a, b)) return found(a.ref, b.ref);
   }
@@ -699,8 +700,9 @@ MotionResult Checker::motion_valid(const Query& q, const Config& a, const Config
       if (d < opts.clearance || ++guard > 1000000) {
         res.valid = false;
         res.first_invalid = s;
-        res.report.collision = true;  // closer than the clearance: name the pair by sampling
-        valid(probe, &res.report);
+        res.report = {};
+        res.report.message = "clearance " + std::to_string(d) + " is under the minimum of " +
+                             std::to_string(opts.clearance) + " (continuous check)";
         return res;
       }
       s = bound <= 0 ? 1.0 : std::min(1.0, s + d / bound);

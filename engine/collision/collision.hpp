@@ -81,6 +81,9 @@ struct Query {
   std::vector<ContactAllowance> contacts;
   bool self_collision = true;
   bool check_bounds = true;
+  /// Test against the static world (roadmaps checking movable constraints on nodes already
+  /// valid against it turn this off).
+  bool statics = true;
   double contact_tolerance = 0.005;  ///< for the automatic grasp and resting allowances
 };
 
@@ -88,7 +91,8 @@ struct CollisionReport {
   bool collision = false;
   bool out_of_bounds = false;
   std::string bounds_message;
-  BodyRef a, b;  ///< the first colliding pair found (a on the queried robot's side)
+  BodyRef a, b;         ///< the first colliding pair found (a on the queried robot's side)
+  std::string message;  ///< set when the failure is neither a collision nor out of bounds
   std::string describe(const world::World& w) const;
 };
 
@@ -143,6 +147,8 @@ class CollisionModel {
 class Checker {
  public:
   explicit Checker(const CollisionModel& m) : model_(m) {}
+  const CollisionModel& model() const { return model_; }
+  const world::World& world() const { return model_.world(); }
 
   /// True when the query's robot is within bounds and touches nothing (contacts excepted).
   bool valid(const Query& q, CollisionReport* report = nullptr) const;

@@ -155,8 +155,7 @@ Config interpolate(const Robot& r, const Config& a, const Config& b, double s) {
   return out;
 }
 
-double swept_bound(const Robot& r, const Config& a, const Config& b,
-                   const std::vector<double>* link_extra) {
+SweptMetric::SweptMetric(const Robot& r, const std::vector<double>* link_extra) : base_(r.base) {
   // reach[l]: largest distance from link l's frame to any point of l or its descendants,
   // over all joint values (prismatic joints counted at their largest extension).
   std::vector<double> reach(r.links.size(), 0.0);
@@ -170,24 +169,33 @@ double swept_bound(const Robot& r, const Config& a, const Config& b,
     joint_lever[ji] = reach[j.child] + ext;
     reach[j.parent] = std::max(reach[j.parent], j.origin.translation().norm() + joint_lever[ji]);
   }
-  double d = 0;
-  if (r.base == BaseType::Planar) {
-    d += std::hypot(b[0] - a[0], b[1] - a[1]) + std::abs(wrap(b[2] - a[2])) * reach[0];
-  } else if (r.base == BaseType::Free) {
-    d += (Eigen::Vector3d(b[0], b[1], b[2]) - Eigen::Vector3d(a[0], a[1], a[2])).norm();
-    d += quat(a).normalized().angularDistance(quat(b).normalized()) * reach[0];
-  }
+  base_lever_ = reach[0];
   // A joint's motion moves its subtree; its lever is measured from its own frame, and the
-  // base rotation above already covers how far that frame itself travels.
-  std::size_t k = static_cast<std::size_t>(base_coords(r.base));
+  // base rotation already covers how far that frame itself travels.
   for (int ji = 0; ji < static_cast<int>(r.joints.size()); ++ji) {
     const Joint& j = r.joints[ji];
-    if (j.type == JointType::Fixed) continue;
-    const double dq = std::abs(b[k] - a[k]);
-    d += j.type == JointType::Revolute ? dq * joint_lever[ji] : dq;
-    ++k;
+    if (j.type == JointType::Revolute) levers_.push_back(joint_lever[ji]);
+    if (j.type == JointType::Prismatic) levers_.push_back(1.0);
   }
+}
+
+double SweptMetric::operator()(const Config& a, const Config& b) const {
+  double d = 0;
+  if (base_ == BaseType::Planar) {
+    d += std::hypot(b[0] - a[0], b[1] - a[1]) + std::abs(wrap(b[2] - a[2])) * base_lever_;
+  } else if (base_ == BaseType::Free) {
+    d += (Eigen::Vector3d(b[0], b[1], b[2]) - Eigen::Vector3d(a[0], a[1], a[2])).norm();
+    d += quat(a).normalized().angularDistance(quat(b).normalized()) * base_lever_;
+  }
+  const std::size_t k0 = static_cast<std::size_t>(base_coords(base_));
+  for (std::size_t i = 0; i < levers_.size(); ++i)
+    d += std::abs(b[k0 + i] - a[k0 + i]) * levers_[i];
   return d;
+}
+
+double swept_bound(const Robot& r, const Config& a, const Config& b,
+                   const std::vector<double>* link_extra) {
+  return SweptMetric(r, link_extra)(a, b);
 }
 
 }  // namespace asymov::world

@@ -40,6 +40,20 @@ Config interpolate(const Robot& r, const Config& a, const Config& b, double s);
 double swept_bound(const Robot& r, const Config& a, const Config& b,
                    const std::vector<double>* link_extra = nullptr);
 
+/// swept_bound with the robot's levers computed once: the metric roadmaps use for nearest
+/// neighbours and edge lengths (a sum of norms, so a true metric).
+class SweptMetric {
+ public:
+  SweptMetric() = default;
+  SweptMetric(const Robot& r, const std::vector<double>* link_extra = nullptr);
+  double operator()(const Config& a, const Config& b) const;
+
+ private:
+  BaseType base_ = BaseType::Fixed;
+  double base_lever_ = 0;
+  std::vector<double> levers_;  ///< per movable joint: lever (revolute) or 1 (prismatic)
+};
+
 /// Largest distance from a link frame's origin to any point of its collision geometry.
 double link_radius(const Link& l);
 

@@ -20,6 +20,8 @@
 // EveryBoundingVolumeTypeAgrees shows what Checker::distance makes of it.
 #include <gtest/gtest.h>
 
+#include "geometry_test_util.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -52,11 +54,7 @@ using world::World;
 
 constexpr double kPi = 3.14159265358979323846;
 
-Pose translation(double x, double y, double z) {
-  Pose p = Pose::Identity();
-  p.translation() = Eigen::Vector3d(x, y, z);
-  return p;
-}
+using testing_util::translation;
 
 Pose rot(double angle, const Eigen::Vector3d& axis) {
   Pose p = Pose::Identity();

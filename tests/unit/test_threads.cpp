@@ -5,6 +5,8 @@
 // counters add up exactly. The tsan preset runs this binary (label "threads").
 #include <gtest/gtest.h>
 
+#include "geometry_test_util.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <memory>
@@ -29,11 +31,7 @@ using world::World;
 
 constexpr double kPi = 3.14159265358979323846;
 
-Pose translation(double x, double y, double z) {
-  Pose p = Pose::Identity();
-  p.translation() = Eigen::Vector3d(x, y, z);
-  return p;
-}
+using testing_util::translation;
 
 Geom geom(world::Shape s, const Pose& origin = Pose::Identity()) {
   Geom g;

@@ -1,0 +1,184 @@
+// `asymov plan`: single-robot motion planning with our roadmap (an OMPL.app `.cfg`, or one robot
+// of a scenario between its initial configuration and --goal). Hybrid planning of a whole
+// scenario comes with the hybrid planner.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+#include "atomic_write.hpp"
+#include "collision/collision.hpp"
+#include "commands.hpp"
+#include "common/budget.hpp"
+#include "common/diagnostic.hpp"
+#include "roadmap/roadmap.hpp"
+#include "world/scenario.hpp"
+
+namespace asymov::app {
+
+namespace {
+
+struct PlanArgs {
+  std::string scenario, json, roadmap_in, roadmap_out, robot, goal;
+  std::uint32_t seed = 1;
+  double timeout = 60, resolution = 0;
+  int max_nodes = 200000, shortcut = 200;
+};
+
+int fail(const std::string& msg, ExitCode code) {
+  std::fprintf(stderr, "%s\n", msg.c_str());
+  return static_cast<int>(code);
+}
+
+int run_plan(const PlanArgs& a) {
+  const auto t0 = std::chrono::steady_clock::now();
+  world::MeshCache meshes;
+  auto loaded = world::load_scenario(a.scenario, meshes);
+  if (auto* ds = std::get_if<world::Diagnostics>(&loaded)) {
+    int rc = 0;
+    for (const auto& d : *ds) {
+      std::fprintf(stderr, "%s\n", d.str().c_str());
+      if (!rc) rc = static_cast<int>(d.exit_code());
+    }
+    return rc;
+  }
+  const world::Scenario& sc = std::get<world::Scenario>(loaded);
+  const world::World& w = sc.world;
+  int robot = 0;
+  world::Config start, goal;
+  if (!sc.start.empty()) {
+    start = sc.start;
+    goal = sc.goal;
+  } else {
+    if (a.robot.empty() || a.goal.empty())
+      return fail(a.scenario +
+                      ": hybrid planning of a whole scenario is not built yet; for one robot "
+                      "give --robot NAME --goal \"q1 q2 ...\"",
+                  ExitCode::Unsupported);
+    robot = w.robot_index(a.robot);
+    if (robot < 0) return fail("unknown robot '" + a.robot + "' in " + a.scenario, ExitCode::Usage);
+    start = w.robots[robot].initial;
+    std::istringstream in(a.goal);
+    double v;
+    while (in >> v) goal.push_back(v);
+    if (!in.eof() || static_cast<int>(goal.size()) != w.robots[robot].dof())
+      return fail("--goal needs " + std::to_string(w.robots[robot].dof()) + " numbers for robot '" +
+                      a.robot + "'",
+                  ExitCode::Usage);
+    world::normalize(w.robots[robot], goal);
+  }
+  const world::Robot& r = w.robots[robot];
+  const collision::CollisionModel model(w);
+  const collision::Checker checker(model);
+  roadmap::Params params;
+  params.seed = a.seed;
+  // OMPL.app problems are in mesh units: 1 % of the volume's diagonal, as OMPL's default.
+  params.resolution = a.resolution > 0   ? a.resolution
+                      : sc.start.empty() ? 0.01
+                                         : 0.01 * (r.position_max - r.position_min).norm();
+  world::Composition comp;
+  comp.robot = robot;
+  std::optional<roadmap::Roadmap> rm;
+  if (!a.roadmap_in.empty()) {
+    auto l =
+        roadmap::Roadmap::load(a.roadmap_in, checker, comp, roadmap::RoadType::Transit, params);
+    if (auto* d = std::get_if<Diagnostic>(&l)) return fail(d->str(), d->exit_code());
+    rm.emplace(std::move(std::get<roadmap::Roadmap>(l)));
+  } else {
+    rm.emplace(checker, comp, roadmap::RoadType::Transit, params);
+  }
+  const int loaded_nodes = rm->node_count();
+  // Start and goal are checked among the other robots and objects at their initial places.
+  for (const auto* q : {&start, &goal}) {
+    collision::CollisionReport rep;
+    if (!checker.valid(collision::initial_query(w, robot, *q), &rep))
+      return fail(a.scenario + ": " + (q == &start ? "start" : "goal") +
+                      " configuration is invalid: " + rep.describe(w),
+                  ExitCode::BadInput);
+  }
+  Budget budget;
+  budget.set_timeout(a.timeout);
+  // The other robots and the objects stand where they start: the path avoids them too.
+  const collision::Query env = collision::initial_query(w, robot, start);
+  const roadmap::Solution sol =
+      roadmap::solve(*rm, start, goal, &budget, a.max_nodes, a.shortcut, env.objects, env.robots);
+  std::string status = "solved";
+  ExitCode rc = ExitCode::Ok;
+  if (sol.status == roadmap::Solution::Status::NodeLimit) {
+    status = "node-limit";
+    rc = ExitCode::StepLimit;
+  } else if (sol.status == roadmap::Solution::Status::Stopped) {
+    status = "timeout";
+    rc = ExitCode::TimeLimit;
+  } else if (sol.status != roadmap::Solution::Status::Solved) {
+    status = "invalid-endpoint";
+    rc = ExitCode::BadInput;
+  }
+  const std::vector<world::Config>& path = sol.path;
+  const double length = sol.length;
+  const roadmap::ExtendStats& total = sol.growth;
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const auto counters = checker.counters();
+  // Time on its own line (stderr): stdout is a pure function of the inputs and the seed.
+  std::printf(
+      "%s: %s; path of %zu waypoints, length %.6g; roadmap %d nodes (%d loaded), %d "
+      "edges, %d components; %llu samples, %llu collision checks\n",
+      sc.name.c_str(), status.c_str(), path.size(), length, rm->node_count(), loaded_nodes,
+      rm->edge_count(), rm->component_count(), static_cast<unsigned long long>(total.samples),
+      static_cast<unsigned long long>(counters.configurations));
+  std::fprintf(stderr, "time: %.3f s\n", secs);
+  if (!a.roadmap_out.empty()) {
+    std::string err;
+    if (!rm->save(a.roadmap_out, &err)) return fail(err, ExitCode::MissingFile);
+  }
+  if (!a.json.empty()) {
+    nlohmann::json j;
+    j["status"] = status;
+    j["time_s"] = secs;
+    j["seed"] = a.seed;
+    j["robot"] = r.name;
+    j["path_length"] = length;
+    j["path"] = path;
+    j["roadmap"] = {{"nodes", rm->node_count()},
+                    {"loaded_nodes", loaded_nodes},
+                    {"edges", rm->edge_count()},
+                    {"components", rm->component_count()},
+                    {"bytes", rm->memory_bytes()}};
+    j["samples"] = total.samples;
+    j["collision_checks"] = counters.configurations;
+    std::string err;
+    if (!write_file_atomic(a.json, j.dump(2) + "\n", err)) return fail(err, ExitCode::MissingFile);
+  }
+  return static_cast<int>(rc);
+}
+
+}  // namespace
+
+Runner add_plan(CLI::App& app) {
+  auto a = std::make_shared<PlanArgs>();
+  app.add_option("scenario", a->scenario, "OMPL.app .cfg, or a scenario with --robot and --goal")
+      ->required();
+  app.add_option("--seed", a->seed, "Seed of the roadmap's sampler (same seed, same run)");
+  app.add_option("--timeout", a->timeout, "Wall-clock limit in seconds (exit 20)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--max-nodes", a->max_nodes, "Roadmap node budget (exit 22 when reached)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--resolution", a->resolution,
+                 "Motion-check resolution (swept distance; default 1 % of the volume's "
+                 "diagonal for .cfg, 0.01 m otherwise)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--shortcut", a->shortcut, "Shortcut attempts on the path")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--json", a->json, "Write status, time, roadmap figures and the path as JSON");
+  app.add_option("--roadmap-in", a->roadmap_in, "Start from a saved roadmap");
+  app.add_option("--roadmap-out", a->roadmap_out, "Save the roadmap afterwards");
+  app.add_option("--robot", a->robot,
+                 "Scenario robot to plan for (from its initial configuration)");
+  app.add_option("--goal", a->goal, "Goal configuration of --robot: \"q1 q2 ...\"");
+  return [a] { return run_plan(*a); };
+}
+
+}  // namespace asymov::app

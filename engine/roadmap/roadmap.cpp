@@ -1,0 +1,620 @@
+#include "roadmap/roadmap.hpp"
+
+// NearestNeighborsGNATNoThreadSafety.h uses std::cout without including <iostream>.
+#include <iostream>
+// (kept apart so that include sorting cannot move it below the OMPL header)
+
+#include <ompl/datastructures/NearestNeighborsGNATNoThreadSafety.h>
+#include <ompl/util/RandomNumbers.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <queue>
+#include <unordered_map>
+
+#include "world/kinematics.hpp"
+
+namespace asymov::roadmap {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+constexpr char kMagic[8] = {'A', 'S', 'Y', 'R', 'O', 'A', 'D', '1'};
+constexpr std::uint32_t kVersion = 1;
+
+/// FNV-1a over the saved payload: a truncated or altered file is refused, not half-loaded.
+std::uint64_t fnv(const std::string& s) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : s) h = (h ^ c) * 1099511628211ull;
+  return h;
+}
+
+/// A body standing still while the roadmap is queried, keyed by its exact pose / configuration
+/// bits (a cache hit needs the same pose, not a nearby one).
+struct BodyKey {
+  int kind;  // 0 object, 1 robot
+  int index;
+  std::vector<std::uint64_t> bits;
+  bool operator<(const BodyKey& o) const {
+    return std::tie(kind, index, bits) < std::tie(o.kind, o.index, o.bits);
+  }
+};
+
+void put_bits(std::vector<std::uint64_t>& out, double d) {
+  std::uint64_t u;
+  std::memcpy(&u, &d, sizeof u);
+  out.push_back(u);
+}
+}  // namespace
+
+const char* to_string(RoadType t) {
+  switch (t) {
+    case RoadType::Transit:
+      return "transit";
+    case RoadType::Transfer:
+      return "transfer";
+    case RoadType::GraspPlacement:
+      return "grasp-placement";
+  }
+  return "?";
+}
+
+struct Roadmap::Impl {
+  ompl::RNG rng;
+  ompl::RNG shortcut_rng;
+  world::SweptMetric metric;
+  const std::vector<Node>* nodes = nullptr;
+  Config query;  // the configuration id -1 stands for in nearest-neighbour queries
+  ompl::NearestNeighborsGNATNoThreadSafety<int> nn;
+  struct BodyCache {
+    std::vector<std::int8_t> nodes;  // 0 unknown, 1 valid, 2 invalid
+    std::unordered_map<int, std::int8_t> edges;
+  };
+  std::map<BodyKey, BodyCache> caches;
+
+  const Config& cfg(int i) const { return i < 0 ? query : (*nodes)[i].q; }
+};
+
+Roadmap::Roadmap(const collision::Checker& checker, world::Composition composition, RoadType type,
+                 Params params)
+    : checker_(&checker),
+      comp_(std::move(composition)),
+      type_(type),
+      params_(params),
+      impl_(std::make_unique<Impl>()) {
+  const world::World& w = checker.world();
+  const std::vector<double> extra = world::attachment_reach(w, comp_);
+  impl_->metric = world::SweptMetric(w.robots.at(comp_.robot), &extra);
+  impl_->rng.setLocalSeed(params.seed);
+  impl_->shortcut_rng.setLocalSeed(params.seed ^ 0x9e3779b9u);
+  impl_->nodes = &nodes_;
+  Impl* im = impl_.get();
+  impl_->nn.setDistanceFunction(
+      [im](const int& a, const int& b) { return im->metric(im->cfg(a), im->cfg(b)); });
+}
+
+Roadmap::~Roadmap() = default;
+Roadmap::Roadmap(Roadmap&& o) noexcept
+    : checker_(o.checker_),
+      comp_(std::move(o.comp_)),
+      type_(o.type_),
+      params_(o.params_),
+      nodes_(std::move(o.nodes_)),
+      edges_(std::move(o.edges_)),
+      adj_(std::move(o.adj_)),
+      parent_(std::move(o.parent_)),
+      components_(o.components_),
+      impl_(std::move(o.impl_)) {
+  impl_->nodes = &nodes_;  // the neighbour structure reads this roadmap's nodes
+}
+
+Roadmap& Roadmap::operator=(Roadmap&& o) noexcept {
+  checker_ = o.checker_;
+  comp_ = std::move(o.comp_);
+  type_ = o.type_;
+  params_ = o.params_;
+  nodes_ = std::move(o.nodes_);
+  edges_ = std::move(o.edges_);
+  adj_ = std::move(o.adj_);
+  parent_ = std::move(o.parent_);
+  components_ = o.components_;
+  impl_ = std::move(o.impl_);
+  impl_->nodes = &nodes_;
+  return *this;
+}
+
+double Roadmap::distance(const Config& a, const Config& b) const {
+  return impl_->metric(a, b);
+}
+
+int Roadmap::find(int x) const {
+  while (parent_[x] != x) {
+    parent_[x] = parent_[parent_[x]];
+    x = parent_[x];
+  }
+  return x;
+}
+
+bool Roadmap::unite(int a, int b) {
+  a = find(a);
+  b = find(b);
+  if (a == b) return false;
+  if (a > b) std::swap(a, b);  // the smaller id is the root: labels are deterministic
+  parent_[b] = a;
+  --components_;
+  return true;
+}
+
+int Roadmap::component(int n) const {
+  return find(n);
+}
+
+bool Roadmap::edge_valid(const Config& a, const Config& b, ExtendStats* s) const {
+  collision::Query q = collision::query_for(comp_.robot, a);
+  q.composition = comp_;
+  collision::MotionOptions mo;
+  mo.segments = std::max(1, static_cast<int>(std::ceil(distance(a, b) / params_.resolution)));
+  const collision::MotionResult r = checker_->motion_valid(q, a, b, mo);
+  if (s) s->checks += static_cast<std::uint64_t>(r.checked);
+  return r.valid;
+}
+
+int Roadmap::insert(const Config& q, ExtendStats* s) {
+  const int id = static_cast<int>(nodes_.size());
+  const int n = id;
+  int k = params_.max_neighbours;
+  if (k <= 0) {
+    const double d = static_cast<double>(q.size());
+    k = std::max(5, static_cast<int>(std::ceil(std::exp(1.0) * (1 + 1 / d) *
+                                               std::log(static_cast<double>(n) + 1))));
+  }
+  std::vector<int> near;
+  if (n > 0) {
+    impl_->query = q;
+    impl_->nn.nearestK(-1, static_cast<std::size_t>(k), near);
+  }
+  nodes_.push_back({q});
+  adj_.emplace_back();
+  parent_.push_back(id);
+  ++components_;
+  if (s) ++s->nodes_added;
+  for (int u : near) {
+    const double len = distance(q, nodes_[u].q);
+    if (params_.max_edge > 0 && len > params_.max_edge) continue;
+    // Once linked, only neighbours of other components are worth an edge check.
+    if (!adj_[id].empty() && find(u) == find(id)) continue;
+    if (!edge_valid(nodes_[u].q, q, s)) continue;
+    const int e = static_cast<int>(edges_.size());
+    edges_.push_back({u, id, len});
+    adj_[id].emplace_back(u, e);
+    adj_[u].emplace_back(id, e);
+    if (s) ++s->edges_added;
+    if (unite(u, id) && s) ++s->merges;
+  }
+  impl_->nn.add(id);
+  for (auto& [key, cache] : impl_->caches) cache.nodes.push_back(0);
+  return id;
+}
+
+int Roadmap::add_node(const Config& q, ExtendStats* s) {
+  collision::Query query = collision::query_for(comp_.robot, q);
+  query.composition = comp_;
+  if (s) ++s->checks;
+  if (!checker_->valid(query)) return -1;
+  return insert(q, s);
+}
+
+ExtendStats Roadmap::extend(int nodes, Budget* budget, std::uint64_t max_samples) {
+  const auto t0 = std::chrono::steady_clock::now();
+  ExtendStats s;
+  const world::Robot& r = checker_->world().robots.at(comp_.robot);
+  if (max_samples == 0) max_samples = 100ull * static_cast<std::uint64_t>(std::max(nodes, 1));
+  const std::vector<int> movable = r.movable_joints();
+  collision::Query query = collision::query_for(comp_.robot, {});
+  query.composition = comp_;
+  while (s.nodes_added < nodes && s.samples < max_samples) {
+    if (budget && budget->check() != Budget::Stop::None) break;
+    Config q(static_cast<std::size_t>(r.dof()), 0.0);
+    ompl::RNG& rng = impl_->rng;
+    if (r.base == world::BaseType::Planar) {
+      q[0] = rng.uniformReal(r.position_min.x(), r.position_max.x());
+      q[1] = rng.uniformReal(r.position_min.y(), r.position_max.y());
+      q[2] = rng.uniformReal(-kPi, kPi);
+    } else if (r.base == world::BaseType::Free) {
+      for (int i = 0; i < 3; ++i) q[i] = rng.uniformReal(r.position_min[i], r.position_max[i]);
+      double v[4];
+      rng.quaternion(v);  // x y z w: our layout
+      for (int i = 0; i < 4; ++i) q[3 + i] = v[i];
+    }
+    std::size_t k = static_cast<std::size_t>(world::base_coords(r.base));
+    for (int ji : movable) q[k++] = rng.uniformReal(r.joints[ji].lower, r.joints[ji].upper);
+    ++s.samples;
+    ++s.checks;
+    query.q = q;
+    if (!checker_->valid(query)) continue;
+    insert(q, &s);
+  }
+  s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return s;
+}
+
+std::vector<int> Roadmap::shortest_path(int a, int b) const {
+  if (a < 0 || b < 0 || a >= node_count() || b >= node_count() || !connected(a, b)) return {};
+  return astar(
+      a, b, [](int) { return true; }, [](int) { return true; });
+}
+
+template <class NodeOk, class EdgeOk>
+std::vector<int> Roadmap::astar(int a, int b, NodeOk&& node_ok, EdgeOk&& edge_ok) const {
+  const int n = node_count();
+  std::vector<double> g(n, std::numeric_limits<double>::infinity());
+  std::vector<int> from(n, -1);
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
+  g[a] = 0;
+  open.emplace(distance(nodes_[a].q, nodes_[b].q), a);
+  while (!open.empty()) {
+    const auto [f, u] = open.top();
+    open.pop();
+    if (u == b) break;
+    if (f > g[u] + distance(nodes_[u].q, nodes_[b].q) + 1e-12) continue;  // stale entry
+    for (const auto& [v, e] : adj_[u]) {
+      const double ng = g[u] + edges_[e].length;
+      if (ng >= g[v] || !node_ok(v) || !edge_ok(e)) continue;
+      g[v] = ng;
+      from[v] = u;
+      open.emplace(ng + distance(nodes_[v].q, nodes_[b].q), v);
+    }
+  }
+  if (from[b] < 0 && a != b) return {};
+  std::vector<int> path;
+  for (int v = b; v != -1; v = from[v]) path.push_back(v);
+  std::reverse(path.begin(), path.end());
+  return path;
+}
+
+/// Validity against a set of standing bodies, node by node and edge by edge, through the
+/// per-body caches (a node is valid under the set iff valid against each body alone).
+struct Roadmap::Constraint {
+  Roadmap* rm;
+  std::vector<Impl::BodyCache*> caches;
+  std::vector<collision::Query> probes;
+
+  bool node_ok(int n) {
+    for (std::size_t i = 0; i < caches.size(); ++i) {
+      std::int8_t& st = caches[i]->nodes[n];
+      if (st == 0) {
+        probes[i].q = rm->nodes_[n].q;
+        st = rm->checker_->valid(probes[i]) ? 1 : 2;
+      }
+      if (st == 2) return false;
+    }
+    return true;
+  }
+  bool edge_ok(int e) {
+    for (std::size_t i = 0; i < caches.size(); ++i) {
+      auto [it, fresh] = caches[i]->edges.emplace(e, 0);
+      if (fresh) {
+        const Edge& ed = rm->edges_[e];
+        collision::MotionOptions mo;
+        mo.segments = std::max(1, static_cast<int>(std::ceil(ed.length / rm->params_.resolution)));
+        it->second =
+            rm->checker_->motion_valid(probes[i], rm->nodes_[ed.a].q, rm->nodes_[ed.b].q, mo).valid
+                ? 1
+                : 2;
+      }
+      if (it->second == 2) return false;
+    }
+    return true;
+  }
+};
+
+Roadmap::Constraint Roadmap::constraint(const std::vector<collision::ObjectAt>& objects,
+                                        const std::vector<collision::RobotAt>& robots) {
+  Constraint c{this, {}, {}};
+  auto probe_for = [&](collision::Query q) {
+    q.composition = comp_;
+    q.self_collision = false;
+    q.check_bounds = false;
+    q.statics = false;  // nodes and edges are already valid against the static world
+    return q;
+  };
+  for (const auto& o : objects) {
+    BodyKey key{0, o.object, {}};
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 4; ++j) put_bits(key.bits, o.pose.matrix()(i, j));
+    auto& cache = impl_->caches[key];
+    cache.nodes.resize(nodes_.size(), 0);
+    c.caches.push_back(&cache);
+    collision::Query q = collision::query_for(comp_.robot, {});
+    q.objects = {o};
+    c.probes.push_back(probe_for(std::move(q)));
+  }
+  for (const auto& r : robots) {
+    BodyKey key{1, r.composition.robot, {}};
+    for (double v : r.q) put_bits(key.bits, v);
+    for (const auto& a : r.composition.attachments) {
+      put_bits(key.bits, a.object);
+      for (int i = 0; i < 16; ++i) put_bits(key.bits, a.transform.matrix().data()[i]);
+    }
+    auto& cache = impl_->caches[key];
+    cache.nodes.resize(nodes_.size(), 0);
+    c.caches.push_back(&cache);
+    collision::Query q = collision::query_for(comp_.robot, {});
+    q.robots = {r};
+    c.probes.push_back(probe_for(std::move(q)));
+  }
+  return c;
+}
+
+std::vector<int> Roadmap::accessible(int from, const std::vector<collision::ObjectAt>& objects,
+                                     const std::vector<collision::RobotAt>& robots) {
+  Constraint c = constraint(objects, robots);
+  std::vector<int> out;
+  if (from < 0 || from >= node_count() || !c.node_ok(from)) return out;
+  std::vector<char> seen(nodes_.size(), 0);
+  std::queue<int> todo;
+  todo.push(from);
+  seen[from] = 1;
+  while (!todo.empty()) {
+    const int u = todo.front();
+    todo.pop();
+    out.push_back(u);
+    for (const auto& [v, e] : adj_[u]) {
+      if (seen[v]) continue;
+      if (!c.node_ok(v) || !c.edge_ok(e)) continue;
+      seen[v] = 1;
+      todo.push(v);
+    }
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+std::vector<int> Roadmap::shortest_path(int a, int b,
+                                        const std::vector<collision::ObjectAt>& objects,
+                                        const std::vector<collision::RobotAt>& robots) {
+  if (a < 0 || b < 0 || a >= node_count() || b >= node_count() || !connected(a, b)) return {};
+  Constraint c = constraint(objects, robots);
+  if (!c.node_ok(a) || !c.node_ok(b)) return {};
+  return astar(
+      a, b, [&](int n) { return c.node_ok(n); }, [&](int e) { return c.edge_ok(e); });
+}
+
+std::vector<Config> Roadmap::shortcut(const std::vector<Config>& path, int iterations) {
+  std::vector<Config> p = path;
+  const world::Robot& r = checker_->world().robots.at(comp_.robot);
+  for (int it = 0; it < iterations && p.size() > 2; ++it) {
+    const int n = static_cast<int>(p.size());
+    int i = impl_->shortcut_rng.uniformInt(0, n - 1);
+    int j = impl_->shortcut_rng.uniformInt(0, n - 1);
+    if (i > j) std::swap(i, j);
+    if (j - i < 2) continue;
+    if (!edge_valid(p[i], p[j], nullptr)) continue;
+    p.erase(p.begin() + i + 1, p.begin() + j);
+  }
+  (void)r;
+  return p;
+}
+
+std::size_t Roadmap::memory_bytes() const {
+  std::size_t b = sizeof(*this) + sizeof(Impl);
+  for (const Node& n : nodes_) b += sizeof(Node) + n.q.capacity() * sizeof(double);
+  b += edges_.capacity() * sizeof(Edge);
+  for (const auto& a : adj_) b += sizeof(a) + a.capacity() * sizeof(a[0]);
+  b += parent_.capacity() * sizeof(int);
+  b += nodes_.size() * (sizeof(int) * 2 + sizeof(void*));  // GNAT: ids in leaves and pivots
+  return b;
+}
+
+bool Roadmap::save(const std::string& path, std::string* error) const {
+  const world::Robot& r = checker_->world().robots.at(comp_.robot);
+  std::string body;
+  auto put = [&](const void* p, std::size_t n) { body.append(static_cast<const char*>(p), n); };
+  auto u32 = [&](std::uint32_t v) { put(&v, 4); };
+  auto u64 = [&](std::uint64_t v) { put(&v, 8); };
+  u32(static_cast<std::uint32_t>(type_));
+  u32(static_cast<std::uint32_t>(r.dof()));
+  u32(static_cast<std::uint32_t>(r.name.size()));
+  put(r.name.data(), r.name.size());
+  u32(static_cast<std::uint32_t>(comp_.attachments.size()));
+  for (const auto& a : comp_.attachments) u32(static_cast<std::uint32_t>(a.object));
+  u64(nodes_.size());
+  for (const Node& n : nodes_) put(n.q.data(), n.q.size() * sizeof(double));
+  u64(edges_.size());
+  for (const Edge& e : edges_) {
+    u32(static_cast<std::uint32_t>(e.a));
+    u32(static_cast<std::uint32_t>(e.b));
+    put(&e.length, 8);
+  }
+  for (int i = 0; i < node_count(); ++i) u32(static_cast<std::uint32_t>(find(i)));
+  std::string file(kMagic, sizeof kMagic);
+  const std::uint32_t version = kVersion;
+  file.append(reinterpret_cast<const char*>(&version), 4);
+  const std::uint64_t sum = fnv(body);
+  file.append(reinterpret_cast<const char*>(&sum), 8);
+  file += body;
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out || !out.write(file.data(), static_cast<std::streamsize>(file.size())) ||
+        !out.flush()) {
+      if (error) *error = "cannot write " + tmp;
+      std::error_code ec;
+      std::filesystem::remove(tmp, ec);
+      return false;
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    if (error) *error = "cannot rename " + tmp + " to " + path + ": " + ec.message();
+    std::filesystem::remove(tmp, ec);
+    return false;
+  }
+  return true;
+}
+
+std::variant<Roadmap, Diagnostic> Roadmap::load(const std::string& path,
+                                                const collision::Checker& checker,
+                                                world::Composition composition, RoadType type,
+                                                Params params) {
+  Diagnostic d;
+  d.file = path;
+  auto fail = [&](Diagnostic::Kind k, std::string m) {
+    d.kind = k;
+    d.message = std::move(m);
+    return d;
+  };
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return fail(Diagnostic::Kind::Io, "cannot open roadmap file");
+  std::string file((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (file.size() < 20 || std::memcmp(file.data(), kMagic, 8) != 0)
+    return fail(Diagnostic::Kind::Syntax, "not an aSyMov roadmap file");
+  std::uint32_t version;
+  std::memcpy(&version, file.data() + 8, 4);
+  if (version != kVersion)
+    return fail(Diagnostic::Kind::Unsupported, "roadmap format version " + std::to_string(version) +
+                                                   "; expected " + std::to_string(kVersion));
+  std::uint64_t sum;
+  std::memcpy(&sum, file.data() + 12, 8);
+  const std::string body = file.substr(20);
+  if (fnv(body) != sum)
+    return fail(Diagnostic::Kind::Syntax, "roadmap file is truncated or corrupt");
+  std::size_t pos = 0;
+  bool short_read = false;
+  auto get = [&](void* p, std::size_t n) {
+    if (pos + n > body.size()) {
+      short_read = true;
+      std::memset(p, 0, n);
+      return;
+    }
+    std::memcpy(p, body.data() + pos, n);
+    pos += n;
+  };
+  auto u32 = [&] {
+    std::uint32_t v;
+    get(&v, 4);
+    return v;
+  };
+  auto u64 = [&] {
+    std::uint64_t v;
+    get(&v, 8);
+    return v;
+  };
+  const world::Robot& r = checker.world().robots.at(composition.robot);
+  const std::uint32_t t = u32(), dof = u32(), name_len = u32();
+  if (short_read || name_len > 4096)
+    return fail(Diagnostic::Kind::Syntax, "roadmap header is malformed");
+  std::string name(name_len, '\0');
+  get(name.data(), name_len);
+  if (t != static_cast<std::uint32_t>(type) || dof != static_cast<std::uint32_t>(r.dof()) ||
+      name != r.name)
+    return fail(Diagnostic::Kind::Syntax,
+                "roadmap is for robot '" + name + "' (" + std::to_string(dof) + " dofs, " +
+                    to_string(static_cast<RoadType>(std::min<std::uint32_t>(t, 2))) +
+                    "); expected '" + r.name + "' (" + std::to_string(r.dof()) + " dofs, " +
+                    to_string(type) + ")");
+  const std::uint32_t natt = u32();
+  if (natt != composition.attachments.size())
+    return fail(Diagnostic::Kind::Syntax, "roadmap was built for another composition");
+  for (std::uint32_t i = 0; i < natt; ++i)
+    if (u32() != static_cast<std::uint32_t>(composition.attachments[i].object))
+      return fail(Diagnostic::Kind::Syntax, "roadmap was built for another composition");
+  Roadmap rm(checker, std::move(composition), type, params);
+  const std::uint64_t n = u64();
+  if (short_read || n > (body.size() - pos) / std::max<std::size_t>(8, dof * 8))
+    return fail(Diagnostic::Kind::Syntax, "roadmap node count is malformed");
+  for (std::uint64_t i = 0; i < n; ++i) {
+    Config q(dof);
+    get(q.data(), dof * sizeof(double));
+    const int id = static_cast<int>(i);
+    rm.nodes_.push_back({std::move(q)});
+    rm.adj_.emplace_back();
+    rm.parent_.push_back(id);
+    ++rm.components_;
+    rm.impl_->nn.add(id);
+  }
+  const std::uint64_t m = u64();
+  if (short_read || m > (body.size() - pos) / 16)
+    return fail(Diagnostic::Kind::Syntax, "roadmap edge count is malformed");
+  for (std::uint64_t i = 0; i < m; ++i) {
+    Edge e;
+    e.a = static_cast<int>(u32());
+    e.b = static_cast<int>(u32());
+    get(&e.length, 8);
+    if (e.a < 0 || e.b < 0 || static_cast<std::uint64_t>(e.a) >= n ||
+        static_cast<std::uint64_t>(e.b) >= n || !std::isfinite(e.length))
+      return fail(Diagnostic::Kind::Syntax, "roadmap edge " + std::to_string(i) + " is malformed");
+    const int id = static_cast<int>(rm.edges_.size());
+    rm.edges_.push_back(e);
+    rm.adj_[e.a].emplace_back(e.b, id);
+    rm.adj_[e.b].emplace_back(e.a, id);
+    rm.unite(e.a, e.b);
+  }
+  // The saved component labels must be the ones the edges give (a check on the whole file).
+  for (std::uint64_t i = 0; i < n; ++i)
+    if (u32() != static_cast<std::uint32_t>(rm.find(static_cast<int>(i))) || short_read)
+      return fail(Diagnostic::Kind::Syntax, "roadmap components do not match its edges");
+  if (pos != body.size()) return fail(Diagnostic::Kind::Syntax, "roadmap file has trailing data");
+  return rm;
+}
+
+Solution solve(Roadmap& rm, const Config& start, const Config& goal, Budget* budget, int max_nodes,
+               int shortcut_iterations, const std::vector<collision::ObjectAt>& objects,
+               const std::vector<collision::RobotAt>& robots) {
+  const bool constrained = !objects.empty() || !robots.empty();
+  Solution out;
+  auto add = [&](const ExtendStats& st) {
+    out.growth.nodes_added += st.nodes_added;
+    out.growth.edges_added += st.edges_added;
+    out.growth.samples += st.samples;
+    out.growth.checks += st.checks;
+    out.growth.merges += st.merges;
+    out.growth.seconds += st.seconds;
+  };
+  ExtendStats ends;
+  out.start_node = rm.add_node(start, &ends);
+  if (out.start_node < 0) {
+    out.status = Solution::Status::InvalidStart;
+    return out;
+  }
+  out.goal_node = rm.add_node(goal, &ends);
+  add(ends);
+  if (out.goal_node < 0) {
+    out.status = Solution::Status::InvalidGoal;
+    return out;
+  }
+  std::vector<int> nodes;
+  auto reached = [&] {
+    if (!rm.connected(out.start_node, out.goal_node)) return false;
+    if (!constrained) return true;
+    nodes = rm.shortest_path(out.start_node, out.goal_node, objects, robots);
+    return !nodes.empty();
+  };
+  while (!reached()) {
+    if (rm.node_count() >= max_nodes) {
+      out.status = Solution::Status::NodeLimit;
+      return out;
+    }
+    add(rm.extend(std::min(50, max_nodes - rm.node_count()), budget));
+    if (budget && budget->stopped() != Budget::Stop::None) {
+      out.status = Solution::Status::Stopped;
+      return out;
+    }
+  }
+  if (!constrained) nodes = rm.shortest_path(out.start_node, out.goal_node);
+  for (int n : nodes) out.path.push_back(rm.node(n).q);
+  if (!constrained) out.path = rm.shortcut(out.path, shortcut_iterations);
+  for (std::size_t i = 0; i + 1 < out.path.size(); ++i)
+    out.length += rm.distance(out.path[i], out.path[i + 1]);
+  out.status = Solution::Status::Solved;
+  return out;
+}
+
+}  // namespace asymov::roadmap

@@ -1,0 +1,172 @@
+// Probabilistic roadmaps (seed §2.2, §5.3): one per robot (or composed robot) and road type,
+// grown incrementally by learning steps, queried for paths and for accessibility under
+// constraints, saved and reused.
+//
+// Built on OMPL's pieces, not its planners: OMPL's RNG (seeded locally, setLocalSeed — its
+// global seed cannot be reset, PITFALLS.md) for sampling, OMPL's GNAT nearest-neighbour
+// structure, our collision Checker for node and motion validity. No threads (OMPL's PRM
+// starts one), no decision depends on time: a roadmap is a pure function of its world,
+// parameters, seed and the calls made on it.
+//
+// * Nodes are valid configurations against the static world (and the robot itself); edges
+//   are motions valid against the same, checked at `resolution` of swept distance (metres:
+//   kinematics.hpp's swept_bound). Movable bodies are constraints checked lazily at query time
+//   (accessible()), cached per body pose — roadmaps stay valid across states (§5.4).
+// * Connected components are kept by union-find, merged as edges are added.
+// * extend() adds nodes by PRM sampling: each valid sample is linked to its k nearest
+//   neighbours (k from PRM*'s rule), nearest first, skipping neighbours already in its
+//   component once it has one link (so components merge and the graph stays sparse).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "collision/collision.hpp"
+#include "common/budget.hpp"
+#include "common/diagnostic.hpp"
+#include "world/composition.hpp"
+#include "world/world.hpp"
+
+namespace asymov::roadmap {
+
+using world::Config;
+
+enum class RoadType { Transit, Transfer, GraspPlacement };
+const char* to_string(RoadType t);
+
+struct Params {
+  std::uint32_t seed = 1;
+  double resolution = 0.01;  ///< motion-check resolution, metres of swept distance
+  int max_neighbours = 0;    ///< 0: PRM*'s k = e (1 + 1/d) log n, at least 5
+  /// Largest edge length (swept distance); 0 = no limit. Long edges cost many checks.
+  double max_edge = 0;
+};
+
+/// What one extend() call did: the inputs of the learning action's cost (seed §5.1).
+struct ExtendStats {
+  int nodes_added = 0;
+  int edges_added = 0;
+  std::uint64_t samples = 0;  ///< configurations drawn
+  std::uint64_t checks = 0;   ///< collision checks (configurations) done
+  int merges = 0;             ///< components merged
+  double success_rate() const { return samples ? double(nodes_added) / double(samples) : 0; }
+  double seconds = 0;  ///< reported only
+};
+
+struct Node {
+  Config q;
+};
+struct Edge {
+  int a, b;
+  double length;
+};
+
+class Roadmap {
+ public:
+  /// `checker` (and its world) must outlive the roadmap. `composition` is the robot with what it
+  /// carries (transfer roads), or the robot alone (attachments empty).
+  Roadmap(const collision::Checker& checker, world::Composition composition, RoadType type,
+          Params params);
+  ~Roadmap();
+  Roadmap(Roadmap&&) noexcept;
+  Roadmap& operator=(Roadmap&&) noexcept;
+
+  /// Samples until `nodes` nodes were added or `max_samples` drawn (0: 100 × nodes), or the
+  /// budget stops it.
+  ExtendStats extend(int nodes, Budget* budget = nullptr, std::uint64_t max_samples = 0);
+
+  /// Adds q (if valid) and links it like a sample; returns its id or -1 when invalid.
+  int add_node(const Config& q, ExtendStats* stats = nullptr);
+
+  int node_count() const { return static_cast<int>(nodes_.size()); }
+  int edge_count() const { return static_cast<int>(edges_.size()); }
+  const Node& node(int i) const { return nodes_[i]; }
+  const std::vector<Edge>& edges() const { return edges_; }
+  const std::vector<std::pair<int, int>>& adjacency(int n) const { return adj_[n]; }
+  int component(int n) const;
+  int component_count() const { return components_; }
+  bool connected(int a, int b) const { return component(a) == component(b); }
+
+  /// Shortest path (A* on edge lengths, swept-distance heuristic), node ids a..b; empty when
+  /// not connected.
+  std::vector<int> shortest_path(int a, int b) const;
+
+  /// The accessibility list (§4.3): nodes reachable from `from` when the given objects (and
+  /// robots) stand where they are, node and edge validity against them checked lazily and
+  /// cached per pose. `from` itself must be valid against them, else the list is empty.
+  std::vector<int> accessible(int from, const std::vector<collision::ObjectAt>& objects,
+                              const std::vector<collision::RobotAt>& robots = {});
+
+  /// shortest_path through nodes and edges valid against the given bodies (lazily checked,
+  /// cached as for accessible()).
+  std::vector<int> shortest_path(int a, int b, const std::vector<collision::ObjectAt>& objects,
+                                 const std::vector<collision::RobotAt>& robots = {});
+
+  /// Path of configurations through nodes, shortcut (random pairs, seeded) then returned;
+  /// `iterations` shortcut attempts.
+  std::vector<Config> shortcut(const std::vector<Config>& path, int iterations = 100);
+
+  const world::Composition& composition() const { return comp_; }
+  RoadType type() const { return type_; }
+  const Params& params() const { return params_; }
+  double distance(const Config& a, const Config& b) const;
+  const collision::Checker& checker() const { return *checker_; }
+
+  /// Bytes held by nodes, edges, adjacency and the neighbour structure (reported).
+  std::size_t memory_bytes() const;
+
+  /// Binary, versioned; atomic (temporary file renamed into place). Components survive.
+  bool save(const std::string& path, std::string* error) const;
+  /// Loads a roadmap saved for the same robot (name, dof) and road type; every node and edge is
+  /// taken as saved (roadmaps are built against the static world, which must be the same).
+  static std::variant<Roadmap, Diagnostic> load(const std::string& path,
+                                                const collision::Checker& checker,
+                                                world::Composition composition, RoadType type,
+                                                Params params);
+
+ private:
+  struct Impl;
+  const collision::Checker* checker_;
+  world::Composition comp_;
+  RoadType type_;
+  Params params_;
+  std::vector<Node> nodes_;
+  std::vector<Edge> edges_;
+  std::vector<std::vector<std::pair<int, int>>> adj_;  // (neighbour, edge id)
+  mutable std::vector<int> parent_;                    // union-find
+  int components_ = 0;
+  std::unique_ptr<Impl> impl_;
+
+  struct Constraint;
+  Constraint constraint(const std::vector<collision::ObjectAt>& objects,
+                        const std::vector<collision::RobotAt>& robots);
+  template <class NodeOk, class EdgeOk>
+  std::vector<int> astar(int a, int b, NodeOk&& node_ok, EdgeOk&& edge_ok) const;
+  int find(int x) const;
+  bool unite(int a, int b);
+  bool edge_valid(const Config& a, const Config& b, ExtendStats* s) const;
+  int insert(const Config& q, ExtendStats* s);
+};
+
+/// One query answered with a roadmap: start and goal added as nodes, the roadmap grown in
+/// batches until they are connected (or the budget or node limit stops it), the shortest path
+/// extracted and shortcut.
+struct Solution {
+  enum class Status { Solved, InvalidStart, InvalidGoal, NodeLimit, Stopped };
+  Status status = Status::Stopped;
+  std::vector<Config> path;  ///< shortcut path, start to goal
+  double length = 0;         ///< swept distance along it
+  int start_node = -1, goal_node = -1;
+  ExtendStats growth;  ///< summed over the batches
+};
+/// With `objects` / `robots`, the path avoids them too: the roadmap is grown until the goal is
+/// in the start's accessibility list under them.
+Solution solve(Roadmap& rm, const Config& start, const Config& goal, Budget* budget, int max_nodes,
+               int shortcut_iterations = 200, const std::vector<collision::ObjectAt>& objects = {},
+               const std::vector<collision::RobotAt>& robots = {});
+
+}  // namespace asymov::roadmap
