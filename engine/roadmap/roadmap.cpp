@@ -402,6 +402,19 @@ std::vector<Config> Roadmap::shortcut(const std::vector<Config>& path, int itera
   return p;
 }
 
+std::vector<Config> Roadmap::densify(const std::vector<Config>& path, double step) const {
+  if (path.empty() || step <= 0) return path;
+  const world::Robot& r = checker_->world().robots.at(comp_.robot);
+  std::vector<Config> out{path.front()};
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+    const int n = std::max(1, static_cast<int>(std::ceil(distance(path[i], path[i + 1]) / step)));
+    for (int k = 1; k < n; ++k)
+      out.push_back(world::interpolate(r, path[i], path[i + 1], static_cast<double>(k) / n));
+    out.push_back(path[i + 1]);
+  }
+  return out;
+}
+
 std::size_t Roadmap::memory_bytes() const {
   std::size_t b = sizeof(*this) + sizeof(Impl);
   for (const Node& n : nodes_) b += sizeof(Node) + n.q.capacity() * sizeof(double);

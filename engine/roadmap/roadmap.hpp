@@ -110,6 +110,10 @@ class Roadmap {
   /// `iterations` shortcut attempts.
   std::vector<Config> shortcut(const std::vector<Config>& path, int iterations = 100);
 
+  /// The path resampled so that consecutive configurations are at most `step` apart (swept
+  /// distance); every original waypoint is kept. For playback and trajectory timing.
+  std::vector<Config> densify(const std::vector<Config>& path, double step) const;
+
   const world::Composition& composition() const { return comp_; }
   RoadType type() const { return type_; }
   const Params& params() const { return params_; }

@@ -1,11 +1,13 @@
 // Grasp ∩ placement configurations: inverse kinematics and the sampler, on the paper's worlds.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 #include <string>
 
 #include "roadmap/grasp_placement.hpp"
+#include "roadmap/roadmap.hpp"
 #include "world/scenario.hpp"
 
 namespace asymov::roadmap {
@@ -78,6 +80,30 @@ TEST(GraspPlacementSampler, HanoiDiscsOnEveryPeg) {
       supports.insert(w.placements[gp->placement].support);
   for (const char* peg : {"peg-1", "peg-2", "peg-3"})
     EXPECT_TRUE(supports.count(w.support_index(peg))) << peg;
+}
+
+TEST(RoadmapDensify, StepsAtMostTheResolutionAndKeepsWaypoints) {
+  const world::World w = load("forklifts-blocked");
+  const collision::CollisionModel model(w);
+  const collision::Checker checker(model);
+  Roadmap rm(checker, world::Composition{0, {}}, RoadType::Transit, Params{});
+  const std::vector<world::Config> path{{-3, 0, 0, 0}, {-3, 1, 0.5, 0.2}, {-2, 1, 0.5, 0.2}};
+  const auto dense = rm.densify(path, 0.05);
+  ASSERT_GE(dense.size(), 3u);
+  EXPECT_EQ(dense.front(), path.front());
+  EXPECT_EQ(dense.back(), path.back());
+  std::size_t kept = 0;
+  for (const auto& q : dense) kept += std::count(path.begin(), path.end(), q);
+  EXPECT_EQ(kept, path.size());
+  double total = 0;
+  for (std::size_t i = 0; i + 1 < dense.size(); ++i) {
+    const double d = rm.distance(dense[i], dense[i + 1]);
+    EXPECT_LE(d, 0.05 + 1e-9) << i;
+    total += d;
+  }
+  // Straight interpolation: the resampled length is the original one.
+  EXPECT_NEAR(total, rm.distance(path[0], path[1]) + rm.distance(path[1], path[2]), 1e-9);
+  EXPECT_EQ(rm.densify({}, 0.05).size(), 0u);
 }
 
 }  // namespace
