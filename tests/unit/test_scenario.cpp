@@ -876,3 +876,48 @@ TEST(ShippedScenarios, EveryScenarioLoadsAndStartsCollisionFree) {
 
 }  // namespace
 }  // namespace asymov::world
+
+namespace asymov::world {
+namespace {
+
+// A robot described by URDF inside a world file: loaded through urdfdom, with the world's base
+// type, origin, bounds and initial configuration applied on top.
+TEST(WorldFile, RobotFromUrdf) {
+  const std::string text = R"(robots:
+  - name: arm
+    urdf: ../urdf/arm2.urdf
+    base: fixed
+    base_origin: {xyz: [1, 2, 0.5]}
+    initial: [0.1, -0.2]
+  - name: rover
+    urdf: ../urdf/arm2.urdf
+    base: planar
+    bounds: {x: [-3, 3], y: [-3, 3]}
+)";
+  MeshCache meshes;
+  const std::string file = std::string(ASYMOV_TEST_DATA) + "/worlds/inline.yaml";
+  auto r = parse_world(text, file, meshes);
+  ASSERT_TRUE(std::holds_alternative<World>(r)) << std::get<Diagnostics>(r).front().str();
+  const World& w = std::get<World>(r);
+  ASSERT_EQ(w.robots.size(), 2u);
+  const Robot& arm = w.robots[0];
+  EXPECT_EQ(arm.name, "arm");  // the world's name wins over the URDF's
+  EXPECT_EQ(arm.base, BaseType::Fixed);
+  EXPECT_EQ(arm.links.size(), 3u);
+  EXPECT_EQ(arm.links[0].name, "base");
+  EXPECT_EQ(arm.dof(), 2);
+  EXPECT_EQ(arm.initial, (Config{0.1, -0.2}));
+  EXPECT_TRUE(arm.base_origin.translation().isApprox(Eigen::Vector3d(1, 2, 0.5)));
+  EXPECT_EQ(w.robots[1].dof(), 5);  // planar base + the two revolute joints
+  // A broken URDF is reported at the world's `urdf:` line, with the URDF's own location.
+  auto bad = parse_world(
+      "robots:\n  - name: arm\n    base: fixed\n    urdf: ../urdf/errors/reversed-limits.urdf\n",
+      file, meshes);
+  ASSERT_TRUE(std::holds_alternative<Diagnostics>(bad));
+  const Diagnostic& d = std::get<Diagnostics>(bad).front();
+  EXPECT_EQ(d.line, 4);
+  EXPECT_NE(d.message.find("reversed-limits.urdf:"), std::string::npos) << d.message;
+}
+
+}  // namespace
+}  // namespace asymov::world
