@@ -70,14 +70,13 @@ struct Row {
   }
 };
 
-void print_row(const std::string& problem, const char* planner, const Row& r, double limit) {
+void print_row(const std::string& problem, const char* planner, const Row& r) {
   std::vector<double> t = r.times;
   std::sort(t.begin(), t.end());
   const double median = t.empty() ? NAN : t[t.size() / 2];
   std::printf("%-18s %-12s %3d/%-3d %9.3f %11.3f %10.0f %12.0f\n", problem.c_str(), planner, r.ok,
               r.runs, median, r.penalised / std::max(1, r.runs), r.nodes / std::max(1, r.runs),
               r.checks / std::max(1, r.runs));
-  (void)limit;
 }
 
 /// OMPL's state space for a robot with a planar or free base and its joints.
@@ -310,10 +309,10 @@ int run_bench(const BenchArgs& a) {
     Row reuse;
     double bn = 0, be = 0;
     const Row ours = run_ours(p, a, &reuse, &bn, &be);
-    print_row(p.name, "asymov", ours, a.limit);
-    print_row(p.name, "asymov-reuse", reuse, a.limit);
-    print_row(p.name, "ompl-PRM", run_ompl(p, true, a), a.limit);
-    print_row(p.name, "ompl-RRTC", run_ompl(p, false, a), a.limit);
+    print_row(p.name, "asymov", ours);
+    print_row(p.name, "asymov-reuse", reuse);
+    print_row(p.name, "ompl-PRM", run_ompl(p, true, a));
+    print_row(p.name, "ompl-RRTC", run_ompl(p, false, a));
     std::printf("%-18s memory: %.0f bytes per node, %.0f bytes per edge\n", p.name.c_str(), bn, be);
     std::fflush(stdout);
   }

@@ -149,11 +149,10 @@ int ompl_segments(const world::Robot& r, const world::Config& a, const world::Co
 std::variant<std::vector<world::Config>, world::Diagnostics> read_path(const Scenario& sc,
                                                                        const std::string& file) {
   if (!sc.start.empty()) return world::load_omplapp_path(file);
-  Diagnostic d;
-  d.file = file;
-  d.kind = Diagnostic::Kind::Unsupported;
-  d.message = "--path is supported for OMPL.app problems (.cfg); scenario paths come with plans";
-  return world::Diagnostics{d};
+  return world::Diagnostics{
+      Diagnostic::at(Diagnostic::Kind::Unsupported, file, 0, 0,
+                     "--path is supported for OMPL.app problems (.cfg); scenario paths come "
+                     "with plans")};
 }
 
 int check_path(const Scenario& sc, const Checker& checker, const CheckArgs& a) {

@@ -158,6 +158,18 @@ std::shared_ptr<fcl::CollisionGeometryd> bvh(MeshBV bv, const std::vector<Eigen:
   return bvh<fcl::OBBRSSd>(v, t);
 }
 
+/// FCL computes mesh distances with RSS-based volumes only.
+bool distance_capable(MeshBV bv) {
+  return bv != MeshBV::OBB && bv != MeshBV::AABB;
+}
+
+/// A tessellated shape: its BVH, and an OBBRSS twin for distances when needed.
+void set_mesh(Part& p, const std::vector<Eigen::Vector3d>& v,
+              const std::vector<std::array<std::uint32_t, 3>>& t, const ModelOptions& opts) {
+  p.geom = bvh(opts.mesh_bv, v, t);
+  if (!distance_capable(opts.mesh_bv)) p.dist_geom = bvh(MeshBV::OBBRSS, v, t);
+}
+
 }  // namespace
 
 struct CollisionModel::Impl {
@@ -177,6 +189,7 @@ struct CollisionModel::Impl {
   std::vector<std::vector<std::vector<Part>>> links;         // [robot][link]
   std::vector<std::vector<std::pair<int, int>>> self_pairs;  // [robot]
   std::vector<std::vector<Part>> objects;
+  std::vector<world::SweptMetric> metrics;  // [robot], the robot alone: motion-check steps
   fcl::CollisionRequestd request;
   std::map<std::tuple<const void*, double, double, double>,
            std::shared_ptr<fcl::CollisionGeometryd>>
@@ -205,9 +218,7 @@ struct CollisionModel::Impl {
             if (opts.cylinders_as_meshes) {
               const Tessellated m =
                   revolve({{-0.5 * s.length, s.radius}, {0.5 * s.length, s.radius}}, 32);
-              p.geom = bvh(opts.mesh_bv, m.v, m.t);
-              if (opts.mesh_bv == MeshBV::OBB || opts.mesh_bv == MeshBV::AABB)
-                p.dist_geom = bvh(MeshBV::OBBRSS, m.v, m.t);
+              set_mesh(p, m.v, m.t, opts);
               pts = m.v;
             } else {
               p.geom = std::make_shared<fcl::Cylinderd>(s.radius, s.length);
@@ -229,9 +240,7 @@ struct CollisionModel::Impl {
               // Widen each ring by the cosine of the half step so the mesh contains the cap.
               for (auto& r : rings) r.second /= std::cos(kPi / 32);
               const Tessellated m = revolve(rings, 32);
-              p.geom = bvh(opts.mesh_bv, m.v, m.t);
-              if (opts.mesh_bv == MeshBV::OBB || opts.mesh_bv == MeshBV::AABB)
-                p.dist_geom = bvh(MeshBV::OBBRSS, m.v, m.t);
+              set_mesh(p, m.v, m.t, opts);
               pts = m.v;
             } else {
               p.geom = std::make_shared<fcl::Capsuled>(s.radius, s.length);
@@ -247,7 +256,7 @@ struct CollisionModel::Impl {
             if (it == mesh_cache.end())
               it = mesh_cache.emplace(key, bvh(opts.mesh_bv, v, s.mesh->triangles)).first;
             p.geom = it->second;
-            if (opts.mesh_bv == MeshBV::OBB || opts.mesh_bv == MeshBV::AABB)
+            if (!distance_capable(opts.mesh_bv))
               p.dist_geom = bvh(MeshBV::OBBRSS, v, s.mesh->triangles);
             pts = std::move(v);
           }
@@ -352,6 +361,7 @@ CollisionModel::CollisionModel(const World& w, ModelOptions opts)
         pairs.emplace_back(a, b);
       }
   }
+  for (const world::Robot& r : w.robots) m.metrics.emplace_back(r);
   for (const world::Object& o : w.objects) {
     auto& parts = m.objects.emplace_back();
     for (const Geom& g : o.collision) parts.push_back(m.make_part(g, opts));
@@ -392,7 +402,7 @@ Scratch& scratch() {
 
 /// Parts of a composition at q (links, then attachments), and its automatic contacts.
 void compose(const Impl& m, const World& w, const world::Composition& c, const Config& q,
-             std::vector<Moving>& out, std::vector<ContactAllowance>* contacts, double tol) {
+             std::vector<Moving>& out, std::vector<ContactAllowance>* contacts) {
   const world::Robot& r = w.robots[c.robot];
   Scratch& sc = scratch();
   std::vector<Pose>& links = sc.links;
@@ -412,7 +422,6 @@ void compose(const Impl& m, const World& w, const world::Composition& c, const C
                   : BodyRef{BodyRef::Kind::Object, c.attachments[a.parent_attachment].object, -1};
       // Rigidly attached, the object touches its parent the same way at every configuration:
       // that contact is checked once per attachment (attachment_valid), not per query.
-      (void)tol;
       contacts->push_back({parent, obj, -1.0, Eigen::Vector3d::UnitZ()});
     }
   }
@@ -623,12 +632,12 @@ bool Checker::valid(const Query& q, CollisionReport* report) const {
   std::vector<Moving>& others = sc.others;
   mine.clear();
   others.clear();
-  compose(m, w, q.composition, q.q, mine, &ctx.contacts, q.contact_tolerance);
+  compose(m, w, q.composition, q.q, mine, &ctx.contacts);
   // The objects' own resting contacts do not matter here: only the queried robot's parts are
   // tested against them.
   for (const ObjectAt& o : q.objects)
     add_body(others, m.objects.at(o.object), o.pose, {BodyRef::Kind::Object, o.object, -1});
-  for (const RobotAt& r : q.robots) compose(m, w, r.composition, r.q, others, nullptr, 0);
+  for (const RobotAt& r : q.robots) compose(m, w, r.composition, r.q, others, nullptr);
 
   auto found = [&](const BodyRef& a, const BodyRef& b) {
     rep.collision = true;
@@ -675,16 +684,19 @@ MotionResult Checker::motion_valid(const Query& q, const Config& a, const Config
   const World& w = model_.world();
   const world::Robot& r = w.robots.at(q.composition.robot);
   MotionResult res;
-  int n = opts.segments;
-  if (n <= 0) {
+  // The robot alone uses the model's metric (its link radii are computed once); a carried
+  // object widens the levers, so compositions get their own.
+  auto swept = [&] {
+    if (q.composition.attachments.empty()) return model_.impl().metrics[q.composition.robot](a, b);
     const std::vector<double> extra = world::attachment_reach(w, q.composition);
-    const double d = world::swept_bound(r, a, b, &extra);
-    n = std::max(1, static_cast<int>(std::ceil(d / std::max(opts.resolution, 1e-9))));
-  }
+    return world::swept_bound(r, a, b, &extra);
+  };
+  int n = opts.segments;
+  if (n <= 0 && !opts.continuous)
+    n = std::max(1, static_cast<int>(std::ceil(swept() / std::max(opts.resolution, 1e-9))));
   Query probe = q;
   if (opts.continuous) {
-    const std::vector<double> extra = world::attachment_reach(w, q.composition);
-    const double bound = world::swept_bound(r, a, b, &extra);
+    const double bound = swept();
     double s = 0;
     int guard = 0;
     while (true) {
@@ -756,10 +768,10 @@ double Checker::distance(const Query& q) const {
   const Impl& m = model_.impl();
   const World& w = model_.world();
   std::vector<Moving> mine, others;
-  compose(m, w, q.composition, q.q, mine, nullptr, 0);
+  compose(m, w, q.composition, q.q, mine, nullptr);
   for (const ObjectAt& o : q.objects)
     add_body(others, m.objects.at(o.object), o.pose, {BodyRef::Kind::Object, o.object, -1});
-  for (const RobotAt& r : q.robots) compose(m, w, r.composition, r.q, others, nullptr, 0);
+  for (const RobotAt& r : q.robots) compose(m, w, r.composition, r.q, others, nullptr);
   for (const auto& s : m.statics)
     others.push_back({&s.part, s.pose, s.box, {BodyRef::Kind::Static, s.body, -1}});
   double best = std::numeric_limits<double>::infinity();
@@ -803,7 +815,7 @@ bool Checker::attachment_valid(const world::Composition& c, CollisionReport* rep
   rep = CollisionReport{};
   const world::Robot& r = w.robots.at(c.robot);
   std::vector<Moving> parts;
-  compose(m, w, c, world::home_config(r), parts, nullptr, 0);
+  compose(m, w, c, world::home_config(r), parts, nullptr);
   std::vector<Pose> links = world::forward_kinematics(r, world::home_config(r)), att;
   world::attachment_poses(c, links, att);
   std::vector<ContactAllowance> contacts;

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 
 namespace asymov {
 
@@ -35,6 +36,16 @@ struct Diagnostic {
   int line = 0;
   int col = 0;
   std::string message;
+
+  static Diagnostic at(Kind kind, std::string file, int line, int col, std::string message) {
+    Diagnostic d;
+    d.kind = kind;
+    d.file = std::move(file);
+    d.line = line;
+    d.col = col;
+    d.message = std::move(message);
+    return d;
+  }
 
   /// `FILE:LINE:COL: message` (line/col omitted when unknown).
   std::string str() const {

@@ -107,7 +107,9 @@ std::optional<GraspPlacement> GraspPlacementSampler::sample(
   std::vector<world::Pose> poses(w.objects.size());
   for (std::size_t i = 0; i < w.objects.size(); ++i) poses[i] = w.objects[i].initial;
   for (const auto& o : others) poses.at(o.object) = o.pose;
-  const double reach = world::SweptMetric(r)(world::home_config(r), world::home_config(r)) + 3.0;
+  // IK starts put the base within this distance of the object (a forklift's forks reach
+  // about 1.5 m ahead of its base; LM walks the rest of the way).
+  constexpr double reach = 3.0;
   for (int a = 0; a < attempts; ++a) {
     ++draws_;
     GraspPlacement gp;

@@ -388,7 +388,6 @@ std::vector<int> Roadmap::shortest_path(int a, int b,
 
 std::vector<Config> Roadmap::shortcut(const std::vector<Config>& path, int iterations) {
   std::vector<Config> p = path;
-  const world::Robot& r = checker_->world().robots.at(comp_.robot);
   for (int it = 0; it < iterations && p.size() > 2; ++it) {
     const int n = static_cast<int>(p.size());
     int i = impl_->shortcut_rng.uniformInt(0, n - 1);
@@ -398,7 +397,6 @@ std::vector<Config> Roadmap::shortcut(const std::vector<Config>& path, int itera
     if (!edge_valid(p[i], p[j], nullptr)) continue;
     p.erase(p.begin() + i + 1, p.begin() + j);
   }
-  (void)r;
   return p;
 }
 

@@ -23,11 +23,7 @@ std::string lower_ext(const std::string& path) {
 
 Diagnostic io_error(const std::string& path, const std::string& msg,
                     Diagnostic::Kind k = Diagnostic::Kind::Io) {
-  Diagnostic d;
-  d.kind = k;
-  d.file = path;
-  d.message = msg;
-  return d;
+  return Diagnostic::at(k, path, 0, 0, msg);
 }
 
 // Walks the node hierarchy, applying each node's transform product from the root (the

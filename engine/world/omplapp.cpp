@@ -16,13 +16,7 @@ namespace {
 
 Diagnostic diag(const std::string& file, int line, int col, std::string msg,
                 Diagnostic::Kind k = Diagnostic::Kind::Syntax) {
-  Diagnostic d;
-  d.kind = k;
-  d.file = file;
-  d.line = line;
-  d.col = col;
-  d.message = std::move(msg);
-  return d;
+  return Diagnostic::at(k, file, line, col, std::move(msg));
 }
 
 std::string trim(const std::string& s) {

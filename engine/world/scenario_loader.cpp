@@ -5,6 +5,7 @@
 // the public functions return a whole value or the list of diagnostics.
 #include <yaml-cpp/yaml.h>
 
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -13,6 +14,7 @@
 #include <initializer_list>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 #include "world/kinematics.hpp"
 #include "world/omplapp.hpp"
@@ -55,15 +57,8 @@ class Reader {
   const std::string& file() const { return file_; }
 
   void report(const YAML::Mark& m, std::string msg, Diagnostic::Kind k) {
-    Diagnostic d;
-    d.kind = k;
-    d.file = file_;
-    if (!m.is_null()) {
-      d.line = m.line + 1;
-      d.col = m.column + 1;
-    }
-    d.message = std::move(msg);
-    errors.push_back(std::move(d));
+    errors.push_back(Diagnostic::at(k, file_, m.is_null() ? 0 : m.line + 1,
+                                    m.is_null() ? 0 : m.column + 1, std::move(msg)));
   }
   void report(const LoadError& e) { report(e.mark, e.message, e.kind); }
 
@@ -114,12 +109,15 @@ class Reader {
     const std::string& s = n.Scalar();
     char* end = nullptr;
     const double v = std::strtod(s.c_str(), &end);
-    if (s.empty() || end != s.c_str() + s.size() || s == ".nan" || s == ".inf" || s == "-.inf") {
-      if (s == ".nan" || s == ".NaN" || s == ".inf" || s == "-.inf" || s == ".Inf")
-        fail(n, std::string(what) + " is " + s + "; expected a finite number");
+    // YAML spells NaN and infinity .nan / .inf (any case, signed); strtod does not read them.
+    std::string lower = s;
+    for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    const bool yaml_special =
+        lower == ".nan" || lower == ".inf" || lower == "-.inf" || lower == "+.inf";
+    if (yaml_special || (!s.empty() && end == s.c_str() + s.size() && !std::isfinite(v)))
+      fail(n, std::string(what) + " is " + s + "; expected a finite number");
+    if (s.empty() || end != s.c_str() + s.size())
       fail(n, std::string("expected a number for ") + what + ", got '" + s + "'");
-    }
-    if (!std::isfinite(v)) fail(n, std::string(what) + " is " + s + "; expected a finite number");
     return v;
   }
   static double positive(const YAML::Node& n, const char* what) {
@@ -151,6 +149,15 @@ class Reader {
       fail(n, std::string(what) + " [" + n[0].Scalar() + ", " + n[1].Scalar() +
                   "] is reversed; expected [lower, upper] with lower <= upper");
     return {v[0], v[1]};
+  }
+
+  /// {min: [x, y], max: [x, y]} with min <= max.
+  static std::pair<Eigen::Vector2d, Eigen::Vector2d> region(const YAML::Node& r, const char* what) {
+    keys(r, {"min", "max"}, what);
+    const auto lo = nums(req(r, "min", "a region"), 2, "region min");
+    const auto hi = nums(req(r, "max", "a region"), 2, "region max");
+    if (lo[0] > hi[0] || lo[1] > hi[1]) fail(r, "region min exceeds max; expected min <= max");
+    return {{lo[0], lo[1]}, {hi[0], hi[1]}};
   }
 
   /// {xyz: [..], rpy: [..] | quat: [x, y, z, w] | axis_angle: [ax, ay, az, angle]}
@@ -471,13 +478,8 @@ void support(const YAML::Node& n, int object, World& w) {
   if (n["radius"]) {
     s.radius = Reader::positive(n["radius"], "support radius");
   } else {
-    const YAML::Node r = Reader::req(n, "region", "a support");
-    Reader::keys(r, {"min", "max"}, "a support region");
-    const auto lo = Reader::nums(Reader::req(r, "min", "a region"), 2, "region min");
-    const auto hi = Reader::nums(Reader::req(r, "max", "a region"), 2, "region max");
-    if (lo[0] > hi[0] || lo[1] > hi[1]) fail(r, "region min exceeds max; expected min <= max");
-    s.min = {lo[0], lo[1]};
-    s.max = {hi[0], hi[1]};
+    std::tie(s.min, s.max) =
+        Reader::region(Reader::req(n, "region", "a support"), "a support region");
   }
   w.supports.push_back(s);
 }
@@ -585,13 +587,8 @@ World world_from(Reader& rd, const YAML::Node& root) {
         z.name = Reader::str(Reader::req(n, "name", "a zone"), "zone name");
         if (w.zone_index(z.name) >= 0) fail(n["name"], "zone '" + z.name + "' is defined twice");
         if (n["frame"]) z.frame = Reader::pose(n["frame"], "zone frame");
-        const YAML::Node r = Reader::req(n, "region", "a zone");
-        Reader::keys(r, {"min", "max"}, "a zone region");
-        const auto lo = Reader::nums(Reader::req(r, "min", "a region"), 2, "region min");
-        const auto hi = Reader::nums(Reader::req(r, "max", "a region"), 2, "region max");
-        if (lo[0] > hi[0] || lo[1] > hi[1]) fail(r, "region min exceeds max; expected min <= max");
-        z.min = {lo[0], lo[1]};
-        z.max = {hi[0], hi[1]};
+        std::tie(z.min, z.max) =
+            Reader::region(Reader::req(n, "region", "a zone"), "a zone region");
         w.zones.push_back(z);
       });
   if (w.support_index("floor") < 0) {

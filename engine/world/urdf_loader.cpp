@@ -35,13 +35,7 @@ constexpr double kPi = 3.14159265358979323846;
 // ------------------------------------------------------------------------------- reading
 
 Diagnostic file_error(const std::string& path, Kind k, std::string msg, int line = 0, int col = 0) {
-  Diagnostic d;
-  d.kind = k;
-  d.file = path;
-  d.line = line;
-  d.col = col;
-  d.message = std::move(msg);
-  return d;
+  return Diagnostic::at(k, path, line, col, std::move(msg));
 }
 
 std::variant<std::string, Diagnostic> read_text(const std::string& path) {

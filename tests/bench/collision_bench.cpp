@@ -58,22 +58,20 @@ std::shared_ptr<fcl::CollisionGeometryd> geometry(const world::Geom& g) {
 class Baseline {
  public:
   Baseline(const world::World& w, const collision::Query& q) : w_(w), q_(q) {
-    auto add_env = [&](const std::vector<world::Geom>& gs, const Pose& body, int tag) {
+    auto add_env = [&](const std::vector<world::Geom>& gs, const Pose& body) {
       for (const auto& g : gs) {
         auto* o = new fcl::CollisionObjectd(geometry(g), body * g.origin);
         o->computeAABB();
-        tags_.push_back(tag);
-        o->setUserData(reinterpret_cast<void*>(static_cast<std::intptr_t>(tags_.size())));
         env_objs_.emplace_back(o);
         env_.registerObject(o);
       }
     };
-    for (const auto& s : w.statics) add_env(s.collision, s.pose, -1);
-    for (const auto& o : q.objects) add_env(w.objects[o.object].collision, o.pose, -1);
+    for (const auto& s : w.statics) add_env(s.collision, s.pose);
+    for (const auto& o : q.objects) add_env(w.objects[o.object].collision, o.pose);
     for (const auto& r : q.robots) {
       const auto poses = world::forward_kinematics(w.robots[r.composition.robot], r.q);
       for (std::size_t l = 0; l < poses.size(); ++l)
-        add_env(w.robots[r.composition.robot].links[l].collision, poses[l], -1);
+        add_env(w.robots[r.composition.robot].links[l].collision, poses[l]);
     }
     env_.setup();
     const world::Robot& robot = w.robots[q.composition.robot];
@@ -168,7 +166,6 @@ class Baseline {
   collision::Query q_;
   fcl::DynamicAABBTreeCollisionManagerd env_, robot_;
   std::vector<std::unique_ptr<fcl::CollisionObjectd>> env_objs_, robot_objs_;
-  std::vector<int> tags_;
   std::vector<Part> parts_;
 };
 
