@@ -36,8 +36,13 @@ add_library(asymov_roadmap STATIC roadmap/roadmap.cpp roadmap/grasp_placement.cp
 target_link_libraries(asymov_roadmap PUBLIC asymov_collision PRIVATE ${OMPL_LIBRARIES})
 target_include_directories(asymov_roadmap SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
 
+# Timed trajectories of a plan, sampled at any time; the plan file (JSON, read with yaml-cpp's
+# located marks).
+add_library(asymov_trajectory STATIC trajectory/trajectory.cpp)
+target_link_libraries(asymov_trajectory PUBLIC asymov_world PRIVATE yaml-cpp)
+
 # Everything the faces link.
 add_library(asymov_engine INTERFACE)
 add_library(asymov::engine ALIAS asymov_engine)
 target_link_libraries(asymov_engine INTERFACE asymov_symbolic asymov_world asymov_collision
-                                            asymov_roadmap)
+                                            asymov_roadmap asymov_trajectory)

@@ -1,0 +1,287 @@
+#include "trajectory/trajectory.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+namespace asymov::trajectory {
+
+namespace {
+
+template <class V, class Interp>
+V at_time(const std::vector<double>& ts, const std::vector<V>& vs, double t, Interp&& interp) {
+  if (t <= ts.front()) return vs.front();
+  if (t >= ts.back()) return vs.back();
+  const auto it = std::upper_bound(ts.begin(), ts.end(), t);
+  const std::size_t i = static_cast<std::size_t>(it - ts.begin());  // ts[i-1] <= t < ts[i]
+  const double span = ts[i] - ts[i - 1];
+  const double s = span > 0 ? (t - ts[i - 1]) / span : 1.0;
+  return interp(vs[i - 1], vs[i], s);
+}
+
+Pose lerp_pose(const Pose& a, const Pose& b, double s) {
+  Pose p = Pose::Identity();
+  p.translation() = (1 - s) * a.translation() + s * b.translation();
+  const Eigen::Quaterniond qa(a.linear()), qb(b.linear());
+  p.linear() = qa.slerp(s, qb).normalized().toRotationMatrix();
+  return p;
+}
+
+void put(std::ostringstream& o, double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.9g", std::abs(v) < 1e-12 ? 0.0 : v);
+  o << buf;
+}
+
+// --- reading (yaml-cpp parses JSON and keeps line/column marks) -------------------------------
+
+struct Bad {
+  YAML::Mark mark;
+  std::string message;
+};
+[[noreturn]] void fail(const YAML::Node& n, std::string msg) { throw Bad{n.Mark(), std::move(msg)}; }
+
+const YAML::Node& need(const YAML::Node& map, const char* key, const char* what) {
+  static thread_local YAML::Node found;
+  found = map[key];
+  if (!found) fail(map, std::string("missing '") + key + "'; expected " + what);
+  return found;
+}
+
+double number(const YAML::Node& n, const char* what) {
+  if (!n.IsScalar()) fail(n, std::string("expected a number for ") + what);
+  double v = 0;
+  try {
+    v = n.as<double>();
+  } catch (const YAML::Exception&) {
+    fail(n, std::string("expected a number for ") + what + ", got '" + n.Scalar() + "'");
+  }
+  if (!std::isfinite(v)) fail(n, std::string("expected a finite number for ") + what);
+  return v;
+}
+
+std::vector<double> numbers(const YAML::Node& n, const char* what, std::size_t size = 0) {
+  if (!n.IsSequence()) fail(n, std::string("expected a list of numbers for ") + what);
+  if (size && n.size() != size)
+    fail(n, std::string("expected ") + std::to_string(size) + " numbers for " + what + ", got " +
+                std::to_string(n.size()));
+  std::vector<double> out;
+  out.reserve(n.size());
+  for (const auto& x : n) out.push_back(number(x, what));
+  return out;
+}
+
+std::vector<double> times(const YAML::Node& n) {
+  std::vector<double> t = numbers(n, "the track's times 't'");
+  if (t.empty()) fail(n, "expected at least one time in 't'");
+  for (std::size_t i = 1; i < t.size(); ++i)
+    if (t[i] < t[i - 1]) fail(n[i], "times must not decrease; expected a value >= the previous");
+  return t;
+}
+
+PlanFile parse_root(const YAML::Node& root, const world::World& w) {
+  PlanFile pf;
+  if (!root.IsMap()) fail(root, "expected a JSON object at the top level");
+  const YAML::Node schema = need(root, "schema", "\"asymov-plan/1\"");
+  if (!schema.IsScalar() || schema.Scalar() != "asymov-plan/1")
+    fail(schema, "unknown plan schema; expected \"asymov-plan/1\"");
+  if (const YAML::Node n = root["scenario"]) pf.scenario = n.IsScalar() ? n.Scalar() : "";
+  if (const YAML::Node n = root["status"]) pf.status = n.IsScalar() ? n.Scalar() : "";
+  if (const YAML::Node n = root["duration_s"]) pf.duration_s = number(n, "'duration_s'");
+  if (const YAML::Node plan = root["plan"]) {
+    if (!plan.IsSequence()) fail(plan, "expected a list of actions for 'plan'");
+    for (const auto& a : plan) {
+      if (!a.IsMap()) fail(a, "expected an object {action, start, end}");
+      PlannedAction pa;
+      const YAML::Node act = need(a, "action", "the ground action as text");
+      if (!act.IsScalar()) fail(act, "expected a string for 'action'");
+      pa.action = act.Scalar();
+      pa.start = number(need(a, "start", "a time in seconds"), "'start'");
+      pa.end = number(need(a, "end", "a time in seconds"), "'end'");
+      if (pa.end < pa.start) fail(a, "'end' is before 'start'; expected start <= end");
+      pf.plan.push_back(std::move(pa));
+    }
+  }
+  pf.trajectory = standing(w);
+  const YAML::Node tr = root["trajectories"];
+  if (!tr) return pf;
+  if (!tr.IsMap()) fail(tr, "expected an object {robots, objects} for 'trajectories'");
+  if (const YAML::Node robots = tr["robots"]) {
+    if (!robots.IsSequence()) fail(robots, "expected a list of robot tracks");
+    for (const auto& r : robots) {
+      if (!r.IsMap()) fail(r, "expected an object {name, t, q}");
+      const YAML::Node name = need(r, "name", "a robot name");
+      const int id = name.IsScalar() ? w.robot_index(name.Scalar()) : -1;
+      if (id < 0) fail(name, "unknown robot '" + (name.IsScalar() ? name.Scalar() : "") +
+                                 "'; expected a robot of the world");
+      RobotTrack rt;
+      rt.robot = id;
+      rt.t = times(need(r, "t", "a list of times"));
+      const YAML::Node qs = need(r, "q", "a list of configurations");
+      if (!qs.IsSequence() || qs.size() != rt.t.size())
+        fail(qs, "expected one configuration per time (" + std::to_string(rt.t.size()) + ")");
+      const std::size_t dof = world::home_config(w.robots[id]).size();
+      for (const auto& q : qs) {
+        Config c = numbers(q, "a configuration", dof);
+        const std::string err = world::check_bounds(w.robots[id], c);
+        if (!err.empty()) fail(q, err);
+        rt.q.push_back(std::move(c));
+      }
+      pf.trajectory.robots[id] = std::move(rt);
+    }
+  }
+  if (const YAML::Node objects = tr["objects"]) {
+    if (!objects.IsSequence()) fail(objects, "expected a list of object tracks");
+    for (const auto& o : objects) {
+      if (!o.IsMap()) fail(o, "expected an object {name, t, pose}");
+      const YAML::Node name = need(o, "name", "an object name");
+      const int id = name.IsScalar() ? w.object_index(name.Scalar()) : -1;
+      if (id < 0) fail(name, "unknown object '" + (name.IsScalar() ? name.Scalar() : "") +
+                                 "'; expected an object of the world");
+      ObjectTrack ot;
+      ot.object = id;
+      ot.t = times(need(o, "t", "a list of times"));
+      const YAML::Node ps = need(o, "pose", "a list of poses");
+      if (!ps.IsSequence() || ps.size() != ot.t.size())
+        fail(ps, "expected one pose per time (" + std::to_string(ot.t.size()) + ")");
+      for (const auto& p : ps) {
+        const std::vector<double> v = numbers(p, "a pose [x, y, z, qw, qx, qy, qz]", 7);
+        Eigen::Quaterniond q(v[3], v[4], v[5], v[6]);
+        if (std::abs(q.norm() - 1) > 1e-3) fail(p, "expected a unit quaternion (qw, qx, qy, qz)");
+        Pose pose = Pose::Identity();
+        pose.translation() = Eigen::Vector3d(v[0], v[1], v[2]);
+        pose.linear() = q.normalized().toRotationMatrix();
+        ot.pose.push_back(pose);
+      }
+      pf.trajectory.objects[id] = std::move(ot);
+    }
+  }
+  return pf;
+}
+
+}  // namespace
+
+double Trajectory::duration() const {
+  double d = 0;
+  for (const auto& r : robots)
+    if (!r.t.empty()) d = std::max(d, r.t.back());
+  for (const auto& o : objects)
+    if (!o.t.empty()) d = std::max(d, o.t.back());
+  return d;
+}
+
+WorldState initial_state(const world::World& w) {
+  WorldState s;
+  for (const auto& r : w.robots) s.robots.push_back(r.initial);
+  for (const auto& o : w.objects) s.objects.push_back(o.initial);
+  return s;
+}
+
+Trajectory standing(const world::World& w) {
+  Trajectory tr;
+  const WorldState s = initial_state(w);
+  for (std::size_t i = 0; i < w.robots.size(); ++i)
+    tr.robots.push_back({static_cast<int>(i), {0.0}, {s.robots[i]}});
+  for (std::size_t i = 0; i < w.objects.size(); ++i)
+    tr.objects.push_back({static_cast<int>(i), {0.0}, {s.objects[i]}});
+  return tr;
+}
+
+WorldState sample(const world::World& w, const Trajectory& tr, double t) {
+  WorldState s = initial_state(w);
+  for (const auto& r : tr.robots) {
+    if (r.robot < 0 || r.t.empty()) continue;
+    const world::Robot& robot = w.robots[r.robot];
+    s.robots[r.robot] = at_time(r.t, r.q, t, [&](const Config& a, const Config& b, double u) {
+      return world::interpolate(robot, a, b, u);
+    });
+  }
+  for (const auto& o : tr.objects) {
+    if (o.object < 0 || o.t.empty()) continue;
+    s.objects[o.object] = at_time(o.t, o.pose, t, lerp_pose);
+  }
+  return s;
+}
+
+std::string trajectories_json(const world::World& w, const Trajectory& tr) {
+  std::ostringstream o;
+  o << "{\"robots\": [";
+  bool first = true;
+  for (const auto& r : tr.robots) {
+    if (r.robot < 0) continue;
+    o << (first ? "" : ", ") << "{\"name\": \"" << w.robots[r.robot].name << "\", \"t\": [";
+    first = false;
+    for (std::size_t i = 0; i < r.t.size(); ++i) {
+      if (i) o << ", ";
+      put(o, r.t[i]);
+    }
+    o << "], \"q\": [";
+    for (std::size_t i = 0; i < r.q.size(); ++i) {
+      o << (i ? ", [" : "[");
+      for (std::size_t k = 0; k < r.q[i].size(); ++k) {
+        if (k) o << ", ";
+        put(o, r.q[i][k]);
+      }
+      o << "]";
+    }
+    o << "]}";
+  }
+  o << "], \"objects\": [";
+  first = true;
+  for (const auto& ob : tr.objects) {
+    if (ob.object < 0) continue;
+    o << (first ? "" : ", ") << "{\"name\": \"" << w.objects[ob.object].name << "\", \"t\": [";
+    first = false;
+    for (std::size_t i = 0; i < ob.t.size(); ++i) {
+      if (i) o << ", ";
+      put(o, ob.t[i]);
+    }
+    o << "], \"pose\": [";
+    for (std::size_t i = 0; i < ob.pose.size(); ++i) {
+      const Eigen::Vector3d p = ob.pose[i].translation();
+      Eigen::Quaterniond q(ob.pose[i].linear());
+      q.normalize();
+      if (q.w() < 0) q.coeffs() = -q.coeffs();
+      o << (i ? ", [" : "[");
+      const double v[7] = {p.x(), p.y(), p.z(), q.w(), q.x(), q.y(), q.z()};
+      for (int k = 0; k < 7; ++k) {
+        if (k) o << ", ";
+        put(o, v[k]);
+      }
+      o << "]";
+    }
+    o << "]}";
+  }
+  o << "]}";
+  return o.str();
+}
+
+std::variant<PlanFile, Diagnostic> parse_plan(const std::string& text, const std::string& file,
+                                              const world::World& w) {
+  try {
+    const YAML::Node root = YAML::Load(text);
+    return parse_root(root, w);
+  } catch (const Bad& b) {
+    return Diagnostic::at(Diagnostic::Kind::Syntax, file, b.mark.line + 1, b.mark.column + 1,
+                          b.message);
+  } catch (const YAML::Exception& e) {
+    return Diagnostic::at(Diagnostic::Kind::Syntax, file, e.mark.line + 1, e.mark.column + 1,
+                          "not valid JSON: " + e.msg + "; expected a plan file (asymov-plan/1)");
+  }
+}
+
+std::variant<PlanFile, Diagnostic> read_plan(const std::string& path, const world::World& w) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in)
+    return Diagnostic::at(Diagnostic::Kind::Io, path, 0, 0,
+                          "cannot open the plan file; expected a readable JSON file");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return parse_plan(ss.str(), path, w);
+}
+
+}  // namespace asymov::trajectory

@@ -1,0 +1,95 @@
+// Timed trajectories of a hybrid plan (seed §5.1's post-processing output) and the plan file.
+//
+// A Trajectory holds one track per robot (times and configurations) and one per object (times
+// and world poses; a carried object's pose is recorded along its carrier's motion). Between two
+// samples a robot moves along kinematics' interpolate() and an object along a straight line
+// with slerped rotation; before the first sample and after the last a body stands still. So
+// `sample(t)` gives the whole world at any time t — the renderer, the video export, the editor's
+// scrubbing and `asymov validate` all read it.
+//
+// The plan file (`asymov plan --json`) is JSON with a versioned schema, "asymov-plan/1":
+//   { "schema": "asymov-plan/1", "scenario": NAME, "status": "solved" | "no-plan" | ...,
+//     "steps": N, "time_s": S, "load_s": S, "duration_s": D,
+//     "plan": [ { "action": "(goto forklift-1 p1 p2)", "start": T0, "end": T1 }, ... ],
+//     "trajectories": {
+//       "robots":  [ { "name": ROBOT,  "t": [T, ...], "q":    [[q0, q1, ...], ...] }, ... ],
+//       "objects": [ { "name": OBJECT, "t": [T, ...], "pose": [[x, y, z, qw, qx, qy, qz], ...] } ]
+//     },
+//     ... further fields (statistics) are ignored by readers }
+// Times are seconds, non-decreasing per track; names are the world's.
+#pragma once
+
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "common/diagnostic.hpp"
+#include "world/kinematics.hpp"
+#include "world/world.hpp"
+
+namespace asymov::trajectory {
+
+using world::Config;
+using world::Pose;
+
+struct RobotTrack {
+  int robot = -1;
+  std::vector<double> t;
+  std::vector<Config> q;
+};
+
+struct ObjectTrack {
+  int object = -1;
+  std::vector<double> t;
+  std::vector<Pose> pose;
+};
+
+struct Trajectory {
+  std::vector<RobotTrack> robots;    ///< one per world robot, in world order
+  std::vector<ObjectTrack> objects;  ///< one per world object, in world order
+  double duration() const;
+};
+
+/// Every body of the world at one instant.
+struct WorldState {
+  std::vector<Config> robots;
+  std::vector<Pose> objects;
+};
+
+/// The world's initial state: robots at their initial configurations, objects at their poses.
+WorldState initial_state(const world::World& w);
+
+/// A trajectory in which nothing moves (every body at its initial state, one sample at t = 0).
+Trajectory standing(const world::World& w);
+
+/// The world at time t (clamped into [0, duration]). Bodies without a track stand at their
+/// initial state.
+WorldState sample(const world::World& w, const Trajectory& tr, double t);
+
+struct PlannedAction {
+  std::string action;  ///< the ground PDDL action, "(name arg ...)"
+  double start = 0, end = 0;
+};
+
+/// What a plan file holds (the fields readers use).
+struct PlanFile {
+  std::string schema = "asymov-plan/1";
+  std::string scenario;
+  std::string status;
+  std::vector<PlannedAction> plan;
+  Trajectory trajectory;
+  double duration_s = 0;
+};
+
+/// Reads a plan file for world `w`: every track must name a body of `w`, have as many times as
+/// samples, non-decreasing finite times and configurations of the robot's size within its
+/// bounds. Errors are located (`file:line:col: what; expected`).
+std::variant<PlanFile, Diagnostic> read_plan(const std::string& path, const world::World& w);
+/// Parses plan-file text (`file` names it in messages).
+std::variant<PlanFile, Diagnostic> parse_plan(const std::string& text, const std::string& file,
+                                              const world::World& w);
+
+/// The "trajectories" member of a plan file, as JSON text (an object).
+std::string trajectories_json(const world::World& w, const Trajectory& tr);
+
+}  // namespace asymov::trajectory
