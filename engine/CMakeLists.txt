@@ -37,9 +37,10 @@ target_link_libraries(asymov_roadmap PUBLIC asymov_collision PRIVATE ${OMPL_LIBR
 target_include_directories(asymov_roadmap SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
 
 # Timed trajectories of a plan, sampled at any time; the plan file (JSON, read with yaml-cpp's
-# located marks).
-add_library(asymov_trajectory STATIC trajectory/trajectory.cpp)
-target_link_libraries(asymov_trajectory PUBLIC asymov_world PRIVATE yaml-cpp)
+# located marks); coordination with timing and the geometric replay (collision checks).
+add_library(asymov_trajectory STATIC trajectory/trajectory.cpp trajectory/coordinate.cpp
+                                     trajectory/replay.cpp)
+target_link_libraries(asymov_trajectory PUBLIC asymov_world asymov_collision PRIVATE yaml-cpp)
 
 # Everything the faces link.
 add_library(asymov_engine INTERFACE)

@@ -61,6 +61,21 @@ gtest_discover_tests(asymov_roadmap_tests
   NO_PRETTY_VALUES
   PROPERTIES LABELS unit TIMEOUT 300)
 
+# Trajectories, the plan file, coordination and the geometric replay: a binary of their own
+# (it links only asymov_trajectory and what that needs), label "unit".
+add_executable(asymov_trajectory_tests unit/test_trajectory.cpp)
+target_link_libraries(asymov_trajectory_tests PRIVATE asymov_trajectory GTest::gtest_main
+                      asymov::warnings)
+target_compile_definitions(asymov_trajectory_tests PRIVATE
+  ASYMOV_TEST_DATA="${ASYMOV_TEST_DATA_DIR}"
+  ASYMOV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(asymov_trajectory_tests
+  TEST_PREFIX "unit."
+  WORKING_DIRECTORY "${ASYMOV_TEST_DATA_DIR}"
+  DISCOVERY_TIMEOUT 60
+  NO_PRETTY_VALUES
+  PROPERTIES LABELS unit TIMEOUT 120)
+
 # Tests that use two threads at once (label "threads": the tsan preset runs these).
 add_executable(asymov_thread_tests unit/test_threads.cpp)
 target_link_libraries(asymov_thread_tests PRIVATE asymov::engine GTest::gtest_main
@@ -371,6 +386,49 @@ asymov_cli_test(validate.missing_plan 32 [=[^no-such\.plan: cannot open]=]
                 -- validate ${G_DOM} ${G_P01} no-such.plan)
 asymov_cli_test(validate.bad_domain 30 [=[^errors/truncated\.pddl:8:13:]=]
                 -- validate errors/truncated.pddl ${G_P01} plans/gripper-p01-valid.plan)
+
+# --- validate SCENARIO PLAN.json (hybrid plans: the actions against the scenario's PDDL, the
+# trajectories replayed for collisions; hand-written plans of tests/data/plans/)
+set(LANES hybrid/lanes/scenario.yaml)
+set(FB_SCENARIO ${PROJECT_SOURCE_DIR}/assets/scenarios/forklifts-blocked/scenario.yaml)
+asymov_cli_test(validate_hybrid.ok
+                --stdout [=[^plan valid: 2 actions. actions valid against lanes / lanes-1 \(plan length = 2\). trajectories collision-free over 3 s]=]
+                0 - -- validate ${LANES} plans/lanes-valid.json)
+asymov_cli_test(validate_hybrid.robots_meet 33
+                [=[^plans/lanes-crossing\.json: plan invalid: collision at t = 11\.2[0-9]* s \(during \(goto a a-start a-goal\), \(goto b b-start b-goal\)\): link 'a/body' collides with link 'b/body'$]=]
+                -- validate ${LANES} plans/lanes-crossing.json)
+asymov_cli_test(validate_hybrid.carried_object_hits_stand 33
+                [=[^plans/lanes-carry-into-stand\.json: plan invalid: collision at t = 2\.2[0-9]* s \(during \(goto a a-start a-goal\)\): object 'crate' collides with static body 'stand'$]=]
+                -- validate ${LANES} plans/lanes-carry-into-stand.json)
+# A coarser --resolution samples fewer instants (and still finds the collision).
+asymov_cli_test(validate_hybrid.resolution 33 [=[collision at t = 2\.[0-9]+ s .*object 'crate' collides with static body 'stand']=]
+                -- validate ${LANES} plans/lanes-carry-into-stand.json --resolution 0.05)
+asymov_cli_test(validate_hybrid.symbolic_precondition 33
+                [=[^plans/lanes-wrong-action\.json:6:5: plan invalid at step 2 \(goto b b-goal b-start\): precondition \(at b b-goal\) is false$]=]
+                -- validate ${LANES} plans/lanes-wrong-action.json)
+asymov_cli_test(validate_hybrid.carried_unknown_robot 30
+                [=[^plans/lanes-carried-unknown-robot\.json:7:30: unknown robot 'forklift-9'. expected a robot of the world$]=]
+                -- validate ${LANES} plans/lanes-carried-unknown-robot.json)
+asymov_cli_test(validate_hybrid.not_json 30 [=[^plans/lanes-not-json\.json:5:3: not valid JSON]=]
+                -- validate ${LANES} plans/lanes-not-json.json)
+asymov_cli_test(validate_hybrid.not_solved 33 [=[status is 'no-plan'. expected a solved plan]=]
+                -- validate ${LANES} plans/lanes-no-plan.json)
+asymov_cli_test(validate_hybrid.scenario_without_pddl 30
+                [=[^worlds/scene\.yaml: the scenario names no PDDL domain]=]
+                -- validate worlds/scene.yaml plans/empty-hybrid.json)
+asymov_cli_test(validate_hybrid.missing_plan 32 [=[^no-such\.json: cannot open the plan file]=]
+                -- validate ${LANES} no-such.json)
+asymov_cli_test(validate_hybrid.missing_scenario 32 [=[^no/such/scenario\.yaml: cannot open]=]
+                -- validate no/such/scenario.yaml plans/lanes-valid.json)
+asymov_cli_test(validate_hybrid.bad_resolution 35 [=[--resolution]=]
+                -- validate ${LANES} plans/lanes-valid.json --resolution 0)
+asymov_cli_test(validate_hybrid.forklifts_geometry_ok
+                0 [=[^plan valid: 2 actions. actions not checked \(--geometry-only\). trajectories collision-free over 4 s]=]
+                -- validate ${FB_SCENARIO} plans/forklifts-blocked-valid.json --geometry-only)
+asymov_cli_test(validate_hybrid.forklifts_into_wall 33
+                [=[^plans/forklifts-blocked-into-wall\.json: plan invalid: collision at t = 3\.0[0-9]* s \(during \(goto forklift-2 start-2 window-2\)\): link 'forklift-2/forks' collides with static body 'wall'$]=]
+                -- validate ${FB_SCENARIO} plans/forklifts-blocked-into-wall.json --geometry-only)
+asymov_cli_test(validate_hybrid.deterministic --repeat-same 0 - -- validate ${LANES} plans/lanes-valid.json)
 
 # --- the command line itself (35)
 asymov_cli_test(usage.version 0 [=[^asymov [0-9]+\.[0-9]+\.[0-9]+]=] -- --version)

@@ -15,6 +15,25 @@
 // * a carried object's pose follows its carrier's link along the motion (forward kinematics ×
 //   the attachment transform); an object moved by a `Move` change slides from its old pose to
 //   the new one over its step.
+//
+// Precisely (coordinate.cpp):
+// * a step's motions run one after the other, in order; a motion's composition says what its
+//   robot carries during it (an object attached and not yet detached must be in its carrier's
+//   compositions). A step's robots are those of its motions and of its Attach / Detach changes;
+//   its objects are those its motions carry and its changes name;
+// * each step is laid out from the plan-order state (every earlier step applied): the state
+//   the planner validated it in. Steps start in plan order (a step never starts before the one
+//   before it), so while a step runs the world differs from that state only by the steps that
+//   run beside it — and those pairs are checked. Two steps that share a robot or an object
+//   never run at the same time;
+// * Attach: the object is held from the start of the step's first motion that carries it, or
+//   from the step's end when none does (a pick that ends with the forks under the box). Detach:
+//   the object rests at `pose` from the end of the step's last motion that carries it, or from
+//   the step's start when none does. The Trajectory's "carried" intervals record this;
+// * the synchronised checks leave out the static world and each step's own bodies (the planner
+//   validated those): only bodies of two different steps are tested against each other.
+// Deterministic: a pure function of its inputs. Throws std::invalid_argument on malformed
+// steps (a motion without a path or of no robot, `after` naming a later step).
 #pragma once
 
 #include <string>
@@ -49,10 +68,10 @@ struct PlanStep {
 };
 
 struct CoordinationOptions {
-  double speed = 0.5;          ///< metres of swept distance per second
-  double min_motion_s = 0.5;   ///< shortest motion
-  double resolution = 0.02;    ///< metres of swept distance between synchronised checks
-  bool parallel = true;        ///< false: every step waits for the one before it
+  double speed = 0.5;         ///< metres of swept distance per second
+  double min_motion_s = 0.5;  ///< shortest motion
+  double resolution = 0.02;   ///< metres of swept distance between checks and track samples
+  bool parallel = true;       ///< false: every step waits for the one before it
   double contact_tolerance = 0.005;
 };
 

@@ -23,14 +23,6 @@ V at_time(const std::vector<double>& ts, const std::vector<V>& vs, double t, Int
   return interp(vs[i - 1], vs[i], s);
 }
 
-Pose lerp_pose(const Pose& a, const Pose& b, double s) {
-  Pose p = Pose::Identity();
-  p.translation() = (1 - s) * a.translation() + s * b.translation();
-  const Eigen::Quaterniond qa(a.linear()), qb(b.linear());
-  p.linear() = qa.slerp(s, qb).normalized().toRotationMatrix();
-  return p;
-}
-
 void put(std::ostringstream& o, double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.9g", std::abs(v) < 1e-12 ? 0.0 : v);
@@ -43,7 +35,9 @@ struct Bad {
   YAML::Mark mark;
   std::string message;
 };
-[[noreturn]] void fail(const YAML::Node& n, std::string msg) { throw Bad{n.Mark(), std::move(msg)}; }
+[[noreturn]] void fail(const YAML::Node& n, std::string msg) {
+  throw Bad{n.Mark(), std::move(msg)};
+}
 
 const YAML::Node& need(const YAML::Node& map, const char* key, const char* what) {
   static thread_local YAML::Node found;
@@ -97,6 +91,8 @@ PlanFile parse_root(const YAML::Node& root, const world::World& w) {
     for (const auto& a : plan) {
       if (!a.IsMap()) fail(a, "expected an object {action, start, end}");
       PlannedAction pa;
+      pa.line = a.Mark().line + 1;
+      pa.col = a.Mark().column + 1;
       const YAML::Node act = need(a, "action", "the ground action as text");
       if (!act.IsScalar()) fail(act, "expected a string for 'action'");
       pa.action = act.Scalar();
@@ -116,8 +112,9 @@ PlanFile parse_root(const YAML::Node& root, const world::World& w) {
       if (!r.IsMap()) fail(r, "expected an object {name, t, q}");
       const YAML::Node name = need(r, "name", "a robot name");
       const int id = name.IsScalar() ? w.robot_index(name.Scalar()) : -1;
-      if (id < 0) fail(name, "unknown robot '" + (name.IsScalar() ? name.Scalar() : "") +
-                                 "'; expected a robot of the world");
+      if (id < 0)
+        fail(name, "unknown robot '" + (name.IsScalar() ? name.Scalar() : "") +
+                       "'; expected a robot of the world");
       RobotTrack rt;
       rt.robot = id;
       rt.t = times(need(r, "t", "a list of times"));
@@ -140,8 +137,9 @@ PlanFile parse_root(const YAML::Node& root, const world::World& w) {
       if (!o.IsMap()) fail(o, "expected an object {name, t, pose}");
       const YAML::Node name = need(o, "name", "an object name");
       const int id = name.IsScalar() ? w.object_index(name.Scalar()) : -1;
-      if (id < 0) fail(name, "unknown object '" + (name.IsScalar() ? name.Scalar() : "") +
-                                 "'; expected an object of the world");
+      if (id < 0)
+        fail(name, "unknown object '" + (name.IsScalar() ? name.Scalar() : "") +
+                       "'; expected an object of the world");
       ObjectTrack ot;
       ot.object = id;
       ot.t = times(need(o, "t", "a list of times"));
@@ -157,6 +155,26 @@ PlanFile parse_root(const YAML::Node& root, const world::World& w) {
         pose.linear() = q.normalized().toRotationMatrix();
         ot.pose.push_back(pose);
       }
+      if (const YAML::Node cs = o["carried"]) {
+        if (!cs.IsSequence()) fail(cs, "expected a list of {robot, from, to} for 'carried'");
+        for (const auto& c : cs) {
+          if (!c.IsMap()) fail(c, "expected an object {robot, from, to}");
+          const YAML::Node rn = need(c, "robot", "the name of the robot that holds the object");
+          Carried k;
+          k.robot = rn.IsScalar() ? w.robot_index(rn.Scalar()) : -1;
+          if (k.robot < 0)
+            fail(rn, "unknown robot '" + (rn.IsScalar() ? rn.Scalar() : "") +
+                         "'; expected a robot of the world");
+          k.from = number(need(c, "from", "a time in seconds"), "'from'");
+          k.to = number(need(c, "to", "a time in seconds"), "'to'");
+          if (k.to < k.from) fail(c, "'to' is before 'from'; expected from <= to");
+          if (!ot.carried.empty() && k.from < ot.carried.back().to)
+            fail(c,
+                 "carried intervals overlap or are out of order; expected 'from' >= the "
+                 "previous interval's 'to'");
+          ot.carried.push_back(k);
+        }
+      }
       pf.trajectory.objects[id] = std::move(ot);
     }
   }
@@ -164,6 +182,14 @@ PlanFile parse_root(const YAML::Node& root, const world::World& w) {
 }
 
 }  // namespace
+
+Pose interpolate_pose(const Pose& a, const Pose& b, double s) {
+  Pose p = Pose::Identity();
+  p.translation() = (1 - s) * a.translation() + s * b.translation();
+  const Eigen::Quaterniond qa(a.linear()), qb(b.linear());
+  p.linear() = qa.slerp(s, qb).normalized().toRotationMatrix();
+  return p;
+}
 
 double Trajectory::duration() const {
   double d = 0;
@@ -187,7 +213,7 @@ Trajectory standing(const world::World& w) {
   for (std::size_t i = 0; i < w.robots.size(); ++i)
     tr.robots.push_back({static_cast<int>(i), {0.0}, {s.robots[i]}});
   for (std::size_t i = 0; i < w.objects.size(); ++i)
-    tr.objects.push_back({static_cast<int>(i), {0.0}, {s.objects[i]}});
+    tr.objects.push_back({static_cast<int>(i), {0.0}, {s.objects[i]}, {}});
   return tr;
 }
 
@@ -202,9 +228,15 @@ WorldState sample(const world::World& w, const Trajectory& tr, double t) {
   }
   for (const auto& o : tr.objects) {
     if (o.object < 0 || o.t.empty()) continue;
-    s.objects[o.object] = at_time(o.t, o.pose, t, lerp_pose);
+    s.objects[o.object] = at_time(o.t, o.pose, t, interpolate_pose);
   }
   return s;
+}
+
+int carrier(const ObjectTrack& o, double t) {
+  for (const Carried& c : o.carried)
+    if (c.from <= t && t <= c.to) return c.robot;
+  return -1;
 }
 
 std::string trajectories_json(const world::World& w, const Trajectory& tr) {
@@ -254,7 +286,20 @@ std::string trajectories_json(const world::World& w, const Trajectory& tr) {
       }
       o << "]";
     }
-    o << "]}";
+    o << "]";
+    if (!ob.carried.empty()) {
+      o << ", \"carried\": [";
+      for (std::size_t i = 0; i < ob.carried.size(); ++i) {
+        const Carried& c = ob.carried[i];
+        o << (i ? ", " : "") << "{\"robot\": \"" << w.robots.at(c.robot).name << "\", \"from\": ";
+        put(o, c.from);
+        o << ", \"to\": ";
+        put(o, c.to);
+        o << "}";
+      }
+      o << "]";
+    }
+    o << "}";
   }
   o << "]}";
   return o.str();

@@ -13,10 +13,13 @@
 //     "plan": [ { "action": "(goto forklift-1 p1 p2)", "start": T0, "end": T1 }, ... ],
 //     "trajectories": {
 //       "robots":  [ { "name": ROBOT,  "t": [T, ...], "q":    [[q0, q1, ...], ...] }, ... ],
-//       "objects": [ { "name": OBJECT, "t": [T, ...], "pose": [[x, y, z, qw, qx, qy, qz], ...] } ]
+//       "objects": [ { "name": OBJECT, "t": [T, ...], "pose": [[x, y, z, qw, qx, qy, qz], ...],
+//                      "carried": [ { "robot": ROBOT, "from": T0, "to": T1 }, ... ] } ]
 //     },
 //     ... further fields (statistics) are ignored by readers }
-// Times are seconds, non-decreasing per track; names are the world's.
+// Times are seconds, non-decreasing per track; names are the world's. "carried" (optional)
+// lists when a robot holds the object: during [from, to] the object is part of that robot's
+// composition (its recorded poses follow the robot); intervals are sorted and do not overlap.
 #pragma once
 
 #include <string>
@@ -38,10 +41,19 @@ struct RobotTrack {
   std::vector<Config> q;
 };
 
+/// A time interval during which `robot` holds an object.
+struct Carried {
+  int robot = -1;
+  double from = 0, to = 0;
+};
+
 struct ObjectTrack {
   int object = -1;
   std::vector<double> t;
   std::vector<Pose> pose;
+  /// Sorted by time, disjoint (closed intervals may touch). `{}`: {object, t, pose}
+  /// initialisers stay free of missing-initialiser warnings.
+  std::vector<Carried> carried{};
 };
 
 struct Trajectory {
@@ -66,9 +78,16 @@ Trajectory standing(const world::World& w);
 /// initial state.
 WorldState sample(const world::World& w, const Trajectory& tr, double t);
 
+/// How an object moves between two samples: straight line, slerped rotation (s in [0, 1]).
+Pose interpolate_pose(const Pose& a, const Pose& b, double s);
+
+/// The robot that holds object track `o` at time t (closed intervals), or -1.
+int carrier(const ObjectTrack& o, double t);
+
 struct PlannedAction {
   std::string action;  ///< the ground PDDL action, "(name arg ...)"
   double start = 0, end = 0;
+  int line = 0, col = 0;  ///< where parse_plan read it (1-based; 0 when not read from a file)
 };
 
 /// What a plan file holds (the fields readers use).
@@ -83,7 +102,8 @@ struct PlanFile {
 
 /// Reads a plan file for world `w`: every track must name a body of `w`, have as many times as
 /// samples, non-decreasing finite times and configurations of the robot's size within its
-/// bounds. Errors are located (`file:line:col: what; expected`).
+/// bounds; "carried" intervals must name a robot, have from <= to and be sorted without
+/// overlap. Errors are located (`file:line:col: what; expected`).
 std::variant<PlanFile, Diagnostic> read_plan(const std::string& path, const world::World& w);
 /// Parses plan-file text (`file` names it in messages).
 std::variant<PlanFile, Diagnostic> parse_plan(const std::string& text, const std::string& file,

@@ -1,0 +1,548 @@
+// Greedy coordination in plan order (coordinate.hpp has the contract).
+//
+// Each step is first laid out on its own clock (local time τ from 0 to its duration): its
+// motions one after the other, each waypoint at its share of the motion's swept distance, and,
+// for every object the step handles, the phases of that object — carried along a motion,
+// detached (a jump to the given pose at the end of the last motion that carries it), slid by a
+// Move over the whole step. The layout starts from the plan-order state (every earlier step
+// applied), which is the state the planner validated the step in.
+//
+// Scheduling: a step starts no earlier than the end of its `after` steps, and no earlier than
+// the step before it in plan order started (so no step ever runs before an earlier one began:
+// the world a step sees while it runs differs from the plan-order one only by the steps running
+// beside it, and those are the pairs we check). For every earlier step still running at the
+// candidate start, the two are checked at synchronised instants (a grid of resolution / speed
+// seconds over their common time, both ends included): each one's robots (with what their
+// current motion carries) against the other's robots and the objects it handles (carried or
+// not), and objects that slide against the other's objects. Two steps that share a robot or an
+// object never run together. A collision delays the step to the end of that earlier step, and
+// all earlier steps are checked again from the first.
+//
+// The static world is not part of these checks (the planner validated every motion against
+// it); so no contact allowance is needed: carried objects are part of their carrier's
+// composition, and bodies of two different steps must simply not touch.
+#include "trajectory/coordinate.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace asymov::trajectory {
+
+namespace {
+
+using collision::Checker;
+using collision::ObjectAt;
+using collision::Query;
+using collision::RobotAt;
+using world::Composition;
+using world::World;
+
+/// A motion on its step's clock, with the dense samples that go into the tracks.
+struct MotionLayout {
+  double t0 = 0, t1 = 0;
+  std::vector<double> tau;         ///< per waypoint
+  std::vector<double> sample_tau;  ///< dense samples (every `resolution` of swept distance)
+  std::vector<Config> sample_q;
+};
+
+struct Phase {
+  enum class Kind { Carried, Jump, Slide };
+  Kind kind = Kind::Jump;
+  double t0 = 0, t1 = 0;
+  int motion = -1;               ///< Carried: the motion that carries the object
+  Pose from = Pose::Identity();  ///< Slide: start pose
+  Pose to = Pose::Identity();    ///< pose at the end of the phase
+  int support = -1;              ///< support the object rests on after the phase (-1: none)
+};
+
+/// One object a step handles.
+struct ObjectLayout {
+  int object = -1;
+  Pose pre = Pose::Identity();
+  int pre_support = -1;
+  std::vector<Phase> phases;
+  bool slides = false;
+};
+
+struct StepLayout {
+  double duration = 0;
+  std::vector<MotionLayout> motions;
+  std::vector<int> robots;            ///< involved robots (moving or taking / leaving), sorted
+  std::vector<Config> robot_pre;      ///< per involved robot: its configuration before the step
+  std::vector<ObjectLayout> objects;  ///< handled objects, sorted by object
+};
+
+/// The plan-order state between steps.
+struct State {
+  std::vector<Config> q;
+  std::vector<Pose> pose;
+  std::vector<int> support;
+  std::vector<int> carrier;   ///< robot holding the object, or -1
+  std::vector<double> since;  ///< when that carry began (global time)
+};
+
+int support_of(const World& w, int object, const Pose& pose, const std::vector<Pose>& poses) {
+  const int p = w.resting_placement(object, pose, poses);
+  return p >= 0 ? w.placements[p].support : -1;
+}
+
+/// Configuration of motion m at local time τ (clamped into the motion).
+Config motion_at(const World& w, const StepMotion& m, const MotionLayout& ml, double tau) {
+  const std::vector<Config>& path = m.path;
+  if (path.size() == 1 || tau <= ml.tau.front()) return path.front();
+  if (tau >= ml.tau.back()) return path.back();
+  const auto it = std::upper_bound(ml.tau.begin(), ml.tau.end(), tau);
+  const std::size_t i = static_cast<std::size_t>(it - ml.tau.begin()) - 1;
+  const double span = ml.tau[i + 1] - ml.tau[i];
+  const double s = span > 0 ? (tau - ml.tau[i]) / span : 1.0;
+  return world::interpolate(w.robots[m.robot], path[i], path[i + 1], s);
+}
+
+/// World pose of carried object `object` when motion m's robot is at q.
+Pose carried_pose(const World& w, const StepMotion& m, int object, const Config& q) {
+  std::vector<Pose> links, att;
+  world::forward_kinematics(w.robots[m.robot], q, links);
+  world::attachment_poses(m.composition, links, att);
+  for (std::size_t i = 0; i < m.composition.attachments.size(); ++i)
+    if (m.composition.attachments[i].object == object) return att[i];
+  throw std::logic_error("coordinate: motion does not carry the object");
+}
+
+class Coordinator {
+ public:
+  Coordinator(const Checker& checker, const std::vector<PlanStep>& steps,
+              const CoordinationOptions& opt)
+      : checker_(checker), w_(checker.world()), steps_(steps), opt_(opt) {
+    if (!(opt.speed > 0) || !(opt.resolution > 0) || !(opt.min_motion_s >= 0))
+      throw std::invalid_argument("coordinate: speed and resolution must be positive");
+    dt_ = opt.resolution / opt.speed;
+  }
+
+  Coordinated run() {
+    Coordinated out;
+    out.trajectory = standing(w_);
+    State st;
+    for (const auto& r : w_.robots) st.q.push_back(r.initial);
+    for (const auto& o : w_.objects) st.pose.push_back(o.initial);
+    for (int o = 0; o < static_cast<int>(w_.objects.size()); ++o)
+      st.support.push_back(support_of(w_, o, st.pose[o], st.pose));
+    st.carrier.assign(w_.objects.size(), -1);
+    st.since.assign(w_.objects.size(), 0.0);
+
+    const int n = static_cast<int>(steps_.size());
+    layouts_.reserve(n);
+    start_.assign(n, 0.0);
+    end_.assign(n, 0.0);
+    ancestors_.assign(n, std::vector<char>(n, 0));
+    double latest_end = 0;
+    for (int j = 0; j < n; ++j) {
+      const PlanStep& step = steps_[j];
+      layouts_.push_back(layout(step, st));
+      double s = 0;
+      for (int a : step.after) {
+        if (a < 0 || a >= j) throw std::invalid_argument("coordinate: 'after' names a later step");
+        s = std::max(s, end_[a]);
+        ancestors_[j][a] = 1;
+        for (int k = 0; k < j; ++k)
+          if (ancestors_[a][k]) ancestors_[j][k] = 1;
+      }
+      if (j > 0) s = std::max(s, start_[j - 1]);
+      if (!opt_.parallel) s = std::max(s, latest_end);
+      for (bool delayed = true; delayed;) {
+        delayed = false;
+        for (int i = 0; i < j; ++i) {
+          if (ancestors_[j][i] || end_[i] <= s) continue;
+          if (conflict(i, j, s, out.checks)) {
+            s = end_[i];
+            delayed = true;
+            break;
+          }
+        }
+      }
+      if (s < latest_end) ++out.parallel_steps;
+      start_[j] = s;
+      end_[j] = s + layouts_[j].duration;
+      latest_end = std::max(latest_end, end_[j]);
+      apply(j, st, out.trajectory);
+      out.schedule.push_back({step.action, start_[j], end_[j], 0, 0});
+    }
+    const double total = out.trajectory.duration();
+    for (int o = 0; o < static_cast<int>(w_.objects.size()); ++o)
+      if (st.carrier[o] >= 0)
+        out.trajectory.objects[o].carried.push_back({st.carrier[o], st.since[o], total});
+    return out;
+  }
+
+ private:
+  const Checker& checker_;
+  const World& w_;
+  const std::vector<PlanStep>& steps_;
+  const CoordinationOptions& opt_;
+  double dt_ = 0;
+  std::vector<StepLayout> layouts_;
+  std::vector<double> start_, end_;
+  std::vector<std::vector<char>> ancestors_;
+
+  StepLayout layout(const PlanStep& step, const State& st) const {
+    StepLayout L;
+    double t = 0;
+    for (const StepMotion& m : step.motions) {
+      if (m.robot < 0 || m.robot >= static_cast<int>(w_.robots.size()) || m.path.empty())
+        throw std::invalid_argument("coordinate: a motion needs a robot and a path");
+      if (m.composition.robot != m.robot)
+        throw std::invalid_argument("coordinate: a motion's composition is of another robot");
+      const world::Robot& r = w_.robots[m.robot];
+      const std::vector<double> extra = world::attachment_reach(w_, m.composition);
+      const world::SweptMetric metric(r, &extra);
+      MotionLayout ml;
+      std::vector<double> seg;
+      double length = 0;
+      for (std::size_t i = 0; i + 1 < m.path.size(); ++i) {
+        seg.push_back(metric(m.path[i], m.path[i + 1]));
+        length += seg.back();
+      }
+      const double d = std::max(opt_.min_motion_s, length / opt_.speed);
+      ml.t0 = t;
+      ml.t1 = t + d;
+      ml.tau.push_back(t);
+      double cum = 0;
+      for (std::size_t i = 0; i < seg.size(); ++i) {
+        cum += seg[i];
+        const double f = length > 0 ? cum / length : static_cast<double>(i + 1) / seg.size();
+        ml.tau.push_back(i + 1 == seg.size() ? ml.t1 : t + d * f);
+      }
+      ml.sample_tau.push_back(ml.t0);
+      ml.sample_q.push_back(m.path.front());
+      for (std::size_t i = 0; i < seg.size(); ++i) {
+        const int pieces = std::max(1, static_cast<int>(std::ceil(seg[i] / opt_.resolution)));
+        for (int k = 1; k <= pieces; ++k) {
+          const double u = static_cast<double>(k) / pieces;
+          ml.sample_tau.push_back(ml.tau[i] + u * (ml.tau[i + 1] - ml.tau[i]));
+          ml.sample_q.push_back(k == pieces ? m.path[i + 1]
+                                            : world::interpolate(r, m.path[i], m.path[i + 1], u));
+        }
+      }
+      if (m.path.size() == 1) {
+        ml.sample_tau.push_back(ml.t1);
+        ml.sample_q.push_back(m.path.front());
+      }
+      t = ml.t1;
+      L.motions.push_back(std::move(ml));
+    }
+    L.duration = step.motions.empty() ? std::max(0.0, step.duration) : t;
+
+    auto add_robot = [&](int r) {
+      if (r < 0) return;
+      if (r >= static_cast<int>(w_.robots.size()))
+        throw std::invalid_argument("coordinate: a change names no robot");
+      if (std::find(L.robots.begin(), L.robots.end(), r) == L.robots.end()) L.robots.push_back(r);
+    };
+    std::vector<int> objects;
+    auto add_object = [&](int o) {
+      if (o < 0 || o >= static_cast<int>(w_.objects.size()))
+        throw std::invalid_argument("coordinate: a change names no object");
+      if (std::find(objects.begin(), objects.end(), o) == objects.end()) objects.push_back(o);
+    };
+    for (const StepMotion& m : step.motions) {
+      add_robot(m.robot);
+      for (const auto& a : m.composition.attachments) add_object(a.object);
+    }
+    for (const StepChange& c : step.changes) {
+      add_object(c.object);
+      if (c.kind != StepChange::Kind::Move) add_robot(c.robot);
+    }
+    std::sort(L.robots.begin(), L.robots.end());
+    std::sort(objects.begin(), objects.end());
+    for (int r : L.robots) L.robot_pre.push_back(st.q[r]);
+
+    for (int o : objects) {
+      ObjectLayout ol;
+      ol.object = o;
+      ol.pre = st.pose[o];
+      ol.pre_support = st.support[o];
+      double last_carry_end = -1;
+      for (std::size_t k = 0; k < step.motions.size(); ++k) {
+        const StepMotion& m = step.motions[k];
+        if (!m.composition.carries(o)) continue;
+        Phase ph;
+        ph.kind = Phase::Kind::Carried;
+        ph.t0 = L.motions[k].t0;
+        ph.t1 = L.motions[k].t1;
+        ph.motion = static_cast<int>(k);
+        ph.to = carried_pose(w_, m, o, m.path.back());
+        ol.phases.push_back(ph);
+        last_carry_end = ph.t1;
+      }
+      std::vector<Pose> poses = st.pose;
+      for (const StepChange& c : step.changes) {
+        if (c.object != o || c.kind == StepChange::Kind::Attach) continue;
+        Phase ph;
+        ph.to = c.pose;
+        poses[o] = c.pose;
+        ph.support = support_of(w_, o, c.pose, poses);
+        if (c.kind == StepChange::Kind::Detach || last_carry_end >= 0) {
+          ph.kind = Phase::Kind::Jump;
+          ph.t0 = ph.t1 =
+              c.kind == StepChange::Kind::Detach ? std::max(0.0, last_carry_end) : L.duration;
+        } else {
+          ph.kind = Phase::Kind::Slide;
+          ph.t0 = 0;
+          ph.t1 = L.duration;
+          ph.from = ol.pre;
+          ol.slides = true;
+        }
+        ol.phases.push_back(ph);
+      }
+      std::stable_sort(ol.phases.begin(), ol.phases.end(),
+                       [](const Phase& a, const Phase& b) { return a.t1 < b.t1; });
+      L.objects.push_back(std::move(ol));
+    }
+    return L;
+  }
+
+  /// Robot r's configuration in step j at local τ; *active is the motion it is in, or -1.
+  Config robot_at(int j, int r, double tau, int* active) const {
+    const PlanStep& step = steps_[j];
+    const StepLayout& L = layouts_[j];
+    *active = -1;
+    const Config* last = nullptr;
+    for (std::size_t k = 0; k < step.motions.size(); ++k) {
+      const StepMotion& m = step.motions[k];
+      if (m.robot != r) continue;
+      const MotionLayout& ml = L.motions[k];
+      if (tau < ml.t0) return last ? *last : m.path.front();
+      if (tau <= ml.t1) {
+        *active = static_cast<int>(k);
+        return motion_at(w_, m, ml, tau);
+      }
+      last = &m.path.back();
+    }
+    if (last) return *last;
+    const auto it = std::find(L.robots.begin(), L.robots.end(), r);
+    return L.robot_pre[static_cast<std::size_t>(it - L.robots.begin())];
+  }
+
+  /// Object `ol` of step j at local τ: its pose and support (when it is not carried).
+  ObjectAt object_at(int j, const ObjectLayout& ol, double tau) const {
+    const PlanStep& step = steps_[j];
+    const StepLayout& L = layouts_[j];
+    ObjectAt at{ol.object, ol.pre, ol.pre_support};
+    for (const Phase& ph : ol.phases) {
+      if (tau < ph.t0) break;
+      if (tau <= ph.t1) {
+        switch (ph.kind) {
+          case Phase::Kind::Carried: {
+            const StepMotion& m = step.motions[ph.motion];
+            at.pose = carried_pose(w_, m, ol.object, motion_at(w_, m, L.motions[ph.motion], tau));
+            at.support = -1;
+            return at;
+          }
+          case Phase::Kind::Slide: {
+            const double span = ph.t1 - ph.t0;
+            at.pose = interpolate_pose(ph.from, ph.to, span > 0 ? (tau - ph.t0) / span : 1.0);
+            at.support = ph.support;
+            return at;
+          }
+          case Phase::Kind::Jump:
+            break;
+        }
+      }
+      at.pose = ph.to;
+      at.support = ph.support;
+    }
+    return at;
+  }
+
+  /// The bodies of step j at local τ.
+  struct Side {
+    std::vector<RobotAt> robots;
+    std::vector<ObjectAt> objects;  ///< not carried at τ
+    std::vector<ObjectAt> sliding;
+  };
+  Side side(int j, double tau) const {
+    const StepLayout& L = layouts_[j];
+    Side s;
+    for (int r : L.robots) {
+      int active = -1;
+      RobotAt ra;
+      ra.q = robot_at(j, r, tau, &active);
+      ra.composition = active >= 0 ? steps_[j].motions[active].composition : Composition{r, {}};
+      s.robots.push_back(std::move(ra));
+    }
+    for (const ObjectLayout& ol : L.objects) {
+      const bool carried = std::any_of(s.robots.begin(), s.robots.end(), [&](const RobotAt& r) {
+        return r.composition.carries(ol.object);
+      });
+      if (carried) continue;
+      s.objects.push_back(object_at(j, ol, tau));
+      if (ol.slides) s.sliding.push_back(s.objects.back());
+    }
+    return s;
+  }
+
+  /// Robot `a` (with what its motion carries) against `objects` and `robots`.
+  bool robot_touches(const RobotAt& a, const std::vector<ObjectAt>& objects,
+                     const std::vector<RobotAt>& robots, int& checks) const {
+    if (objects.empty() && robots.empty()) return false;
+    Query q;
+    q.composition = a.composition;
+    q.q = a.q;
+    q.objects = objects;
+    q.robots = robots;
+    q.self_collision = false;
+    q.check_bounds = false;
+    q.statics = false;
+    q.contact_tolerance = opt_.contact_tolerance;
+    ++checks;
+    return !checker_.valid(q);
+  }
+
+  bool object_touches(const ObjectAt& o, const std::vector<ObjectAt>& objects, int& checks) const {
+    if (objects.empty()) return false;
+    ++checks;
+    return !checker_.object_valid(o, objects, nullptr, opt_.contact_tolerance);
+  }
+
+  /// Do steps i (scheduled) and j (candidate start s) collide while both run?
+  bool conflict(int i, int j, double s, int& checks) const {
+    const StepLayout& A = layouts_[i];
+    const StepLayout& B = layouts_[j];
+    for (int r : B.robots)
+      if (std::binary_search(A.robots.begin(), A.robots.end(), r)) return true;
+    for (const ObjectLayout& o : B.objects)
+      for (const ObjectLayout& p : A.objects)
+        if (o.object == p.object) return true;
+    const double lo = std::max(start_[i], s);
+    const double hi = std::min(end_[i], s + B.duration);
+    if (hi < lo) return false;
+    const int n = std::max(1, static_cast<int>(std::ceil((hi - lo) / dt_)));
+    for (int k = 0; k <= n; ++k) {
+      const double t = k == n ? hi : lo + (hi - lo) * k / n;
+      const Side a = side(i, t - start_[i]);
+      const Side b = side(j, t - s);
+      // Robots of each against everything of the other (robot pairs once); sliding objects
+      // against the other's objects.
+      for (const RobotAt& r : b.robots)
+        if (robot_touches(r, a.objects, a.robots, checks)) return true;
+      for (const RobotAt& r : a.robots)
+        if (robot_touches(r, b.objects, {}, checks)) return true;
+      for (const ObjectAt& o : b.sliding)
+        if (object_touches(o, a.objects, checks)) return true;
+      for (const ObjectAt& o : a.sliding)
+        if (object_touches(o, b.objects, checks)) return true;
+    }
+    return false;
+  }
+
+  static bool same(const Config& a, const Config& b) { return a == b; }
+  static bool same(const Pose& a, const Pose& b) { return a.matrix() == b.matrix(); }
+
+  /// Appends (t, v) to a track, merging runs of equal values (only the ends of a stand are
+  /// kept) and exact duplicates.
+  template <class V>
+  static void push(std::vector<double>& ts, std::vector<V>& vs, double t, const V& v) {
+    const std::size_t n = ts.size();
+    if (n >= 1 && ts[n - 1] == t && same(vs[n - 1], v)) return;
+    if (n >= 2 && same(vs[n - 1], v) && same(vs[n - 2], v)) {
+      ts[n - 1] = t;
+      return;
+    }
+    ts.push_back(t);
+    vs.push_back(v);
+  }
+
+  /// Records step j (now scheduled) into the tracks and advances the plan-order state.
+  void apply(int j, State& st, Trajectory& tr) const {
+    const PlanStep& step = steps_[j];
+    const StepLayout& L = layouts_[j];
+    const double S = start_[j];
+    for (int r : L.robots) {
+      RobotTrack& rt = tr.robots[r];
+      int active = -1;
+      push(rt.t, rt.q, S, robot_at(j, r, 0, &active));
+      for (std::size_t k = 0; k < step.motions.size(); ++k) {
+        if (step.motions[k].robot != r) continue;
+        const MotionLayout& ml = L.motions[k];
+        for (std::size_t m = 0; m < ml.sample_tau.size(); ++m)
+          push(rt.t, rt.q, S + ml.sample_tau[m], ml.sample_q[m]);
+      }
+      const Config q_end = robot_at(j, r, L.duration, &active);
+      push(rt.t, rt.q, S + L.duration, q_end);
+      st.q[r] = q_end;
+    }
+    std::vector<Pose> poses = st.pose;
+    for (const ObjectLayout& ol : L.objects) {
+      const int o = ol.object;
+      ObjectTrack& ot = tr.objects[o];
+      push(ot.t, ot.pose, S, ol.pre);
+      for (const Phase& ph : ol.phases) {
+        switch (ph.kind) {
+          case Phase::Kind::Carried: {
+            const StepMotion& m = step.motions[ph.motion];
+            const MotionLayout& ml = L.motions[ph.motion];
+            for (std::size_t k = 0; k < ml.sample_tau.size(); ++k)
+              push(ot.t, ot.pose, S + ml.sample_tau[k], carried_pose(w_, m, o, ml.sample_q[k]));
+            break;
+          }
+          case Phase::Kind::Slide:
+            push(ot.t, ot.pose, S + ph.t0, ph.from);
+            push(ot.t, ot.pose, S + ph.t1, ph.to);
+            break;
+          case Phase::Kind::Jump:
+            push(ot.t, ot.pose, S + ph.t0, ot.pose.back());
+            push(ot.t, ot.pose, S + ph.t1, ph.to);
+            break;
+        }
+      }
+      const ObjectAt fin = object_at(j, ol, L.duration);
+      push(ot.t, ot.pose, S + L.duration, fin.pose);
+      poses[o] = fin.pose;
+    }
+    // Who holds what: an Attach (or a motion that carries the object) opens an interval, a
+    // Detach closes it.
+    for (const ObjectLayout& ol : L.objects) {
+      const int o = ol.object;
+      ObjectTrack& ot = tr.objects[o];
+      auto close = [&](double t) {
+        if (st.carrier[o] < 0) return;
+        ot.carried.push_back({st.carrier[o], st.since[o], std::max(t, st.since[o])});
+        st.carrier[o] = -1;
+      };
+      auto open = [&](int r, double t) {
+        if (st.carrier[o] == r) return;
+        close(t);
+        st.carrier[o] = r;
+        st.since[o] = t;
+      };
+      double first_carry = -1, last_carry = -1;
+      for (const Phase& ph : ol.phases)
+        if (ph.kind == Phase::Kind::Carried) {
+          if (first_carry < 0) first_carry = ph.t0;
+          last_carry = ph.t1;
+        }
+      for (const StepChange& c : step.changes)
+        if (c.object == o && c.kind == StepChange::Kind::Attach)
+          open(c.robot, S + (first_carry >= 0 ? first_carry : L.duration));
+      for (const Phase& ph : ol.phases)
+        if (ph.kind == Phase::Kind::Carried) open(step.motions[ph.motion].robot, S + ph.t0);
+      for (const StepChange& c : step.changes)
+        if (c.object == o && c.kind == StepChange::Kind::Detach)
+          close(S + (last_carry >= 0 ? last_carry : 0));
+      st.pose[o] = poses[o];
+    }
+    for (const ObjectLayout& ol : L.objects) {
+      const ObjectAt fin = object_at(j, ol, L.duration);
+      st.support[ol.object] = st.carrier[ol.object] >= 0 ? -1 : fin.support;
+    }
+  }
+};
+
+}  // namespace
+
+Coordinated coordinate(const collision::Checker& checker, const std::vector<PlanStep>& steps,
+                       const CoordinationOptions& options) {
+  return Coordinator(checker, steps, options).run();
+}
+
+}  // namespace asymov::trajectory

@@ -1,0 +1,5 @@
+(define (problem lanes-1)
+  (:domain lanes)
+  (:objects a b - robot a-start a-goal b-start b-goal - position)
+  (:init (at a a-start) (at b b-start) (path a-start a-goal) (path b-start b-goal))
+  (:goal (and (at a a-goal) (at b b-goal))))
