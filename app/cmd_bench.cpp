@@ -242,8 +242,16 @@ Row run_ours(const Problem& p, const BenchArgs& a, Row* reuse, double* bytes_nod
 }
 
 int run_bench(const BenchArgs& a) {
+  if (a.what == "render") {
+#ifdef ASYMOV_HAVE_UI
+    return run_bench_render();
+#else
+    std::fprintf(stderr, "asymov bench render: built without the renderer (ASYMOV_BUILD_UI=OFF)\n");
+    return static_cast<int>(ExitCode::Unsupported);
+#endif
+  }
   if (a.what != "roadmap") {
-    std::fprintf(stderr, "asymov bench: unknown benchmark '%s'; expected: roadmap\n",
+    std::fprintf(stderr, "asymov bench: unknown benchmark '%s'; expected: roadmap, render\n",
                  a.what.c_str());
     return static_cast<int>(ExitCode::Usage);
   }
@@ -344,7 +352,7 @@ int run_bench(const BenchArgs& a) {
 
 Runner add_bench(CLI::App& app) {
   auto a = std::make_shared<BenchArgs>();
-  app.add_option("benchmark", a->what, "Which benchmark: roadmap")->required();
+  app.add_option("benchmark", a->what, "Which benchmark: roadmap, render")->required();
   app.add_option("--runs", a->runs, "Runs per planner and problem")->check(CLI::PositiveNumber);
   app.add_option("--time-limit", a->limit, "Seconds per run")->check(CLI::PositiveNumber);
   app.add_option("--problem", a->only, "Only this problem: Easy, cubicles, Twistycool, forklift");

@@ -1,6 +1,6 @@
-// `asymov plan`: single-robot motion planning with our roadmap (an OMPL.app `.cfg`, or one robot
-// of a scenario between its initial configuration and --goal). Hybrid planning of a whole
-// scenario comes with the hybrid planner.
+// `asymov plan`: hybrid planning of a whole scenario (cmd_hybrid.cpp), or single-robot motion
+// planning with our roadmap (an OMPL.app `.cfg`, or one robot of a scenario between its initial
+// configuration and --goal).
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -12,6 +12,7 @@
 #include "atomic_write.hpp"
 #include "collision/collision.hpp"
 #include "commands.hpp"
+#include "hybrid_cli.hpp"
 #include "common/budget.hpp"
 #include "common/diagnostic.hpp"
 #include "roadmap/roadmap.hpp"
@@ -22,9 +23,10 @@ namespace asymov::app {
 namespace {
 
 struct PlanArgs {
+  HybridArgs hybrid;
   std::string scenario, json, roadmap_in, roadmap_out, robot, goal;
   std::uint32_t seed = 1;
-  double timeout = 60, resolution = 0;
+  double timeout = 60, resolution = 0, bridge = 0;
   int max_nodes = 200000, shortcut = 200;
 };
 
@@ -75,6 +77,7 @@ int run_plan(const PlanArgs& a) {
   const collision::Checker checker(model);
   roadmap::Params params;
   params.seed = a.seed;
+  params.bridge = a.bridge;
   // OMPL.app problems are in mesh units: 1 % of the volume's diagonal, as OMPL's default.
   params.resolution = a.resolution > 0   ? a.resolution
                       : sc.start.empty() ? 0.01
@@ -170,6 +173,9 @@ Runner add_plan(CLI::App& app) {
                  "Motion-check resolution (swept distance; default 1 % of the volume's "
                  "diagonal for .cfg, 0.01 m otherwise)")
       ->check(CLI::PositiveNumber);
+  app.add_option("--bridge", a->bridge,
+                 "Fraction of bridge-test samples (narrow passages), 0 to 1 (default 0)")
+      ->check(CLI::Range(0.0, 1.0));
   app.add_option("--shortcut", a->shortcut, "Shortcut attempts on the path")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--json", a->json, "Write status, time, roadmap figures and the path as JSON");
@@ -178,7 +184,32 @@ Runner add_plan(CLI::App& app) {
   app.add_option("--robot", a->robot,
                  "Scenario robot to plan for (from its initial configuration)");
   app.add_option("--goal", a->goal, "Goal configuration of --robot: \"q1 q2 ...\"");
-  return [a] { return run_plan(*a); };
+  app.add_option("--heuristic", a->hybrid.heuristic,
+                 "Hybrid search heuristic: hybrid, symbolic (plan length), relaxed (relaxed "
+                 "plan length) or none (default: the scenario's)");
+  app.add_option("--strategy", a->hybrid.strategy,
+                 "Roadmap extension strategy: plan-guided or uniform (default: the scenario's)");
+  app.add_option("--roadmaps", a->hybrid.roadmaps,
+                 "learn (grow roadmaps during the search) or static (built first, no learning)");
+  app.add_option("--max-steps", a->hybrid.max_steps, "Step limit of the hybrid search (exit 22)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--trace", a->hybrid.trace,
+                 "Write every step's events as JSON lines (schema asymov-trace/1)");
+  auto* seed = app.get_option("--seed");
+  return [a, seed] {
+    const bool cfg = a->scenario.size() > 4 &&
+                     a->scenario.compare(a->scenario.size() - 4, 4, ".cfg") == 0;
+    if (!cfg && a->robot.empty() && a->goal.empty()) {
+      HybridArgs h = a->hybrid;
+      h.scenario = a->scenario;
+      h.json = a->json;
+      h.seed = a->seed;
+      h.seed_given = seed->count() > 0;
+      h.timeout = a->timeout;
+      return run_hybrid_plan(h);
+    }
+    return run_plan(*a);
+  };
 }
 
 }  // namespace asymov::app

@@ -14,5 +14,11 @@ Runner add_validate(CLI::App& app);
 Runner add_check(CLI::App& app);
 Runner add_plan(CLI::App& app);
 Runner add_bench(CLI::App& app);
+Runner add_gen_pddl(CLI::App& app);
+// cmd_render.cpp, built only with ASYMOV_BUILD_UI (ASYMOV_HAVE_UI defined).
+Runner add_render(CLI::App& app);
+Runner add_export_video(CLI::App& app);
+/// `asymov bench render`: frame time and video export throughput (prints a table).
+int run_bench_render();
 
 }  // namespace asymov::app

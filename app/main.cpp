@@ -51,6 +51,22 @@ int main(int argc, char** argv) {
         "check", "Load and validate a scenario or an OMPL.app .cfg (--path: check a path)");
     runners[sub] = asymov::app::add_check(*sub);
   }
+#ifdef ASYMOV_HAVE_UI
+  {
+    CLI::App* sub = app.add_subcommand(
+        "render", "Headless screenshot (PNG) of a scenario, optionally at time t of a plan");
+    runners[sub] = asymov::app::add_render(*sub);
+  }
+  {
+    CLI::App* sub = app.add_subcommand("export-video", "Headless MP4 video of a plan");
+    runners[sub] = asymov::app::add_export_video(*sub);
+  }
+#endif
+  {
+    CLI::App* sub = app.add_subcommand(
+        "gen-pddl", "Generate the PDDL of a basic problem from a scenario's world + links goals");
+    runners[sub] = asymov::app::add_gen_pddl(*sub);
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

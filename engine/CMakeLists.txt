@@ -42,8 +42,20 @@ add_library(asymov_trajectory STATIC trajectory/trajectory.cpp trajectory/coordi
                                      trajectory/replay.cpp)
 target_link_libraries(asymov_trajectory PUBLIC asymov_world asymov_collision PRIVATE yaml-cpp)
 
+# The plain-data Scene of a world at a state, with overlays (roadmaps, paths, labels): what
+# ui/render draws. No GL here.
+add_library(asymov_scene STATIC scene/scene.cpp)
+target_link_libraries(asymov_scene PUBLIC asymov_world asymov_trajectory asymov_roadmap)
+
+# The link between symbolic and geometric (links file, binding) and the aSyMov search.
+add_library(asymov_hybrid STATIC hybrid/model.cpp hybrid/generate.cpp hybrid/planner.cpp
+                                  hybrid/problem.cpp)
+target_link_libraries(asymov_hybrid PUBLIC asymov_symbolic asymov_roadmap asymov_trajectory
+                                    PRIVATE yaml-cpp)
+
 # Everything the faces link.
 add_library(asymov_engine INTERFACE)
 add_library(asymov::engine ALIAS asymov_engine)
 target_link_libraries(asymov_engine INTERFACE asymov_symbolic asymov_world asymov_collision
-                                            asymov_roadmap asymov_trajectory)
+                                            asymov_roadmap asymov_trajectory asymov_scene
+                                            asymov_hybrid)

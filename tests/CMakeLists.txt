@@ -537,8 +537,12 @@ asymov_cli_test(plan.goal_wrong_size 35 [=[--goal needs 4 numbers]=]
                 -- plan ${FB} --robot forklift-1 --goal "1 2")
 asymov_cli_test(plan.unknown_robot 35 [=[unknown robot 'forklift-9']=]
                 -- plan ${FB} --robot forklift-9 --goal "1 2 0 0")
-asymov_cli_test(plan.scenario_needs_robot 31 [=[hybrid planning of a whole scenario is not built yet]=]
+asymov_cli_test(plan.hybrid_solves 0 [=[forklifts-blocked: solved after [0-9]+ steps]=]
                 -- plan ${FB})
+asymov_cli_test(plan.hybrid_step_limit 22 [=[step-limit after 3 steps]=]
+                -- plan ${FB} --max-steps 3)
+asymov_cli_test(plan.hybrid_bad_heuristic 35 [=[heuristic: 'fast'. expected hybrid]=]
+                -- plan ${FB} --heuristic fast)
 asymov_cli_test(plan.missing_roadmap 32 [=[no-such\.rm: cannot open roadmap file]=]
                 -- plan ${FB} --robot forklift-1 --goal "-3 2.0 1.57 0" --roadmap-in no-such.rm)
 asymov_cli_test(plan.roadmap_not_a_roadmap 30 [=[: not an aSyMov roadmap file]=]
@@ -550,3 +554,107 @@ if(EXISTS "${ASYMOV_OMPLAPP_DIR}/Easy.cfg")
                   0 [=[^Easy: solved. ]=]
                   -- plan "${ASYMOV_OMPLAPP_DIR}/Easy.cfg" --json @TMP@/e.json --roadmap-out @TMP@/e.rm)
 endif()
+
+# ---------------------------------------------------------------------- scene and golden images
+# engine/scene unit tests (no GL: every build, label "unit"), and — with the renderer — the
+# golden-image tests (tests/golden/README.md, label "golden") and the render / export-video CLI
+# tests. Everything that draws pins Mesa's llvmpipe over EGL surfaceless; without an EGL
+# context the golden tests skip loudly (ctest counts them as skipped, not passed).
+add_executable(asymov_scene_tests golden/test_scene.cpp)
+target_link_libraries(asymov_scene_tests PRIVATE asymov::engine GTest::gtest_main asymov::warnings)
+target_compile_definitions(asymov_scene_tests PRIVATE ASYMOV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(asymov_scene_tests
+  TEST_PREFIX "unit."
+  DISCOVERY_TIMEOUT 60
+  PROPERTIES LABELS unit TIMEOUT 60)
+
+if(ASYMOV_BUILD_UI)
+  set(ASYMOV_MESA_ENV
+      "EGL_PLATFORM=surfaceless" "LIBGL_ALWAYS_SOFTWARE=1" "GALLIUM_DRIVER=llvmpipe")
+  if(EXISTS /usr/share/glvnd/egl_vendor.d/50_mesa.json)
+    list(APPEND ASYMOV_MESA_ENV
+         "__EGL_VENDOR_LIBRARY_FILENAMES=/usr/share/glvnd/egl_vendor.d/50_mesa.json")
+  endif()
+  add_executable(asymov_golden_tests golden/test_golden.cpp)
+  target_link_libraries(asymov_golden_tests PRIVATE asymov::engine asymov_render GTest::gtest
+                        asymov::warnings)
+  target_compile_definitions(asymov_golden_tests PRIVATE
+    ASYMOV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    ASYMOV_GOLDEN_OUT="${CMAKE_CURRENT_BINARY_DIR}/golden-out")
+  gtest_discover_tests(asymov_golden_tests
+    TEST_PREFIX "golden."
+    DISCOVERY_TIMEOUT 60
+    PROPERTIES LABELS golden TIMEOUT 120 ENVIRONMENT "${ASYMOV_MESA_ENV}"
+               SKIP_REGULAR_EXPRESSION "golden test NOT run")
+
+  # render / export-video end to end (label cli).
+  set(GOLDEN_PLAN ${CMAKE_CURRENT_SOURCE_DIR}/golden/two-forklifts.plan.json)
+  asymov_cli_test(render.initial_png --file-match @TMP@/fb.png PNG
+                  0 [=[fb\.png: 320x180, forklifts-blocked at t = 0\.000 s, 47 bodies]=]
+                  -- render ${FB} -o @TMP@/fb.png --size 320x180 --backend egl)
+  asymov_cli_test(render.plan_time_overlays_ui --file-match @TMP@/m.png PNG
+                  0 [=[m\.png: 320x180, forklifts-blocked at t = 3\.000 s]=]
+                  -- render ${FB} -o @TMP@/m.png --size 320x180 --backend egl --plan ${GOLDEN_PLAN}
+                     --time 3 --overlay trajectories,labels,roadmaps --roadmap-nodes 30
+                     --camera iso --ui)
+  asymov_cli_test(render.time_needs_planner 35
+                  [=[needs the hybrid planner, which is not built yet. give a plan with --plan]=]
+                  -- render ${FB} -o @TMP@/x.png --time 2 --backend egl)
+  asymov_cli_test(render.bad_size 35 [=[--size: '12x' is not WIDTHxHEIGHT]=]
+                  -- render ${FB} -o @TMP@/x.png --size 12x)
+  asymov_cli_test(render.bad_camera 35 [=[--camera: unknown camera 'side'. expected scenario, top, iso, front]=]
+                  -- render ${FB} -o @TMP@/x.png --camera side --backend egl)
+  asymov_cli_test(render.bad_overlay 35 [=[--overlay: unknown overlay 'paths']=]
+                  -- render ${FB} -o @TMP@/x.png --overlay paths)
+  asymov_cli_test(render.bad_backend 35 [=[--backend: unknown backend 'vulkan']=]
+                  -- render ${FB} -o @TMP@/x.png --backend vulkan)
+  asymov_cli_test(render.missing_scenario 32 [=[no-such\.yaml: cannot open]=]
+                  -- render no-such.yaml -o @TMP@/x.png)
+  asymov_cli_test(render.bad_plan 30 [=[gripper/domain\.pddl:]=]
+                  -- render ${FB} -o @TMP@/x.png --plan gripper/domain.pddl --backend egl)
+  asymov_cli_test(export_video.mp4 --file-match @TMP@/v.mp4 ftyp
+                  0 [=[v\.mp4: 61 frames, 320x180 at 10 fps \(6\.00 s of plan at speed 1\), libx264]=]
+                  -- export-video ${FB} -o @TMP@/v.mp4 --size 320x180 --fps 10 --backend egl
+                     --plan ${GOLDEN_PLAN})
+  asymov_cli_test(export_video.mpeg4_speed --file-match @TMP@/v.mp4 ftyp
+                  0 [=[v\.mp4: 16 frames, 160x90 at 5 fps \(6\.00 s of plan at speed 2\), mpeg4]=]
+                  -- export-video ${FB} -o @TMP@/v.mp4 --size 160x90 --fps 5 --speed 2
+                     --encoder mpeg4 --backend egl --plan ${GOLDEN_PLAN})
+  asymov_cli_test(export_video.needs_planner --no-file @TMP@/v.mp4 35
+                  [=[needs the hybrid planner, which is not built yet]=]
+                  -- export-video ${FB} -o @TMP@/v.mp4 --backend egl)
+  asymov_cli_test(export_video.odd_size 35 [=[must have an even width and height]=]
+                  -- export-video ${FB} -o @TMP@/v.mp4 --size 321x180 --plan ${GOLDEN_PLAN})
+  asymov_cli_test(export_video.unknown_encoder --no-file @TMP@/v.mp4 35
+                  [=[video encoder 'h266' is not available]=]
+                  -- export-video ${FB} -o @TMP@/v.mp4 --size 320x180 --encoder h266
+                     --backend egl --plan ${GOLDEN_PLAN})
+  foreach(t render.initial_png render.plan_time_overlays_ui render.time_needs_planner
+            render.bad_camera render.bad_plan export_video.mp4 export_video.mpeg4_speed
+            export_video.needs_planner export_video.unknown_encoder)
+    set_tests_properties(cli.${t} PROPERTIES ENVIRONMENT "${ASYMOV_MESA_ENV}")
+  endforeach()
+  # The GLFW backend needs a display: skipped loudly without one.
+  if(DEFINED ENV{DISPLAY} AND NOT "$ENV{DISPLAY}" STREQUAL "")
+    asymov_cli_test(render.glfw_backend --file-match @TMP@/g.png PNG 0 [=[GLFW]=]
+                    -- render ${FB} -o @TMP@/g.png --size 320x180 --backend glfw)
+  else()
+    add_test(NAME cli.render.glfw_backend_SKIPPED
+             COMMAND bash -c "echo 'SKIPPED: no DISPLAY at configure time: the GLFW-window render test did NOT run' >&2; exit 77")
+    set_tests_properties(cli.render.glfw_backend_SKIPPED PROPERTIES LABELS cli SKIP_RETURN_CODE 77)
+  endif()
+endif()
+
+# The hybrid planner (links, binding, search, the paper's scenarios): label "unit".
+add_executable(asymov_hybrid_tests unit/test_hybrid.cpp)
+target_link_libraries(asymov_hybrid_tests PRIVATE asymov::engine GTest::gtest_main
+                      asymov::warnings)
+target_compile_definitions(asymov_hybrid_tests PRIVATE
+  ASYMOV_TEST_DATA="${ASYMOV_TEST_DATA_DIR}"
+  ASYMOV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(asymov_hybrid_tests
+  TEST_PREFIX "unit."
+  WORKING_DIRECTORY "${ASYMOV_TEST_DATA_DIR}"
+  DISCOVERY_TIMEOUT 60
+  NO_PRETTY_VALUES
+  PROPERTIES LABELS unit TIMEOUT 300)

@@ -1,3 +1,26 @@
-# ui/: the GL renderer, the editor panels, the planner worker thread and the GLFW / EGL
-# contexts (issues 6 and 7). Nothing here yet: with ASYMOV_BUILD_UI=OFF this folder is not
-# entered at all, and the headless faces in app/ build and run without it.
+# ui/: the GL renderer (render/), video encoding (video/), and — with issue 7 — the editor
+# panels and the planner worker thread. With ASYMOV_BUILD_UI=OFF this folder is not entered at
+# all, and the headless faces in app/ build and run without it.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
+pkg_check_modules(GLFW3 REQUIRED IMPORTED_TARGET glfw3)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavcodec libavformat libavutil libswscale)
+
+add_subdirectory(${PROJECT_SOURCE_DIR}/shaders ${CMAKE_CURRENT_BINARY_DIR}/shaders)
+
+# The renderer of scene::Scene, its contexts (GLFW window / EGL headless), images, ImGui.
+add_library(asymov_render STATIC render/context.cpp render/camera.cpp render/image.cpp
+                                 render/renderer.cpp render/imgui_layer.cpp)
+target_include_directories(asymov_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(asymov_render PUBLIC asymov_scene asymov::warnings
+                      PRIVATE asymov_shaders PkgConfig::EPOXY PkgConfig::GLFW3 PkgConfig::STB
+                              PkgConfig::IMGUI)
+
+# MP4 files from frames (libavcodec / libavformat / libswscale), encoded on a thread of its own.
+find_package(Threads REQUIRED)
+add_library(asymov_video STATIC video/video.cpp)
+target_include_directories(asymov_video PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(asymov_video PUBLIC asymov_render asymov::warnings
+                      PRIVATE PkgConfig::LIBAV Threads::Threads)

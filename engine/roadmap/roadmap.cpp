@@ -45,6 +45,33 @@ struct BodyKey {
   }
 };
 
+/// Radius around the base origin that holds every point of the robot (and what its links
+/// carry) at any configuration: along each chain, joint offsets plus prismatic travel, plus the
+/// link's own radius. Conservative, used only to skip exact checks for far-away bodies.
+double composition_reach(const world::Robot& r, const std::vector<double>& extra) {
+  std::vector<double> d(r.links.size(), 0.0);
+  for (const world::Joint& j : r.joints) {
+    double travel = j.origin.translation().norm();
+    if (j.type == world::JointType::Prismatic)
+      travel += std::max(std::abs(j.lower), std::abs(j.upper));
+    d[j.child] = d[j.parent] + travel;
+  }
+  double reach = 0;
+  for (std::size_t i = 0; i < r.links.size(); ++i)
+    reach = std::max(reach, d[i] + world::link_radius(r.links[i]) +
+                                (i < extra.size() ? extra[i] : 0.0));
+  return reach;
+}
+
+/// Distance from c to the segment [a, b].
+double segment_distance(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                        const Eigen::Vector3d& c) {
+  const Eigen::Vector3d ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double s = len2 > 0 ? std::clamp((c - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (a + s * ab - c).norm();
+}
+
 void put_bits(std::vector<std::uint64_t>& out, double d) {
   std::uint64_t u;
   std::memcpy(&u, &d, sizeof u);
@@ -90,6 +117,7 @@ Roadmap::Roadmap(const collision::Checker& checker, world::Composition compositi
   const world::World& w = checker.world();
   const std::vector<double> extra = world::attachment_reach(w, comp_);
   impl_->metric = world::SweptMetric(w.robots.at(comp_.robot), &extra);
+  reach_ = composition_reach(w.robots.at(comp_.robot), extra);
   impl_->rng.setLocalSeed(params.seed);
   impl_->shortcut_rng.setLocalSeed(params.seed ^ 0x9e3779b9u);
   impl_->nodes = &nodes_;
@@ -109,6 +137,10 @@ Roadmap::Roadmap(Roadmap&& o) noexcept
       adj_(std::move(o.adj_)),
       parent_(std::move(o.parent_)),
       components_(o.components_),
+      contacts_(std::move(o.contacts_)),
+      leaf_(std::move(o.leaf_)),
+      version_(o.version_),
+      reach_(o.reach_),
       impl_(std::move(o.impl_)) {
   impl_->nodes = &nodes_;  // the neighbour structure reads this roadmap's nodes
 }
@@ -123,6 +155,10 @@ Roadmap& Roadmap::operator=(Roadmap&& o) noexcept {
   adj_ = std::move(o.adj_);
   parent_ = std::move(o.parent_);
   components_ = o.components_;
+  contacts_ = std::move(o.contacts_);
+  leaf_ = std::move(o.leaf_);
+  version_ = o.version_;
+  reach_ = o.reach_;
   impl_ = std::move(o.impl_);
   impl_->nodes = &nodes_;
   return *this;
@@ -154,9 +190,19 @@ int Roadmap::component(int n) const {
   return find(n);
 }
 
+collision::Query Roadmap::base_query(const Config& q) const {
+  collision::Query query = collision::query_for(comp_.robot, q);
+  query.composition = comp_;
+  query.contacts = contacts_;
+  return query;
+}
+
+void Roadmap::set_contacts(std::vector<collision::ContactAllowance> contacts) {
+  contacts_ = std::move(contacts);
+}
+
 bool Roadmap::edge_valid(const Config& a, const Config& b, ExtendStats* s) const {
-  collision::Query q = collision::query_for(comp_.robot, a);
-  q.composition = comp_;
+  collision::Query q = base_query(a);
   collision::MotionOptions mo;
   mo.segments = std::max(1, static_cast<int>(std::ceil(distance(a, b) / params_.resolution)));
   const collision::MotionResult r = checker_->motion_valid(q, a, b, mo);
@@ -181,9 +227,12 @@ int Roadmap::insert(const Config& q, ExtendStats* s) {
   nodes_.push_back({q});
   adj_.emplace_back();
   parent_.push_back(id);
+  leaf_.push_back(0);
   ++components_;
+  ++version_;
   if (s) ++s->nodes_added;
   for (int u : near) {
+    if (leaf_[u]) continue;
     const double len = distance(q, nodes_[u].q);
     if (params_.max_edge > 0 && len > params_.max_edge) continue;
     // Once linked, only neighbours of other components are worth an edge check.
@@ -194,7 +243,10 @@ int Roadmap::insert(const Config& q, ExtendStats* s) {
     adj_[id].emplace_back(u, e);
     adj_[u].emplace_back(id, e);
     if (s) ++s->edges_added;
-    if (unite(u, id) && s) ++s->merges;
+    if (unite(u, id)) {
+      ++version_;
+      if (s) ++s->merges;
+    }
   }
   impl_->nn.add(id);
   for (auto& [key, cache] : impl_->caches) cache.nodes.push_back(0);
@@ -202,11 +254,36 @@ int Roadmap::insert(const Config& q, ExtendStats* s) {
 }
 
 int Roadmap::add_node(const Config& q, ExtendStats* s) {
-  collision::Query query = collision::query_for(comp_.robot, q);
-  query.composition = comp_;
+  const collision::Query query = base_query(q);
   if (s) ++s->checks;
   if (!checker_->valid(query)) return -1;
   return insert(q, s);
+}
+
+int Roadmap::add_leaf(const Config& q, int to, ExtendStats* s) {
+  if (to < 0 || to >= node_count()) return -1;
+  const collision::Query query = base_query(q);
+  if (s) ++s->checks;
+  if (!checker_->valid(query)) return -1;
+  if (!edge_valid(nodes_[to].q, q, s)) return -1;
+  const int id = static_cast<int>(nodes_.size());
+  nodes_.push_back({q});
+  adj_.emplace_back();
+  parent_.push_back(id);
+  leaf_.push_back(1);
+  ++components_;
+  const int e = static_cast<int>(edges_.size());
+  edges_.push_back({to, id, distance(q, nodes_[to].q)});
+  adj_[id].emplace_back(to, e);
+  adj_[to].emplace_back(id, e);
+  unite(to, id);
+  version_ += 2;
+  for (auto& [key, cache] : impl_->caches) cache.nodes.push_back(0);
+  if (s) {
+    ++s->nodes_added;
+    ++s->edges_added;
+  }
+  return id;
 }
 
 ExtendStats Roadmap::extend(int nodes, Budget* budget, std::uint64_t max_samples) {
@@ -215,12 +292,10 @@ ExtendStats Roadmap::extend(int nodes, Budget* budget, std::uint64_t max_samples
   const world::Robot& r = checker_->world().robots.at(comp_.robot);
   if (max_samples == 0) max_samples = 100ull * static_cast<std::uint64_t>(std::max(nodes, 1));
   const std::vector<int> movable = r.movable_joints();
-  collision::Query query = collision::query_for(comp_.robot, {});
-  query.composition = comp_;
-  while (s.nodes_added < nodes && s.samples < max_samples) {
-    if (budget && budget->check() != Budget::Stop::None) break;
+  collision::Query query = base_query({});
+  ompl::RNG& rng = impl_->rng;
+  auto uniform = [&] {
     Config q(static_cast<std::size_t>(r.dof()), 0.0);
-    ompl::RNG& rng = impl_->rng;
     if (r.base == world::BaseType::Planar) {
       q[0] = rng.uniformReal(r.position_min.x(), r.position_max.x());
       q[1] = rng.uniformReal(r.position_min.y(), r.position_max.y());
@@ -233,11 +308,44 @@ ExtendStats Roadmap::extend(int nodes, Budget* budget, std::uint64_t max_samples
     }
     std::size_t k = static_cast<std::size_t>(world::base_coords(r.base));
     for (int ji : movable) q[k++] = rng.uniformReal(r.joints[ji].lower, r.joints[ji].upper);
-    ++s.samples;
+    return q;
+  };
+  const int nb = r.base == world::BaseType::Planar ? 2 : r.base == world::BaseType::Free ? 3 : 0;
+  double sigma = params_.bridge_sigma;
+  if (sigma <= 0) sigma = 0.08 * (r.position_max - r.position_min).head(std::max(nb, 1)).norm();
+  auto near = [&](const Config& a) {
+    Config q = a;
+    for (int i = 0; i < nb; ++i)
+      q[i] = std::clamp(q[i] + rng.gaussian(0, sigma), r.position_min[i], r.position_max[i]);
+    if (r.base == world::BaseType::Planar) q[2] += rng.gaussian(0, 0.2);
+    std::size_t k = static_cast<std::size_t>(world::base_coords(r.base));
+    for (int ji : movable) {
+      const world::Joint& j = r.joints[ji];
+      q[k] = std::clamp(q[k] + rng.gaussian(0, 0.1 * (j.upper - j.lower)), j.lower, j.upper);
+      ++k;
+    }
+    world::normalize(r, q);
+    return q;
+  };
+  auto valid = [&](const Config& q) {
     ++s.checks;
     query.q = q;
-    if (!checker_->valid(query)) continue;
-    insert(q, &s);
+    return checker_->valid(query);
+  };
+  while (s.nodes_added < nodes && s.samples < max_samples) {
+    if (budget && budget->check() != Budget::Stop::None) break;
+    const bool bridge = params_.bridge > 0 && rng.uniform01() < params_.bridge;
+    Config q = uniform();
+    ++s.samples;
+    if (valid(q)) {
+      insert(q, &s);
+      continue;
+    }
+    if (!bridge) continue;
+    const Config q2 = near(q);
+    if (valid(q2)) continue;
+    Config mid = world::interpolate(r, q, q2, 0.5);
+    if (valid(mid)) insert(mid, &s);
   }
   s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return s;
@@ -284,13 +392,25 @@ struct Roadmap::Constraint {
   Roadmap* rm;
   std::vector<Impl::BodyCache*> caches;
   std::vector<collision::Query> probes;
+  /// Each body's bounding sphere: nodes and edges whose composition stays farther away are
+  /// valid against it without an exact check.
+  std::vector<Eigen::Vector3d> centres;
+  std::vector<double> radii;
 
+  Eigen::Vector3d base_point(int n) const {
+    return world::base_pose(rm->checker_->world().robots[rm->comp_.robot], rm->nodes_[n].q)
+        .translation();
+  }
   bool node_ok(int n) {
     for (std::size_t i = 0; i < caches.size(); ++i) {
       std::int8_t& st = caches[i]->nodes[n];
       if (st == 0) {
-        probes[i].q = rm->nodes_[n].q;
-        st = rm->checker_->valid(probes[i]) ? 1 : 2;
+        if ((base_point(n) - centres[i]).norm() > radii[i] + rm->reach_) {
+          st = 1;
+        } else {
+          probes[i].q = rm->nodes_[n].q;
+          st = rm->checker_->valid(probes[i]) ? 1 : 2;
+        }
       }
       if (st == 2) return false;
     }
@@ -301,6 +421,11 @@ struct Roadmap::Constraint {
       auto [it, fresh] = caches[i]->edges.emplace(e, 0);
       if (fresh) {
         const Edge& ed = rm->edges_[e];
+        if (segment_distance(base_point(ed.a), base_point(ed.b), centres[i]) >
+            radii[i] + rm->reach_) {
+          it->second = 1;
+          continue;
+        }
         collision::MotionOptions mo;
         mo.segments = std::max(1, static_cast<int>(std::ceil(ed.length / rm->params_.resolution)));
         it->second =
@@ -316,9 +441,11 @@ struct Roadmap::Constraint {
 
 Roadmap::Constraint Roadmap::constraint(const std::vector<collision::ObjectAt>& objects,
                                         const std::vector<collision::RobotAt>& robots) {
-  Constraint c{this, {}, {}};
+  Constraint c{this, {}, {}, {}, {}};
+  const world::World& w = checker_->world();
   auto probe_for = [&](collision::Query q) {
     q.composition = comp_;
+    q.contacts = contacts_;
     q.self_collision = false;
     q.check_bounds = false;
     q.statics = false;  // nodes and edges are already valid against the static world
@@ -334,6 +461,10 @@ Roadmap::Constraint Roadmap::constraint(const std::vector<collision::ObjectAt>& 
     collision::Query q = collision::query_for(comp_.robot, {});
     q.objects = {o};
     c.probes.push_back(probe_for(std::move(q)));
+    world::Link as_link;
+    as_link.collision = w.objects.at(o.object).collision;
+    c.centres.push_back(o.pose.translation());
+    c.radii.push_back(world::link_radius(as_link));
   }
   for (const auto& r : robots) {
     BodyKey key{1, r.composition.robot, {}};
@@ -348,6 +479,9 @@ Roadmap::Constraint Roadmap::constraint(const std::vector<collision::ObjectAt>& 
     collision::Query q = collision::query_for(comp_.robot, {});
     q.robots = {r};
     c.probes.push_back(probe_for(std::move(q)));
+    const world::Robot& other = w.robots.at(r.composition.robot);
+    c.centres.push_back(world::base_pose(other, r.q).translation());
+    c.radii.push_back(composition_reach(other, world::attachment_reach(w, r.composition)));
   }
   return c;
 }
@@ -548,6 +682,7 @@ std::variant<Roadmap, Diagnostic> Roadmap::load(const std::string& path,
     rm.nodes_.push_back({std::move(q)});
     rm.adj_.emplace_back();
     rm.parent_.push_back(id);
+    rm.leaf_.push_back(0);
     ++rm.components_;
     rm.impl_->nn.add(id);
   }

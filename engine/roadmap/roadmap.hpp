@@ -44,6 +44,12 @@ struct Params {
   int max_neighbours = 0;    ///< 0: PRM*'s k = e (1 + 1/d) log n, at least 5
   /// Largest edge length (swept distance); 0 = no limit. Long edges cost many checks.
   double max_edge = 0;
+  /// Fraction of samples drawn by the bridge test (Hsu et al. 2003) instead of uniformly: q1
+  /// in collision, q2 near it (Gaussian, `bridge_sigma` metres on the base position, a tenth
+  /// of each joint's range) in collision too, and their midpoint free — it lands in narrow
+  /// passages, which uniform sampling almost never hits. 0 = uniform only.
+  double bridge = 0;
+  double bridge_sigma = 0;  ///< 0: 8 % of the position bounds' diagonal
 };
 
 /// What one extend() call did: the inputs of the learning action's cost (seed §5.1).
@@ -81,6 +87,21 @@ class Roadmap {
 
   /// Adds q (if valid) and links it like a sample; returns its id or -1 when invalid.
   int add_node(const Config& q, ExtendStats* stats = nullptr);
+
+  /// Adds q linked only to node `to`, when q and the straight motion to it are valid. A leaf is
+  /// never a neighbour of later samples: a grasp∩placement node is entered only through its
+  /// approach (or lift) node. Returns its id or -1.
+  int add_leaf(const Config& q, int to, ExtendStats* stats = nullptr);
+
+  /// Contact allowances granted to every validity check of this roadmap — a carried object
+  /// resting on a support at a grasp∩placement node, a grasping link touching the object it is
+  /// about to take. Set them before adding nodes.
+  void set_contacts(std::vector<collision::ContactAllowance> contacts);
+  const std::vector<collision::ContactAllowance>& contacts() const { return contacts_; }
+
+  /// Grows whenever a node is added or two components merge: what a pending action that
+  /// waits on this roadmap's connectivity watches (seed §5.1).
+  std::uint64_t version() const { return version_; }
 
   int node_count() const { return static_cast<int>(nodes_.size()); }
   int edge_count() const { return static_cast<int>(edges_.size()); }
@@ -143,7 +164,13 @@ class Roadmap {
   std::vector<std::vector<std::pair<int, int>>> adj_;  // (neighbour, edge id)
   mutable std::vector<int> parent_;                    // union-find
   int components_ = 0;
+  std::vector<collision::ContactAllowance> contacts_;
+  std::vector<std::uint8_t> leaf_;
+  std::uint64_t version_ = 0;
+  double reach_ = 0;  ///< radius around the base origin that holds the whole composition
   std::unique_ptr<Impl> impl_;
+
+  collision::Query base_query(const Config& q) const;
 
   struct Constraint;
   Constraint constraint(const std::vector<collision::ObjectAt>& objects,

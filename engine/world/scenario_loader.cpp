@@ -557,12 +557,21 @@ World world_from(Reader& rd, const YAML::Node& root) {
   if (const auto l = list("objects"))
     for (const auto& n : l)
       rd.item([&] {
-        Reader::keys(n, {"name", "pose", "shapes", "visual", "grasps", "placements", "supports"},
+        Reader::keys(n,
+                     {"name", "pose", "shapes", "visual", "grasps", "placements", "supports",
+                      "symmetry"},
                      "an object");
         Object o;
         o.name = Reader::str(Reader::req(n, "name", "an object"), "object name");
         names.add(rd, n["name"], "object");
         if (n["pose"]) o.initial = Reader::pose(n["pose"], "object pose");
+        if (const auto sy = n["symmetry"]) {
+          const double v = Reader::num(sy, "object symmetry");
+          if (v < 1 || v > 64 || v != std::floor(v))
+            fail(sy, "expected a whole number from 1 to 64 for 'symmetry' (rotations about z "
+                     "that leave the object the same)");
+          o.symmetry = static_cast<int>(v);
+        }
         rd.body_shapes(n, "an object", o.collision, o.visual);
         if (o.collision.empty()) fail(n, "object '" + o.name + "' has no collision shapes");
         const int idx = static_cast<int>(w.objects.size());
@@ -601,11 +610,17 @@ World world_from(Reader& rd, const YAML::Node& root) {
   for (const Pending& p : grasps)
     rd.item([&] {
       const YAML::Node& n = p.node;
-      Reader::keys(n, {"name", "robot", "robots", "link", "pose", "family"}, "a grasp");
+      Reader::keys(n, {"name", "robot", "robots", "link", "pose", "family", "approach", "lift"},
+                   "a grasp");
       Grasp g;
       g.name = Reader::str(Reader::req(n, "name", "a grasp"), "grasp name");
       g.object = p.object;
       if (n["pose"]) g.base = Reader::pose(n["pose"], "grasp pose");
+      if (n["approach"]) g.approach = Reader::vec3(n["approach"], "grasp approach");
+      if (const auto l = n["lift"]) {
+        g.lift = Reader::num(l, "grasp lift");
+        if (g.lift < 0 || g.lift > 10) fail(l, "expected a lift from 0 to 10 metres");
+      }
       if (const auto f = n["family"]) {
         Reader::keys(f, {"type", "axis", "range"}, "a grasp family");
         const std::string t = Reader::str(Reader::req(f, "type", "a grasp family"), "family type");

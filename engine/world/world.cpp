@@ -76,7 +76,18 @@ int World::resting_placement(int object, const Pose& pose, const std::vector<Pos
     const Eigen::Vector3d t = local.translation();
     if (std::abs(t.z()) > tol) continue;
     if ((local.linear().col(2) - Eigen::Vector3d::UnitZ()).norm() > tol) continue;
-    if (!p.free_rotation && (local.linear() - Eigen::Matrix3d::Identity()).norm() > tol) continue;
+    if (!p.free_rotation) {
+      // θ = 0, or a rotation the object's symmetry makes the same (a pallet turned round).
+      const int sym = std::max(1, objects[object].symmetry);
+      bool ok = false;
+      for (int k = 0; k < sym && !ok; ++k) {
+        const Eigen::Matrix3d rz =
+            Eigen::AngleAxisd(2 * 3.14159265358979323846 * k / sym, Eigen::Vector3d::UnitZ())
+                .toRotationMatrix();
+        ok = (local.linear() - rz).norm() <= tol;
+      }
+      if (!ok) continue;
+    }
     if (!supports[p.support].contains(t.x(), t.y())) continue;
     return i;
   }

@@ -144,6 +144,12 @@ struct Grasp {
   Pose base = Pose::Identity();
   Eigen::Vector3d axis{0, 0, 1};
   double lower = 0, upper = 0;
+  /// How the link comes to the grasp and leaves it (planners use them; zero = straight in):
+  /// `approach` is the pre-grasp offset of the link frame, in the link's own frame (a forklift
+  /// backs out of the pallet with its tines a little lower: [-0.9, 0, -0.01]); `lift` is how far
+  /// up (world z) the link raises the object off its support before transferring it.
+  Eigen::Vector3d approach{0, 0, 0};
+  double lift = 0;
 
   /// Object frame in link frame for parameter t (clamped to the family's range).
   Pose at(double t) const;
@@ -186,6 +192,9 @@ struct Object {
   std::vector<Geom> collision;
   std::vector<Geom> visual;
   Pose initial = Pose::Identity();  ///< initial pose in the world
+  /// Order of the object's symmetry about its own z axis: rotated by 2π/symmetry it looks and
+  /// collides the same (a pallet box forked from either end: 2). Grasps and placements use it.
+  int symmetry = 1;
 };
 
 /// Names a body for allowed-collision pairs: a static body, a robot link, or an object.

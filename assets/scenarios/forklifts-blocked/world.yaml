@@ -88,6 +88,7 @@ robots:
 objects:
   - name: flat-box
     pose: {xyz: [4.0, 2.5, 0.6]}          # on table-right
+    symmetry: 2                           # forked from either end
     shapes:
       - {box: [0.6, 0.6, 0.1], pose: {xyz: [0, 0, 0.15]}, color: [0.8, 0.55, 0.3]}
       - {box: [0.6, 0.2, 0.1], pose: {xyz: [0, 0, 0.05]}, color: [0.6, 0.4, 0.2]}
@@ -101,11 +102,15 @@ objects:
         link: forks
         pose: {xyz: [0, 0, -0.06]}
         family: {type: translation, axis: [1, 0, 0], range: [0.36, 0.52]}
+        # In: tines 1 cm low, 0.9 m back (clear of the pallet); out: lifted 3 cm.
+        approach: [-0.9, 0, -0.01]
+        lift: 0.03
     placements:
       - {support: floor, rotation: free}
       - {supports: [table-left, table-right, window], rotation: fixed}
   - name: big-box
     pose: {xyz: [0, -2.35, 0]}            # in the passage: 0.15 m from each side
+    symmetry: 2
     shapes:
       - {box: [1.0, 1.0, 0.7], pose: {xyz: [0, 0, 0.45]}, color: [0.5, 0.32, 0.2]}
       - {box: [1.0, 0.2, 0.1], pose: {xyz: [0, 0, 0.05]}, color: [0.4, 0.26, 0.16]}
@@ -119,6 +124,8 @@ objects:
         robots: [forklift-1, forklift-2]
         link: forks
         pose: {xyz: [0.56, 0, -0.06]}
+        approach: [-1.1, 0, -0.01]
+        lift: 0.03
     placements:
       - {support: floor, rotation: free}
 

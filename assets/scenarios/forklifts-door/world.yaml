@@ -84,6 +84,7 @@ robots:
 objects:
   - name: flat-box
     pose: {xyz: [4.0, 2.5, 0.6]}          # on table-right
+    symmetry: 2                           # forked from either end
     shapes:
       - {box: [0.6, 0.6, 0.1], pose: {xyz: [0, 0, 0.15]}, color: [0.8, 0.55, 0.3]}
       - {box: [0.6, 0.2, 0.1], pose: {xyz: [0, 0, 0.05]}, color: [0.6, 0.4, 0.2]}
@@ -97,6 +98,9 @@ objects:
         link: forks
         pose: {xyz: [0, 0, -0.06]}
         family: {type: translation, axis: [1, 0, 0], range: [0.36, 0.52]}
+        # In: tines 1 cm low, 0.9 m back (clear of the pallet); out: lifted 3 cm.
+        approach: [-0.9, 0, -0.01]
+        lift: 0.03
     placements:
       - {support: floor, rotation: free}
       - {supports: [table-left, table-right, window], rotation: fixed}

@@ -61,48 +61,56 @@ robots:
 objects:
   - name: disc-1
     pose: {xyz: [0, -2.0, 1.04]}
+    symmetry: 2
     shapes:
       - {cylinder: {radius: 0.35, length: 0.08}, pose: {xyz: [0, 0, 0.14]}, color: [0.85, 0.25, 0.25]}
       - {box: [0.56, 0.2, 0.1], pose: {xyz: [0, 0, 0.05]}, color: [0.3, 0.3, 0.3]}
     grasps:
       - {name: forks, robots: [forklift-1, forklift-2], link: forks, pose: {xyz: [0, 0, -0.06]},
-         family: {type: translation, axis: [1, 0, 0], range: [0.44, 0.8]}}
+         family: {type: translation, axis: [1, 0, 0], range: [0.44, 0.8]},
+         approach: [-1.0, 0, -0.01], lift: 0.03}
     placements:
       - {supports: [peg-1, peg-2, peg-3, disc-2-top, disc-3-top, disc-4-top], rotation: fixed}
     supports:
       - {name: disc-1-top, frame: {xyz: [0, 0, 0.18]}, radius: 0.02}
   - name: disc-2
     pose: {xyz: [0, -2.0, 0.86]}
+    symmetry: 2
     shapes:
       - {cylinder: {radius: 0.45, length: 0.08}, pose: {xyz: [0, 0, 0.14]}, color: [0.25, 0.6, 0.85]}
       - {box: [0.72, 0.2, 0.1], pose: {xyz: [0, 0, 0.05]}, color: [0.3, 0.3, 0.3]}
     grasps:
       - {name: forks, robots: [forklift-1, forklift-2], link: forks, pose: {xyz: [0, 0, -0.06]},
-         family: {type: translation, axis: [1, 0, 0], range: [0.51, 0.8]}}
+         family: {type: translation, axis: [1, 0, 0], range: [0.51, 0.8]},
+         approach: [-1.0, 0, -0.01], lift: 0.03}
     placements:
       - {supports: [peg-1, peg-2, peg-3, disc-1-top, disc-3-top, disc-4-top], rotation: fixed}
     supports:
       - {name: disc-2-top, frame: {xyz: [0, 0, 0.18]}, radius: 0.02}
   - name: disc-3
     pose: {xyz: [0, -2.0, 0.68]}
+    symmetry: 2
     shapes:
       - {cylinder: {radius: 0.55, length: 0.08}, pose: {xyz: [0, 0, 0.14]}, color: [0.3, 0.75, 0.35]}
       - {box: [0.88, 0.2, 0.1], pose: {xyz: [0, 0, 0.05]}, color: [0.3, 0.3, 0.3]}
     grasps:
       - {name: forks, robots: [forklift-1, forklift-2], link: forks, pose: {xyz: [0, 0, -0.06]},
-         family: {type: translation, axis: [1, 0, 0], range: [0.61, 0.8]}}
+         family: {type: translation, axis: [1, 0, 0], range: [0.61, 0.8]},
+         approach: [-1.0, 0, -0.01], lift: 0.03}
     placements:
       - {supports: [peg-1, peg-2, peg-3, disc-1-top, disc-2-top, disc-4-top], rotation: fixed}
     supports:
       - {name: disc-3-top, frame: {xyz: [0, 0, 0.18]}, radius: 0.02}
   - name: disc-4
     pose: {xyz: [0, -2.0, 0.50]}
+    symmetry: 2
     shapes:
       - {cylinder: {radius: 0.65, length: 0.08}, pose: {xyz: [0, 0, 0.14]}, color: [0.8, 0.5, 0.85]}
       - {box: [1.04, 0.2, 0.1], pose: {xyz: [0, 0, 0.05]}, color: [0.3, 0.3, 0.3]}
     grasps:
       - {name: forks, robots: [forklift-1, forklift-2], link: forks, pose: {xyz: [0, 0, -0.06]},
-         family: {type: translation, axis: [1, 0, 0], range: [0.71, 0.8]}}
+         family: {type: translation, axis: [1, 0, 0], range: [0.71, 0.8]},
+         approach: [-1.0, 0, -0.01], lift: 0.03}
     placements:
       - {supports: [peg-1, peg-2, peg-3, disc-1-top, disc-2-top, disc-3-top], rotation: fixed}
     supports:

@@ -1,0 +1,1649 @@
+#include "hybrid/planner.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <limits>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "roadmap/grasp_placement.hpp"
+#include "symbolic/relaxed.hpp"
+#include "symbolic/search.hpp"
+#include "world/kinematics.hpp"
+
+namespace asymov::hybrid {
+
+const char* to_string(Status s) {
+  switch (s) {
+    case Status::Running:
+      return "running";
+    case Status::Solved:
+      return "solved";
+    case Status::NoPlan:
+      return "no-plan";
+    case Status::StepLimit:
+      return "step-limit";
+    case Status::Stopped:
+      return "stopped";
+  }
+  return "?";
+}
+const char* to_string(Heuristic h) {
+  switch (h) {
+    case Heuristic::Hybrid:
+      return "hybrid";
+    case Heuristic::Symbolic:
+      return "symbolic";
+    case Heuristic::Relaxed:
+      return "relaxed";
+    case Heuristic::None:
+      return "none";
+  }
+  return "?";
+}
+const char* to_string(Strategy s) { return s == Strategy::PlanGuided ? "plan-guided" : "uniform"; }
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+using Packed = std::vector<std::uint64_t>;
+using world::Config;
+using world::Pose;
+
+/// splitmix64: the planner's own deterministic generator (no global state).
+struct Rng {
+  std::uint64_t s;
+  std::uint64_t next() {
+    std::uint64_t z = (s += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+  }
+  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
+  int below(int n) { return n <= 0 ? 0 : static_cast<int>(next() % static_cast<std::uint64_t>(n)); }
+};
+
+struct RobotGeo {
+  Config q;
+  int comp = -1;  ///< composite carried (its roadmap holds the node), or -1: alone (transit)
+  int node = -1;
+};
+struct ObjectGeo {
+  Pose pose = Pose::Identity();
+  int support = -1;
+  int carrier = -1;  ///< world robot carrying it
+  bool absent = false;
+};
+struct Geo {
+  std::vector<RobotGeo> robots;
+  std::vector<ObjectGeo> objects;
+};
+
+/// The geometric realisation of one applied action.
+struct Step {
+  int op = -1;
+  OpGeom::Kind kind = OpGeom::Kind::Symbolic;
+  int robot = -1;  ///< the world robot that moves or (de)composes
+  int rm = -1;     ///< roadmap of the motion
+  std::vector<int> path;
+  int target = -1;
+  std::vector<int> candidates;  ///< the accessibility list's targets (§4.3)
+  Geo before;
+  Packed sym_before;
+};
+
+struct Watch {
+  int rm;
+  std::uint64_t version;
+};
+/// A roadmap to extend towards a position (a learning target, §5.3).
+struct Need {
+  int rm, position;
+};
+struct Pending {
+  int op = -1;
+  std::vector<Watch> watch;
+  std::string why;
+  /// Blocked actions: the roadmaps whose growth could let re-instantiation free the way (the
+  /// accessibility of the motion that placed each blocking body, §6).
+  std::vector<Need> needs;
+};
+
+struct State {
+  int id = -1, parent = -1, op = -1, depth = 0;
+  Packed sym;
+  Geo geo;
+  std::vector<Step> chain;
+  double h = 0, g = 0;
+  bool goal = false, closed = false;
+  int revision = 0;
+  std::vector<int> tried;  ///< ops applied (child made), invalid, or duplicates
+  std::vector<Pending> pending;
+  int stale = 0;  ///< selections that added no state
+};
+
+struct GP {
+  int comp = -1;
+  Pose pose = Pose::Identity();
+  int support = -1;
+  Config q;
+  int transit_node = -1, transfer_node = -1;
+};
+
+/// What an object position asks of the object: rest exactly at a pose, on some supports, or
+/// anywhere stable.
+struct ObjectWant {
+  enum class Kind { AtPose, Supports, Any };
+  Kind kind = Kind::Any;
+  Pose pose = Pose::Identity();
+  std::vector<int> supports;
+};
+
+struct Blocker {
+  int kind = -1;  ///< 0 object, 1 robot
+  int index = -1;
+};
+
+struct Outcome {
+  enum class Kind { Ok, Pending, Blocked, Invalid };
+  Kind kind = Kind::Invalid;
+  Step step;
+  Geo after;
+  double cost = 0;
+  std::vector<Watch> watch;
+  Blocker blocker;
+  std::vector<Blocker> blockers;  ///< together they cut the targets off
+  std::string why;
+};
+
+struct SymInfo {
+  double length = kInf;  ///< symbolic plan length (or relaxed estimate)
+  std::vector<int> plan;
+};
+
+void put_bits(std::vector<std::uint64_t>& k, double d) {
+  std::uint64_t u;
+  d = std::round(d * 1e9) / 1e9;
+  if (d == 0) d = 0;  // -0
+  std::memcpy(&u, &d, sizeof u);
+  k.push_back(u);
+}
+
+bool same_pose(const Pose& a, const Pose& b, double tol = 1e-6) {
+  return (a.translation() - b.translation()).norm() < tol &&
+         (a.linear() - b.linear()).norm() < tol * 10;
+}
+
+std::string json_str(const std::string& s) {
+  std::string o = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') o += '\\';
+    if (static_cast<unsigned char>(c) < 0x20) continue;
+    o += c;
+  }
+  return o + "\"";
+}
+std::string num(double v) {
+  if (!std::isfinite(v)) return v > 0 ? "1e308" : "-1e308";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
+}
+
+}  // namespace
+
+struct Planner::Impl {
+  const task::GroundTask& task;
+  const Model& m;
+  const collision::Checker& checker;
+  const world::World& w;
+  PlannerOptions opt;
+  symbolic::Transitions tr;
+  symbolic::Searcher searcher;
+  symbolic::RelaxedHeuristic relaxed;
+  symbolic::Transitions::Scratch scratch;
+  std::function<void(const std::string&)> sink;
+
+  int R = 0;  // robots: transit roadmap r; transfer roadmap of composite c is R + c
+  std::vector<roadmap::Roadmap> rms;
+  std::vector<std::string> rm_names;
+  std::vector<GP> gps;
+  std::vector<std::vector<int>> gp_of;      // per roadmap: node -> gp id
+  std::vector<std::vector<int>> comp_gps;   // per composite
+  std::map<std::vector<std::uint64_t>, std::vector<int>> fixed_gps;
+  std::vector<int> init_node;
+  std::map<int, int> config_node;            // position -> node
+  std::vector<std::vector<int>> on_facts;    // per entity: its (on e p) ground facts
+  std::vector<State> states;
+  std::map<std::vector<std::uint64_t>, int> seen;
+  std::map<Packed, SymInfo> sym_cache;
+  Rng rng;
+  Status status = Status::Running;
+  int goal_state = -1;
+  Counters counters;
+  double success = 1;  // EWMA of the learning steps' sampling success rate
+  bool prepared = false;
+  double roadmap_s = 0, search_s = 0;
+  std::string init_error;
+
+  Impl(const task::GroundTask& t, const Model& model, const collision::Checker& c, PlannerOptions o)
+      : task(t),
+        m(model),
+        checker(c),
+        w(c.world()),
+        opt(o),
+        tr(t),
+        searcher(tr),
+        relaxed(tr, symbolic::RelaxedHeuristic::Kind::FF, false, true),
+        rng{o.seed * 0x2545F4914F6CDD1Dull + 0x1234567ull} {
+    setup();
+  }
+
+  void emit(const std::string& body) {
+    if (!sink) return;
+    sink("{\"schema\": \"asymov-trace/1\", \"step\": " + std::to_string(counters.steps) + ", " +
+         body + "}");
+  }
+
+  // ------------------------------------------------------------------------------ set-up
+  roadmap::Params params(int id) const {
+    roadmap::Params p;
+    p.seed = static_cast<std::uint32_t>((opt.seed * 1000003ull + static_cast<std::uint64_t>(id) * 7919ull) &
+                                        0x7fffffffu) + 1u;
+    p.resolution = opt.resolution;
+    return p;
+  }
+
+  void setup() {
+    R = static_cast<int>(w.robots.size());
+    for (int r = 0; r < R; ++r) {
+      world::Composition alone;
+      alone.robot = r;
+      roadmap::Roadmap rm(checker, alone, roadmap::RoadType::Transit, params(r));
+      std::vector<collision::ContactAllowance> contacts;
+      for (const auto& g : w.grasps)
+        if (g.robot == r) {
+          collision::ContactAllowance ca;
+          ca.a = {world::BodyRef::Kind::Link, r, g.link};
+          ca.b = {world::BodyRef::Kind::Object, g.object, -1};
+          contacts.push_back(ca);
+        }
+      rm.set_contacts(contacts);
+      rms.push_back(std::move(rm));
+      rm_names.push_back(w.robots[r].name + " transit");
+    }
+    for (int c = 0; c < static_cast<int>(m.composites.size()); ++c) {
+      const Composite& comp = m.composites[c];
+      roadmap::Roadmap rm(checker, comp.composition, roadmap::RoadType::Transfer,
+                          params(R + c));
+      std::vector<collision::ContactAllowance> contacts;
+      std::set<std::pair<int, int>> seen_pairs;
+      for (const auto& p : w.placements) {
+        if (p.object != comp.object) continue;
+        const world::Support& s = w.supports[p.support];
+        collision::ContactAllowance ca;
+        ca.a = {world::BodyRef::Kind::Object, comp.object, -1};
+        if (s.body >= 0 && seen_pairs.insert({0, s.body}).second) {
+          ca.b = {world::BodyRef::Kind::Static, s.body, -1};
+          contacts.push_back(ca);
+        }
+        if (s.object >= 0 && seen_pairs.insert({1, s.object}).second) {
+          ca.b = {world::BodyRef::Kind::Object, s.object, -1};
+          contacts.push_back(ca);
+        }
+      }
+      rm.set_contacts(contacts);
+      rms.push_back(std::move(rm));
+      rm_names.push_back(comp.name + " transfer");
+    }
+    gp_of.resize(rms.size());
+    comp_gps.resize(m.composites.size());
+    init_node.assign(R, -1);
+    for (int r = 0; r < R; ++r) {
+      init_node[r] = rms[r].add_node(w.robots[r].initial);
+      if (init_node[r] < 0 && init_error.empty())
+        init_error = "the initial configuration of robot '" + w.robots[r].name +
+                     "' collides with the static world";
+    }
+    for (int p = 0; p < static_cast<int>(m.positions.size()); ++p) {
+      const Position& pos = m.positions[p];
+      if (pos.spec != Position::Spec::Config) continue;
+      const Entity& e = m.entities[pos.entity];
+      const int rm = e.kind == Entity::Kind::Composite ? R + e.composite : e.robot;
+      config_node[p] = rms[rm].add_node(pos.config);
+    }
+    on_facts.resize(m.entities.size());
+    for (int f = 0; f < static_cast<int>(m.on_of.size()); ++f)
+      if (m.on_of[f].first >= 0) on_facts[m.on_of[f].first].push_back(f);
+
+    State root;
+    root.id = 0;
+    tr.initial_state(root.sym);
+    root.geo.robots.resize(R);
+    for (int r = 0; r < R; ++r) root.geo.robots[r] = {w.robots[r].initial, -1, init_node[r]};
+    root.geo.objects.resize(w.objects.size());
+    for (int o = 0; o < static_cast<int>(w.objects.size()); ++o) {
+      ObjectGeo& og = root.geo.objects[o];
+      og.pose = w.objects[o].initial;
+      og.support = support_of(o, og.pose, root.geo);
+    }
+    apply_fact_effects(root.sym, root.geo);
+    states.push_back(std::move(root));
+    seen[key(states[0])] = 0;
+    counters.states = 1;
+  }
+
+  // ------------------------------------------------------------------------- helpers
+  std::vector<Pose> object_poses(const Geo& g) const {
+    std::vector<Pose> p;
+    for (const auto& o : g.objects) p.push_back(o.pose);
+    return p;
+  }
+  int support_of(int object, const Pose& pose, const Geo& g) const {
+    const int pl = w.resting_placement(object, pose, object_poses(g), 1e-4);
+    return pl >= 0 ? w.placements[pl].support : -1;
+  }
+  /// Objects whose pose follows the symbolic facts (links `facts`).
+  void apply_fact_effects(const Packed& sym, Geo& g) const {
+    std::set<int> moved;
+    for (const auto& fe : m.fact_effects) {
+      if (!symbolic::StateLayout::test(sym.data(), fe.fact)) continue;
+      ObjectGeo& og = g.objects[fe.object];
+      moved.insert(fe.object);
+      if (fe.absent) {
+        og.absent = true;
+        continue;
+      }
+      og.absent = false;
+      for (const auto& p : w.placements)
+        if (p.object == fe.object && p.support == fe.support) {
+          og.pose = w.placement_pose(p, 0, 0, 0, object_poses(g));
+          og.support = fe.support;
+        }
+    }
+    for (const auto& fe : m.fact_effects)
+      if (!moved.count(fe.object)) {
+        ObjectGeo& og = g.objects[fe.object];
+        og.absent = false;
+        og.pose = w.objects[fe.object].initial;
+        og.support = support_of(fe.object, og.pose, g);
+      }
+  }
+  int rm_of(const RobotGeo& rg, int robot) const { return rg.comp >= 0 ? R + rg.comp : robot; }
+  world::Composition composition_of(const RobotGeo& rg, int robot) const {
+    if (rg.comp >= 0) return m.composites[rg.comp].composition;
+    world::Composition c;
+    c.robot = robot;
+    return c;
+  }
+  /// The standing bodies a motion of `robot` must avoid (its constraint list, §4.3).
+  void constraints(const Geo& g, int robot, std::vector<collision::ObjectAt>& objects,
+                   std::vector<collision::RobotAt>& robots) const {
+    objects.clear();
+    robots.clear();
+    for (int o = 0; o < static_cast<int>(g.objects.size()); ++o) {
+      const ObjectGeo& og = g.objects[o];
+      if (og.carrier >= 0 || og.absent) continue;
+      objects.push_back({o, og.pose, og.support});
+    }
+    for (int r = 0; r < R; ++r)
+      if (r != robot) robots.push_back({composition_of(g.robots[r], r), g.robots[r].q});
+  }
+  /// States are the same when their symbolic states are and every body's geometric position
+  /// is: the same connected component of the same roadmap for a robot, the same support for a
+  /// resting object. Which node within is an instantiation (§4.3), re-instantiable later; so
+  /// a hybrid state is not duplicated for every node the same accessibility offers.
+  std::vector<std::uint64_t> key(const State& s) const {
+    std::vector<std::uint64_t> k = s.sym;
+    for (int r = 0; r < R; ++r) {
+      const RobotGeo& rg = s.geo.robots[r];
+      const int rm = rm_of(rg, r);
+      k.push_back(static_cast<std::uint64_t>(rg.comp + 1));
+      k.push_back(static_cast<std::uint64_t>(rms[rm].component(rg.node)));
+    }
+    for (const auto& o : s.geo.objects) {
+      k.push_back(static_cast<std::uint64_t>(o.carrier + 1) * 2 + (o.absent ? 1 : 0));
+      k.push_back(static_cast<std::uint64_t>(o.support + 1));
+    }
+    return k;
+  }
+  bool holds(const Packed& sym, int fact) const {
+    return symbolic::StateLayout::test(sym.data(), fact);
+  }
+  int position_of(const Packed& sym, int entity) const {
+    for (int f : on_facts[entity])
+      if (holds(sym, f)) return m.on_of[f].second;
+    return -1;
+  }
+  const GP* gp_at(int rm, int node) const {
+    if (node < 0 || node >= static_cast<int>(gp_of[rm].size())) return nullptr;
+    const int id = gp_of[rm][node];
+    return id >= 0 ? &gps[id] : nullptr;
+  }
+
+  // ------------------------------------------------------------ grasp ∩ placement
+  /// What object position `p` asks of its object (the object is not resting there now).
+  ObjectWant want_of_object_position(int p) const {
+    const Position& pos = m.positions[p];
+    ObjectWant wnt;
+    const Entity& e = m.entities[pos.entity];
+    if (pos.spec == Position::Spec::Init) {
+      wnt.kind = ObjectWant::Kind::AtPose;
+      wnt.pose = w.objects[e.object].initial;
+    } else if (pos.spec == Position::Spec::Supports) {
+      wnt.kind = ObjectWant::Kind::Supports;
+      wnt.supports = pos.supports;
+    }
+    return wnt;
+  }
+  /// What grasp∩placement position `pc` asks of its composite's object in state (sym, g):
+  /// where the object rests now when it rests on one of pc's object positions (a pick), else
+  /// what those positions ask (a place) — one alternative per connected object position.
+  std::vector<ObjectWant> wants(int pc, const Packed& sym, const Geo& g) const {
+    const Position& pos = m.positions[pc];
+    const Composite& comp = m.composites[m.entities[pos.entity].composite];
+    const ObjectGeo& og = g.objects[comp.object];
+    std::vector<ObjectWant> out;
+    if (og.carrier < 0 && !og.absent && comp.object_entity >= 0) {
+      const int here = position_of(sym, comp.object_entity);
+      if (here >= 0 &&
+          std::find(pos.grasp_links.begin(), pos.grasp_links.end(), here) != pos.grasp_links.end()) {
+        ObjectWant wnt;
+        wnt.kind = ObjectWant::Kind::AtPose;
+        wnt.pose = og.pose;
+        return {wnt};
+      }
+    }
+    for (int po : pos.grasp_links) out.push_back(want_of_object_position(po));
+    if (pos.grasp_links.empty()) out.push_back(ObjectWant{});
+    return out;
+  }
+  bool satisfies(const GP& gp, const ObjectWant& wnt, const Geo& g) const {
+    const int object = m.composites[gp.comp].object;
+    if (wnt.kind == ObjectWant::Kind::AtPose) return same_pose(gp.pose, wnt.pose, 1e-5);
+    // It must rest on a support where that support is now (a disc on a disc that moved does
+    // not rest any more).
+    const int s = support_of(object, gp.pose, g);
+    if (s < 0) return false;
+    const world::Support& sup = w.supports[s];
+    if (sup.object >= 0 && (g.objects[sup.object].carrier >= 0 || g.objects[sup.object].absent))
+      return false;
+    if (wnt.kind == ObjectWant::Kind::Supports)
+      return std::find(wnt.supports.begin(), wnt.supports.end(), s) != wnt.supports.end();
+    return true;
+  }
+
+  /// Inserts the grasp∩placement configurations of composite c with its object at `pose`
+  /// (and the poses its symmetry makes equal): IK for the grasp, its approach node in the
+  /// transit roadmap and its lift node in the transfer roadmap. Returns the new gp ids.
+  std::vector<int> generate_gp(int c, const Pose& pose, int support,
+                               roadmap::ExtendStats* stats) {
+    const Composite& comp = m.composites[c];
+    const world::Robot& robot = w.robots[comp.robot];
+    const world::Grasp& grasp = w.grasps[comp.grasp];
+    const int sym = std::max(1, w.objects[comp.object].symmetry);
+    std::vector<int> out;
+    for (int k = 0; k < sym; ++k) {
+      Pose pk = pose;
+      pk.rotate(Eigen::AngleAxisd(2 * kPi * k / sym, Eigen::Vector3d::UnitZ()));
+      const Pose target = pk * grasp.at(comp.t).inverse();  // the grasping link's pose
+      Config seed = robot.initial;
+      if (robot.base == world::BaseType::Planar) {
+        Config zero = seed;
+        zero[0] = zero[1] = zero[2] = 0;
+        const Pose link0 = world::forward_kinematics(robot, zero)[grasp.link];
+        const Eigen::Vector3d x = target.linear().col(0);
+        const double yaw = std::atan2(x.y(), x.x());
+        const Eigen::Vector2d off =
+            Eigen::Rotation2Dd(yaw) * link0.translation().head<2>();
+        seed[0] = target.translation().x() - off.x();
+        seed[1] = target.translation().y() - off.y();
+        seed[2] = yaw;
+      }
+      const auto q = roadmap::solve_ik(robot, grasp.link, target, seed);
+      if (!q) continue;
+      int tn = -1, fn = -1;
+      roadmap::Roadmap& transit = rms[comp.robot];
+      roadmap::Roadmap& transfer = rms[R + c];
+      if (grasp.approach.norm() > 0) {
+        Pose app = target;
+        app.translate(grasp.approach);
+        const auto qa = roadmap::solve_ik(robot, grasp.link, app, *q);
+        if (!qa) continue;
+        const int a = transit.add_node(*qa, stats);
+        if (a < 0) continue;
+        tn = transit.add_leaf(*q, a, stats);
+      } else {
+        tn = transit.add_node(*q, stats);
+      }
+      if (tn < 0) continue;
+      if (grasp.lift > 0) {
+        Pose lift = target;
+        lift.pretranslate(Eigen::Vector3d(0, 0, grasp.lift));
+        const auto ql = roadmap::solve_ik(robot, grasp.link, lift, *q);
+        if (!ql) continue;
+        const int l = transfer.add_node(*ql, stats);
+        if (l < 0) continue;
+        fn = transfer.add_leaf(*q, l, stats);
+      } else {
+        fn = transfer.add_node(*q, stats);
+      }
+      if (fn < 0) continue;
+      const int id = static_cast<int>(gps.size());
+      gps.push_back({c, pk, support, *q, tn, fn});
+      for (auto [rm, node] : {std::pair{comp.robot, tn}, std::pair{R + c, fn}}) {
+        if (static_cast<int>(gp_of[rm].size()) <= node) gp_of[rm].resize(node + 1, -1);
+        gp_of[rm][node] = id;
+      }
+      comp_gps[c].push_back(id);
+      out.push_back(id);
+    }
+    return out;
+  }
+  /// The grasp∩placement nodes for the object resting exactly at `pose` (generated once).
+  const std::vector<int>& fixed_gp(int c, const Pose& pose, const Geo& g) {
+    std::vector<std::uint64_t> k{static_cast<std::uint64_t>(c)};
+    for (int i = 0; i < 3; ++i) put_bits(k, pose.translation()[i]);
+    for (int i = 0; i < 9; ++i) put_bits(k, pose.linear().data()[i]);
+    auto it = fixed_gps.find(k);
+    if (it != fixed_gps.end()) return it->second;
+    roadmap::ExtendStats st;
+    std::vector<int> ids =
+        generate_gp(c, pose, support_of(m.composites[c].object, pose, g), &st);
+    counters.nodes += static_cast<std::uint64_t>(st.nodes_added);
+    return fixed_gps.emplace(k, std::move(ids)).first->second;
+  }
+  /// Learning: draws grasp∩placement samples for composite c satisfying `wnt`.
+  int sample_gp(int c, const ObjectWant& wnt, const Geo& g, int attempts,
+                roadmap::ExtendStats& st) {
+    if (wnt.kind == ObjectWant::Kind::AtPose) {
+      const std::size_t before = fixed_gps.size();
+      fixed_gp(c, wnt.pose, g);
+      return fixed_gps.size() > before ? 1 : 0;
+    }
+    const int object = m.composites[c].object;
+    std::vector<int> pls;
+    for (int p = 0; p < static_cast<int>(w.placements.size()); ++p) {
+      const world::Placement& pl = w.placements[p];
+      if (pl.object != object) continue;
+      if (wnt.kind == ObjectWant::Kind::Supports &&
+          std::find(wnt.supports.begin(), wnt.supports.end(), pl.support) == wnt.supports.end())
+        continue;
+      const world::Support& s = w.supports[pl.support];
+      if (s.object == object) continue;
+      if (s.object >= 0 && (g.objects[s.object].carrier >= 0 || g.objects[s.object].absent))
+        continue;
+      pls.push_back(p);
+    }
+    if (pls.empty()) return 0;
+    const std::vector<Pose> poses = object_poses(g);
+    int added = 0;
+    for (int a = 0; a < attempts; ++a) {
+      const world::Placement& pl = w.placements[pls[rng.below(static_cast<int>(pls.size()))]];
+      const world::Support& s = w.supports[pl.support];
+      double x, y;
+      if (s.radius > 0) {
+        const double rr = s.radius * std::sqrt(rng.uniform()), th = 2 * kPi * rng.uniform();
+        x = rr * std::cos(th);
+        y = rr * std::sin(th);
+      } else {
+        x = s.min.x() + (s.max.x() - s.min.x()) * rng.uniform();
+        y = s.min.y() + (s.max.y() - s.min.y()) * rng.uniform();
+      }
+      const double theta = pl.free_rotation ? (2 * rng.uniform() - 1) * kPi : 0.0;
+      ++st.samples;
+      const Pose pose = w.placement_pose(pl, x, y, theta, poses);
+      collision::CollisionReport rep;
+      ++st.checks;
+      if (!checker.object_valid({object, pose, pl.support}, {}, &rep)) continue;
+      if (!generate_gp(c, pose, pl.support, &st).empty()) ++added;
+    }
+    return added;
+  }
+
+  // ------------------------------------------------------------------ targets (§3 meaning)
+  bool in_zone(int zone, const world::Robot& r, const Config& q) const {
+    const world::Zone& z = w.zones[zone];
+    const Eigen::Vector3d p = z.frame.inverse() * world::base_pose(r, q).translation();
+    return p.x() >= z.min.x() - 1e-9 && p.x() <= z.max.x() + 1e-9 && p.y() >= z.min.y() - 1e-9 &&
+           p.y() <= z.max.y() + 1e-9;
+  }
+  /// Nodes of roadmap `rm` that satisfy position `p`'s meaning in state (sym, g). `generate`
+  /// creates the grasp∩placement nodes of a resting object's exact pose when missing.
+  std::vector<int> targets(int rm, int p, const Packed& sym, const Geo& g, bool generate) {
+    const Position& pos = m.positions[p];
+    const Entity& e = m.entities[pos.entity];
+    const roadmap::Roadmap& road = rms[rm];
+    std::vector<int> out;
+    auto gp_targets = [&](int pc, bool transit_side) {
+      const int c = m.entities[m.positions[pc].entity].composite;
+      for (const ObjectWant& wnt : wants(pc, sym, g)) {
+        if (wnt.kind == ObjectWant::Kind::AtPose && generate) fixed_gp(c, wnt.pose, g);
+        for (int id : comp_gps[c]) {
+          const GP& gp = gps[id];
+          if (satisfies(gp, wnt, g)) out.push_back(transit_side ? gp.transit_node : gp.transfer_node);
+        }
+      }
+    };
+    switch (pos.spec) {
+      case Position::Spec::Init:
+        if (e.kind == Entity::Kind::Robot) out.push_back(init_node[e.robot]);
+        break;
+      case Position::Spec::Config:
+        if (config_node.count(p) && config_node.at(p) >= 0) out.push_back(config_node.at(p));
+        break;
+      case Position::Spec::Zone:
+        for (int n = 0; n < road.node_count(); ++n)
+          if (in_zone(pos.zone, w.robots[e.robot], road.node(n).q)) out.push_back(n);
+        break;
+      case Position::Spec::Supports:
+      case Position::Spec::Any:
+        if (pos.road == RoadType::GraspPlacement) {
+          gp_targets(p, false);
+        } else if (!pos.grasp_links.empty()) {
+          for (int pc : pos.grasp_links) gp_targets(pc, true);
+        } else {
+          for (int n = 0; n < road.node_count(); ++n)
+            if (!gp_at(rm, n)) out.push_back(n);
+        }
+        break;
+    }
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+    return out;
+  }
+
+  // ------------------------------------------------------------------ realisation (§5.4)
+  /// Applies `op` geometrically from (g, sym), validating it against every standing body.
+  /// `forced` picks the target node (re-validation of a re-instantiated chain); -1 chooses.
+  std::string body_name(const Blocker& b) const {
+    return b.kind == 0 ? "object '" + w.objects[b.index].name + "'"
+                       : "robot '" + w.robots[b.index].name + "'";
+  }
+  Outcome realize(const Geo& g, const Packed& sym, int op, int forced,
+                  const std::vector<Blocker>& ignore = {}) {
+    Outcome out;
+    const OpGeom& og = m.ops[op];
+    out.step.op = op;
+    out.step.kind = og.kind;
+    out.step.before = g;
+    out.step.sym_before = sym;
+    out.after = g;
+    switch (og.kind) {
+      case OpGeom::Kind::Symbolic: {
+        Packed next(sym.size());
+        tr.apply(sym.data(), op, next.data(), scratch);
+        apply_fact_effects(next, out.after);
+        // A body that appears or moves by a symbolic fact must not land on a robot.
+        for (int o = 0; o < static_cast<int>(w.objects.size()); ++o) {
+          const ObjectGeo &a = g.objects[o], &b = out.after.objects[o];
+          if (b.absent || (same_pose(a.pose, b.pose) && a.absent == b.absent)) continue;
+          for (int r = 0; r < R; ++r) {
+            collision::Query q = collision::query_for(r, g.robots[r].q);
+            q.composition = composition_of(g.robots[r], r);
+            q.objects = {{o, b.pose, b.support}};
+            q.statics = false;
+            q.check_bounds = false;
+            q.self_collision = false;
+            if (!checker.valid(q)) {
+              out.kind = Outcome::Kind::Blocked;
+              out.blocker = {1, r};
+              out.why = "object '" + w.objects[o].name + "' would hit robot '" + w.robots[r].name + "'";
+              return out;
+            }
+          }
+        }
+        out.kind = Outcome::Kind::Ok;
+        return out;
+      }
+      case OpGeom::Kind::Compose: {
+        const Composite& comp = m.composites[og.composite];
+        const RobotGeo& rg = g.robots[comp.robot];
+        const ObjectGeo& ob = g.objects[comp.object];
+        const GP* gp = rg.comp < 0 ? gp_at(comp.robot, rg.node) : nullptr;
+        out.step.robot = comp.robot;
+        if (!gp || gp->comp != og.composite || ob.carrier >= 0 || !same_pose(gp->pose, ob.pose, 1e-5)) {
+          out.why = "robot '" + w.robots[comp.robot].name + "' is not at a grasp of '" +
+                    w.objects[comp.object].name + "' where it rests";
+          return out;
+        }
+        RobotGeo& ra = out.after.robots[comp.robot];
+        ra.comp = og.composite;
+        ra.node = gp->transfer_node;
+        out.after.objects[comp.object].carrier = comp.robot;
+        out.after.objects[comp.object].support = -1;
+        out.kind = Outcome::Kind::Ok;
+        return out;
+      }
+      case OpGeom::Kind::Decompose: {
+        const Composite& comp = m.composites[og.composite];
+        const RobotGeo& rg = g.robots[comp.robot];
+        out.step.robot = comp.robot;
+        const GP* gp = rg.comp == og.composite ? gp_at(R + og.composite, rg.node) : nullptr;
+        bool ok = gp != nullptr;
+        if (ok) {
+          const ObjectWant wnt = want_of_object_position(og.object_pos);
+          Geo rest = g;
+          rest.objects[comp.object].carrier = -1;
+          ok = satisfies(*gp, wnt, rest);
+        }
+        if (!ok) {
+          out.why = "'" + m.composites[og.composite].name +
+                    "' is not at a placement the position '" + m.positions[og.object_pos].name +
+                    "' accepts";
+          return out;
+        }
+        RobotGeo& ra = out.after.robots[comp.robot];
+        ra.comp = -1;
+        ra.node = gp->transit_node;
+        ObjectGeo& oa = out.after.objects[comp.object];
+        oa.carrier = -1;
+        oa.pose = gp->pose;
+        oa.support = gp->support;
+        out.kind = Outcome::Kind::Ok;
+        return out;
+      }
+      case OpGeom::Kind::Impossible:
+        out.why = "the action pairs a robot with another robot's position";
+        return out;
+      case OpGeom::Kind::Switch:
+      case OpGeom::Kind::Motion:
+        break;
+    }
+    // Motion / switch of one robot (or composed robot) in its roadmap.
+    const Entity& e = m.entities[og.entity];
+    if (e.kind == Entity::Kind::Object) {
+      out.why = "an object does not move by itself";
+      return out;
+    }
+    const int robot = e.robot;
+    const RobotGeo& rg = g.robots[robot];
+    const int want_comp = e.kind == Entity::Kind::Composite ? e.composite : -1;
+    if (rg.comp != want_comp) {
+      out.why = "robot '" + w.robots[robot].name + "' is not in the composition the action moves";
+      return out;
+    }
+    const int rm = rm_of(rg, robot);
+    out.step.robot = robot;
+    out.step.rm = rm;
+    roadmap::Roadmap& road = rms[rm];
+    const int n = rg.node;
+    std::vector<int> T = targets(rm, og.to, sym, g, true);
+    out.watch = {{rm, road.version()}};
+    if (og.kind == OpGeom::Kind::Switch) {
+      if (std::binary_search(T.begin(), T.end(), n)) {
+        out.kind = Outcome::Kind::Ok;
+        out.step.path = {n};
+        out.step.target = n;
+      } else {
+        out.why = "the configuration does not satisfy position '" + m.positions[og.to].name + "'";
+      }
+      return out;
+    }
+    std::vector<int> Tc;
+    for (int t : T)
+      if (road.connected(n, t)) Tc.push_back(t);
+    if (Tc.empty()) {
+      out.kind = Outcome::Kind::Pending;
+      out.why = T.empty() ? "no node of " + rm_names[rm] + " satisfies '" + m.positions[og.to].name + "' yet"
+                          : "'" + m.positions[og.to].name + "' is not connected to the current node in " +
+                                rm_names[rm];
+      return out;
+    }
+    std::vector<collision::ObjectAt> objects;
+    std::vector<collision::RobotAt> robots;
+    constraints(g, robot, objects, robots);
+    for (const Blocker& b : ignore) {
+      if (b.kind == 0)
+        objects.erase(std::remove_if(objects.begin(), objects.end(),
+                                     [&](const collision::ObjectAt& o) { return o.object == b.index; }),
+                      objects.end());
+      else
+        robots.erase(std::remove_if(robots.begin(), robots.end(),
+                                    [&](const collision::RobotAt& r) {
+                                      return r.composition.robot == b.index;
+                                    }),
+                     robots.end());
+    }
+    ++counters.validations;
+    const std::vector<int> acc = road.accessible(n, objects, robots);
+    std::vector<int> Ta;
+    for (int t : Tc)
+      if (std::binary_search(acc.begin(), acc.end(), t)) Ta.push_back(t);
+    if (Ta.empty()) {
+      ++counters.validation_failures;
+      out.kind = Outcome::Kind::Blocked;
+      // Which bodies: remove them one by one (objects, then robots) until a target becomes
+      // accessible, then put back those not needed — a small set whose removal gives access.
+      const int nb = static_cast<int>(objects.size() + robots.size());
+      std::vector<char> removed(nb, 0);
+      auto opens = [&]() {
+        std::vector<collision::ObjectAt> o2;
+        std::vector<collision::RobotAt> r2;
+        for (int i = 0; i < nb; ++i) {
+          if (removed[i]) continue;
+          if (i < static_cast<int>(objects.size()))
+            o2.push_back(objects[i]);
+          else
+            r2.push_back(robots[i - objects.size()]);
+        }
+        const std::vector<int> a2 = road.accessible(n, o2, r2);
+        for (int t : Tc)
+          if (std::binary_search(a2.begin(), a2.end(), t)) return true;
+        return false;
+      };
+      bool open = false;
+      for (int i = 0; i < nb && !open; ++i) {
+        removed[i] = 1;
+        open = opens();
+      }
+      if (open)
+        for (int i = 0; i < nb; ++i) {
+          if (!removed[i]) continue;
+          removed[i] = 0;
+          if (!opens()) removed[i] = 1;
+        }
+      std::string names;
+      for (int i = 0; i < nb && open; ++i) {
+        if (!removed[i]) continue;
+        Blocker bl = i < static_cast<int>(objects.size())
+                         ? Blocker{0, objects[i].object}
+                         : Blocker{1, robots[i - objects.size()].composition.robot};
+        out.blockers.push_back(bl);
+        names += (names.empty() ? "" : ", ") + body_name(bl);
+      }
+      if (!out.blockers.empty()) out.blocker = out.blockers.front();
+      out.why = open ? "blocked by " + names
+                     : "every node of '" + m.positions[og.to].name + "' is cut off";
+      return out;
+    }
+    int t = -1;
+    if (forced >= 0 && std::binary_search(Ta.begin(), Ta.end(), forced))
+      t = forced;
+    else if (forced >= 0 && Ta.size() > 1)
+      t = Ta[rng.below(static_cast<int>(Ta.size()))];
+    else
+      t = Ta[rng.below(static_cast<int>(Ta.size()))];
+    std::vector<int> path = road.shortest_path(n, t, objects, robots);
+    if (path.empty()) {
+      out.why = "no path found";
+      return out;
+    }
+    double len = 0;
+    for (std::size_t i = 0; i + 1 < path.size(); ++i)
+      len += road.distance(road.node(path[i]).q, road.node(path[i + 1]).q);
+    out.kind = Outcome::Kind::Ok;
+    out.cost = len;
+    out.step.path = std::move(path);
+    out.step.target = t;
+    out.step.candidates = std::move(Ta);
+    RobotGeo& ra = out.after.robots[robot];
+    ra.node = t;
+    ra.q = road.node(t).q;
+    return out;
+  }
+
+  // ------------------------------------------------------------------ heuristic (§5.2)
+  const SymInfo& sym_info(const Packed& sym) {
+    auto it = sym_cache.find(sym);
+    if (it != sym_cache.end()) return it->second;
+    SymInfo info;
+    if (opt.heuristic == Heuristic::Relaxed) {
+      const double h = relaxed.evaluate(sym.data());
+      if (h < kInf) {
+        info.length = h;
+        info.plan = relaxed.relaxed_plan();
+      }
+    } else {
+      ++counters.symbolic_plans;
+      symbolic::SearchOptions so;
+      so.improve = false;
+      so.landmarks = false;
+      so.type_exploration = false;
+      Budget b;
+      b.set_work_limit(20000);
+      const symbolic::SearchResult r = searcher.solve_from(sym.data(), so, b);
+      if (r.status == symbolic::SearchStatus::Solved) {
+        info.length = static_cast<double>(r.plan.size());
+        info.plan = r.plan;
+      } else if (r.status != symbolic::SearchStatus::Unsolvable &&
+                 r.status != symbolic::SearchStatus::Exhausted) {
+        info.length = relaxed.evaluate(sym.data());  // search cut short: fall back
+        if (info.length < kInf) info.plan = relaxed.relaxed_plan();
+      }
+    }
+    return sym_cache.emplace(sym, std::move(info)).first->second;
+  }
+  /// The geometric part: how many of the symbolic plan's motions the roadmaps cannot provide
+  /// yet — no node satisfies the target, or (for each robot's first motion, whose start is
+  /// known) none in its start's connected component. Roadmaps still to cross, in §5.2's words.
+  double geo_penalty(const std::vector<int>& plan, const Packed& sym, const Geo& g) {
+    double pen = 0;
+    std::vector<char> known(R, 1);
+    for (int op : plan) {
+      const OpGeom& og = m.ops[op];
+      if (og.kind == OpGeom::Kind::Compose || og.kind == OpGeom::Kind::Decompose) {
+        known[m.composites[og.composite].robot] = 0;
+        continue;
+      }
+      if (og.kind != OpGeom::Kind::Motion) continue;
+      const Entity& e = m.entities[og.entity];
+      if (e.kind == Entity::Kind::Object) continue;
+      const int rm = e.kind == Entity::Kind::Composite ? R + e.composite : e.robot;
+      const std::vector<int> T = targets(rm, og.to, sym, g, false);
+      if (T.empty()) {
+        pen += 1;
+      } else if (known[e.robot] && rm_of(g.robots[e.robot], e.robot) == rm) {
+        const int n = g.robots[e.robot].node;
+        bool any = false;
+        for (int t : T) any = any || rms[rm].connected(n, t);
+        if (!any) pen += 1;
+      }
+      known[e.robot] = 0;
+    }
+    return pen;
+  }
+  double heuristic(const Packed& sym, const Geo& g) {
+    if (opt.heuristic == Heuristic::None) return tr.is_goal(sym.data()) ? 0 : (sym_info(sym).length < kInf ? 0 : kInf);
+    const SymInfo& info = sym_info(sym);
+    if (info.length == kInf) return kInf;
+    double h = info.length;
+    if (opt.heuristic == Heuristic::Hybrid) h += geo_penalty(info.plan, sym, g);
+    return h;
+  }
+
+  // ------------------------------------------------------------------ learning (§5.3)
+  std::vector<Need> needs(const State& s) {
+    std::vector<Need> out;
+    std::set<std::pair<int, int>> seen_needs;
+    auto add = [&](int op) {
+      const OpGeom& og = m.ops[op];
+      if (og.kind != OpGeom::Kind::Motion) return;
+      const Entity& e = m.entities[og.entity];
+      if (e.kind == Entity::Kind::Object) return;
+      const int rm = e.kind == Entity::Kind::Composite ? R + e.composite : e.robot;
+      if (seen_needs.insert({rm, og.to}).second) out.push_back({rm, og.to});
+    };
+    if (opt.strategy == Strategy::PlanGuided) {
+      const SymInfo& info = sym_info(s.sym);
+      for (int op : info.plan) add(op);
+    }
+    if (opt.strategy == Strategy::Uniform || out.empty()) {
+      std::vector<int> ops;
+      tr.applicable_ops(s.sym.data(), ops);
+      for (int op : ops) add(op);
+    }
+    for (const Pending& p : s.pending)
+      for (const Need& n : p.needs)
+        if (seen_needs.insert({n.rm, n.position}).second) out.push_back(n);
+    return out;
+  }
+  double learning_cost(const State& s) {
+    std::set<int> involved;
+    for (const Need& n : needs(s)) involved.insert(n.rm);
+    double nodes = 0;
+    for (int rm : involved) nodes += rms[rm].node_count();
+    return nodes / opt.learning_scale / std::max(success, 0.1);
+  }
+  /// Extends the roadmaps the state's (planned or applicable) actions need; returns a summary.
+  std::string learn(const State& s, int per_roadmap, int grasps_per_position) {
+    const std::vector<Need> ns = needs(s);
+    std::set<int> grown;
+    roadmap::ExtendStats total;
+    std::string detail;
+    for (const Need& nd : ns) {
+      roadmap::ExtendStats st;
+      if (grown.insert(nd.rm).second) {
+        st = rms[nd.rm].extend(per_roadmap);
+      }
+      const Position& pos = m.positions[nd.position];
+      int extra = 0;
+      auto grasp_side = [&](int pc) {
+        const int c = m.entities[m.positions[pc].entity].composite;
+        for (const ObjectWant& wnt : wants(pc, s.sym, s.geo))
+          extra += sample_gp(c, wnt, s.geo, grasps_per_position, st);
+      };
+      if (pos.road == RoadType::GraspPlacement)
+        grasp_side(nd.position);
+      else
+        for (int pc : pos.grasp_links) grasp_side(pc);
+      if (pos.spec == Position::Spec::Zone) extra += sample_zone(nd.rm, pos.zone, grasps_per_position, st);
+      total.nodes_added += st.nodes_added;
+      total.edges_added += st.edges_added;
+      total.samples += st.samples;
+      total.checks += st.checks;
+      total.merges += st.merges;
+      if (!detail.empty()) detail += ", ";
+      detail += "{\"roadmap\": " + json_str(rm_names[nd.rm]) + ", \"position\": " +
+                json_str(pos.name) + ", \"nodes\": " + std::to_string(st.nodes_added) +
+                ", \"targets\": " + std::to_string(extra) + "}";
+    }
+    if (total.samples > 0) success = 0.7 * success + 0.3 * total.success_rate();
+    counters.nodes += static_cast<std::uint64_t>(total.nodes_added);
+    counters.edges += static_cast<std::uint64_t>(total.edges_added);
+    counters.samples += total.samples;
+    return "\"nodes\": " + std::to_string(total.nodes_added) + ", \"edges\": " +
+           std::to_string(total.edges_added) + ", \"samples\": " + std::to_string(total.samples) +
+           ", \"checks\": " + std::to_string(total.checks) + ", \"merges\": " +
+           std::to_string(total.merges) + ", \"success\": " + num(total.success_rate()) +
+           ", \"roadmaps\": [" + detail + "]";
+  }
+  int sample_zone(int rm, int zone, int count, roadmap::ExtendStats& st) {
+    const world::Robot& r = w.robots[rms[rm].composition().robot];
+    if (r.base != world::BaseType::Planar) return 0;
+    const world::Zone& z = w.zones[zone];
+    int added = 0;
+    for (int i = 0; i < count * 4 && added < count; ++i) {
+      Config q = world::home_config(r);
+      const Eigen::Vector3d p =
+          z.frame * Eigen::Vector3d(z.min.x() + (z.max.x() - z.min.x()) * rng.uniform(),
+                                    z.min.y() + (z.max.y() - z.min.y()) * rng.uniform(), 0);
+      q[0] = p.x();
+      q[1] = p.y();
+      q[2] = (2 * rng.uniform() - 1) * kPi;
+      std::size_t k = 3;
+      for (int ji : r.movable_joints())
+        q[k++] = r.joints[ji].lower + (r.joints[ji].upper - r.joints[ji].lower) * rng.uniform();
+      ++st.samples;
+      if (!world::check_bounds(r, q).empty()) continue;
+      if (rms[rm].add_node(q, &st) >= 0) ++added;
+    }
+    return added;
+  }
+
+  // ------------------------------------------------------------------ static roadmaps
+  void prepare(Budget* budget) {
+    if (prepared) return;
+    prepared = true;
+    if (!init_error.empty()) {
+      status = Status::NoPlan;
+      emit("\"event\": \"error\", \"message\": " + json_str(init_error));
+      return;
+    }
+    states[0].h = heuristic(states[0].sym, states[0].geo);
+    states[0].goal = tr.is_goal(states[0].sym.data());
+    if (opt.learning) return;
+    const auto t0 = std::chrono::steady_clock::now();
+    for (auto& rm : rms) {
+      const roadmap::ExtendStats st = rm.extend(opt.static_nodes, budget);
+      counters.nodes += static_cast<std::uint64_t>(st.nodes_added);
+    }
+    // Every grasp∩placement and zone position gets its fixed share of samples.
+    for (int p = 0; p < static_cast<int>(m.positions.size()); ++p) {
+      const Position& pos = m.positions[p];
+      roadmap::ExtendStats st;
+      if (pos.road == RoadType::GraspPlacement) {
+        const int c = m.entities[pos.entity].composite;
+        for (const ObjectWant& wnt : wants(p, states[0].sym, states[0].geo))
+          sample_gp(c, wnt, states[0].geo, opt.static_grasps, st);
+      }
+      if (pos.spec == Position::Spec::Zone) {
+        const Entity& e = m.entities[pos.entity];
+        const int rm = e.kind == Entity::Kind::Composite ? R + e.composite : e.robot;
+        sample_zone(rm, pos.zone, opt.static_zone_nodes, st);
+      }
+      counters.nodes += static_cast<std::uint64_t>(st.nodes_added);
+    }
+    roadmap_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    states[0].h = heuristic(states[0].sym, states[0].geo);
+    std::string sizes;
+    for (std::size_t i = 0; i < rms.size(); ++i)
+      sizes += (i ? ", " : "") + std::string("{\"roadmap\": ") + json_str(rm_names[i]) +
+               ", \"nodes\": " + std::to_string(rms[i].node_count()) + ", \"components\": " +
+               std::to_string(rms[i].component_count()) + "}";
+    emit("\"event\": \"static-roadmaps\", \"roadmaps\": [" + sizes + "]");
+  }
+
+  // ------------------------------------------------------------------ states
+  int add_state(const State& parent, int op, Outcome&& oc, std::vector<Step>&& chain, int revision) {
+    State s;
+    s.id = static_cast<int>(states.size());
+    s.parent = parent.id;
+    s.op = op;
+    s.depth = parent.depth + 1;
+    s.sym.resize(parent.sym.size());
+    tr.apply(parent.sym.data(), op, s.sym.data(), scratch);
+    s.geo = std::move(oc.after);
+    s.chain = std::move(chain);
+    s.revision = revision;
+    s.g = parent.g + 1 + oc.cost / 10;
+    const auto k = key(s);
+    if (auto it = seen.find(k); it != seen.end()) return -it->second - 2;  // duplicate
+    s.h = heuristic(s.sym, s.geo);
+    s.goal = tr.is_goal(s.sym.data());
+    if (s.h == kInf) s.closed = true;
+    seen[k] = s.id;
+    states.push_back(std::move(s));
+    ++counters.states;
+    const State& n = states.back();
+    emit("\"event\": \"state-added\", \"state\": " + std::to_string(n.id) + ", \"parent\": " +
+         std::to_string(n.parent) + ", \"action\": " + json_str(task.ops[op].name) +
+         ", \"h\": " + num(n.h) + ", \"g\": " + num(n.g) + ", \"depth\": " +
+         std::to_string(n.depth) + ", \"revision\": " + std::to_string(n.revision));
+    return n.id;
+  }
+
+  /// A state's history as re-instantiation revises it: the chain of realised steps and the
+  /// symbolic and geometric state after them.
+  struct History {
+    std::vector<Step> chain;
+    Geo geo;
+    Packed sym;
+  };
+
+  /// §4.3 / §5.4: the blocker's position is re-instantiated — another node of the
+  /// accessibility list of the motion that placed it (possibly several states back) — and
+  /// every later step is re-validated; then `op` must become applicable with the bodies in
+  /// `ignore` left out (the other blockers, handled next). On success `h` holds the revised
+  /// history and `oc` the realisation of `op` after it.
+  /// The step whose target placed body b: for an object, the composed robot's motion before
+  /// the decomposition that left it; for a robot, its last motion. -1: it never moved.
+  int placing_step(const std::vector<Step>& chain, const Blocker& b) const {
+    int j = -1;
+    for (int i = static_cast<int>(chain.size()) - 1; i >= 0 && j < 0; --i) {
+      const Step& st = chain[i];
+      if (b.kind == 1) {
+        if (st.kind == OpGeom::Kind::Motion && st.robot == b.index) j = i;
+        continue;
+      }
+      if (st.kind == OpGeom::Kind::Decompose &&
+          m.composites[m.ops[st.op].composite].object == b.index) {
+        for (int k = i - 1; k >= 0; --k)
+          if (chain[k].kind == OpGeom::Kind::Motion && chain[k].robot == st.robot) return k;
+        return -1;
+      }
+    }
+    return j;
+  }
+
+  bool reinstantiate(History& h, int op, const Blocker& b, const std::vector<Blocker>& ignore,
+                     Outcome& oc) {
+    const int j = placing_step(h.chain, b);
+    if (j < 0) return false;
+    // The accessibility list of that motion as the roadmaps stand now (learning grows it).
+    const Outcome base = realize(h.chain[j].before, h.chain[j].sym_before, h.chain[j].op, -1);
+    std::vector<int> cands;
+    for (int t : base.step.candidates)
+      if (t != h.chain[j].target) cands.push_back(t);
+    for (std::size_t i = cands.size(); i > 1; --i)  // seeded shuffle
+      std::swap(cands[i - 1], cands[static_cast<std::size_t>(rng.below(static_cast<int>(i)))]);
+    if (static_cast<int>(cands.size()) > opt.reinstantiation_candidates)
+      cands.resize(static_cast<std::size_t>(opt.reinstantiation_candidates));
+    int fail_chain = 0, fail_op = 0;
+    for (int t : cands) {
+      History rev;
+      rev.chain.assign(h.chain.begin(), h.chain.begin() + j);
+      Geo g = h.chain[j].before;
+      Packed sym = h.chain[j].sym_before;
+      bool ok = true;
+      for (std::size_t i = static_cast<std::size_t>(j); i < h.chain.size() && ok; ++i) {
+        const Step& old = h.chain[i];
+        Outcome r = realize(g, sym, old.op, static_cast<int>(i) == j ? t : old.target);
+        if (r.kind != Outcome::Kind::Ok || (static_cast<int>(i) == j && r.step.target != t)) {
+          ok = false;
+          break;
+        }
+        Packed next(sym.size());
+        tr.apply(sym.data(), old.op, next.data(), scratch);
+        sym = std::move(next);
+        g = r.after;
+        rev.chain.push_back(std::move(r.step));
+      }
+      if (!ok) {
+        ++fail_chain;
+        continue;
+      }
+      Outcome r = realize(g, sym, op, -1, ignore);
+      if (r.kind != Outcome::Kind::Ok) {
+        ++fail_op;
+        continue;
+      }
+      ++counters.reinstantiations;
+      emit("\"event\": \"reinstantiated\", \"body\": " +
+           json_str(b.kind == 0 ? w.objects[b.index].name : w.robots[b.index].name) +
+           ", \"at_step\": " + std::to_string(j) + ", \"action\": " +
+           json_str(task.ops[h.chain[j].op].name) + ", \"revalidated\": " +
+           std::to_string(h.chain.size() - static_cast<std::size_t>(j)));
+      rev.geo = std::move(g);
+      rev.sym = std::move(sym);
+      h = std::move(rev);
+      oc = std::move(r);
+      return true;
+    }
+    emit("\"event\": \"reinstantiation-failed\", \"body\": " +
+         json_str(b.kind == 0 ? w.objects[b.index].name : w.robots[b.index].name) +
+         ", \"at_step\": " + std::to_string(j) + ", \"candidates\": " +
+         std::to_string(cands.size()) + ", \"history_invalid\": " + std::to_string(fail_chain) +
+         ", \"still_blocked\": " + std::to_string(fail_op));
+    return false;
+  }
+
+  /// Re-instantiates each body of a blocking set in turn (the others ignored while it is
+  /// moved), then `op` must pass with every body standing.
+  bool adapt(const State& s, int op, const std::vector<Blocker>& blockers, std::vector<Step>& chain,
+             Outcome& oc) {
+    History h{s.chain, s.geo, s.sym};
+    std::vector<Blocker> todo = blockers;
+    for (int round = 0; round < 4 && !todo.empty(); ++round) {
+      bool progress = false;
+      for (std::size_t i = 0; i < todo.size() && !progress; ++i) {
+        std::vector<Blocker> ignore = todo;
+        ignore.erase(ignore.begin() + static_cast<long>(i));
+        Outcome r;
+        if (!reinstantiate(h, op, todo[i], ignore, r)) continue;
+        todo.erase(todo.begin() + static_cast<long>(i));
+        progress = true;
+      }
+      if (!progress) return false;
+      if (todo.empty()) break;
+      // The revision may have cleared (or brought) other blockers: ask again.
+      Outcome again = realize(h.geo, h.sym, op, -1);
+      if (again.kind == Outcome::Kind::Ok) {
+        todo.clear();
+        break;
+      }
+      if (again.kind != Outcome::Kind::Blocked || again.blockers.empty()) return false;
+      todo = again.blockers;
+    }
+    Outcome fin = realize(h.geo, h.sym, op, -1);
+    if (fin.kind != Outcome::Kind::Ok) return false;
+    chain = std::move(h.chain);
+    oc = std::move(fin);
+    return true;
+  }
+
+  // ------------------------------------------------------------------ the step (Fig. 2)
+  int select_state() {
+    std::vector<int> open;
+    for (const State& s : states)
+      if (!s.closed && !s.goal) open.push_back(s.id);
+    if (open.empty()) return -1;
+    if (rng.uniform() < opt.randomness) return open[rng.below(static_cast<int>(open.size()))];
+    int best = -1;
+    double best_score = kInf;
+    for (int id : open) {
+      const State& s = states[id];
+      const double score = s.h + 0.5 * s.stale;
+      if (best < 0 || score < best_score - 1e-12 || (std::abs(score - best_score) <= 1e-12)) {
+        best = id;  // ties: the newest state (the last reached, §5.1)
+        best_score = score;
+      }
+    }
+    return best;
+  }
+
+  struct Option {
+    int op = -1;  ///< -1: the learning action
+    double cost = 0, h = 0;
+    double value() const { return cost + h; }
+  };
+
+  Status step(Budget* budget) {
+    if (status != Status::Running) return status;
+    prepare(budget);
+    if (status != Status::Running) return status;
+    const auto t0 = std::chrono::steady_clock::now();
+    ++counters.steps;
+    const int sid = select_state();
+    if (sid < 0) {
+      status = Status::NoPlan;
+      emit("\"event\": \"no-plan\", \"reason\": \"every state of the front is closed\"");
+      return status;
+    }
+    emit("\"event\": \"state-selected\", \"state\": " + std::to_string(sid) + ", \"h\": " +
+         num(states[sid].h));
+    // Applicable actions: symbolically applicable, not yet tried, pending ones only when a
+    // roadmap they wait on changed.
+    std::vector<int> ops;
+    tr.applicable_ops(states[sid].sym.data(), ops);
+    std::vector<Option> options;
+    std::string evaluated;
+    for (int op : ops) {
+      State& s = states[sid];
+      if (std::find(s.tried.begin(), s.tried.end(), op) != s.tried.end()) continue;
+      auto pit = std::find_if(s.pending.begin(), s.pending.end(),
+                              [&](const Pending& p) { return p.op == op; });
+      if (pit != s.pending.end()) {
+        bool changed = false;
+        for (const Watch& wt : pit->watch) changed = changed || rms[wt.rm].version() != wt.version;
+        if (!changed) continue;
+        s.pending.erase(pit);
+        ++counters.pending_reenabled;
+        emit("\"event\": \"pending-reenabled\", \"state\": " + std::to_string(sid) +
+             ", \"action\": " + json_str(task.ops[op].name));
+      }
+      // Cheap preview: the roadmaps alone (each robot as if alone, §5.4).
+      const OpGeom& og = m.ops[op];
+      Option o;
+      o.op = op;
+      std::string st = "applicable";
+      if (og.kind == OpGeom::Kind::Motion) {
+        const Entity& e = m.entities[og.entity];
+        const RobotGeo& rg = s.geo.robots[std::max(e.robot, 0)];
+        const int want_comp = e.kind == Entity::Kind::Composite ? e.composite : -1;
+        if (e.kind == Entity::Kind::Object || rg.comp != want_comp) {
+          s.tried.push_back(op);
+          continue;
+        }
+        const int rm = rm_of(rg, e.robot);
+        const std::vector<int> T = targets(rm, og.to, s.sym, s.geo, true);
+        double best = kInf;
+        for (int t : T)
+          if (rms[rm].connected(rg.node, t))
+            best = std::min(best, rms[rm].distance(rms[rm].node(rg.node).q, rms[rm].node(t).q));
+        if (best == kInf) {
+          State& s2 = states[sid];
+          s2.pending.push_back({op, {{rm, rms[rm].version()}},
+                                T.empty() ? "no target node yet" : "target not connected", {}});
+          evaluated += (evaluated.empty() ? "" : ", ") + std::string("{\"action\": ") +
+                       json_str(task.ops[op].name) + ", \"status\": \"pending\", \"targets\": " +
+                       std::to_string(T.size()) + "}";
+          continue;
+        }
+        o.cost = 1 + best / 10;
+      } else if (og.kind == OpGeom::Kind::Symbolic) {
+        o.cost = 1;
+      } else {
+        Outcome r = realize(s.geo, s.sym, op, -1);
+        if (r.kind != Outcome::Kind::Ok) {
+          states[sid].tried.push_back(op);
+          continue;
+        }
+        o.cost = 1;
+      }
+      Packed next(states[sid].sym.size());
+      tr.apply(states[sid].sym.data(), op, next.data(), scratch);
+      o.h = heuristic(next, states[sid].geo);
+      if (o.h == kInf) {
+        states[sid].tried.push_back(op);
+        continue;
+      }
+      options.push_back(o);
+      evaluated += (evaluated.empty() ? "" : ", ") + std::string("{\"action\": ") +
+                   json_str(task.ops[op].name) + ", \"status\": " + json_str(st) +
+                   ", \"cost\": " + num(o.cost) + ", \"h\": " + num(o.h) + "}";
+    }
+    State& s = states[sid];
+    if (opt.learning) {
+      Option learn_opt;
+      learn_opt.cost = learning_cost(s);
+      learn_opt.h = s.h;
+      options.push_back(learn_opt);
+      evaluated += (evaluated.empty() ? "" : ", ") + std::string("{\"action\": \"learn\", \"cost\": ") +
+                   num(learn_opt.cost) + ", \"h\": " + num(learn_opt.h) + "}";
+    }
+    emit("\"event\": \"actions-evaluated\", \"state\": " + std::to_string(sid) +
+         ", \"actions\": [" + evaluated + "]");
+    if (options.empty()) {
+      s.closed = true;
+      emit("\"event\": \"state-closed\", \"state\": " + std::to_string(sid));
+      search_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      return status;
+    }
+    std::size_t pick = 0;
+    if (rng.uniform() < opt.randomness) {
+      pick = static_cast<std::size_t>(rng.below(static_cast<int>(options.size())));
+    } else {
+      for (std::size_t i = 1; i < options.size(); ++i)
+        if (options[i].value() < options[pick].value() - 1e-12) pick = i;
+    }
+    const Option chosen = options[pick];
+    emit("\"event\": \"action-chosen\", \"state\": " + std::to_string(sid) + ", \"action\": " +
+         json_str(chosen.op < 0 ? "learn" : task.ops[chosen.op].name) + ", \"value\": " +
+         num(chosen.value()));
+    if (chosen.op < 0) {
+      ++counters.learning_steps;
+      ++s.stale;
+      const std::string summary = learn(s, opt.learn_nodes, opt.learn_grasps);
+      emit("\"event\": \"learning\", \"state\": " + std::to_string(sid) + ", " + summary);
+    } else {
+      expand(sid, chosen.op);
+    }
+    search_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (budget && budget->check_now() != Budget::Stop::None && status == Status::Running)
+      status = Status::Stopped;
+    return status;
+  }
+
+  void expand(int sid, int op) {
+    Outcome oc = realize(states[sid].geo, states[sid].sym, op, -1);
+    std::vector<Step> chain;
+    int revision = 0;
+    if (oc.kind == Outcome::Kind::Blocked) {
+      std::string names;
+      for (const Blocker& b : oc.blockers)
+        names += (names.empty() ? "" : ", ") + json_str(b.kind == 0 ? w.objects[b.index].name
+                                                                    : w.robots[b.index].name);
+      emit("\"event\": \"validation-failed\", \"state\": " + std::to_string(sid) +
+           ", \"action\": " + json_str(task.ops[op].name) + ", \"reason\": " + json_str(oc.why) +
+           ", \"blocking\": [" + names + "]");
+      Outcome re;
+      if (!oc.blockers.empty() && adapt(states[sid], op, oc.blockers, chain, re)) {
+        oc = std::move(re);
+        revision = 1;
+      }
+    }
+    State& s = states[sid];
+    if (oc.kind == Outcome::Kind::Ok) {
+      if (!revision) chain = s.chain;
+      chain.push_back(oc.step);
+      s.tried.push_back(op);
+      const int id = add_state(states[sid], op, std::move(oc), std::move(chain), revision);
+      State& s2 = states[sid];
+      if (id < 0) {
+        ++s2.stale;
+        emit("\"event\": \"duplicate\", \"state\": " + std::to_string(sid) + ", \"action\": " +
+             json_str(task.ops[op].name) + ", \"same_as\": " + std::to_string(-id - 2));
+        return;
+      }
+      s2.stale = 0;
+      if (states[id].goal) {
+        goal_state = id;
+        status = Status::Solved;
+        emit("\"event\": \"goal-reached\", \"state\": " + std::to_string(id) + ", \"depth\": " +
+             std::to_string(states[id].depth));
+      }
+      return;
+    }
+    ++s.stale;
+    if (oc.kind == Outcome::Kind::Invalid) {
+      s.tried.push_back(op);
+      return;
+    }
+    // Pending (or blocked without a re-instantiation): watch the roadmaps it depends on.
+    std::vector<Watch> watch = oc.watch;
+    if (oc.blocker.index >= 0 && oc.blocker.kind == 1)
+      watch.push_back({rm_of(s.geo.robots[oc.blocker.index], oc.blocker.index),
+                       rms[rm_of(s.geo.robots[oc.blocker.index], oc.blocker.index)].version()});
+    if (oc.blocker.index >= 0 && oc.blocker.kind == 0)
+      for (int c = 0; c < static_cast<int>(m.composites.size()); ++c)
+        if (m.composites[c].object == oc.blocker.index) watch.push_back({R + c, rms[R + c].version()});
+    Pending pend{op, watch, oc.why, {}};
+    for (const Blocker& b : oc.blockers) {
+      const int j = placing_step(s.chain, b);
+      if (j < 0) continue;
+      const OpGeom& g = m.ops[s.chain[j].op];
+      pend.needs.push_back({s.chain[j].rm, g.to});
+      pend.watch.push_back({s.chain[j].rm, rms[s.chain[j].rm].version()});
+    }
+    s.pending.push_back(std::move(pend));
+    emit("\"event\": \"pending\", \"state\": " + std::to_string(sid) + ", \"action\": " +
+         json_str(task.ops[op].name) + ", \"reason\": " + json_str(oc.why));
+  }
+
+  // ------------------------------------------------------------------ post-processing
+  /// Shortcuts a motion against the bodies standing during it (the constrained shortcut):
+  /// random pairs of waypoints, seeded, joined when the straight motion is valid.
+  std::vector<Config> shortcut(const Step& st, std::vector<Config> path) {
+    if (path.size() < 3) return path;
+    const RobotGeo& rg = st.before.robots[st.robot];
+    collision::Query q = collision::query_for(st.robot, path.front());
+    q.composition = composition_of(rg, st.robot);
+    q.contacts = rms[st.rm].contacts();
+    constraints(st.before, st.robot, q.objects, q.robots);
+    collision::MotionOptions mo;
+    mo.resolution = opt.resolution;
+    for (int it = 0; it < opt.shortcut_iterations && path.size() > 2; ++it) {
+      const int n = static_cast<int>(path.size());
+      int i = rng.below(n), j = rng.below(n);
+      if (i > j) std::swap(i, j);
+      if (j - i < 2) continue;
+      // Keep the first and last edges (approach, lift): they enter grasps straight.
+      if (i == 0 || j == n - 1) continue;
+      if (!checker.motion_valid(q, path[i], path[j], mo).valid) continue;
+      path.erase(path.begin() + i + 1, path.begin() + j);
+    }
+    return path;
+  }
+
+  PlanResult post_process() {
+    PlanResult res;
+    res.status = status;
+    res.search_s = search_s;
+    res.roadmap_s = roadmap_s;
+    if (status != Status::Solved) return res;
+    const auto t0 = std::chrono::steady_clock::now();
+    const State& goal = states[goal_state];
+    std::vector<std::set<int>> bodies;  // per step: robots (index) and objects (~index)
+    for (std::size_t i = 0; i < goal.chain.size(); ++i) {
+      const Step& st = goal.chain[i];
+      res.ops.push_back(st.op);
+      trajectory::PlanStep ps;
+      ps.action = task.ops[st.op].name;
+      std::set<int> b;
+      switch (st.kind) {
+        case OpGeom::Kind::Motion:
+        case OpGeom::Kind::Switch: {
+          std::vector<Config> path;
+          for (int n : st.path) path.push_back(rms[st.rm].node(n).q);
+          if (st.kind == OpGeom::Kind::Motion) path = shortcut(st, std::move(path));
+          trajectory::StepMotion mo;
+          mo.robot = st.robot;
+          mo.composition = composition_of(st.before.robots[st.robot], st.robot);
+          mo.path = std::move(path);
+          ps.motions.push_back(std::move(mo));
+          ps.duration = 0.2;
+          b.insert(st.robot);
+          const int c = st.before.robots[st.robot].comp;
+          if (c >= 0) b.insert(~m.composites[c].object);
+          break;
+        }
+        case OpGeom::Kind::Compose:
+        case OpGeom::Kind::Decompose: {
+          const Composite& comp = m.composites[m.ops[st.op].composite];
+          trajectory::StepChange ch;
+          ch.kind = st.kind == OpGeom::Kind::Compose ? trajectory::StepChange::Kind::Attach
+                                                      : trajectory::StepChange::Kind::Detach;
+          ch.object = comp.object;
+          ch.robot = comp.robot;
+          const State* after = nullptr;
+          (void)after;
+          const Geo& g_after = i + 1 < goal.chain.size() ? goal.chain[i + 1].before : goal.geo;
+          ch.pose = g_after.objects[comp.object].pose;
+          ps.changes.push_back(ch);
+          ps.duration = 0.5;
+          b.insert(comp.robot);
+          b.insert(~comp.object);
+          break;
+        }
+        case OpGeom::Kind::Impossible:
+          break;
+        case OpGeom::Kind::Symbolic: {
+          const Geo& g_after = i + 1 < goal.chain.size() ? goal.chain[i + 1].before : goal.geo;
+          for (int o = 0; o < static_cast<int>(w.objects.size()); ++o) {
+            const ObjectGeo &a = st.before.objects[o], &z = g_after.objects[o];
+            if (same_pose(a.pose, z.pose) && a.absent == z.absent) continue;
+            trajectory::StepChange ch;
+            ch.kind = trajectory::StepChange::Kind::Move;
+            ch.object = o;
+            ch.pose = z.pose;
+            if (z.absent) ch.pose.pretranslate(Eigen::Vector3d(0, 0, -100));
+            ps.changes.push_back(ch);
+            b.insert(~o);
+          }
+          ps.duration = 1;
+          break;
+        }
+      }
+      // Causal order: shared bodies, or one action's effects touch the other's conditions.
+      const task::Operator& oi = task.ops[st.op];
+      for (std::size_t j = 0; j < i; ++j) {
+        const task::Operator& oj = task.ops[goal.chain[j].op];
+        bool dep = false;
+        for (int x : bodies[j]) dep = dep || b.count(x);
+        auto meets = [](const std::vector<int>& a, const std::vector<int>& c) {
+          for (int x : a)
+            if (std::find(c.begin(), c.end(), x) != c.end()) return true;
+          return false;
+        };
+        dep = dep || meets(oj.add, oi.pre) || meets(oj.del, oi.pre) || meets(oi.del, oj.pre) ||
+              meets(oi.add, oj.del) || meets(oi.del, oj.add);
+        if (dep) ps.after.push_back(static_cast<int>(j));
+      }
+      bodies.push_back(b);
+      res.steps.push_back(std::move(ps));
+    }
+    res.coordinated = trajectory::coordinate(checker, res.steps, opt.coordination);
+    res.post_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return res;
+  }
+};
+
+Planner::Planner(const task::GroundTask& task, const Model& model,
+                 const collision::Checker& checker, PlannerOptions options)
+    : impl_(std::make_unique<Impl>(task, model, checker, options)) {}
+Planner::~Planner() = default;
+
+void Planner::set_event_sink(std::function<void(const std::string&)> sink) {
+  impl_->sink = std::move(sink);
+}
+void Planner::prepare(Budget* budget) { impl_->prepare(budget); }
+Status Planner::step(Budget* budget) { return impl_->step(budget); }
+Status Planner::run(int max_steps, Budget* budget) {
+  while (impl_->status == Status::Running) {
+    if (impl_->counters.steps >= max_steps) {
+      impl_->status = Status::StepLimit;
+      break;
+    }
+    impl_->step(budget);
+  }
+  return impl_->status;
+}
+PlanResult Planner::post_process() { return impl_->post_process(); }
+Status Planner::status() const { return impl_->status; }
+const Counters& Planner::counters() const { return impl_->counters; }
+std::vector<StateInfo> Planner::states() const {
+  std::vector<StateInfo> out;
+  for (const State& s : impl_->states) {
+    StateInfo i;
+    i.id = s.id;
+    i.parent = s.parent;
+    i.depth = s.depth;
+    i.action = s.op >= 0 ? impl_->task.ops[s.op].name : "";
+    i.h = s.h;
+    i.g = s.g;
+    i.goal = s.goal;
+    i.closed = s.closed;
+    i.pending = static_cast<int>(s.pending.size());
+    i.revision = s.revision;
+    out.push_back(i);
+  }
+  return out;
+}
+const std::vector<roadmap::Roadmap>& Planner::roadmaps() const { return impl_->rms; }
+std::vector<std::string> Planner::roadmap_names() const { return impl_->rm_names; }
+std::vector<std::string> Planner::plan_actions() const {
+  std::vector<std::string> out;
+  if (impl_->goal_state < 0) return out;
+  for (const Step& st : impl_->states[impl_->goal_state].chain)
+    out.push_back(impl_->task.ops[st.op].name);
+  return out;
+}
+double Planner::roadmap_seconds() const { return impl_->roadmap_s; }
+
+}  // namespace asymov::hybrid

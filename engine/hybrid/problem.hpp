@@ -1,0 +1,35 @@
+// A loaded hybrid problem: scenario (world), PDDL domain + problem, ground task, links binding,
+// collision model. One owner for everything a Planner references, so the CLI, the benchmark,
+// the tests and the editor load a scenario the same way.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "collision/collision.hpp"
+#include "hybrid/model.hpp"
+#include "pddl/ast.hpp"
+#include "task/ground_task.hpp"
+#include "world/scenario.hpp"
+
+namespace asymov::hybrid {
+
+struct Problem {
+  world::Scenario scenario;
+  pddl::Domain domain;
+  pddl::Problem problem;
+  task::GroundTask task;
+  Model model;
+  std::unique_ptr<collision::CollisionModel> collision;
+  std::unique_ptr<collision::Checker> checker;
+  double load_s = 0;  ///< parsing, grounding, binding, collision geometry
+};
+
+/// Loads a scenario with its domain, problem and links (all three must be named). Errors are
+/// located diagnostics; the first one's kind gives the exit code.
+std::variant<std::unique_ptr<Problem>, Diagnostics> load_problem(const std::string& scenario_file);
+
+}  // namespace asymov::hybrid
