@@ -144,8 +144,11 @@ int run_hybrid_plan(const HybridArgs& a) {
     std::printf("duration %.2f s of coordinated trajectory\n",
                 res.coordinated.trajectory.duration());
   }
-  std::fprintf(stderr, "time %.3f s (search %.3f, post-processing %.3f), static roadmaps %.3f s, load %.3f s\n",
-               time_s, res.search_s, res.post_s, res.roadmap_s, p.load_s);
+  std::fprintf(stderr,
+               "time %.3f s (search %.3f: learning %.3f, validation %.3f, adaptation %.3f, "
+               "symbolic %.3f; post-processing %.3f), static roadmaps %.3f s, load %.3f s\n",
+               time_s, res.search_s, c.learn_s, c.validate_s, c.adapt_s, c.heuristic_s,
+               res.post_s, res.roadmap_s, p.load_s);
   if (!a.trace.empty() && !write_file_atomic(a.trace, trace, err)) {
     std::fprintf(stderr, "%s\n", err.c_str());
     return static_cast<int>(ExitCode::MissingFile);

@@ -76,7 +76,7 @@ struct ViewArgs {
                         backend = "auto";
   std::uint64_t seed = 1;
   std::optional<double> time;
-  int samples = 4;
+  std::string samples = "auto";
   bool no_shadows = false, no_grid = false, ui = false;
   int roadmap_nodes = 300;
   // export-video
@@ -212,12 +212,33 @@ std::variant<ui::View, RenderFailure> camera_for(const FrameParts& f, scene::Mes
   return *v;
 }
 
+/// --samples: a count, or "auto" — 4, but 1 for a frame sequence (`sequence`: videos, the
+/// bench's shipped row) on a software rasteriser, where 4x multisampling makes a frame about 2.5
+/// times slower (README "Rendering"). 0 when `s` is neither.
+int samples_for(const std::string& s, bool sequence) {
+  if (s == "auto") return sequence && ui::software_renderer() ? 1 : 4;
+  char* end = nullptr;
+  const long n = std::strtol(s.c_str(), &end, 10);
+  return end && *end == '\0' && n >= 1 && n <= 16 ? static_cast<int>(n) : 0;
+}
+
 ui::RenderOptions render_options(const ViewArgs& a) {
   ui::RenderOptions o;
-  o.samples = a.samples;
   o.shadows = !a.no_shadows;
   o.grid = !a.no_grid;
   return o;
+}
+
+/// Applies --samples once the context exists (auto depends on the renderer).
+std::optional<RenderFailure> apply_samples(Gfx& g, const std::string& samples, bool sequence) {
+  const int n = samples_for(samples, sequence);
+  if (n == 0)
+    return RenderFailure{"--samples: '" + samples + "' is not auto or a count from 1 to 16",
+                         ExitCode::Usage};
+  ui::RenderOptions o = g.renderer->options();
+  o.samples = n;
+  g.renderer->set_options(o);
+  return std::nullopt;
 }
 
 std::string fmt(const char* f, double v) {
@@ -264,6 +285,7 @@ int run_render(const ViewArgs& a) {
   auto gfx_or = make_gfx(a.backend, w, h, render_options(a));
   if (auto* f = std::get_if<RenderFailure>(&gfx_or)) return fail(*f);
   Gfx& gfx = std::get<Gfx>(gfx_or);
+  if (auto f = apply_samples(gfx, a.samples, false)) return fail(*f);
   gfx.renderer->render(s, std::get<ui::View>(view), w, h);
   if (a.ui) {
     try {
@@ -381,6 +403,7 @@ int run_export(const ViewArgs& a) {
   auto gfx_or = make_gfx(a.backend, w, h, render_options(a));
   if (auto* f = std::get_if<RenderFailure>(&gfx_or)) return fail(*f);
   Gfx& gfx = std::get<Gfx>(gfx_or);
+  if (auto f = apply_samples(gfx, a.samples, true)) return fail(*f);
 
   ui::VideoOptions vo;
   vo.width = w;
@@ -415,8 +438,8 @@ void add_view_options(CLI::App& app, const std::shared_ptr<ViewArgs>& a) {
       ->capture_default_str();
   app.add_option("--backend", a->backend, "OpenGL context: auto (EGL without a display), glfw, egl")
       ->capture_default_str();
-  app.add_option("--samples", a->samples, "Multisampling samples (1: off)")
-      ->check(CLI::Range(1, 16))
+  app.add_option("--samples", a->samples,
+                 "Multisampling: auto (4; 1 for videos on a software renderer) or 1-16")
       ->capture_default_str();
   app.add_flag("--no-shadows", a->no_shadows, "Draw without the shadow map");
   app.add_flag("--no-grid", a->no_grid, "Draw the ground without its grid");
@@ -547,12 +570,19 @@ int run_bench_render() {
     bool shadows;
     bool overlay;
   };
-  const ui::RenderOptions shipped;
+  // As shipped: what the editor and export-video draw with by default here (--samples auto:
+  // no multisampling on a software renderer, 4x on a GPU), shadows and lighting on.
+  ui::RenderOptions shipped;
+  shipped.samples = samples_for("auto", true);
+  const std::string shipped_name =
+      "as shipped (MSAA " + (shipped.samples > 1 ? std::to_string(shipped.samples) + "x" : "off") +
+      ", shadows)";
   for (const Variant& v :
-       {Variant{"as shipped (MSAA 4x, shadows)", shipped.samples, true, true},
-        Variant{"no roadmap overlay", shipped.samples, true, false},
-        Variant{"no shadows", shipped.samples, false, true}, Variant{"no MSAA", 1, true, true},
-        Variant{"no MSAA, no shadows", 1, false, true}}) {
+       {Variant{shipped_name.c_str(), shipped.samples, true, true},
+        Variant{"  without the roadmap overlay", shipped.samples, true, false},
+        Variant{"  without shadows", shipped.samples, false, true},
+        Variant{"MSAA 4x, shadows", 4, true, true},
+        Variant{"MSAA 4x, without the overlay", 4, true, false}}) {
     ui::RenderOptions o = shipped;
     o.samples = v.samples;
     o.shadows = v.shadows;

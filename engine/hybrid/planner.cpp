@@ -124,6 +124,7 @@ struct State {
   int revision = 0;
   std::vector<int> tried;  ///< ops applied (child made), invalid, or duplicates
   std::vector<Pending> pending;
+  std::map<int, int> retries;  ///< per op: times it was found blocked again after re-enabling
   int stale = 0;  ///< selections that added no state
 };
 
@@ -222,6 +223,7 @@ struct Planner::Impl {
   std::vector<State> states;
   std::map<std::vector<std::uint64_t>, int> seen;
   std::map<Packed, SymInfo> sym_cache;
+  std::map<std::vector<std::uint64_t>, std::vector<int>> candidate_cache;
   Rng rng;
   Status status = Status::Running;
   int goal_state = -1;
@@ -665,8 +667,10 @@ struct Planner::Impl {
     return b.kind == 0 ? "object '" + w.objects[b.index].name + "'"
                        : "robot '" + w.robots[b.index].name + "'";
   }
+  /// `probe`: only whether the action can be done — the first accessible target is taken
+  /// instead of listing the whole accessibility (re-instantiation's feasibility tests).
   Outcome realize(const Geo& g, const Packed& sym, int op, int forced,
-                  const std::vector<Blocker>& ignore = {}) {
+                  const std::vector<Blocker>& ignore = {}, bool probe = false) {
     Outcome out;
     const OpGeom& og = m.ops[op];
     out.step.op = op;
@@ -811,10 +815,40 @@ struct Planner::Impl {
                      robots.end());
     }
     ++counters.validations;
-    const std::vector<int> acc = road.accessible(n, objects, robots);
+    // Re-validating a revised history: the motion keeps its target when a path to it exists
+    // under the constraints (a goal-directed lazy A*, cheaper than the whole accessibility).
+    if (forced >= 0 && std::binary_search(Tc.begin(), Tc.end(), forced)) {
+      std::vector<int> path = road.shortest_path(n, forced, objects, robots);
+      if (!path.empty()) {
+        double len = 0;
+        for (std::size_t i = 0; i + 1 < path.size(); ++i)
+          len += road.distance(road.node(path[i]).q, road.node(path[i + 1]).q);
+        out.kind = Outcome::Kind::Ok;
+        out.cost = len;
+        out.step.path = std::move(path);
+        out.step.target = forced;
+        out.step.candidates = {forced};
+        RobotGeo& ra = out.after.robots[robot];
+        ra.node = forced;
+        ra.q = road.node(forced).q;
+        return out;
+      }
+    }
     std::vector<int> Ta;
-    for (int t : Tc)
-      if (std::binary_search(acc.begin(), acc.end(), t)) Ta.push_back(t);
+    if (probe) {
+      const int t = road.reach_any(n, Tc, objects, robots);
+      if (t >= 0) Ta.push_back(t);
+    } else {
+      const std::vector<int> acc = road.accessible(n, objects, robots);
+      for (int t : Tc)
+        if (std::binary_search(acc.begin(), acc.end(), t)) Ta.push_back(t);
+    }
+    if (probe && Ta.empty()) {
+      ++counters.validation_failures;
+      out.kind = Outcome::Kind::Blocked;
+      out.why = "blocked";
+      return out;
+    }
     if (Ta.empty()) {
       ++counters.validation_failures;
       out.kind = Outcome::Kind::Blocked;
@@ -892,6 +926,12 @@ struct Planner::Impl {
   const SymInfo& sym_info(const Packed& sym) {
     auto it = sym_cache.find(sym);
     if (it != sym_cache.end()) return it->second;
+    const auto th = std::chrono::steady_clock::now();
+    struct Timer {
+      double& acc;
+      std::chrono::steady_clock::time_point t0;
+      ~Timer() { acc += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); }
+    } timer{counters.heuristic_s, th};
     SymInfo info;
     if (opt.heuristic == Heuristic::Relaxed) {
       const double h = relaxed.evaluate(sym.data());
@@ -1165,11 +1205,22 @@ struct Planner::Impl {
                      Outcome& oc) {
     const int j = placing_step(h.chain, b);
     if (j < 0) return false;
-    // The accessibility list of that motion as the roadmaps stand now (learning grows it).
-    const Outcome base = realize(h.chain[j].before, h.chain[j].sym_before, h.chain[j].op, -1);
+    // The accessibility list of that motion as the roadmaps stand now (learning grows it);
+    // many descendants share the step, so the list is cached per roadmap version.
+    const Step& sj = h.chain[j];
+    std::vector<std::uint64_t> ck{static_cast<std::uint64_t>(sj.op), rms[sj.rm].version()};
+    for (const auto& r : sj.before.robots)
+      for (double v : r.q) put_bits(ck, v);
+    for (const auto& o : sj.before.objects)
+      for (int i = 0; i < 12; ++i) put_bits(ck, o.pose.matrix().data()[i]);
+    auto cit = candidate_cache.find(ck);
+    if (cit == candidate_cache.end()) {
+      const Outcome base = realize(sj.before, sj.sym_before, sj.op, -1);
+      cit = candidate_cache.emplace(ck, base.step.candidates).first;
+    }
     std::vector<int> cands;
-    for (int t : base.step.candidates)
-      if (t != h.chain[j].target) cands.push_back(t);
+    for (int t : cit->second)
+      if (t != sj.target) cands.push_back(t);
     for (std::size_t i = cands.size(); i > 1; --i)  // seeded shuffle
       std::swap(cands[i - 1], cands[static_cast<std::size_t>(rng.below(static_cast<int>(i)))]);
     if (static_cast<int>(cands.size()) > opt.reinstantiation_candidates)
@@ -1183,7 +1234,8 @@ struct Planner::Impl {
       bool ok = true;
       for (std::size_t i = static_cast<std::size_t>(j); i < h.chain.size() && ok; ++i) {
         const Step& old = h.chain[i];
-        Outcome r = realize(g, sym, old.op, static_cast<int>(i) == j ? t : old.target);
+        Outcome r = realize(g, sym, old.op, static_cast<int>(i) == j ? t : old.target, {},
+                            static_cast<int>(i) != j);
         if (r.kind != Outcome::Kind::Ok || (static_cast<int>(i) == j && r.step.target != t)) {
           ok = false;
           break;
@@ -1198,7 +1250,7 @@ struct Planner::Impl {
         ++fail_chain;
         continue;
       }
-      Outcome r = realize(g, sym, op, -1, ignore);
+      Outcome r = realize(g, sym, op, -1, ignore, true);
       if (r.kind != Outcome::Kind::Ok) {
         ++fail_op;
         continue;
@@ -1309,9 +1361,13 @@ struct Planner::Impl {
       auto pit = std::find_if(s.pending.begin(), s.pending.end(),
                               [&](const Pending& p) { return p.op == op; });
       if (pit != s.pending.end()) {
-        bool changed = false;
-        for (const Watch& wt : pit->watch) changed = changed || rms[wt.rm].version() != wt.version;
-        if (!changed) continue;
+        // Re-considered when the roadmaps it waits on changed (§5.1) — by more each time it was
+        // found blocked again, so that blocked actions do not cost a validation per learning step.
+        std::uint64_t grown = 0;
+        for (const Watch& wt : pit->watch) grown += rms[wt.rm].version() - wt.version;
+        const int tries = s.retries.count(op) ? s.retries.at(op) : 0;
+        const std::uint64_t need = tries == 0 ? 1 : (20ull << std::min(tries, 12));
+        if (grown < need) continue;
         s.pending.erase(pit);
         ++counters.pending_reenabled;
         emit("\"event\": \"pending-reenabled\", \"state\": " + std::to_string(sid) +
@@ -1399,7 +1455,9 @@ struct Planner::Impl {
     if (chosen.op < 0) {
       ++counters.learning_steps;
       ++s.stale;
+      const auto tl = std::chrono::steady_clock::now();
       const std::string summary = learn(s, opt.learn_nodes, opt.learn_grasps);
+      counters.learn_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - tl).count();
       emit("\"event\": \"learning\", \"state\": " + std::to_string(sid) + ", " + summary);
     } else {
       expand(sid, chosen.op);
@@ -1411,7 +1469,9 @@ struct Planner::Impl {
   }
 
   void expand(int sid, int op) {
+    const auto tv = std::chrono::steady_clock::now();
     Outcome oc = realize(states[sid].geo, states[sid].sym, op, -1);
+    counters.validate_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - tv).count();
     std::vector<Step> chain;
     int revision = 0;
     if (oc.kind == Outcome::Kind::Blocked) {
@@ -1423,10 +1483,12 @@ struct Planner::Impl {
            ", \"action\": " + json_str(task.ops[op].name) + ", \"reason\": " + json_str(oc.why) +
            ", \"blocking\": [" + names + "]");
       Outcome re;
+      const auto ta = std::chrono::steady_clock::now();
       if (!oc.blockers.empty() && adapt(states[sid], op, oc.blockers, chain, re)) {
         oc = std::move(re);
         revision = 1;
       }
+      counters.adapt_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - ta).count();
     }
     State& s = states[sid];
     if (oc.kind == Outcome::Kind::Ok) {
@@ -1463,6 +1525,7 @@ struct Planner::Impl {
     if (oc.blocker.index >= 0 && oc.blocker.kind == 0)
       for (int c = 0; c < static_cast<int>(m.composites.size()); ++c)
         if (m.composites[c].object == oc.blocker.index) watch.push_back({R + c, rms[R + c].version()});
+    if (oc.kind == Outcome::Kind::Blocked) ++s.retries[op];
     Pending pend{op, watch, oc.why, {}};
     for (const Blocker& b : oc.blockers) {
       const int j = placing_step(s.chain, b);

@@ -87,6 +87,8 @@ struct Counters {
   int pending_reenabled = 0;
   std::uint64_t symbolic_plans = 0;
   std::uint64_t nodes = 0, edges = 0, samples = 0;
+  /// Where the time went (reported only; never used for decisions).
+  double learn_s = 0, validate_s = 0, heuristic_s = 0, adapt_s = 0;
 };
 
 /// One state of the search tree, for the editor and the trace.

@@ -63,15 +63,6 @@ double composition_reach(const world::Robot& r, const std::vector<double>& extra
   return reach;
 }
 
-/// Distance from c to the segment [a, b].
-double segment_distance(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                        const Eigen::Vector3d& c) {
-  const Eigen::Vector3d ab = b - a;
-  const double len2 = ab.squaredNorm();
-  const double s = len2 > 0 ? std::clamp((c - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-  return (a + s * ab - c).norm();
-}
-
 void put_bits(std::vector<std::uint64_t>& out, double d) {
   std::uint64_t u;
   std::memcpy(&u, &d, sizeof u);
@@ -421,17 +412,38 @@ struct Roadmap::Constraint {
       auto [it, fresh] = caches[i]->edges.emplace(e, 0);
       if (fresh) {
         const Edge& ed = rm->edges_[e];
-        if (segment_distance(base_point(ed.a), base_point(ed.b), centres[i]) >
-            radii[i] + rm->reach_) {
+        // Only the part of the motion whose base comes within reach of the body needs exact
+        // checks: the base moves linearly, so that part is one interval [s0, s1] of the edge.
+        const Eigen::Vector3d pa = base_point(ed.a), pb = base_point(ed.b);
+        const double r = radii[i] + rm->reach_;
+        const Eigen::Vector3d d = pb - pa, f = pa - centres[i];
+        const double A = d.squaredNorm(), B = 2 * f.dot(d), C = f.squaredNorm() - r * r;
+        double s0 = 0, s1 = 1;
+        if (A < 1e-12) {
+          if (C > 0) s1 = -1;
+        } else {
+          const double disc = B * B - 4 * A * C;
+          if (disc < 0) {
+            s1 = -1;
+          } else {
+            const double sq = std::sqrt(disc);
+            s0 = std::max(0.0, (-B - sq) / (2 * A));
+            s1 = std::min(1.0, (-B + sq) / (2 * A));
+          }
+        }
+        if (s1 < s0) {
           it->second = 1;
           continue;
         }
+        const world::Robot& robot = rm->checker_->world().robots[rm->comp_.robot];
+        const Config& qa = rm->nodes_[ed.a].q;
+        const Config& qb = rm->nodes_[ed.b].q;
+        const Config a = s0 > 0 ? world::interpolate(robot, qa, qb, s0) : qa;
+        const Config b = s1 < 1 ? world::interpolate(robot, qa, qb, s1) : qb;
         collision::MotionOptions mo;
-        mo.segments = std::max(1, static_cast<int>(std::ceil(ed.length / rm->params_.resolution)));
-        it->second =
-            rm->checker_->motion_valid(probes[i], rm->nodes_[ed.a].q, rm->nodes_[ed.b].q, mo).valid
-                ? 1
-                : 2;
+        mo.segments = std::max(
+            1, static_cast<int>(std::ceil(ed.length * (s1 - s0) / rm->params_.resolution)));
+        it->second = rm->checker_->motion_valid(probes[i], a, b, mo).valid ? 1 : 2;
       }
       if (it->second == 2) return false;
     }
@@ -508,6 +520,30 @@ std::vector<int> Roadmap::accessible(int from, const std::vector<collision::Obje
   }
   std::sort(out.begin(), out.end());
   return out;
+}
+
+int Roadmap::reach_any(int from, const std::vector<int>& targets,
+                       const std::vector<collision::ObjectAt>& objects,
+                       const std::vector<collision::RobotAt>& robots) {
+  if (from < 0 || from >= node_count() || targets.empty()) return -1;
+  Constraint c = constraint(objects, robots);
+  if (!c.node_ok(from)) return -1;
+  std::vector<char> seen(nodes_.size(), 0);
+  std::queue<int> todo;
+  todo.push(from);
+  seen[from] = 1;
+  while (!todo.empty()) {
+    const int u = todo.front();
+    todo.pop();
+    if (std::binary_search(targets.begin(), targets.end(), u)) return u;
+    for (const auto& [v, e] : adj_[u]) {
+      if (seen[v]) continue;
+      if (!c.node_ok(v) || !c.edge_ok(e)) continue;
+      seen[v] = 1;
+      todo.push(v);
+    }
+  }
+  return -1;
 }
 
 std::vector<int> Roadmap::shortest_path(int a, int b,

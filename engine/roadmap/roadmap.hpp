@@ -122,6 +122,13 @@ class Roadmap {
   std::vector<int> accessible(int from, const std::vector<collision::ObjectAt>& objects,
                               const std::vector<collision::RobotAt>& robots = {});
 
+  /// The first of `targets` (sorted ids) found reachable from `from` under the given bodies
+  /// (breadth-first, lazily checked and cached as for accessible()), or -1: a feasibility test
+  /// that stops early instead of listing the whole accessibility.
+  int reach_any(int from, const std::vector<int>& targets,
+                const std::vector<collision::ObjectAt>& objects,
+                const std::vector<collision::RobotAt>& robots = {});
+
   /// shortest_path through nodes and edges valid against the given bodies (lazily checked,
   /// cached as for accessible()).
   std::vector<int> shortest_path(int a, int b, const std::vector<collision::ObjectAt>& objects,

@@ -262,8 +262,9 @@ void add_roadmap(Scene& scene, const world::World& w, const RoadmapGraph& g, Col
     if (a < 0 || b < 0 || static_cast<std::size_t>(a) >= n || static_cast<std::size_t>(b) >= n)
       continue;
     for (int v : {a, b}) {
-      Color c = node_color[static_cast<std::size_t>(v)];
-      c.a = 0.75f;
+      // Opaque: the renderer blends only translucent sets, and blending many thousand edges
+      // costs a software rasteriser several times their drawing.
+      const Color& c = node_color[static_cast<std::size_t>(v)];
       edges.vertices.push_back(at[static_cast<std::size_t>(v)]);
       edges.colors.push_back(pack(c));
     }
