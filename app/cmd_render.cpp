@@ -73,7 +73,7 @@ int fail(const RenderFailure& f) {
 
 struct ViewArgs {
   std::string scenario, out, size = "1280x720", plan, camera = "scenario", overlay,
-                        backend = "auto";
+                             backend = "auto";
   std::uint64_t seed = 1;
   std::optional<double> time;
   std::string samples = "auto";
@@ -202,13 +202,13 @@ scene::Scene frame_scene(const FrameParts& f, double t, scene::MeshCache& meshes
 
 std::variant<ui::View, RenderFailure> camera_for(const FrameParts& f, scene::MeshCache& meshes) {
   // Presets fit the bounds of the world at its initial state (one camera for a whole video).
-  const scene::Scene s = scene::build_scene(f.sc->world, trajectory::initial_state(f.sc->world),
-                                            f.sc->camera, meshes);
+  const scene::Scene s =
+      scene::build_scene(f.sc->world, trajectory::initial_state(f.sc->world), f.sc->camera, meshes);
   const auto v = ui::camera_preset(f.camera, s);
   if (!v)
-    return RenderFailure{"--camera: unknown camera '" + f.camera + "'; expected " +
-                             ui::camera_preset_names(),
-                         ExitCode::Usage};
+    return RenderFailure{
+        "--camera: unknown camera '" + f.camera + "'; expected " + ui::camera_preset_names(),
+        ExitCode::Usage};
   return *v;
 }
 
@@ -253,7 +253,8 @@ int run_render(const ViewArgs& a) {
   const auto t0 = Clock::now();
   int w = 0, h = 0;
   if (!parse_size(a.size, w, h))
-    return fail({"--size: '" + a.size + "' is not WIDTHxHEIGHT (16 to 8192 each)", ExitCode::Usage});
+    return fail(
+        {"--size: '" + a.size + "' is not WIDTHxHEIGHT (16 to 8192 each)", ExitCode::Usage});
   std::string error;
   const auto overlays = parse_overlays(a.overlay, error);
   if (!overlays) return fail({error, ExitCode::Usage});
@@ -291,16 +292,16 @@ int run_render(const ViewArgs& a) {
     try {
       ui::ImGuiLayer layer(gfx.context->window());
       for (bool draw : {false, true}) {  // auto-sized windows get their size in frame 1
-      layer.begin_frame(w, h);
-      ui::status_panel(
-          "aSyMov Studio - " + sc.name,
-          {{"scenario", sc.file},
-           {"time", traj ? fmt("%.2f s", t) + " / " + fmt("%.2f s", traj->duration()) : "initial"},
-           {"robots", std::to_string(sc.world.robots.size())},
-           {"objects", std::to_string(sc.world.objects.size())},
-           {"bodies drawn", std::to_string(gfx.renderer->stats().bodies)},
-           {"camera", a.camera}});
-      layer.end_frame(draw);
+        layer.begin_frame(w, h);
+        ui::status_panel("aSyMov Studio - " + sc.name,
+                         {{"scenario", sc.file},
+                          {"time", traj ? fmt("%.2f s", t) + " / " + fmt("%.2f s", traj->duration())
+                                        : "initial"},
+                          {"robots", std::to_string(sc.world.robots.size())},
+                          {"objects", std::to_string(sc.world.objects.size())},
+                          {"bodies drawn", std::to_string(gfx.renderer->stats().bodies)},
+                          {"camera", a.camera}});
+        layer.end_frame(draw);
       }
     } catch (const std::exception& e) {
       return fail({std::string("--ui: ") + e.what(), ExitCode::Internal});
@@ -326,9 +327,8 @@ void progress_bar(int done, int total, double secs) {
   const double fps = secs > 0 ? done / secs : 0;
   const double eta = fps > 0 ? (total - done) / fps : 0;
   std::fprintf(stderr, "\r[%.*s%.*s] %3d%% %d/%d frames, %.1f fps, ETA %.0f s ", filled,
-               "##############################", width - filled,
-               "------------------------------", total ? done * 100 / total : 100, done, total, fps,
-               eta);
+               "##############################", width - filled, "------------------------------",
+               total ? done * 100 / total : 100, done, total, fps, eta);
   std::fflush(stderr);
 }
 
@@ -374,7 +374,8 @@ std::variant<ExportResult, RenderFailure> export_video(const FrameParts& parts, 
 int run_export(const ViewArgs& a) {
   int w = 0, h = 0;
   if (!parse_size(a.size, w, h))
-    return fail({"--size: '" + a.size + "' is not WIDTHxHEIGHT (16 to 8192 each)", ExitCode::Usage});
+    return fail(
+        {"--size: '" + a.size + "' is not WIDTHxHEIGHT (16 to 8192 each)", ExitCode::Usage});
   if (w % 2 || h % 2)
     return fail({"--size: " + a.size + " must have an even width and height (yuv420p video)",
                  ExitCode::Usage});
@@ -552,9 +553,10 @@ int run_bench_render() {
   auto gfx_or = make_gfx("auto", w, h, ui::RenderOptions{});
   if (auto* f = std::get_if<RenderFailure>(&gfx_or)) return fail(*f);
   Gfx& gfx = std::get<Gfx>(gfx_or);
-  std::printf("asymov bench render: forklifts-blocked at %dx%d, roadmap overlay of %d edges "
-              "(%zu nodes, synthetic lattice)\n",
-              w, h, edges, parts.roadmaps[0].nodes.size());
+  std::printf(
+      "asymov bench render: forklifts-blocked at %dx%d, roadmap overlay of %d edges "
+      "(%zu nodes, synthetic lattice)\n",
+      w, h, edges, parts.roadmaps[0].nodes.size());
   std::printf("renderer: %s on %s\n", ui::gl_description().c_str(),
               gfx.context->description().c_str());
   std::printf("\n%-34s %9s %9s %9s %9s\n", "frame (render to glFinish), ms", "mean", "median",
@@ -577,12 +579,11 @@ int run_bench_render() {
   const std::string shipped_name =
       "as shipped (MSAA " + (shipped.samples > 1 ? std::to_string(shipped.samples) + "x" : "off") +
       ", shadows)";
-  for (const Variant& v :
-       {Variant{shipped_name.c_str(), shipped.samples, true, true},
-        Variant{"  without the roadmap overlay", shipped.samples, true, false},
-        Variant{"  without shadows", shipped.samples, false, true},
-        Variant{"MSAA 4x, shadows", 4, true, true},
-        Variant{"MSAA 4x, without the overlay", 4, true, false}}) {
+  for (const Variant& v : {Variant{shipped_name.c_str(), shipped.samples, true, true},
+                           Variant{"  without the roadmap overlay", shipped.samples, true, false},
+                           Variant{"  without shadows", shipped.samples, false, true},
+                           Variant{"MSAA 4x, shadows", 4, true, true},
+                           Variant{"MSAA 4x, without the overlay", 4, true, false}}) {
     ui::RenderOptions o = shipped;
     o.samples = v.samples;
     o.shadows = v.shadows;
@@ -626,8 +627,7 @@ int run_bench_render() {
   FrameParts vparts;
   vparts.sc = &sc;
   vparts.trajectory = &tr;
-  std::printf("\n%-34s %9s %9s %9s\n", "export of a 20 s plan, 30 fps", "wall s", "frames/s",
-              "MB");
+  std::printf("\n%-34s %9s %9s %9s\n", "export of a 20 s plan, 30 fps", "wall s", "frames/s", "MB");
   const std::string dir = std::filesystem::temp_directory_path().string();
   for (const std::string& enc : ui::available_encoders()) {
     if (enc == "libopenh264") continue;
@@ -663,12 +663,15 @@ Runner add_export_video(CLI::App& app) {
   auto a = std::make_shared<ViewArgs>();
   add_view_options(app, a);
   app.add_option("-o,--output", a->out, "MP4 file to write")->required();
-  app.add_option("--fps", a->fps, "Frames per second")->check(CLI::Range(1, 240))->capture_default_str();
+  app.add_option("--fps", a->fps, "Frames per second")
+      ->check(CLI::Range(1, 240))
+      ->capture_default_str();
   app.add_option("--speed", a->speed, "Plan seconds per video second")->capture_default_str();
   app.add_option("--encoder", a->encoder,
                  "Video encoder: libx264 (H.264, GPL) or mpeg4 (MPEG-4 part 2, LGPL)")
       ->capture_default_str();
-  app.add_option("--preset", a->preset, "x264 preset (ultrafast ... veryslow)")->capture_default_str();
+  app.add_option("--preset", a->preset, "x264 preset (ultrafast ... veryslow)")
+      ->capture_default_str();
   app.add_option("--crf", a->crf, "x264 quality, 0-51 (lower: better)")
       ->check(CLI::Range(0, 51))
       ->capture_default_str();

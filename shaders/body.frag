@@ -1,11 +1,11 @@
-// Lighting: a hemisphere ambient (sky above, warm ground bounce below), a key light with
-// shadows, a cool fill light from the opposite side, a little Blinn-Phong specular, and a
-// height term that darkens what is near the floor (a cheap stand-in for ambient occlusion).
-// Highlighted bodies get a warm tint and a rim; ghosts are desaturated and translucent.
+// Lighting: a hemisphere ambient (sky above, warm ground bounce below), a key light, a cool
+// fill light from the opposite side, a little Blinn-Phong specular, and a height term that
+// darkens what is near the floor (a cheap stand-in for ambient occlusion). Shadows fall on the
+// ground (planar projection, renderer.cpp), not on bodies. Highlighted bodies get a red tint
+// and a rim; ghosts are desaturated and translucent.
 in vec3 v_world;
 in vec3 v_normal;
 in vec4 v_color;
-in vec4 v_light_clip;
 flat in int v_flags;
 
 uniform vec3 u_eye;
@@ -26,22 +26,20 @@ void main() {
 
   float hemi = 0.5 + 0.5 * n.z;
   vec3 ambient = mix(vec3(0.20, 0.18, 0.16), vec3(0.42, 0.46, 0.52), hemi);
-  float occlusion = mix(0.55, 1.0, smoothstep(0.0, 0.6, v_world.z));
-  float shadow = ghost ? 1.0 : shadow_factor(v_light_clip);
-  float key = max(dot(n, u_light_dir), 0.0) * shadow;
+  float occlusion = mix(0.55, 1.0, clamp(v_world.z * 1.7, 0.0, 1.0));
+  float key = max(dot(n, u_light_dir), 0.0);
   float fill = max(dot(n, u_fill_dir), 0.0);
   vec3 h = normalize(u_light_dir + v);
-  float s2 = max(dot(n, h), 0.0);
-  s2 *= s2;  // ^2
-  s2 *= s2;  // ^4
-  s2 *= s2;  // ^8
-  s2 *= s2;  // ^16
-  s2 *= s2;  // ^32: the highlight's exponent, by squaring (no pow)
-  float spec = s2 * shadow * 0.25;
+  float s = max(dot(n, h), 0.0);
+  s *= s;  // ^2
+  s *= s;  // ^4
+  s *= s;  // ^8
+  s *= s;  // ^16
+  s *= s;  // ^32: the highlight's exponent, by squaring (no pow)
 
   vec3 c = base * (ambient * occlusion + vec3(1.0, 0.96, 0.88) * 1.05 * key +
                    vec3(0.55, 0.62, 0.75) * 0.22 * fill) +
-           vec3(spec);
+           vec3(0.25 * s);
   if (high) {
     float rim = 1.0 - max(dot(n, v), 0.0);
     rim *= rim;

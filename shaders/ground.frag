@@ -1,19 +1,13 @@
-// Ground: a light floor with an anti-aliased grid (minor lines every metre, major every five,
-// the x and y axes tinted), shadowed by the key light, fading into the background with
-// distance.
+// Ground: a light floor with an anti-aliased grid (minor lines every metre, faded out where they
+// crowd, major lines every five, the x axis red and the y axis green), lit by the key light
+// unless the stencil marks it shadowed (u_shadowed), fading into the background with distance.
 in vec3 v_world;
-in vec4 v_light_clip;
 
 uniform vec3 u_light_dir;
-uniform float u_grid;  // 1: draw the grid
+uniform float u_grid;      // 1: draw the grid
+uniform float u_shadowed;  // 1: the key light is blocked here
 
 out vec4 frag_color;
-
-float grid_line(vec2 coord, float width) {
-  vec2 d = fwidth(coord);
-  vec2 g = abs(fract(coord - 0.5) - 0.5) / max(d, vec2(1e-6));
-  return 1.0 - clamp(min(g.x, g.y) - width + 1.0, 0.0, 1.0);
-}
 
 void main() {
   const vec3 floor_color = vec3(0.80, 0.80, 0.78) * vec3(0.80, 0.80, 0.78);  // linear
@@ -23,18 +17,20 @@ void main() {
   const vec3 y_color = vec3(0.30 * 0.30, 0.62 * 0.62, 0.32 * 0.32);
   vec3 c = floor_color;
   if (u_grid > 0.5) {
-    // Fade the minor lines where they get denser than a few pixels apart.
-    float minor_fade = 1.0 - smoothstep(0.15, 0.45, max(fwidth(v_world.x), fwidth(v_world.y)));
-    float minor = grid_line(v_world.xy, 0.5) * minor_fade;
-    float major = grid_line(v_world.xy / 5.0, 1.0);
+    vec2 p = v_world.xy;
+    vec2 d = max(fwidth(p), vec2(1e-6));  // metres per pixel, once for every line below
+    vec2 g1 = abs(fract(p - 0.5) - 0.5) / d;               // pixels to the nearest 1 m line
+    vec2 g5 = abs(fract(p * 0.2 - 0.5) - 0.5) * 5.0 / d;   // ... 5 m line
+    vec2 ga = abs(p) / d;                                   // ... axis
+    float minor = (1.0 - clamp(min(g1.x, g1.y) + 0.5, 0.0, 1.0)) *
+                  (1.0 - smoothstep(0.15, 0.45, max(d.x, d.y)));
+    float major = 1.0 - clamp(min(g5.x, g5.y), 0.0, 1.0);
     c = mix(c, minor_color, minor * 0.8);
     c = mix(c, major_color, major * 0.9);
-    vec2 axis = abs(v_world.xy) / max(fwidth(v_world.xy), vec2(1e-6));
-    c = mix(c, x_color, (1.0 - clamp(axis.y - 0.5, 0.0, 1.0)) * 0.8);
-    c = mix(c, y_color, (1.0 - clamp(axis.x - 0.5, 0.0, 1.0)) * 0.8);
+    c = mix(c, x_color, (1.0 - clamp(ga.y - 0.5, 0.0, 1.0)) * 0.8);
+    c = mix(c, y_color, (1.0 - clamp(ga.x - 0.5, 0.0, 1.0)) * 0.8);
   }
-  float shadow = shadow_factor(v_light_clip);
-  float key = max(u_light_dir.z, 0.0);
-  vec3 lit = c * (vec3(0.42, 0.44, 0.48) + vec3(1.0, 0.96, 0.88) * 0.75 * key * shadow);
+  float key = max(u_light_dir.z, 0.0) * (1.0 - u_shadowed);
+  vec3 lit = c * (vec3(0.42, 0.44, 0.48) + vec3(1.0, 0.96, 0.88) * 0.75 * key);
   frag_color = vec4(to_srgb(apply_fog(lit, v_world)), 1.0);
 }

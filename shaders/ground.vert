@@ -3,14 +3,11 @@ layout(location = 0) in vec2 a_corner;  // in [0, 1]^2
 
 uniform vec4 u_extent;
 uniform mat4 u_view_proj;
-uniform mat4 u_light_view_proj;
 
 out vec3 v_world;
-out vec4 v_light_clip;
 
 void main() {
   vec3 world = vec3(mix(u_extent.xy, u_extent.zw, a_corner), 0.0);
   v_world = world;
-  v_light_clip = u_light_view_proj * vec4(world, 1.0);
   gl_Position = u_view_proj * vec4(world, 1.0);
 }

@@ -16,7 +16,9 @@ std::uint8_t to_byte(float v) {
   return static_cast<std::uint8_t>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f));
 }
 
-Color color_of(const world::Rgba& c) { return {c.r, c.g, c.b, c.a}; }
+Color color_of(const world::Rgba& c) {
+  return {c.r, c.g, c.b, c.a};
+}
 
 /// Half-extents of a unit primitive: the cube [-0.5, 0.5]^3; the cylinder of radius 1 and
 /// length 1; the sphere of radius 1.
@@ -77,16 +79,15 @@ struct Emitter {
             push(Primitive::Box, frame * Eigen::Scaling(s.size.template cast<float>()), c);
           } else if constexpr (std::is_same_v<S, world::Cylinder>) {
             const float r = static_cast<float>(s.radius);
-            push(Primitive::Cylinder,
-                 frame * Eigen::Scaling(r, r, static_cast<float>(s.length)), c);
+            push(Primitive::Cylinder, frame * Eigen::Scaling(r, r, static_cast<float>(s.length)),
+                 c);
           } else if constexpr (std::is_same_v<S, world::Sphere>) {
             push(Primitive::Sphere, frame * Eigen::Scaling(static_cast<float>(s.radius)), c);
           } else if constexpr (std::is_same_v<S, world::Capsule>) {
             const float r = static_cast<float>(s.radius), h = static_cast<float>(s.length);
             push(Primitive::Cylinder, frame * Eigen::Scaling(r, r, h), c);
             for (float z : {-0.5f * h, 0.5f * h})
-              push(Primitive::Sphere,
-                   frame * Eigen::Translation3f(0, 0, z) * Eigen::Scaling(r), c);
+              push(Primitive::Sphere, frame * Eigen::Translation3f(0, 0, z) * Eigen::Scaling(r), c);
           } else if constexpr (std::is_same_v<S, world::Mesh>) {
             if (!s.mesh) return;
             push(Primitive::Mesh, frame * Eigen::Scaling(s.scale.template cast<float>()), c,
@@ -136,7 +137,9 @@ bool moves(const std::vector<world::Config>& q) {
 
 }  // namespace
 
-Rgba8 pack(const Color& c) { return {to_byte(c.r), to_byte(c.g), to_byte(c.b), to_byte(c.a)}; }
+Rgba8 pack(const Color& c) {
+  return {to_byte(c.r), to_byte(c.g), to_byte(c.b), to_byte(c.a)};
+}
 
 std::shared_ptr<const MeshData> MeshCache::get(const std::shared_ptr<const world::TriMesh>& m) {
   auto it = meshes_.find(m.get());
@@ -194,7 +197,7 @@ Scene build_scene(const world::World& w, const trajectory::WorldState& s, const 
   }
   for (std::size_t r = 0; r < w.robots.size(); ++r) {
     const world::Config& q = r < s.robots.size() && !s.robots[r].empty() ? s.robots[r]
-                             : !w.robots[r].initial.empty() ? w.robots[r].initial
+                             : !w.robots[r].initial.empty()              ? w.robots[r].initial
                                                             : world::home_config(w.robots[r]);
     add_robot(scene, w, static_cast<int>(r), q, meshes);
   }
@@ -244,8 +247,7 @@ void add_roadmap(Scene& scene, const world::World& w, const RoadmapGraph& g, Col
     for (const auto& [c, k] : size) ranked.emplace_back(-k, c);
     std::sort(ranked.begin(), ranked.end());
     std::map<int, int> rank;
-    for (std::size_t i = 0; i < ranked.size(); ++i)
-      rank[ranked[i].second] = static_cast<int>(i);
+    for (std::size_t i = 0; i < ranked.size(); ++i) rank[ranked[i].second] = static_cast<int>(i);
     for (std::size_t i = 0; i < n; ++i)
       node_color[i] = kPalette[rank[g.component[i]] % kPaletteSize];
   }
@@ -254,20 +256,20 @@ void add_roadmap(Scene& scene, const world::World& w, const RoadmapGraph& g, Col
   const float lift = 0.03f + 0.01f * static_cast<float>(g.road_type);
   for (std::size_t i = 0; i < n; ++i) at[i] = track_point(r, g.nodes[i], lift, scratch);
 
+  // Edges index the nodes' vertices: a software rasteriser shades each node once, not once
+  // per edge end. Opaque colours: the renderer blends only translucent sets, and blending many
+  // thousand edges costs llvmpipe several times their drawing.
   LineSet edges;
   edges.name = "roadmap-edges:" + r.name;
-  edges.vertices.reserve(g.edges.size() * 2);
-  edges.colors.reserve(g.edges.size() * 2);
+  edges.vertices = at;
+  edges.colors.reserve(n);
+  for (const Color& c : node_color) edges.colors.push_back(pack(c));
+  edges.indices.reserve(g.edges.size() * 2);
   for (const auto& [a, b] : g.edges) {
     if (a < 0 || b < 0 || static_cast<std::size_t>(a) >= n || static_cast<std::size_t>(b) >= n)
       continue;
-    for (int v : {a, b}) {
-      // Opaque: the renderer blends only translucent sets, and blending many thousand edges
-      // costs a software rasteriser several times their drawing.
-      const Color& c = node_color[static_cast<std::size_t>(v)];
-      edges.vertices.push_back(at[static_cast<std::size_t>(v)]);
-      edges.colors.push_back(pack(c));
-    }
+    edges.indices.push_back(static_cast<std::uint32_t>(a));
+    edges.indices.push_back(static_cast<std::uint32_t>(b));
   }
   PointSet nodes;
   nodes.name = "roadmap-nodes:" + r.name;
@@ -327,8 +329,7 @@ void add_trajectory(Scene& scene, const world::World& w, const trajectory::Traje
   for (const auto& track : tr.objects) {
     if (track.object < 0 || track.object >= static_cast<int>(w.objects.size())) continue;
     bool moving = false;
-    for (const auto& p : track.pose)
-      moving = moving || !p.isApprox(track.pose.front(), 1e-9);
+    for (const auto& p : track.pose) moving = moving || !p.isApprox(track.pose.front(), 1e-9);
     if (!moving) continue;
     LineSet path;
     path.name = "path:" + w.objects[static_cast<std::size_t>(track.object)].name;
@@ -360,8 +361,9 @@ void add_labels(Scene& scene, const world::World& w, const trajectory::WorldStat
           !(body.flags & kGhost))
         extend_bounds(b, body);
     Eigen::Vector3f p = track_point(w.robots[r], s.robots[r], 0, scratch);
-    if (!b.empty()) p = Eigen::Vector3f(0.5f * (b.min.x() + b.max.x()),
-                                        0.5f * (b.min.y() + b.max.y()), b.max.z() + 0.25f);
+    if (!b.empty())
+      p = Eigen::Vector3f(0.5f * (b.min.x() + b.max.x()), 0.5f * (b.min.y() + b.max.y()),
+                          b.max.z() + 0.25f);
     scene.labels.push_back({p, w.robots[r].name, {1, 1, 1, 1}});
   }
   for (std::size_t o = 0; o < w.objects.size() && o < s.objects.size(); ++o) {

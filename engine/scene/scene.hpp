@@ -70,13 +70,15 @@ struct Body {
   BodyRef ref;
 };
 
-/// GL_LINES-style segments: vertices in pairs.
+/// GL_LINES-style segments: vertices in pairs, or, when `indices` is not empty, index pairs
+/// into shared vertices (a roadmap: one vertex per node, one pair per edge).
 struct LineSet {
   std::string name;
   std::vector<Eigen::Vector3f> vertices;
   std::vector<Rgba8> colors;  ///< one per vertex
-  bool on_top = false;        ///< drawn without depth test (always visible)
-  float width_px = 1.0f;      ///< at 720 lines of output; the renderer scales it
+  std::vector<std::uint32_t> indices;
+  bool on_top = false;    ///< drawn without depth test (always visible)
+  float width_px = 1.0f;  ///< at 720 lines of output; the renderer scales it
 };
 
 struct PointSet {
@@ -162,9 +164,9 @@ enum class ColorBy { RoadType, Component };
 void add_roadmap(Scene& scene, const world::World& w, const RoadmapGraph& g, ColorBy by);
 
 struct TrajectoryStyle {
-  int ghosts = 4;        ///< translucent copies of each moving robot along its path
+  int ghosts = 4;  ///< translucent copies of each moving robot along its path
   float ghost_alpha = 0.22f;
-  int samples = 400;     ///< path polyline samples over the duration
+  int samples = 400;  ///< path polyline samples over the duration
 };
 /// Ghost paths of a trajectory: per moving robot a polyline of its base over [0, duration]
 /// (the part before `now` dimmer), its ghosts, and per moving object the path of its frame.

@@ -42,8 +42,12 @@ constexpr int kWidth = 640, kHeight = 360;
 bool g_update = false;
 std::string g_skip;  // why every test skips, when it does
 
-std::string source_dir() { return ASYMOV_SOURCE_DIR; }
-std::string golden_dir() { return source_dir() + "/tests/golden"; }
+std::string source_dir() {
+  return ASYMOV_SOURCE_DIR;
+}
+std::string golden_dir() {
+  return source_dir() + "/tests/golden";
+}
 
 /// Pins Mesa's software renderer, unless the caller already chose (README.md).
 void pin_mesa() {
@@ -88,18 +92,18 @@ class Gl : public ::testing::Environment {
 std::unique_ptr<ui::GlContext> Gl::context_;
 std::unique_ptr<ui::Renderer> Gl::renderer_;
 
-#define SKIP_WITHOUT_LLVMPIPE()                                             \
-  do {                                                                      \
-    if (!g_skip.empty()) {                                                  \
-      std::fprintf(stderr, "SKIPPED (golden): %s\n", g_skip.c_str());       \
-      GTEST_SKIP() << "golden test NOT run: " << g_skip;                    \
-    }                                                                       \
+#define SKIP_WITHOUT_LLVMPIPE()                                       \
+  do {                                                                \
+    if (!g_skip.empty()) {                                            \
+      std::fprintf(stderr, "SKIPPED (golden): %s\n", g_skip.c_str()); \
+      GTEST_SKIP() << "golden test NOT run: " << g_skip;              \
+    }                                                                 \
   } while (0)
 
 world::Scenario load(const std::string& name) {
   static world::MeshCache meshes;
-  auto r = world::load_scenario(source_dir() + "/assets/scenarios/" + name + "/scenario.yaml",
-                                meshes);
+  auto r =
+      world::load_scenario(source_dir() + "/assets/scenarios/" + name + "/scenario.yaml", meshes);
   if (auto* ds = std::get_if<world::Diagnostics>(&r)) {
     ADD_FAILURE() << name << ": " << (ds->empty() ? "?" : ds->front().str());
     return {};
@@ -186,7 +190,8 @@ scene::RoadmapGraph lattice(const world::World& w) {
       const int a = j * nx + i;
       if (i + 1 < nx && i != 10) g.edges.emplace_back(a, a + 1);
       if (j + 1 < ny && !(i >= 11 && j == 4)) g.edges.emplace_back(a, a + nx);
-      if (i + 1 < nx && j + 1 < ny && (i + j) % 3 == 0 && i != 10) g.edges.emplace_back(a, a + nx + 1);
+      if (i + 1 < nx && j + 1 < ny && (i + j) % 3 == 0 && i != 10)
+        g.edges.emplace_back(a, a + nx + 1);
     }
   return g;
 }
@@ -251,6 +256,20 @@ TEST(Golden, HanoiIsoCameraNoShadows) {
   ui::RenderOptions o;
   o.shadows = false;
   check_golden("hanoi-p0-iso", render(s, *v, o));
+}
+
+TEST(Golden, RoadmapNoMultisampling) {
+  // The path videos and the editor take on llvmpipe (--samples auto): drawn straight into the
+  // resolved image, no multisample resolve.
+  SKIP_WITHOUT_LLVMPIPE();
+  const world::Scenario sc = load("forklifts-blocked");
+  scene::MeshCache meshes;
+  scene::Scene s =
+      scene::build_scene(sc.world, trajectory::initial_state(sc.world), sc.camera, meshes);
+  scene::add_roadmap(s, sc.world, lattice(sc.world), scene::ColorBy::RoadType);
+  ui::RenderOptions o;
+  o.samples = 1;
+  check_golden("forklifts-blocked-roadmap-1x", render(s, s.camera, o));
 }
 
 TEST(Golden, ImGuiStatusPanel) {

@@ -138,7 +138,7 @@ TEST(Scene, HighlightMarksOnlyTheNamedBody) {
   EXPECT_EQ(marked, 6);  // big-box has six shapes
 }
 
-TEST(Scene, RoadmapOverlayHasAPointPerNodeAndTwoVerticesPerEdge) {
+TEST(Scene, RoadmapOverlayHasAPointPerNodeAndAnIndexPairPerEdge) {
   const world::Scenario sc = load("forklifts-blocked");
   scene::RoadmapGraph g;
   g.robot = 0;
@@ -150,7 +150,8 @@ TEST(Scene, RoadmapOverlayHasAPointPerNodeAndTwoVerticesPerEdge) {
   ASSERT_EQ(s.points.size(), 1u);
   ASSERT_EQ(s.lines.size(), 1u);
   EXPECT_EQ(s.points[0].positions.size(), 4u);
-  EXPECT_EQ(s.lines[0].vertices.size(), 4u);
+  EXPECT_EQ(s.lines[0].vertices.size(), 4u);  // one per node
+  EXPECT_EQ(s.lines[0].indices, (std::vector<std::uint32_t>{0, 1, 1, 2}));
   EXPECT_NEAR(s.points[0].positions[1].x(), -2.0f, 1e-6f);
   EXPECT_GT(s.points[0].positions[1].z(), 0.0f);  // lifted off the floor
   // The larger component gets the first palette colour, the other a different one.

@@ -49,7 +49,9 @@ Eigen::Matrix4f orthographic(float left, float right, float bottom, float top, f
   return m;
 }
 
-const char* camera_preset_names() { return "scenario, top, iso, front"; }
+const char* camera_preset_names() {
+  return "scenario, top, iso, front";
+}
 
 std::optional<View> camera_preset(const std::string& name, const scene::Scene& s) {
   if (name == "scenario" || name.empty()) return s.camera;
@@ -100,14 +102,16 @@ void OrbitCamera::pan(float dx, float dy) {
   target_ += (-dx * s + dy * u) * h;
 }
 
-void OrbitCamera::zoom(float factor) { distance_ = std::clamp(distance_ * factor, 0.05f, 1e4f); }
+void OrbitCamera::zoom(float factor) {
+  distance_ = std::clamp(distance_ * factor, 0.05f, 1e4f);
+}
 
 View OrbitCamera::view() const {
   View v;
   v.target = target_;
-  v.eye = target_ + distance_ * Eigen::Vector3f(std::cos(pitch_) * std::cos(yaw_),
-                                                std::cos(pitch_) * std::sin(yaw_),
-                                                std::sin(pitch_));
+  v.eye =
+      target_ + distance_ * Eigen::Vector3f(std::cos(pitch_) * std::cos(yaw_),
+                                            std::cos(pitch_) * std::sin(yaw_), std::sin(pitch_));
   v.up = Eigen::Vector3f::UnitZ();
   v.fov_deg = fov_deg_;
   return v;

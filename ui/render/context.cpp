@@ -60,7 +60,9 @@ class EglContext final : public GlContext {
   }
   Backend backend() const override { return Backend::Egl; }
   std::string description() const override { return description_; }
-  void make_current() override { eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_); }
+  void make_current() override {
+    eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_);
+  }
 
   /// Tries one display; true with a current context.
   bool init(EGLDisplay d, const std::string& what, std::string& error) {
@@ -80,10 +82,17 @@ class EglContext final : public GlContext {
     }
     // No surface is drawn to (the renderer has its own framebuffers), but eglChooseConfig's
     // default surface type is a window, which surfaceless and device displays have none of.
-    const EGLint config_attribs[] = {EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, EGL_RENDERABLE_TYPE,
-                                     EGL_OPENGL_BIT,   EGL_RED_SIZE,    8,
-                                     EGL_GREEN_SIZE,   8,               EGL_BLUE_SIZE,
-                                     8,                EGL_NONE};
+    const EGLint config_attribs[] = {EGL_SURFACE_TYPE,
+                                     EGL_PBUFFER_BIT,
+                                     EGL_RENDERABLE_TYPE,
+                                     EGL_OPENGL_BIT,
+                                     EGL_RED_SIZE,
+                                     8,
+                                     EGL_GREEN_SIZE,
+                                     8,
+                                     EGL_BLUE_SIZE,
+                                     8,
+                                     EGL_NONE};
     EGLConfig config = nullptr;
     EGLint n = 0;
     if (!eglChooseConfig(d, config_attribs, &config, 1, &n) || n < 1) {
@@ -132,9 +141,9 @@ std::unique_ptr<GlContext> create_egl(std::string& error) {
   auto ctx = std::make_unique<EglContext>();
   std::string tried;
   if (has_extension(client, "EGL_MESA_platform_surfaceless")) {
-    if (ctx->init(eglGetPlatformDisplayEXT(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY,
-                                           nullptr),
-                  "EGL surfaceless", tried))
+    if (ctx->init(
+            eglGetPlatformDisplayEXT(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr),
+            "EGL surfaceless", tried))
       return ctx;
     ctx->release();
   }
@@ -165,7 +174,8 @@ class GlfwContext final : public GlContext {
   }
   Backend backend() const override { return Backend::Glfw; }
   std::string description() const override {
-    return std::string("GLFW ") + glfwGetVersionString() + (visible_ ? " window" : " hidden window");
+    return std::string("GLFW ") + glfwGetVersionString() +
+           (visible_ ? " window" : " hidden window");
   }
   void make_current() override { glfwMakeContextCurrent(window_); }
   GLFWwindow* window() override { return window_; }
@@ -249,6 +259,13 @@ std::unique_ptr<GlContext> create_context(Backend b, const ContextOptions& opts,
 std::string gl_renderer() {
   const auto* r = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
   return r ? r : "";
+}
+
+bool software_renderer() {
+  const std::string r = gl_renderer();
+  for (const char* s : {"llvmpipe", "softpipe", "swrast", "Software Rasterizer"})
+    if (r.find(s) != std::string::npos) return true;
+  return false;
 }
 
 std::string gl_description() {

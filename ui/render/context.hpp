@@ -54,5 +54,9 @@ std::unique_ptr<GlContext> create_context(Backend b, const ContextOptions& opts,
 std::string gl_description();
 /// GL_RENDERER of the current context.
 std::string gl_renderer();
+/// Whether the current context renders on the CPU (Mesa's llvmpipe, softpipe, swrast): there
+/// multisampling costs about 2.5 times the frame (README "Rendering"), so videos and the editor
+/// draw without it by default.
+bool software_renderer();
 
 }  // namespace asymov::ui

@@ -22,10 +22,10 @@ std::optional<Image> read_png(const std::string& path, std::string& error);
 
 struct ImageDiff {
   bool same_size = false;
-  int max_diff = 0;           ///< largest |a - b| over every pixel and RGB channel (0..255)
-  double mean_diff = 0;       ///< mean |a - b| over every pixel and RGB channel
-  double over_fraction = 0;   ///< fraction of pixels whose largest channel diff > tolerance
-  Image diff;                 ///< per-pixel visualisation: |a - b| amplified, over-tolerance red
+  int max_diff = 0;          ///< largest |a - b| over every pixel and RGB channel (0..255)
+  double mean_diff = 0;      ///< mean |a - b| over every pixel and RGB channel
+  double over_fraction = 0;  ///< fraction of pixels whose largest channel diff > tolerance
+  Image diff;                ///< per-pixel visualisation: |a - b| amplified, over-tolerance red
 };
 /// Compares the RGB channels of a and b; `tolerance` is the per-pixel channel difference above
 /// which a pixel counts in over_fraction.

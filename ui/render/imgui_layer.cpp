@@ -1,8 +1,8 @@
 #include "render/imgui_layer.hpp"
 
-#include <imgui.h>
 #include <backends/imgui_impl_glfw.h>
 #include <backends/imgui_impl_opengl3.h>
+#include <imgui.h>
 
 #include <stdexcept>
 
@@ -62,8 +62,9 @@ void status_panel(const std::string& title,
   ImGui::SetNextWindowPos(ImVec2(12, 12), ImGuiCond_Always);
   ImGui::SetNextWindowBgAlpha(0.78f);
   const ImGuiWindowFlags flags = ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize |
-                                 ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoFocusOnAppearing |
-                                 ImGuiWindowFlags_NoNav | ImGuiWindowFlags_NoMove;
+                                 ImGuiWindowFlags_NoSavedSettings |
+                                 ImGuiWindowFlags_NoFocusOnAppearing | ImGuiWindowFlags_NoNav |
+                                 ImGuiWindowFlags_NoMove;
   if (ImGui::Begin("##status", nullptr, flags)) {
     ImGui::TextUnformatted(title.c_str());
     ImGui::Separator();

@@ -37,10 +37,11 @@ GLuint compile_stage(GLenum type, const std::string& text, const char* name) {
   return s;
 }
 
-std::string shader_text(const char* name, bool with_common) {
+std::string shader_text(const char* name, bool with_common, const char* defines = "") {
   const char* body = shaders::source(name);
   if (!body) throw std::runtime_error(std::string("shader ") + name + " is not embedded");
   std::string s = "#version 330 core\n";
+  s += defines;
   if (with_common) s += shaders::source("common.glsl");
   s += "#line 1\n";
   s += body;
@@ -50,9 +51,9 @@ std::string shader_text(const char* name, bool with_common) {
 class Program {
  public:
   Program() = default;
-  Program(const char* vert, const char* frag, bool lit) {
+  Program(const char* vert, const char* frag, bool lit, const char* frag_defines = "") {
     const GLuint v = compile_stage(GL_VERTEX_SHADER, shader_text(vert, false), vert);
-    const GLuint f = compile_stage(GL_FRAGMENT_SHADER, shader_text(frag, lit), frag);
+    const GLuint f = compile_stage(GL_FRAGMENT_SHADER, shader_text(frag, lit, frag_defines), frag);
     id_ = glCreateProgram();
     glAttachShader(id_, v);
     glAttachShader(id_, f);
@@ -237,8 +238,9 @@ void pack_instance(const scene::Body& b, const scene::Color& c, float* out) {
   out[25] = static_cast<float>(b.flags);
 }
 
-/// A framebuffer with colour + depth, multisampled (renderbuffers) or resolved (a colour
-/// texture).
+/// A framebuffer: colour + depth/stencil renderbuffers, multisampled (the target drawn into), or
+/// a colour texture (the resolved image), with a depth/stencil renderbuffer too when drawn into
+/// directly (no multisampling: no resolve blit, which costs llvmpipe a full-screen pass).
 struct Target {
   GLuint fbo = 0, color = 0, depth = 0;
   int width = 0, height = 0, samples = 0;
@@ -256,7 +258,7 @@ void destroy(Target& t) {
   t = {};
 }
 
-Target make_target(int w, int h, int samples, bool texture) {
+Target make_target(int w, int h, int samples, bool texture, bool depth) {
   Target t;
   t.width = w;
   t.height = h;
@@ -276,10 +278,17 @@ Target make_target(int w, int h, int samples, bool texture) {
     glBindRenderbuffer(GL_RENDERBUFFER, t.color);
     glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_RGBA8, w, h);
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, t.color);
+  }
+  if (depth) {
     glGenRenderbuffers(1, &t.depth);
     glBindRenderbuffer(GL_RENDERBUFFER, t.depth);
-    glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_DEPTH_COMPONENT24, w, h);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, t.depth);
+    if (texture) {
+      glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH24_STENCIL8, w, h);
+    } else {
+      glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_DEPTH24_STENCIL8, w, h);
+    }
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER,
+                              t.depth);
   }
   if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
     throw std::runtime_error("offscreen framebuffer " + std::to_string(w) + "x" +
@@ -288,8 +297,28 @@ Target make_target(int w, int h, int samples, bool texture) {
   return t;
 }
 
+/// Projects along `l` (towards the light, l.z > 0) onto the plane z = h.
+Eigen::Matrix4f flatten(const Eigen::Vector3f& l, float h) {
+  Eigen::Matrix4f m = Eigen::Matrix4f::Identity();
+  m(0, 2) = -l.x() / l.z();
+  m(0, 3) = l.x() / l.z() * h;
+  m(1, 2) = -l.y() / l.z();
+  m(1, 3) = l.y() / l.z() * h;
+  m(2, 2) = 0;
+  m(2, 3) = h;
+  return m;
+}
+
+bool any_translucent(const std::vector<scene::Rgba8>& c) {
+  for (const auto& x : c)
+    if (x.a < 255) return true;
+  return false;
+}
+
 /// Display colour -> the shaders' linear colour (gamma 2, shaders/common.glsl).
-Eigen::Vector3f linear(const scene::Color& c) { return {c.r * c.r, c.g * c.g, c.b * c.b}; }
+Eigen::Vector3f linear(const scene::Color& c) {
+  return {c.r * c.r, c.g * c.g, c.b * c.b};
+}
 
 }  // namespace
 
@@ -300,17 +329,15 @@ struct Renderer::Impl {
   FrameStats stats;
   int max_samples = 1;
   float line_width_max = 1;
-  Program body, shadow, ground, lines, text;
+  Program body, shadow, ground, lines, points, text;
   GpuMesh box, cylinder, sphere;
   std::unordered_map<std::uint64_t, GpuMesh> meshes;  // by MeshData::id
   std::unordered_map<std::uint64_t, std::weak_ptr<const scene::MeshData>> mesh_owners;
   GLuint instance_vbo = 0;
   GLuint ground_vao = 0, ground_vbo = 0;
-  GLuint overlay_vao = 0, overlay_vbo = 0;
+  GLuint overlay_vao = 0, overlay_vbo = 0, overlay_ebo = 0;
   GLuint text_vao = 0, text_vbo = 0;
-  GLuint shadow_fbo = 0, shadow_tex = 0;
-  int shadow_size = 0;
-  Target msaa, resolved;
+  Target msaa, resolved;  // msaa unused (fbo 0) when drawing straight into resolved
   // Per-frame scratch, kept to avoid reallocating.
   std::vector<float> instances;
   std::vector<char> overlay_bytes;
@@ -336,6 +363,7 @@ struct Renderer::Impl {
     shadow = Program("shadow.vert", "shadow.frag", false);
     ground = Program("ground.vert", "ground.frag", true);
     lines = Program("lines.vert", "lines.frag", false);
+    points = Program("lines.vert", "lines.frag", false, "#define POINTS 1\n");
     text = Program("text.vert", "text.frag", false);
     std::vector<Vertex> vs;
     std::vector<std::uint32_t> idx;
@@ -361,6 +389,7 @@ struct Renderer::Impl {
     glGenVertexArrays(1, &overlay_vao);
     glBindVertexArray(overlay_vao);
     glGenBuffers(1, &overlay_vbo);
+    glGenBuffers(1, &overlay_ebo);
     glEnableVertexAttribArray(0);
     glEnableVertexAttribArray(1);
 
@@ -381,52 +410,27 @@ struct Renderer::Impl {
     destroy(cylinder);
     destroy(sphere);
     for (auto& [id, m] : meshes) destroy(m);
-    for (GLuint b : {instance_vbo, ground_vbo, overlay_vbo, text_vbo})
+    for (GLuint b : {instance_vbo, ground_vbo, overlay_vbo, overlay_ebo, text_vbo})
       if (b) glDeleteBuffers(1, &b);
     for (GLuint a : {ground_vao, overlay_vao, text_vao})
       if (a) glDeleteVertexArrays(1, &a);
-    if (shadow_fbo) glDeleteFramebuffers(1, &shadow_fbo);
-    if (shadow_tex) glDeleteTextures(1, &shadow_tex);
     destroy(msaa);
     destroy(resolved);
-    for (GLuint p : {body.id(), shadow.id(), ground.id(), lines.id(), text.id()})
+    for (GLuint p : {body.id(), shadow.id(), ground.id(), lines.id(), points.id(), text.id()})
       if (p) glDeleteProgram(p);
   }
 
   int samples() const { return std::clamp(opts.samples, 1, max_samples); }
 
   void ensure_targets(int w, int h) {
-    const int s = samples();
-    if (msaa.fbo && msaa.width == w && msaa.height == h && msaa.samples == s) return;
+    const int n = samples();
+    if (resolved.fbo && resolved.width == w && resolved.height == h &&
+        (n == 1 ? msaa.fbo == 0 : msaa.samples == n))
+      return;
     destroy(msaa);
     destroy(resolved);
-    msaa = make_target(w, h, s, false);
-    resolved = make_target(w, h, 0, true);
-  }
-
-  void ensure_shadow_map() {
-    if (getenv("EXP_SM")) opts.shadow_size = atoi(getenv("EXP_SM"));
-    if (shadow_tex && shadow_size == opts.shadow_size) return;
-    if (shadow_fbo) glDeleteFramebuffers(1, &shadow_fbo);
-    if (shadow_tex) glDeleteTextures(1, &shadow_tex);
-    shadow_size = opts.shadow_size;
-    glGenTextures(1, &shadow_tex);
-    glBindTexture(GL_TEXTURE_2D, shadow_tex);
-    glTexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT24, shadow_size, shadow_size, 0,
-                 GL_DEPTH_COMPONENT, GL_UNSIGNED_INT, nullptr);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
-    glGenFramebuffers(1, &shadow_fbo);
-    glBindFramebuffer(GL_FRAMEBUFFER, shadow_fbo);
-    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, shadow_tex, 0);
-    glDrawBuffer(GL_NONE);
-    glReadBuffer(GL_NONE);
-    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
-      throw std::runtime_error("shadow framebuffer is incomplete");
+    if (n > 1) msaa = make_target(w, h, n, false, true);
+    resolved = make_target(w, h, 0, true, n == 1);
   }
 
   const GpuMesh* mesh_for(const scene::Body& b) {
@@ -490,9 +494,8 @@ struct Renderer::Impl {
     }
     std::stable_sort(solid.begin(), solid.end(),
                      [](const auto& a, const auto& b) { return a.first < b.first; });
-    std::stable_sort(glass.begin(), glass.end(), [](const auto& a, const auto& b) {
-      return std::get<0>(a) > std::get<0>(b);
-    });
+    std::stable_sort(glass.begin(), glass.end(),
+                     [](const auto& a, const auto& b) { return std::get<0>(a) > std::get<0>(b); });
     instances.resize((solid.size() + glass.size()) * kInstanceFloats);
     int k = 0;
     for (const auto& [m, b] : solid) {
@@ -550,7 +553,7 @@ struct Renderer::Impl {
   }
 
   void draw_overlay(const std::vector<Eigen::Vector3f>& pos, const std::vector<scene::Rgba8>& col,
-                    GLenum mode) {
+                    GLenum mode, const std::vector<std::uint32_t>* indices = nullptr) {
     if (pos.empty()) return;
     const std::size_t n = pos.size();
     const std::size_t pbytes = n * sizeof(float) * 3, cbytes = n * 4;
@@ -571,7 +574,15 @@ struct Renderer::Impl {
       glVertexAttrib4f(1, 1, 1, 1, 1);
     }
     glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
-    glDrawArrays(mode, 0, static_cast<GLsizei>(n));
+    if (indices && !indices->empty()) {
+      glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, overlay_ebo);
+      glBufferData(GL_ELEMENT_ARRAY_BUFFER,
+                   static_cast<GLsizeiptr>(indices->size() * sizeof(std::uint32_t)),
+                   indices->data(), GL_STREAM_DRAW);
+      glDrawElements(mode, static_cast<GLsizei>(indices->size()), GL_UNSIGNED_INT, nullptr);
+    } else {
+      glDrawArrays(mode, 0, static_cast<GLsizei>(n));
+    }
     ++stats.draw_calls;
   }
 
@@ -582,11 +593,12 @@ struct Renderer::Impl {
     std::vector<char> buf(1 << 16);
     const auto quad = [&](float x0, float y0, float x1, float y1, const float c[4]) {
       const float q[6][2] = {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y0}, {x1, y1}, {x0, y1}};
-      for (const auto& p : q) text_vertices.insert(text_vertices.end(), {p[0], p[1], c[0], c[1], c[2], c[3]});
+      for (const auto& p : q)
+        text_vertices.insert(text_vertices.end(), {p[0], p[1], c[0], c[1], c[2], c[3]});
     };
     for (const scene::Label& l : s.labels) {
-      const Eigen::Vector4f clip = view_proj * Eigen::Vector4f(l.position.x(), l.position.y(),
-                                                               l.position.z(), 1.0f);
+      const Eigen::Vector4f clip =
+          view_proj * Eigen::Vector4f(l.position.x(), l.position.y(), l.position.z(), 1.0f);
       if (clip.w() <= 1e-4f) continue;
       const float sx = (clip.x() / clip.w() * 0.5f + 0.5f) * static_cast<float>(w);
       const float sy = (0.5f - clip.y() / clip.w() * 0.5f) * static_cast<float>(h);
@@ -597,8 +609,8 @@ struct Renderer::Impl {
       const float x0 = std::round(sx - tw / 2), y0 = std::round(sy - th);
       const float bg[4] = {0.08f, 0.09f, 0.11f, 0.72f};
       quad(x0 - 3 * scale, y0 - 2 * scale, x0 + tw + 2 * scale, y0 + th + 1 * scale, bg);
-      const int quads = stb_easy_font_print(0, 0, str.data(), nullptr, buf.data(),
-                                            static_cast<int>(buf.size()));
+      const int quads =
+          stb_easy_font_print(0, 0, str.data(), nullptr, buf.data(), static_cast<int>(buf.size()));
       const float fg[4] = {l.color.r, l.color.g, l.color.b, l.color.a};
       for (int q = 0; q < quads; ++q) {
         float v[4][2];
@@ -659,85 +671,68 @@ struct Renderer::Impl {
     near_z = std::clamp(near_z * 0.5f, std::max(0.02f, dist * 0.002f), std::max(dist, 0.05f));
     far_z = std::max(far_z * 1.02f, near_z * 10);
     const float aspect = static_cast<float>(w) / static_cast<float>(std::max(h, 1));
-    const Eigen::Matrix4f view_proj =
-        perspective(v.fov_deg * kPi / 180.0f, aspect, near_z, far_z) * look_at(v.eye, v.target, v.up);
+    const Eigen::Matrix4f view_proj = perspective(v.fov_deg * kPi / 180.0f, aspect, near_z, far_z) *
+                                      look_at(v.eye, v.target, v.up);
 
     // The key light comes from the front left, high; the fill from the opposite side.
     const Eigen::Vector3f light_dir = Eigen::Vector3f(-0.45f, -0.55f, 0.85f).normalized();
     const Eigen::Vector3f fill_dir = Eigen::Vector3f(0.6f, 0.5f, 0.35f).normalized();
-    const Eigen::Vector3f light_eye = centre + light_dir * 50.0f;
-    const Eigen::Matrix4f light_view = look_at(light_eye, centre, Eigen::Vector3f::UnitZ());
-    Eigen::Vector3f llo = Eigen::Vector3f::Constant(1e30f), lhi = Eigen::Vector3f::Constant(-1e30f);
-    for (int i = 0; i < 8; ++i) {
-      const Eigen::Vector4f p = light_view * Eigen::Vector4f((i & 1) ? hi.x() : lo.x(),
-                                                             (i & 2) ? hi.y() : lo.y(),
-                                                             (i & 4) ? hi.z() : lo.z(), 1);
-      llo = llo.cwiseMin(p.head<3>());
-      lhi = lhi.cwiseMax(p.head<3>());
-    }
-    const float pad = 0.2f;
-    const Eigen::Matrix4f light_vp =
-        orthographic(llo.x() - pad, lhi.x() + pad, llo.y() - pad, lhi.y() + pad, -lhi.z() - pad,
-                     -llo.z() + pad) *
-        light_view;
-    const float texel_world = (lhi.x() - llo.x() + 2 * pad) / static_cast<float>(opts.shadow_size);
 
     batch(s, v.eye);
 
-    // --- shadow map
-    const bool shadows = opts.shadows && !opaque.empty();
-    if (shadows) {
-      ensure_shadow_map();
-      glBindFramebuffer(GL_FRAMEBUFFER, shadow_fbo);
-      glViewport(0, 0, shadow_size, shadow_size);
-      glEnable(GL_DEPTH_TEST);
-      glDepthMask(GL_TRUE);
-      glDisable(GL_BLEND);
-      glClear(GL_DEPTH_BUFFER_BIT);
-      glEnable(GL_POLYGON_OFFSET_FILL);
-      glPolygonOffset(2.0f, 4.0f);
-      shadow.use();
-      shadow.set("u_light_view_proj", light_vp);
-      for (const Batch& b : opaque) draw_batch(b, false);
-      glDisable(GL_POLYGON_OFFSET_FILL);
-    }
-
     // --- main pass
-    glBindFramebuffer(GL_FRAMEBUFFER, msaa.fbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, msaa.fbo ? msaa.fbo : resolved.fbo);
     glViewport(0, 0, w, h);
     glClearColor(opts.background.r, opts.background.g, opts.background.b, 1);
-    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    glClearStencil(0);
+    glStencilMask(0xFF);
+    glDepthMask(GL_TRUE);
+    glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LEQUAL);
-    glDepthMask(GL_TRUE);
     glDisable(GL_BLEND);
+    glDisable(GL_STENCIL_TEST);
     glCullFace(GL_BACK);
     glFrontFace(GL_CCW);
-    glActiveTexture(GL_TEXTURE0);
-    glBindTexture(GL_TEXTURE_2D, shadows ? shadow_tex : 0);
 
     const Eigen::Vector3f bg = linear(opts.background);
     const Eigen::Vector2f fog(radius_xy + 3.0f, radius_xy + 36.0f);
     const auto common = [&](Program& p) {
       p.use();
       p.set("u_view_proj", view_proj);
-      p.set("u_light_view_proj", light_vp);
       p.set("u_light_dir", light_dir);
       p.set("u_background", bg);
       p.set("u_fog_center", centre);
       p.set("u_fog_range", fog);
-      p.set_int("u_shadow_map", 0);
-      p.set("u_shadow_on", shadows ? 1.0f : 0.0f);
     };
 
     common(body);
     body.set("u_eye", v.eye);
     body.set("u_fill_dir", fill_dir);
-    body.set("u_normal_offset", 1.5f * texel_world);
     for (const Batch& b : opaque) {
-      if (getenv("EXP_NOBODIES")) break;
       body.set("u_two_sided", b.mesh->two_sided ? 1.0f : 0.0f);
       draw_batch(b, true);
+    }
+
+    // Planar shadows: the opaque bodies flattened onto the floor along the key light mark the
+    // stencil where the floor is visible (depth-tested against the bodies, nothing written to
+    // colour or depth); the ground is then drawn lit where unmarked and shadowed where marked.
+    // No shadow map: on llvmpipe its lookups over the full-screen floor cost more than the
+    // rest of the frame. Bodies do not receive shadows; their own shading shows their form.
+    const bool shadows = opts.shadows && !opaque.empty();
+    if (shadows) {
+      glEnable(GL_STENCIL_TEST);
+      glStencilFunc(GL_ALWAYS, 1, 0xFF);
+      glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
+      glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+      glDepthMask(GL_FALSE);
+      shadow.use();
+      shadow.set("u_matrix", Eigen::Matrix4f(view_proj * flatten(light_dir, 0.002f)));
+      for (const Batch& b : opaque) draw_batch(b, false);
+      glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+      glDepthMask(GL_TRUE);
+      glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
     }
 
     // The ground after the opaque bodies: what they hide fails the early depth test.
@@ -746,50 +741,66 @@ struct Renderer::Impl {
     ground.set("u_grid", opts.grid ? 1.0f : 0.0f);
     glDisable(GL_CULL_FACE);
     glBindVertexArray(ground_vao);
-    if (!getenv("EXP_NOGROUND")) glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
-    ++stats.draw_calls;
+    for (int shadowed = 0; shadowed <= (shadows ? 1 : 0); ++shadowed) {
+      if (shadows) glStencilFunc(GL_EQUAL, shadowed, 0xFF);
+      ground.set("u_shadowed", static_cast<float>(shadowed));
+      glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+      ++stats.draw_calls;
+    }
+    glDisable(GL_STENCIL_TEST);
 
     // Translucent bodies (ghosts, glass), back to front, depth-tested but not written: the
     // overlays drawn next show through them.
-    glEnable(GL_BLEND);
     glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
-    glDepthMask(GL_FALSE);
     if (!translucent.empty()) {
+      glEnable(GL_BLEND);
+      glDepthMask(GL_FALSE);
       common(body);
       body.set("u_eye", v.eye);
       body.set("u_fill_dir", fill_dir);
-      body.set("u_normal_offset", 1.5f * texel_world);
       for (const Batch& b : translucent) {
         body.set("u_two_sided", b.mesh->two_sided ? 1.0f : 0.0f);
         draw_batch(b, true);
       }
     }
 
-    // Overlays: depth-tested, not written, blended.
+    // Overlays: depth-tested, not written; blended only when a colour is translucent (blending
+    // 20 000 roadmap edges costs llvmpipe several times their drawing).
     const float px = static_cast<float>(h) / 720.0f;
-    glEnable(GL_BLEND);
-    glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
     glDepthMask(GL_FALSE);
     glDisable(GL_CULL_FACE);
     glEnable(GL_PROGRAM_POINT_SIZE);
     lines.use();
     lines.set("u_view_proj", view_proj);
-    const auto draw_lines = [&](bool on_top) {
-      for (const scene::LineSet& l : s.lines) {
-        if (l.on_top != on_top) continue;
-        glLineWidth(getenv("EXP_LW") ? atof(getenv("EXP_LW")) : std::clamp(l.width_px * px, 1.0f, line_width_max));
-        if (getenv("EXP_NOLINES")) continue;
-        lines.set("u_points", 0.0f);
-        draw_overlay(l.vertices, l.colors, GL_LINES);
-        stats.line_vertices += static_cast<long long>(l.vertices.size());
+    lines.set("u_point_size", 1.0f);
+    const auto blend_if = [](bool on) {
+      if (on) {
+        glEnable(GL_BLEND);
+      } else {
+        glDisable(GL_BLEND);
       }
     };
-    if (getenv("EXP_NOBLEND")) glDisable(GL_BLEND);
+    const auto draw_lines = [&](bool on_top) {
+      for (const scene::LineSet& l : s.lines) {
+        if (l.on_top != on_top || l.vertices.empty()) continue;
+        blend_if(any_translucent(l.colors));
+        glLineWidth(std::clamp(l.width_px * px, 1.0f, line_width_max));
+        draw_overlay(l.vertices, l.colors, GL_LINES, &l.indices);
+        stats.line_vertices +=
+            static_cast<long long>(l.indices.empty() ? l.vertices.size() : l.indices.size());
+      }
+    };
     draw_lines(false);
+    points.use();
+    points.set("u_view_proj", view_proj);
+    points.set("u_points", 1.0f);
     for (const scene::PointSet& p : s.points) {
-      if (getenv("EXP_NOPOINTS")) continue;
-      lines.set("u_points", p.round ? 1.0f : 0.0f);
-      lines.set("u_point_size", std::max(1.0f, p.size_px * px));
+      if (p.positions.empty()) continue;
+      blend_if(any_translucent(p.colors));
+      // Square points go through the line program: no discard, so the early depth test holds.
+      Program& prog = p.round ? points : lines;
+      prog.use();
+      prog.set("u_point_size", std::max(1.0f, p.size_px * px));
       draw_overlay(p.positions, p.colors, GL_POINTS);
       stats.points += static_cast<long long>(p.positions.size());
     }
@@ -797,17 +808,21 @@ struct Renderer::Impl {
 
     glDisable(GL_DEPTH_TEST);
     lines.use();
+    lines.set("u_point_size", 1.0f);
     draw_lines(true);
+    glEnable(GL_BLEND);
     if (opts.labels) draw_labels(s, view_proj, w, h);
     glDepthMask(GL_TRUE);
     glEnable(GL_DEPTH_TEST);
     glDisable(GL_BLEND);
     glBindVertexArray(0);
 
-    // --- resolve
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, msaa.fbo);
-    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, resolved.fbo);
-    if (!getenv("EXP_NOBLIT")) glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    // --- resolve the multisampled image (none to resolve when drawn into `resolved` directly)
+    if (msaa.fbo) {
+      glBindFramebuffer(GL_READ_FRAMEBUFFER, msaa.fbo);
+      glBindFramebuffer(GL_DRAW_FRAMEBUFFER, resolved.fbo);
+      glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    }
     glBindFramebuffer(GL_FRAMEBUFFER, resolved.fbo);
   }
 };
@@ -819,14 +834,20 @@ Renderer::Renderer(const RenderOptions& opts) : impl_(std::make_unique<Impl>()) 
 }
 Renderer::~Renderer() = default;
 
-const RenderOptions& Renderer::options() const { return impl_->opts; }
-void Renderer::set_options(const RenderOptions& opts) { impl_->opts = opts; }
+const RenderOptions& Renderer::options() const {
+  return impl_->opts;
+}
+void Renderer::set_options(const RenderOptions& opts) {
+  impl_->opts = opts;
+}
 
 void Renderer::render(const scene::Scene& s, const View& v, int width, int height) {
   impl_->render(s, v, std::max(width, 1), std::max(height, 1));
 }
 
-void Renderer::bind_resolved() const { glBindFramebuffer(GL_FRAMEBUFFER, impl_->resolved.fbo); }
+void Renderer::bind_resolved() const {
+  glBindFramebuffer(GL_FRAMEBUFFER, impl_->resolved.fbo);
+}
 
 void Renderer::blit_to(unsigned fbo, int width, int height) const {
   const Target& r = impl_->resolved;
@@ -857,10 +878,18 @@ void Renderer::read(Image& out) const {
   }
 }
 
-void Renderer::finish() const { glFinish(); }
+void Renderer::finish() const {
+  glFinish();
+}
 
-unsigned Renderer::resolved_texture() const { return impl_->resolved.color; }
-const FrameStats& Renderer::stats() const { return impl_->stats; }
-int Renderer::samples() const { return impl_->samples(); }
+unsigned Renderer::resolved_texture() const {
+  return impl_->resolved.color;
+}
+const FrameStats& Renderer::stats() const {
+  return impl_->stats;
+}
+int Renderer::samples() const {
+  return impl_->samples();
+}
 
 }  // namespace asymov::ui

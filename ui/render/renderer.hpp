@@ -3,10 +3,13 @@
 // multisampled offscreen framebuffer, resolves it into a single-sampled texture, and then the
 // caller reads that back (headless) or blits it to the window.
 //
-// A frame: a shadow map from the key light (orthographic, fitted to the scene's bounds), the
-// ground with its grid, the opaque bodies (unit primitives and meshes, instanced, one draw per
-// shape), line and point overlays, the translucent bodies back to front (ghosts, glass), the
-// always-on-top lines, and labels. The header has no GL type: the state lives behind a pimpl.
+// A frame: the opaque bodies (unit primitives and meshes, instanced, one draw per shape), their
+// planar shadows marked in the stencil, the ground with its grid (lit, or shadowed where
+// marked), the translucent bodies back to front (ghosts, glass), line and point overlays, the
+// always-on-top lines, and labels; then the multisampled image is resolved. Everything is
+// sized for llvmpipe on two cores (README "Rendering"): no texture lookup in any full-screen
+// pass, no blending unless a colour is translucent. The header has no GL type: the state lives
+// behind a pimpl.
 //
 // Needs a current GL context (context.hpp) for its whole life; not thread-safe.
 #pragma once
@@ -21,11 +24,10 @@
 namespace asymov::ui {
 
 struct RenderOptions {
-  int samples = 4;          ///< MSAA samples (clamped to what the driver offers; 1 = off)
-  bool shadows = true;      ///< shadow map from the key light
-  int shadow_size = 2048;   ///< shadow map texels per side
-  bool grid = true;         ///< ground grid lines
-  bool labels = true;       ///< draw the scene's labels
+  int samples = 4;      ///< MSAA samples (clamped to what the driver offers; 1 = off)
+  bool shadows = true;  ///< planar shadows of the bodies on the ground (key light)
+  bool grid = true;     ///< ground grid lines
+  bool labels = true;   ///< draw the scene's labels
   scene::Color background{0.84f, 0.86f, 0.89f, 1};  ///< sRGB
 };
 

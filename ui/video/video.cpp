@@ -172,7 +172,8 @@ bool VideoWriter::open(const std::string& path, const VideoOptions& o, std::stri
   if (!c || c->type != AVMEDIA_TYPE_VIDEO) {
     std::string have;
     for (const auto& e : available_encoders()) have += (have.empty() ? "" : ", ") + e;
-    error = "video encoder '" + o.encoder + "' is not available (this libavcodec has: " + have + ")";
+    error =
+        "video encoder '" + o.encoder + "' is not available (this libavcodec has: " + have + ")";
     return false;
   }
   d.tmp = path + ".tmp." + std::to_string(::getpid());
@@ -194,7 +195,7 @@ bool VideoWriter::open(const std::string& path, const VideoOptions& o, std::stri
   d.codec->pix_fmt = AV_PIX_FMT_YUV420P;
   d.codec->gop_size = 2 * o.fps;  // a key frame every 2 s: seekable in players
   d.codec->color_range = AVCOL_RANGE_MPEG;
-  d.codec->colorspace = AVCOL_SPC_SMPTE170M;  // swscale's default RGB -> YUV matrix (BT.601)
+  d.codec->colorspace = AVCOL_SPC_SMPTE170M;   // swscale's default RGB -> YUV matrix (BT.601)
   d.codec->color_primaries = AVCOL_PRI_BT709;  // sRGB primaries
   d.codec->color_trc = AVCOL_TRC_IEC61966_2_1;
   if (d.fmt->oformat->flags & AVFMT_GLOBALHEADER) d.codec->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
@@ -203,7 +204,8 @@ bool VideoWriter::open(const std::string& path, const VideoOptions& o, std::stri
     av_dict_set(&copts, "preset", o.preset.c_str(), 0);
     av_dict_set(&copts, "crf", std::to_string(o.crf).c_str(), 0);
   } else if (o.encoder == "mpeg4") {
-    d.codec->bit_rate = static_cast<std::int64_t>(o.width) * o.height * o.fps / 6;  // ~4.6 Mb/s at 720p30
+    d.codec->bit_rate =
+        static_cast<std::int64_t>(o.width) * o.height * o.fps / 6;  // ~4.6 Mb/s at 720p30
     d.codec->max_b_frames = 2;
   }
   rc = avcodec_open2(d.codec, c, &copts);
@@ -243,8 +245,8 @@ bool VideoWriter::open(const std::string& path, const VideoOptions& o, std::stri
     error = "frame buffer: " + av_error(rc);
     return false;
   }
-  d.sws = sws_getContext(o.width, o.height, AV_PIX_FMT_RGBA, o.width, o.height,
-                         AV_PIX_FMT_YUV420P, SWS_POINT, nullptr, nullptr, nullptr);
+  d.sws = sws_getContext(o.width, o.height, AV_PIX_FMT_RGBA, o.width, o.height, AV_PIX_FMT_YUV420P,
+                         SWS_POINT, nullptr, nullptr, nullptr);
   if (!d.sws) {
     error = "cannot set up the RGBA -> yuv420p conversion";
     return false;
