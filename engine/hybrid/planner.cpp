@@ -525,11 +525,25 @@ struct Planner::Impl {
       }
       if (tn < 0) continue;
       if (grasp.lift > 0) {
+        // Out of a grasp∩placement with the object: lift it, then back out level (the approach
+        // without its height change) — the only way off a stack; the roadmap joins there.
         Pose lift = target;
         lift.pretranslate(Eigen::Vector3d(0, 0, grasp.lift));
         const auto ql = roadmap::solve_ik(robot, grasp.link, lift, *q);
         if (!ql) continue;
-        const int l = transfer.add_node(*ql, stats);
+        int l = -1;
+        const Eigen::Vector3d back(grasp.approach.x(), grasp.approach.y(), 0);
+        if (back.norm() > 0) {
+          Pose out_pose = lift;
+          out_pose.translate(back);
+          const auto qo = roadmap::solve_ik(robot, grasp.link, out_pose, *ql);
+          if (!qo) continue;
+          const int o = transfer.add_node(*qo, stats);
+          if (o < 0) continue;
+          l = transfer.add_leaf(*ql, o, stats);
+        } else {
+          l = transfer.add_node(*ql, stats);
+        }
         if (l < 0) continue;
         fn = transfer.add_leaf(*q, l, stats);
       } else {

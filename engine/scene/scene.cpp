@@ -271,14 +271,23 @@ void add_roadmap(Scene& scene, const world::World& w, const RoadmapGraph& g, Col
     edges.indices.push_back(static_cast<std::uint32_t>(a));
     edges.indices.push_back(static_cast<std::uint32_t>(b));
   }
+  // Nodes as points. Large roadmaps (over 5 000 nodes) draw small squares (no per-fragment
+  // discard), and only the nodes with fewer than two edges: the others are where edges meet,
+  // already visible, and each point costs a software rasteriser as much as an edge.
   PointSet nodes;
   nodes.name = "roadmap-nodes:" + r.name;
-  nodes.positions = at;
-  nodes.colors.reserve(n);
-  for (const Color& c : node_color) nodes.colors.push_back(pack(c));
-  // Large roadmaps: small square nodes (no per-fragment discard); the edges carry the picture.
-  nodes.size_px = n > 5000 ? 3.0f : 5.0f;
-  nodes.round = n <= 5000;
+  const bool large = n > 5000;
+  nodes.size_px = large ? 3.0f : 5.0f;
+  nodes.round = !large;
+  std::vector<int> degree(large ? n : 0, 0);
+  for (std::size_t k = 0; large && k + 1 < edges.indices.size(); k += 2)
+    ++degree[edges.indices[k]], ++degree[edges.indices[k + 1]];
+  for (std::size_t i = 0; i < n; ++i) {
+    if (large && degree[i] >= 2) continue;
+    nodes.positions.push_back(at[i]);
+    nodes.colors.push_back(pack(node_color[i]));
+  }
+  edges.on_floor = nodes.on_floor = r.base == world::BaseType::Planar;
   scene.lines.push_back(std::move(edges));
   scene.points.push_back(std::move(nodes));
 }

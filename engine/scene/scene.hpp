@@ -78,6 +78,9 @@ struct LineSet {
   std::vector<Rgba8> colors;  ///< one per vertex
   std::vector<std::uint32_t> indices;
   bool on_top = false;    ///< drawn without depth test (always visible)
+  /// Every vertex lies just above the floor (a planar robot's roadmap): the renderer may draw the
+  /// set into a floor texture once, and the ground shows it, instead of drawing it each frame.
+  bool on_floor = false;
   float width_px = 1.0f;  ///< at 720 lines of output; the renderer scales it
 };
 
@@ -87,6 +90,7 @@ struct PointSet {
   std::vector<Rgba8> colors;
   float size_px = 5.0f;  ///< diameter at 720 lines of output; the renderer scales it
   bool round = true;     ///< discs (a fragment discard each); false: squares, cheaper
+  bool on_floor = false;  ///< as LineSet::on_floor
 };
 
 struct Label {
@@ -161,6 +165,7 @@ enum class ColorBy { RoadType, Component };
 /// Roadmap nodes (points) and edges (lines) at the robot's base position, a little above the
 /// floor (planar bases) or at the base height (free bases); fixed bases draw the tip of the
 /// last link. Colours by road type or by connected component (largest first, a fixed palette).
+/// Over 5 000 nodes, only the nodes with fewer than two edges get a point.
 void add_roadmap(Scene& scene, const world::World& w, const RoadmapGraph& g, ColorBy by);
 
 struct TrajectoryStyle {
