@@ -28,6 +28,11 @@ PACKAGES=(
   libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
+  # renderer (ui/render): GL through libepoxy, EGL headless on Mesa (llvmpipe without a GPU),
+  # GLFW windows, Dear ImGui (its OpenGL3 backend loads libGL.so.1 even under EGL), stb (PNG,
+  # the label font); video (ui/video): libavcodec/libavformat/libswscale (libx264 comes with them)
+  libepoxy-dev libegl-dev libgl1 libegl-mesa0 libgl1-mesa-dri libglfw3-dev libimgui-dev libstb-dev
+  libavcodec-dev libavformat-dev libavutil-dev libswscale-dev
 )
 
 missing=()

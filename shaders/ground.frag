@@ -6,6 +6,11 @@ in vec3 v_world;
 uniform vec3 u_light_dir;
 uniform float u_grid;      // 1: draw the grid
 uniform float u_shadowed;  // 1: the key light is blocked here
+// Overlays drawn once into a floor texture (roadmaps of planar robots, renderer.cpp), over the
+// rectangle u_floor_rect (min x, min y, max x, max y): premultiplied display colour + coverage.
+uniform float u_floor_on;
+uniform vec4 u_floor_rect;
+uniform sampler2D u_floor;
 
 out vec4 frag_color;
 
@@ -32,5 +37,12 @@ void main() {
   }
   float key = max(u_light_dir.z, 0.0) * (1.0 - u_shadowed);
   vec3 lit = c * (vec3(0.42, 0.44, 0.48) + vec3(1.0, 0.96, 0.88) * 0.75 * key);
+  if (u_floor_on > 0.5) {
+    vec2 uv = (v_world.xy - u_floor_rect.xy) / (u_floor_rect.zw - u_floor_rect.xy);
+    if (uv.x >= 0.0 && uv.x <= 1.0 && uv.y >= 0.0 && uv.y <= 1.0) {
+      vec4 o = texture(u_floor, uv);
+      if (o.a > 0.004) lit = mix(lit, to_linear(o.rgb / o.a), min(o.a * 1.3, 1.0));
+    }
+  }
   frag_color = vec4(to_srgb(apply_fog(lit, v_world)), 1.0);
 }

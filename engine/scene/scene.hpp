@@ -77,7 +77,7 @@ struct LineSet {
   std::vector<Eigen::Vector3f> vertices;
   std::vector<Rgba8> colors;  ///< one per vertex
   std::vector<std::uint32_t> indices;
-  bool on_top = false;    ///< drawn without depth test (always visible)
+  bool on_top = false;  ///< drawn without depth test (always visible)
   /// Every vertex lies just above the floor (a planar robot's roadmap): the renderer may draw the
   /// set into a floor texture once, and the ground shows it, instead of drawing it each frame.
   bool on_floor = false;
@@ -88,8 +88,8 @@ struct PointSet {
   std::string name;
   std::vector<Eigen::Vector3f> positions;
   std::vector<Rgba8> colors;
-  float size_px = 5.0f;  ///< diameter at 720 lines of output; the renderer scales it
-  bool round = true;     ///< discs (a fragment discard each); false: squares, cheaper
+  float size_px = 5.0f;   ///< diameter at 720 lines of output; the renderer scales it
+  bool round = true;      ///< discs (a fragment discard each); false: squares, cheaper
   bool on_floor = false;  ///< as LineSet::on_floor
 };
 

@@ -338,6 +338,12 @@ struct Renderer::Impl {
   GLuint overlay_vao = 0, overlay_vbo = 0, overlay_ebo = 0;
   GLuint text_vao = 0, text_vbo = 0;
   Target msaa, resolved;  // msaa unused (fbo 0) when drawing straight into resolved
+  // The floor texture: on-floor overlays drawn once per change (key: a hash of their data).
+  GLuint floor_fbo = 0, floor_tex = 0;
+  int floor_size = 0;
+  std::uint64_t floor_key = 0;
+  Eigen::Vector4f floor_rect = Eigen::Vector4f::Zero();
+  bool floor_on = false;
   // Per-frame scratch, kept to avoid reallocating.
   std::vector<float> instances;
   std::vector<char> overlay_bytes;
@@ -416,6 +422,8 @@ struct Renderer::Impl {
       if (a) glDeleteVertexArrays(1, &a);
     destroy(msaa);
     destroy(resolved);
+    if (floor_fbo) glDeleteFramebuffers(1, &floor_fbo);
+    if (floor_tex) glDeleteTextures(1, &floor_tex);
     for (GLuint p : {body.id(), shadow.id(), ground.id(), lines.id(), points.id(), text.id()})
       if (p) glDeleteProgram(p);
   }
@@ -637,8 +645,86 @@ struct Renderer::Impl {
     ++stats.draw_calls;
   }
 
+  /// Draws the on-floor line and point sets into the floor texture when they changed since the
+  /// last frame (a roadmap changes when the planner grows it, not every frame), or the output
+  /// height asks for another texture size: the power of two at or above it (1024 at 720p),
+  /// about a texel per pixel of a view of the whole world; sampled bilinearly.
+  void update_floor(const scene::Scene& s, int out_height) {
+    int size = 256;
+    while (size < out_height && size < 4096) size *= 2;
+    std::uint64_t key = 1469598103934665603ull;  // FNV-1a over the sets' data
+    const auto mix = [&](const void* data, std::size_t bytes) {
+      const auto* p = static_cast<const unsigned char*>(data);
+      for (std::size_t i = 0; i < bytes; ++i) key = (key ^ p[i]) * 1099511628211ull;
+    };
+    scene::Bounds rect;
+    bool any = false;
+    for (const auto& l : s.lines)
+      if (l.on_floor && !l.vertices.empty()) {
+        any = true;
+        mix(l.vertices.data(), l.vertices.size() * sizeof(Eigen::Vector3f));
+        mix(l.colors.data(), l.colors.size() * sizeof(scene::Rgba8));
+        mix(l.indices.data(), l.indices.size() * sizeof(std::uint32_t));
+        for (const auto& p : l.vertices) rect.extend(p);
+      }
+    for (const auto& pt : s.points)
+      if (pt.on_floor && !pt.positions.empty()) {
+        any = true;
+        mix(pt.positions.data(), pt.positions.size() * sizeof(Eigen::Vector3f));
+        mix(pt.colors.data(), pt.colors.size() * sizeof(scene::Rgba8));
+        for (const auto& p : pt.positions) rect.extend(p);
+      }
+    mix(&size, sizeof size);
+    floor_on = any;
+    if (!any || key == floor_key) return;
+    floor_key = key;
+    const int kSize = size;
+    if (floor_size != size) {
+      if (floor_fbo) glDeleteFramebuffers(1, &floor_fbo);
+      if (floor_tex) glDeleteTextures(1, &floor_tex);
+      floor_size = size;
+      glGenTextures(1, &floor_tex);
+      glBindTexture(GL_TEXTURE_2D, floor_tex);
+      glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, kSize, kSize, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+      glGenFramebuffers(1, &floor_fbo);
+      glBindFramebuffer(GL_FRAMEBUFFER, floor_fbo);
+      glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, floor_tex, 0);
+    }
+    const float pad =
+        0.02f * std::max(rect.max.x() - rect.min.x(), rect.max.y() - rect.min.y()) + 0.05f;
+    floor_rect = Eigen::Vector4f(rect.min.x() - pad, rect.min.y() - pad, rect.max.x() + pad,
+                                 rect.max.y() + pad);
+    glBindFramebuffer(GL_FRAMEBUFFER, floor_fbo);
+    glViewport(0, 0, kSize, kSize);
+    glClearColor(0, 0, 0, 0);
+    glClear(GL_COLOR_BUFFER_BIT);
+    glDisable(GL_DEPTH_TEST);
+    glDisable(GL_BLEND);
+    glDisable(GL_CULL_FACE);
+    glEnable(GL_PROGRAM_POINT_SIZE);
+    lines.use();
+    lines.set("u_view_proj", orthographic(floor_rect.x(), floor_rect.z(), floor_rect.y(),
+                                          floor_rect.w(), -1000, 1000));
+    lines.set("u_point_size", 1.0f);
+    glLineWidth(std::min(2.0f, line_width_max));
+    for (const auto& l : s.lines)
+      if (l.on_floor) draw_overlay(l.vertices, l.colors, GL_LINES, &l.indices);
+    glLineWidth(1.0f);
+    for (const auto& pt : s.points)
+      if (pt.on_floor) {
+        lines.set("u_point_size", pt.round ? 4.0f : 3.0f);
+        draw_overlay(pt.positions, pt.colors, GL_POINTS);
+      }
+    glEnable(GL_DEPTH_TEST);
+  }
+
   void render(const scene::Scene& s, const View& v, int w, int h) {
     stats = {};
+    update_floor(s, h);
     ensure_targets(w, h);
     collect_meshes();
 
@@ -739,6 +825,11 @@ struct Renderer::Impl {
     common(ground);
     ground.set("u_extent", extent);
     ground.set("u_grid", opts.grid ? 1.0f : 0.0f);
+    ground.set("u_floor_on", floor_on ? 1.0f : 0.0f);
+    ground.set("u_floor_rect", floor_rect);
+    ground.set_int("u_floor", 0);
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_2D, floor_on ? floor_tex : 0);
     glDisable(GL_CULL_FACE);
     glBindVertexArray(ground_vao);
     for (int shadowed = 0; shadowed <= (shadows ? 1 : 0); ++shadowed) {
@@ -782,7 +873,7 @@ struct Renderer::Impl {
     };
     const auto draw_lines = [&](bool on_top) {
       for (const scene::LineSet& l : s.lines) {
-        if (l.on_top != on_top || l.vertices.empty()) continue;
+        if (l.on_top != on_top || l.vertices.empty() || l.on_floor) continue;
         blend_if(any_translucent(l.colors));
         glLineWidth(std::clamp(l.width_px * px, 1.0f, line_width_max));
         draw_overlay(l.vertices, l.colors, GL_LINES, &l.indices);
@@ -795,7 +886,7 @@ struct Renderer::Impl {
     points.set("u_view_proj", view_proj);
     points.set("u_points", 1.0f);
     for (const scene::PointSet& p : s.points) {
-      if (p.positions.empty()) continue;
+      if (p.positions.empty() || p.on_floor) continue;
       blend_if(any_translucent(p.colors));
       // Square points go through the line program: no discard, so the early depth test holds.
       Program& prog = p.round ? points : lines;
