@@ -174,8 +174,10 @@ class GlfwContext final : public GlContext {
   }
   Backend backend() const override { return Backend::Glfw; }
   std::string description() const override {
-    return std::string("GLFW ") + glfwGetVersionString() +
-           (visible_ ? " window" : " hidden window");
+    int major = 0, minor = 0, rev = 0;
+    glfwGetVersion(&major, &minor, &rev);
+    return "GLFW " + std::to_string(major) + "." + std::to_string(minor) + "." +
+           std::to_string(rev) + (visible_ ? " window" : " hidden window");
   }
   void make_current() override { glfwMakeContextCurrent(window_); }
   GLFWwindow* window() override { return window_; }
