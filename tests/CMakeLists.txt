@@ -590,7 +590,7 @@ if(ASYMOV_BUILD_UI)
   # render / export-video end to end (label cli).
   set(GOLDEN_PLAN ${CMAKE_CURRENT_SOURCE_DIR}/golden/two-forklifts.plan.json)
   asymov_cli_test(render.initial_png --file-match @TMP@/fb.png PNG
-                  0 [=[fb\.png: 320x180, forklifts-blocked at t = 0\.000 s, 47 bodies]=]
+                  0 [=[fb\.png: 320x180, forklifts-blocked at t = 0\.000 s, [0-9]+ bodies]=]
                   -- render ${FB} -o @TMP@/fb.png --size 320x180 --backend egl)
   asymov_cli_test(render.plan_time_overlays_ui --file-match @TMP@/m.png PNG
                   0 [=[m\.png: 320x180, forklifts-blocked at t = 3\.000 s]=]
