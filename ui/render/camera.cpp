@@ -61,8 +61,9 @@ std::optional<View> camera_preset(const std::string& name, const scene::Scene& s
   const float radius = std::max(0.5f * (hi - lo).norm(), 0.5f);
   View v;
   v.fov_deg = s.camera.fov_deg > 1 ? s.camera.fov_deg : 45;
-  // Far enough that the bounding sphere fits the vertical field of view, with a margin.
-  const float dist = 1.08f * radius / std::sin(v.fov_deg * kPi / 360.0f);
+  // The bounding sphere just fitting the vertical field of view would leave worlds (flat, wide)
+  // small in the frame: 0.8 of that distance keeps them whole in a 16:9 view.
+  const float dist = 0.8f * radius / std::sin(v.fov_deg * kPi / 360.0f);
   Eigen::Vector3f dir;
   if (name == "top") {
     dir = Eigen::Vector3f(0, -0.0001f, 1);
