@@ -1,4 +1,5 @@
-add_executable(asymov main.cpp cmd_pddl.cpp cmd_check.cpp cmd_plan.cpp cmd_bench.cpp cmd_hybrid.cpp)
+add_executable(asymov main.cpp cmd_pddl.cpp cmd_check.cpp cmd_plan.cpp cmd_bench.cpp cmd_hybrid.cpp
+                      cmd_bench_paper.cpp)
 target_compile_definitions(asymov PRIVATE ASYMOV_VERSION="${PROJECT_VERSION}")
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)

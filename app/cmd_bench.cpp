@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "collision/collision.hpp"
+#include "bench_paper.hpp"
 #include "commands.hpp"
 #include "common/budget.hpp"
 #include "common/diagnostic.hpp"
@@ -41,6 +42,10 @@ struct BenchArgs {
   double limit = 10;
   std::string only;
   int memory_nodes = 100000;
+  std::vector<std::string> scenarios;
+  std::string setting;
+  int max_steps = 5000;
+  bool runs_given = false, limit_given = false;
 };
 
 struct Problem {
@@ -242,6 +247,15 @@ Row run_ours(const Problem& p, const BenchArgs& a, Row* reuse, double* bytes_nod
 }
 
 int run_bench(const BenchArgs& a) {
+  if (a.what == "paper") {
+    PaperArgs pa;
+    pa.runs = a.runs_given ? a.runs : 10;
+    pa.scenarios = a.scenarios;
+    pa.setting = a.setting;
+    pa.max_steps = a.max_steps;
+    pa.timeout = a.limit_given ? a.limit : 120;
+    return run_bench_paper(pa);
+  }
   if (a.what == "render") {
 #ifdef ASYMOV_HAVE_UI
     return run_bench_render();
@@ -251,7 +265,7 @@ int run_bench(const BenchArgs& a) {
 #endif
   }
   if (a.what != "roadmap") {
-    std::fprintf(stderr, "asymov bench: unknown benchmark '%s'; expected: roadmap, render\n",
+    std::fprintf(stderr, "asymov bench: unknown benchmark '%s'; expected: paper, roadmap, render\n",
                  a.what.c_str());
     return static_cast<int>(ExitCode::Usage);
   }
@@ -352,14 +366,27 @@ int run_bench(const BenchArgs& a) {
 
 Runner add_bench(CLI::App& app) {
   auto a = std::make_shared<BenchArgs>();
-  app.add_option("benchmark", a->what, "Which benchmark: roadmap, render")->required();
-  app.add_option("--runs", a->runs, "Runs per planner and problem")->check(CLI::PositiveNumber);
-  app.add_option("--time-limit", a->limit, "Seconds per run")->check(CLI::PositiveNumber);
+  app.add_option("benchmark", a->what, "Which benchmark: paper, roadmap, render")->required();
+  auto* runs =
+      app.add_option("--runs", a->runs, "Runs per planner and problem (paper: seeds per setting, 10)")
+          ->check(CLI::PositiveNumber);
+  auto* limit = app.add_option("--time-limit", a->limit, "Seconds per run (paper: 120)")
+                    ->check(CLI::PositiveNumber);
+  app.add_option("--scenario", a->scenarios,
+                 "paper: scenarios to run (names under assets/scenarios or files; default: all)");
+  app.add_option("--setting", a->setting,
+                 "paper: only this setting, e.g. \"static, symbolic\" or \"learn, hybrid\"");
+  app.add_option("--max-steps", a->max_steps, "paper: step limit per run (5000)")
+      ->check(CLI::PositiveNumber);
   app.add_option("--problem", a->only, "Only this problem: Easy, cubicles, Twistycool, forklift");
   app.add_option("--memory-nodes", a->memory_nodes,
                  "Nodes of the forklift roadmap whose memory is measured (0: skip)")
       ->check(CLI::NonNegativeNumber);
-  return [a] { return run_bench(*a); };
+  return [a, runs, limit] {
+    a->runs_given = runs->count() > 0;
+    a->limit_given = limit->count() > 0;
+    return run_bench(*a);
+  };
 }
 
 }  // namespace asymov::app

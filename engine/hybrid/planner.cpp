@@ -1215,6 +1215,64 @@ struct Planner::Impl {
     return j;
   }
 
+  struct WantedPath {
+    int robot = -1, rm = -1;
+    std::vector<int> nodes;
+  };
+  /// The roadmap path a motion would take with every other body away (to its nearest target).
+  WantedPath wanted_path(const History& h, int op) {
+    WantedPath wp;
+    const OpGeom& og = m.ops[op];
+    if (og.kind != OpGeom::Kind::Motion) return wp;
+    const Entity& e = m.entities[og.entity];
+    if (e.kind == Entity::Kind::Object) return wp;
+    const RobotGeo& rg = h.geo.robots[e.robot];
+    const int rm = rm_of(rg, e.robot);
+    int best = -1;
+    double bd = kInf;
+    for (int t : targets(rm, og.to, h.sym, h.geo, false))
+      if (rms[rm].connected(rg.node, t)) {
+        const double d = rms[rm].distance(rms[rm].node(rg.node).q, rms[rm].node(t).q);
+        if (d < bd) {
+          bd = d;
+          best = t;
+        }
+      }
+    if (best < 0) return wp;
+    wp.robot = e.robot;
+    wp.rm = rm;
+    wp.nodes = rms[rm].shortest_path(rg.node, best);
+    return wp;
+  }
+  /// Whether body b, re-instantiated at node t of step sj's roadmap, stays off the path.
+  bool clears(const WantedPath& wp, const Blocker& b, const Step& sj, int t) const {
+    collision::Query q = collision::query_for(wp.robot, {});
+    q.composition = rms[wp.rm].composition();
+    q.contacts = rms[wp.rm].contacts();
+    q.statics = false;
+    q.self_collision = false;
+    q.check_bounds = false;
+    if (b.kind == 0) {
+      const GP* gp = gp_at(sj.rm, t);
+      if (!gp) return true;
+      q.objects = {{b.index, gp->pose, gp->support}};
+    } else {
+      world::Composition c = rms[sj.rm].composition();
+      q.robots = {{c, rms[sj.rm].node(t).q}};
+    }
+    collision::MotionOptions mo;
+    mo.resolution = opt.resolution;
+    const roadmap::Roadmap& road = rms[wp.rm];
+    for (std::size_t i = 0; i + 1 < wp.nodes.size(); ++i)
+      if (!checker.motion_valid(q, road.node(wp.nodes[i]).q, road.node(wp.nodes[i + 1]).q, mo).valid)
+        return false;
+    if (wp.nodes.size() == 1) {
+      q.q = road.node(wp.nodes[0]).q;
+      return checker.valid(q);
+    }
+    return true;
+  }
+
   bool reinstantiate(History& h, int op, const Blocker& b, const std::vector<Blocker>& ignore,
                      Outcome& oc) {
     const int j = placing_step(h.chain, b);
@@ -1237,10 +1295,19 @@ struct Planner::Impl {
       if (t != sj.target) cands.push_back(t);
     for (std::size_t i = cands.size(); i > 1; --i)  // seeded shuffle
       std::swap(cands[i - 1], cands[static_cast<std::size_t>(rng.below(static_cast<int>(i)))]);
-    if (static_cast<int>(cands.size()) > opt.reinstantiation_candidates)
-      cands.resize(static_cast<std::size_t>(opt.reinstantiation_candidates));
     int fail_chain = 0, fail_op = 0;
+    // The way the action wants to go (its roadmap path as if alone): a candidate that leaves
+    // the body on it cannot help, and is skipped before any history is re-validated.
+    const WantedPath wp = wanted_path(h, op);
+    const Step& sj2 = h.chain[j];
+    int tried = 0, filtered = 0;
     for (int t : cands) {
+      if (tried >= opt.reinstantiation_candidates) break;
+      if (!wp.nodes.empty() && !clears(wp, b, sj2, t)) {
+        ++filtered;
+        continue;
+      }
+      ++tried;
       History rev;
       rev.chain.assign(h.chain.begin(), h.chain.begin() + j);
       Geo g = h.chain[j].before;
@@ -1284,7 +1351,9 @@ struct Planner::Impl {
     emit("\"event\": \"reinstantiation-failed\", \"body\": " +
          json_str(b.kind == 0 ? w.objects[b.index].name : w.robots[b.index].name) +
          ", \"at_step\": " + std::to_string(j) + ", \"candidates\": " +
-         std::to_string(cands.size()) + ", \"history_invalid\": " + std::to_string(fail_chain) +
+         std::to_string(cands.size()) + ", \"off_the_way\": " +
+         std::to_string(cands.size() - static_cast<std::size_t>(filtered)) +
+         ", \"history_invalid\": " + std::to_string(fail_chain) +
          ", \"still_blocked\": " + std::to_string(fail_op));
     return false;
   }

@@ -63,8 +63,8 @@ struct PlannerOptions {
   int learn_nodes = 20;
   int learn_grasps = 3;
   /// Static roadmaps (learning = false): the fixed budget built before the search.
-  int static_nodes = 400;        ///< per transit and transfer roadmap
-  int static_grasps = 40;        ///< per grasp∩placement position
+  int static_nodes = 800;        ///< per transit and transfer roadmap
+  int static_grasps = 60;        ///< per grasp∩placement position
   int static_zone_nodes = 8;     ///< per zone position and robot
   double learning_scale = 300;   ///< nodes at which learning costs as much as one action
   int reinstantiation_candidates = 12;
