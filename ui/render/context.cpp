@@ -57,6 +57,7 @@ class EglContext final : public GlContext {
       if (context_ != EGL_NO_CONTEXT) eglDestroyContext(display_, context_);
       eglTerminate(display_);
     }
+    eglReleaseThread();  // the thread's EGL state (glvnd / Mesa), else leaked at exit
   }
   Backend backend() const override { return Backend::Egl; }
   std::string description() const override { return description_; }
