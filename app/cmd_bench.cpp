@@ -19,8 +19,8 @@
 #include <string>
 #include <vector>
 
-#include "collision/collision.hpp"
 #include "bench_paper.hpp"
+#include "collision/collision.hpp"
 #include "commands.hpp"
 #include "common/budget.hpp"
 #include "common/diagnostic.hpp"
@@ -367,9 +367,9 @@ int run_bench(const BenchArgs& a) {
 Runner add_bench(CLI::App& app) {
   auto a = std::make_shared<BenchArgs>();
   app.add_option("benchmark", a->what, "Which benchmark: paper, roadmap, render")->required();
-  auto* runs =
-      app.add_option("--runs", a->runs, "Runs per planner and problem (paper: seeds per setting, 10)")
-          ->check(CLI::PositiveNumber);
+  auto* runs = app.add_option("--runs", a->runs,
+                              "Runs per planner and problem (paper: seeds per setting, 10)")
+                   ->check(CLI::PositiveNumber);
   auto* limit = app.add_option("--time-limit", a->limit, "Seconds per run (paper: 120)")
                     ->check(CLI::PositiveNumber);
   app.add_option("--scenario", a->scenarios,

@@ -36,10 +36,10 @@ std::string solution_kind(const std::string& scenario, const std::vector<std::st
     return false;
   };
   if (scenario.rfind("forklifts", 0) == 0) {
+    // The flat-box changes hands through the window: both forklifts carried it.
+    if (has("forklift-1-carry-flat-box") && has("forklift-2-carry-flat-box")) return "hand-over";
     if (has("(open-door")) return "key+door";
     if (has("big-box")) return "big-box moved";
-    // The flat-box changes hands: both forklifts carried it.
-    if (has("forklift-1-carry-flat-box") && has("forklift-2-carry-flat-box")) return "hand-over";
     return "direct";
   }
   return std::to_string(plan.size()) + " actions";
@@ -70,12 +70,14 @@ int run_bench_paper(const PaperArgs& a) {
       {"learn, none", hybrid::Heuristic::None, true},
       {"learn, hybrid", hybrid::Heuristic::Hybrid, true},
   };
-  std::printf("asymov bench paper: %d seeded runs per setting (seeds 1..%d), at most %d steps "
-              "and %.0f s each; time = search + post-processing (time_s), CPU seconds\n",
-              a.runs, a.runs, a.max_steps, a.timeout);
+  std::printf(
+      "asymov bench paper: %d seeded runs per setting (seeds 1..%d), at most %d steps "
+      "and %.0f s each; time = search + post-processing (time_s), CPU seconds\n",
+      a.runs, a.runs, a.max_steps, a.timeout);
   for (const std::string& name : names) {
-    const std::string file =
-        name.find('/') != std::string::npos ? name : root + "/assets/scenarios/" + name + "/scenario.yaml";
+    const std::string file = name.find('/') != std::string::npos
+                                 ? name
+                                 : root + "/assets/scenarios/" + name + "/scenario.yaml";
     auto loaded = hybrid::load_problem(file);
     if (auto* ds = std::get_if<std::vector<Diagnostic>>(&loaded)) {
       for (const auto& d : *ds) std::fprintf(stderr, "%s\n", d.str().c_str());
@@ -95,7 +97,7 @@ int run_bench_paper(const PaperArgs& a) {
         opt.heuristic = st.h;
         opt.learning = st.learning;
         opt.strategy = p.scenario.planner.strategy == "uniform" ? hybrid::Strategy::Uniform
-                                                                 : hybrid::Strategy::PlanGuided;
+                                                                : hybrid::Strategy::PlanGuided;
         hybrid::Planner planner(p.task, p.model, *p.checker, opt);
         Budget budget;
         budget.set_timeout(a.timeout);
@@ -104,7 +106,8 @@ int run_bench_paper(const PaperArgs& a) {
         const double c0 = cpu_seconds();
         const hybrid::Status s = planner.run(a.max_steps, &budget);
         const hybrid::PlanResult res = planner.post_process();
-        const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const double t =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         const double cpu = cpu_seconds() - c0;
         ++c.runs;
         if (s == hybrid::Status::Solved) {
@@ -118,7 +121,8 @@ int run_bench_paper(const PaperArgs& a) {
                      seed, hybrid::to_string(s), planner.counters().steps, t);
       }
       std::string kinds;
-      for (const auto& [k, n] : c.kinds) kinds += (kinds.empty() ? "" : ", ") + k + " " + std::to_string(n);
+      for (const auto& [k, n] : c.kinds)
+        kinds += (kinds.empty() ? "" : ", ") + k + " " + std::to_string(n);
       const double n = std::max(1, c.solved);
       std::printf("  %-18s %9.1f %9.3f %9.3f %5d/%-2d  %s\n", st.label, c.steps / n, c.time / n,
                   c.cpu / n, c.solved, c.runs, kinds.c_str());
@@ -136,11 +140,13 @@ int run_bench_paper(const PaperArgs& a) {
     gain("static, symbolic", "static, none");
     gain("learn, symbolic", "learn, none");
     if (name == "forklifts-blocked")
-      std::printf("  paper (P4 1.6 GHz, static roadmaps): with heuristic 388 steps / 2.4 s, "
-                  "without 1120 / 16.6 s: gain x2.88 / x7\n");
+      std::printf(
+          "  paper (P4 1.6 GHz, static roadmaps): with heuristic 388 steps / 2.4 s, "
+          "without 1120 / 16.6 s: gain x2.88 / x7\n");
     if (name == "forklifts-door")
-      std::printf("  paper (P4 1.6 GHz, static roadmaps): with heuristic 92 steps / 0.04 s, "
-                  "without 401 / 0.08 s: gain x4.35 / x2\n");
+      std::printf(
+          "  paper (P4 1.6 GHz, static roadmaps): with heuristic 92 steps / 0.04 s, "
+          "without 401 / 0.08 s: gain x4.35 / x2\n");
   }
   rusage ru{};
   getrusage(RUSAGE_SELF, &ru);

@@ -134,10 +134,11 @@ int run_hybrid_plan(const HybridArgs& a) {
   (void)t0;
   const auto& c = planner.counters();
   // stdout is deterministic (no times); times go to stderr.
-  std::printf("scenario %s: %s after %d steps (%d learning), %d states, %d validations (%d "
-              "failed), %d re-instantiations\n",
-              p.scenario.name.c_str(), hybrid::to_string(st), c.steps, c.learning_steps, c.states,
-              c.validations, c.validation_failures, c.reinstantiations);
+  std::printf(
+      "scenario %s: %s after %d steps (%d learning), %d states, %d validations (%d "
+      "failed), %d re-instantiations\n",
+      p.scenario.name.c_str(), hybrid::to_string(st), c.steps, c.learning_steps, c.states,
+      c.validations, c.validation_failures, c.reinstantiations);
   if (st == hybrid::Status::Solved) {
     for (const auto& s : res.coordinated.schedule)
       std::printf("%8.2f %8.2f  %s\n", s.start, s.end, s.action.c_str());
@@ -147,8 +148,8 @@ int run_hybrid_plan(const HybridArgs& a) {
   std::fprintf(stderr,
                "time %.3f s (search %.3f: learning %.3f, validation %.3f, adaptation %.3f, "
                "symbolic %.3f; post-processing %.3f), static roadmaps %.3f s, load %.3f s\n",
-               time_s, res.search_s, c.learn_s, c.validate_s, c.adapt_s, c.heuristic_s,
-               res.post_s, res.roadmap_s, p.load_s);
+               time_s, res.search_s, c.learn_s, c.validate_s, c.adapt_s, c.heuristic_s, res.post_s,
+               res.roadmap_s, p.load_s);
   if (!a.trace.empty() && !write_file_atomic(a.trace, trace, err)) {
     std::fprintf(stderr, "%s\n", err.c_str());
     return static_cast<int>(ExitCode::MissingFile);
@@ -199,8 +200,9 @@ int run_gen_pddl(const GenArgs& a) {
     return 0;
   }
   std::string err;
-  for (auto [name, text] : {std::pair{"domain.pddl", &g.domain}, std::pair{"problem.pddl", &g.problem},
-                            std::pair{"links.yaml", &g.links}})
+  for (auto [name, text] :
+       {std::pair{"domain.pddl", &g.domain}, std::pair{"problem.pddl", &g.problem},
+        std::pair{"links.yaml", &g.links}})
     if (!write_file_atomic(a.out_dir + "/" + name, *text, err)) {
       std::fprintf(stderr, "%s\n", err.c_str());
       return static_cast<int>(ExitCode::MissingFile);

@@ -12,9 +12,9 @@
 #include "atomic_write.hpp"
 #include "collision/collision.hpp"
 #include "commands.hpp"
-#include "hybrid_cli.hpp"
 #include "common/budget.hpp"
 #include "common/diagnostic.hpp"
+#include "hybrid_cli.hpp"
 #include "roadmap/roadmap.hpp"
 #include "world/scenario.hpp"
 
@@ -197,8 +197,8 @@ Runner add_plan(CLI::App& app) {
                  "Write every step's events as JSON lines (schema asymov-trace/1)");
   auto* seed = app.get_option("--seed");
   return [a, seed] {
-    const bool cfg = a->scenario.size() > 4 &&
-                     a->scenario.compare(a->scenario.size() - 4, 4, ".cfg") == 0;
+    const bool cfg =
+        a->scenario.size() > 4 && a->scenario.compare(a->scenario.size() - 4, 4, ".cfg") == 0;
     if (!cfg && a->robot.empty() && a->goal.empty()) {
       HybridArgs h = a->hybrid;
       h.scenario = a->scenario;

@@ -22,7 +22,11 @@
 #include "atomic_write.hpp"
 #include "collision/collision.hpp"
 #include "commands.hpp"
+#include "common/budget.hpp"
 #include "common/diagnostic.hpp"
+#include "hybrid/planner.hpp"
+#include "hybrid/problem.hpp"
+#include "hybrid_cli.hpp"
 #include "paths.hpp"
 #include "render/context.hpp"
 #include "render/imgui_layer.hpp"
@@ -42,9 +46,9 @@ struct RenderFailure {
 };
 
 /// The trajectory a timed render or a video shows. With `plan_path` it is the plan file's
-/// (asymov-plan/1, trajectory/trajectory.hpp). Without one the scenario must be planned first,
-/// with seed `seed` — by the hybrid planner, which does not exist yet: until it is wired in
-/// here, this says so and the command exits 35 (give --plan).
+/// (asymov-plan/1, trajectory/trajectory.hpp). Without one the scenario is planned first by the
+/// hybrid planner with seed `seed` (the scenario's other planner defaults), as `asymov plan`
+/// would, and its coordinated trajectory is used.
 std::variant<trajectory::Trajectory, RenderFailure> trajectory_for_video(
     const world::Scenario& sc, const std::string& plan_path, std::uint64_t seed) {
   if (!plan_path.empty()) {
@@ -52,10 +56,27 @@ std::variant<trajectory::Trajectory, RenderFailure> trajectory_for_video(
     if (auto* d = std::get_if<Diagnostic>(&r)) return RenderFailure{d->str(), d->exit_code()};
     return std::move(std::get<trajectory::PlanFile>(r).trajectory);
   }
-  return RenderFailure{sc.file + ": planning the scenario (seed " + std::to_string(seed) +
-                           ") needs the hybrid planner, which is not built yet; give a plan "
-                           "with --plan PLAN.json (schema asymov-plan/1)",
-                       ExitCode::Usage};
+  auto loaded = hybrid::load_problem(sc.file);
+  if (auto* ds = std::get_if<std::vector<Diagnostic>>(&loaded))
+    return RenderFailure{ds->front().str(), ds->front().exit_code()};
+  const hybrid::Problem& p = *std::get<std::unique_ptr<hybrid::Problem>>(loaded);
+  HybridArgs args;
+  args.seed = seed;
+  args.seed_given = true;
+  hybrid::PlannerOptions opt;
+  std::string err;
+  if (!parse_hybrid_options(args, p.scenario.planner, opt, err))
+    return RenderFailure{err, ExitCode::Usage};
+  hybrid::Planner planner(p.task, p.model, *p.checker, opt);
+  Budget budget;
+  budget.set_timeout(args.timeout);
+  const hybrid::Status st = planner.run(args.max_steps, &budget);
+  if (st != hybrid::Status::Solved)
+    return RenderFailure{sc.file + ": planning (seed " + std::to_string(seed) + ") ended with " +
+                             hybrid::to_string(st) + "; no trajectory to render",
+                         st == hybrid::Status::NoPlan ? ExitCode::Exhausted : ExitCode::StepLimit};
+  std::fprintf(stderr, "%s: planned in %d steps\n", sc.name.c_str(), planner.counters().steps);
+  return std::move(planner.post_process().coordinated.trajectory);
 }
 
 namespace {

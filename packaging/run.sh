@@ -1,15 +1,18 @@
 #!/usr/bin/env bash
 # The main job, from a fresh Debian 12 machine: install what is needed, build (release), run.
-# Until the hybrid planner and the editor exist (issues 4-7) the main job checks the paper's
-# default scenario (forklifts-blocked: geometry, grasps, initial state), plans the bundled
-# forklift example symbolically and validates the plan.
+# Until the editor exists (issue 7) the main job is the headless one on the paper's default
+# scenario, forklifts-blocked (seed §6, problem 1): plan it with the hybrid planner, replay the
+# plan (symbolic validity and no collision between any bodies), and export its video.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash packaging/install-deps.sh
 cmake --preset release
 cmake --build --preset release
-./build/release/app/asymov check assets/scenarios/forklifts-blocked/scenario.yaml
-ex=assets/pddl/forklifts
+sc=assets/scenarios/forklifts-blocked/scenario.yaml
 mkdir -p out
-./build/release/app/asymov pddl-plan "$ex/domain.pddl" "$ex/problem.pddl" --plan out/forklifts.plan --stats
-./build/release/app/asymov validate "$ex/domain.pddl" "$ex/problem.pddl" out/forklifts.plan
+./build/release/app/asymov plan "$sc" --json out/forklifts-blocked.plan.json \
+  --trace out/forklifts-blocked.trace.jsonl
+./build/release/app/asymov validate "$sc" out/forklifts-blocked.plan.json
+./build/release/app/asymov export-video "$sc" --plan out/forklifts-blocked.plan.json \
+  -o out/forklifts-blocked.mp4
+echo "wrote out/forklifts-blocked.plan.json, out/forklifts-blocked.trace.jsonl, out/forklifts-blocked.mp4"

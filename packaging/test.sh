@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Install, build and pass the tests, from a fresh Debian 12 machine (CI runs exactly this).
 #  1. the CI build (warnings are errors) and every test: unit, CLI end-to-end, shared suite;
-#  2. the headless build (ASYMOV_BUILD_UI=OFF) of the CLI, as the test of the layer boundary;
+#  2. the headless build (ASYMOV_BUILD_UI=OFF) of the CLI, as the test of the layer boundary,
+#     which must plan the default scenario;
 #  3. the unit tests again under ASan + UBSan (at -O1: the Eigen-heavy roadmap tests are
-#     minutes slower at -O0);
+#     minutes slower at -O0), the hybrid planner's among them;
 #  4. the tests that share one collision checker between threads, under TSan.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -18,12 +19,14 @@ cmake --preset headless -DASYMOV_BUILD_TESTS=OFF -DASYMOV_BUILD_BENCH=OFF
 cmake --build --preset headless --target asymov
 ./build/headless/app/asymov pddl-plan assets/pddl/forklifts/domain.pddl assets/pddl/forklifts/problem.pddl >/dev/null
 ./build/headless/app/asymov check assets/scenarios/forklifts-blocked/scenario.yaml >/dev/null
+./build/headless/app/asymov plan assets/scenarios/forklifts-blocked/scenario.yaml >/dev/null
 
 # The asan test preset sets ASAN_OPTIONS=alloc_dealloc_mismatch=0: libfcl 0.7's RSS mesh
 # collision frees, through a BVHModel destructor instantiated in our code, memory libfcl
 # allocated with malloc (inside FCL, not ours; everything else stays checked).
 cmake --preset asan
-cmake --build --preset asan --target asymov_unit_tests asymov_geometry_tests asymov_roadmap_tests
+cmake --build --preset asan --target asymov_unit_tests asymov_geometry_tests asymov_roadmap_tests \
+  asymov_trajectory_tests asymov_hybrid_tests
 ctest --preset asan
 
 cmake --preset tsan -DASYMOV_BUILD_UI=OFF

@@ -398,7 +398,7 @@ asymov_cli_test(validate_hybrid.robots_meet 33
                 [=[^plans/lanes-crossing\.json: plan invalid: collision at t = 11\.2[0-9]* s \(during \(goto a a-start a-goal\), \(goto b b-start b-goal\)\): link 'a/body' collides with link 'b/body'$]=]
                 -- validate ${LANES} plans/lanes-crossing.json)
 asymov_cli_test(validate_hybrid.carried_object_hits_stand 33
-                [=[^plans/lanes-carry-into-stand\.json: plan invalid: collision at t = 2\.2[0-9]* s \(during \(goto a a-start a-goal\)\): object 'crate' collides with static body 'stand'$]=]
+                [=[^plans/lanes-carry-into-stand\.json: plan invalid: collision at t = 2\.[0-9]* s \(during \(goto a a-start a-goal\)\): object 'crate' collides with static body 'stand'$]=]
                 -- validate ${LANES} plans/lanes-carry-into-stand.json)
 # A coarser --resolution samples fewer instants (and still finds the collision).
 asymov_cli_test(validate_hybrid.resolution 33 [=[collision at t = 2\.[0-9]+ s .*object 'crate' collides with static body 'stand']=]
@@ -597,9 +597,10 @@ if(ASYMOV_BUILD_UI)
                   -- render ${FB} -o @TMP@/m.png --size 320x180 --backend egl --plan ${GOLDEN_PLAN}
                      --time 3 --overlay trajectories,labels,roadmaps --roadmap-nodes 30
                      --camera iso --ui)
-  asymov_cli_test(render.time_needs_planner 35
-                  [=[needs the hybrid planner, which is not built yet. give a plan with --plan]=]
-                  -- render ${FB} -o @TMP@/x.png --time 2 --backend egl)
+  # Without --plan, a time plans the scenario first (seed 1) with the hybrid planner.
+  asymov_cli_test(render.time_plans_first 0
+                  [=[planned in [0-9]+ steps]=]
+                  -- render ${FB} -o @TMP@/x.png --time 2 --size 320x180 --backend egl)
   asymov_cli_test(render.bad_size 35 [=[--size: '12x' is not WIDTHxHEIGHT]=]
                   -- render ${FB} -o @TMP@/x.png --size 12x)
   asymov_cli_test(render.bad_camera 35 [=[--camera: unknown camera 'side'. expected scenario, top, iso, front]=]
@@ -620,18 +621,19 @@ if(ASYMOV_BUILD_UI)
                   0 [=[v\.mp4: 16 frames, 160x90 at 5 fps \(6\.00 s of plan at speed 2\), mpeg4]=]
                   -- export-video ${FB} -o @TMP@/v.mp4 --size 160x90 --fps 5 --speed 2
                      --encoder mpeg4 --backend egl --plan ${GOLDEN_PLAN})
-  asymov_cli_test(export_video.needs_planner --no-file @TMP@/v.mp4 35
-                  [=[needs the hybrid planner, which is not built yet]=]
-                  -- export-video ${FB} -o @TMP@/v.mp4 --backend egl)
+  asymov_cli_test(export_video.plans_first 0
+                  [=[planned in [0-9]+ steps]=]
+                  -- export-video ${FB} -o @TMP@/v.mp4 --size 320x180 --fps 10 --speed 20
+                     --backend egl)
   asymov_cli_test(export_video.odd_size 35 [=[must have an even width and height]=]
                   -- export-video ${FB} -o @TMP@/v.mp4 --size 321x180 --plan ${GOLDEN_PLAN})
   asymov_cli_test(export_video.unknown_encoder --no-file @TMP@/v.mp4 35
                   [=[video encoder 'h266' is not available]=]
                   -- export-video ${FB} -o @TMP@/v.mp4 --size 320x180 --encoder h266
                      --backend egl --plan ${GOLDEN_PLAN})
-  foreach(t render.initial_png render.plan_time_overlays_ui render.time_needs_planner
+  foreach(t render.initial_png render.plan_time_overlays_ui render.time_plans_first
             render.bad_camera render.bad_plan export_video.mp4 export_video.mpeg4_speed
-            export_video.needs_planner export_video.unknown_encoder)
+            export_video.plans_first export_video.unknown_encoder)
     set_tests_properties(cli.${t} PROPERTIES ENVIRONMENT "${ASYMOV_MESA_ENV}")
   endforeach()
   # The GLFW backend needs a display: skipped loudly without one.

@@ -30,8 +30,10 @@ std::variant<GeneratedPddl, Diagnostics> generate_basic(const world::World& w, c
     bool have = false;
     for (const Pair& p : pairs) have = have || (p.robot == gr.robot && p.object == gr.object);
     if (have) continue;
-    pairs.push_back({gr.robot, gr.object, g, w.robots[gr.robot].name + "-carry-" + w.objects[gr.object].name});
-    if (std::find(objects.begin(), objects.end(), gr.object) == objects.end()) objects.push_back(gr.object);
+    pairs.push_back(
+        {gr.robot, gr.object, g, w.robots[gr.robot].name + "-carry-" + w.objects[gr.object].name});
+    if (std::find(objects.begin(), objects.end(), gr.object) == objects.end())
+      objects.push_back(gr.object);
   }
   std::sort(objects.begin(), objects.end());
   // Object position classes: init, goal (when the meta-description has one), placed.
@@ -82,7 +84,8 @@ std::variant<GeneratedPddl, Diagnostics> generate_basic(const world::World& w, c
     << "    :effect (and (not (on ?r ?from)) (on ?r ?to)))\n"
     << "  ;; composition: robot and object become the composed robot\n"
     << "  (:action pick\n"
-    << "    :parameters (?r - robot ?o - obj ?c - robot ?pr - position ?po - position ?pc - position)\n"
+    << "    :parameters (?r - robot ?o - obj ?c - robot ?pr - position ?po - position ?pc - "
+       "position)\n"
     << "    :precondition (and (compose ?r ?o ?c) (on ?r ?pr) (on ?o ?po)\n"
     << "                       (belongs-to ?pr ?r transit) (belongs-to ?po ?o transit)\n"
     << "                       (belongs-to ?pc ?c grasp-placement)\n"
@@ -90,7 +93,8 @@ std::variant<GeneratedPddl, Diagnostics> generate_basic(const world::World& w, c
     << "    :effect (and (not (on ?r ?pr)) (not (on ?o ?po)) (on ?c ?pc)))\n"
     << "  ;; decomposition\n"
     << "  (:action place\n"
-    << "    :parameters (?c - robot ?r - robot ?o - obj ?pc - position ?pr - position ?po - position)\n"
+    << "    :parameters (?c - robot ?r - robot ?o - obj ?pc - position ?pr - position ?po - "
+       "position)\n"
     << "    :precondition (and (compose ?r ?o ?c) (on ?c ?pc)\n"
     << "                       (belongs-to ?pc ?c grasp-placement)\n"
     << "                       (belongs-to ?pr ?r transit) (belongs-to ?po ?o transit)\n"
@@ -144,7 +148,8 @@ std::variant<GeneratedPddl, Diagnostics> generate_basic(const world::World& w, c
     fact("(on " + on + " " + on + "-init)");
   }
   for (const Pair& pr : pairs) {
-    fact("(compose " + w.robots[pr.robot].name + " " + w.objects[pr.object].name + " " + pr.comp + ")");
+    fact("(compose " + w.robots[pr.robot].name + " " + w.objects[pr.object].name + " " + pr.comp +
+         ")");
     std::vector<std::string> cp;
     for (const std::string& c : classes(pr.object)) {
       cp.push_back(pr.comp + "-at-" + c);

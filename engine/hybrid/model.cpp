@@ -24,7 +24,9 @@ struct Bad {
   YAML::Mark mark;
   std::string message;
 };
-[[noreturn]] void fail(const YAML::Node& n, std::string msg) { throw Bad{n.Mark(), std::move(msg)}; }
+[[noreturn]] void fail(const YAML::Node& n, std::string msg) {
+  throw Bad{n.Mark(), std::move(msg)};
+}
 
 std::string str(const YAML::Node& n, const char* what) {
   if (!n || !n.IsScalar()) fail(n, std::string("expected a name for ") + what);
@@ -72,7 +74,8 @@ std::variant<Links, Diagnostics> parse_links(const std::string& text, const std:
   try {
     root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    return Diagnostics{diag_at(file, e.mark, "not valid YAML: " + e.msg + "; expected a links file")};
+    return Diagnostics{
+        diag_at(file, e.mark, "not valid YAML: " + e.msg + "; expected a links file")};
   }
   auto item = [&](auto&& f) {
     try {
@@ -88,7 +91,7 @@ std::variant<Links, Diagnostics> parse_links(const std::string& text, const std:
     keys(root, {"bodies", "compositions", "positions", "facts", "goals"}, "a links file");
   });
   if (!errs.empty()) return errs;
-  if (const YAML::Node b = root["bodies"]) {
+  if (const YAML::Node b = root["bodies"]; b && !b.IsNull()) {
     item([&] {
       if (!b.IsMap()) fail(b, "expected a map PDDL-name: world robot or object for 'bodies'");
     });
@@ -107,7 +110,7 @@ std::variant<Links, Diagnostics> parse_links(const std::string& text, const std:
           L.bodies[lower(kv.first.Scalar())] = body;
         });
   }
-  if (const YAML::Node cs = root["compositions"]) {
+  if (const YAML::Node cs = root["compositions"]; cs && !cs.IsNull()) {
     item([&] {
       if (!cs.IsSequence()) fail(cs, "expected a list of compositions");
     });
@@ -121,7 +124,8 @@ std::variant<Links, Diagnostics> parse_links(const std::string& text, const std:
           comp.col = c.Mark().column + 1;
           const std::string rn = str(c["robot"], "the composition's world robot");
           comp.robot = w.robot_index(rn);
-          if (comp.robot < 0) fail(c["robot"], "unknown robot '" + rn + "'; expected a world robot");
+          if (comp.robot < 0)
+            fail(c["robot"], "unknown robot '" + rn + "'; expected a world robot");
           const std::string on = str(c["object"], "the composition's world object");
           comp.object = w.object_index(on);
           if (comp.object < 0)
@@ -129,7 +133,8 @@ std::variant<Links, Diagnostics> parse_links(const std::string& text, const std:
           const std::string gn = c["grasp"] ? str(c["grasp"], "a grasp name") : "";
           for (int g = 0; g < static_cast<int>(w.grasps.size()); ++g) {
             const world::Grasp& gr = w.grasps[g];
-            if (gr.object == comp.object && gr.robot == comp.robot && (gn.empty() || gr.name == gn)) {
+            if (gr.object == comp.object && gr.robot == comp.robot &&
+                (gn.empty() || gr.name == gn)) {
               comp.grasp = g;
               break;
             }
@@ -151,68 +156,70 @@ std::variant<Links, Diagnostics> parse_links(const std::string& text, const std:
                           ", " + std::to_string(gr.upper) + "]");
           }
           for (const auto& o : L.compositions)
-            if (o.name == comp.name) fail(c["name"], "composition '" + comp.name + "' is defined twice");
+            if (o.name == comp.name)
+              fail(c["name"], "composition '" + comp.name + "' is defined twice");
           L.compositions.push_back(comp);
         });
   }
   auto spec_map = [&](const char* section, std::map<std::string, PositionSpec>& into) {
-  if (const YAML::Node ps = root[section]) {
-    item([&] {
-      if (!ps.IsMap()) fail(ps, std::string("expected a map name: meaning for '") + section + "'");
-    });
-    if (ps.IsMap())
-      for (const auto& kv : ps)
-        item([&] {
-          const YAML::Node& v = kv.second;
-          keys(v, {"supports", "support", "zone", "config", "absent"}, "a position's meaning");
-          PositionSpec spec;
-          spec.line = kv.first.Mark().line + 1;
-          spec.col = kv.first.Mark().column + 1;
-          int kinds = 0;
-          if (const YAML::Node s = v["support"] ? v["support"] : v["supports"]) {
-            ++kinds;
-            spec.kind = PositionSpec::Kind::Supports;
-            std::vector<YAML::Node> names;
-            if (s.IsSequence())
-              for (const auto& x : s) names.push_back(x);
-            else
-              names.push_back(s);
-            for (const auto& x : names) {
-              const std::string n = str(x, "a support name");
-              const int id = w.support_index(n);
-              if (id < 0) fail(x, "unknown support '" + n + "'; expected a support of the world");
-              spec.supports.push_back(id);
-            }
-          }
-          if (const YAML::Node z = v["zone"]) {
-            ++kinds;
-            spec.kind = PositionSpec::Kind::Zone;
-            const std::string n = str(z, "a zone name");
-            spec.zone = w.zone_index(n);
-            if (spec.zone < 0) fail(z, "unknown zone '" + n + "'; expected a zone of the world");
-          }
-          if (const YAML::Node q = v["config"]) {
-            ++kinds;
-            spec.kind = PositionSpec::Kind::Config;
-            if (!q.IsSequence()) fail(q, "expected a list of numbers for 'config'");
-            for (const auto& x : q) {
-              try {
-                spec.config.push_back(x.as<double>());
-              } catch (const YAML::Exception&) {
-                fail(x, "expected a number in 'config'");
+    if (const YAML::Node ps = root[section]; ps && !ps.IsNull()) {
+      item([&] {
+        if (!ps.IsMap())
+          fail(ps, std::string("expected a map name: meaning for '") + section + "'");
+      });
+      if (ps.IsMap())
+        for (const auto& kv : ps)
+          item([&] {
+            const YAML::Node& v = kv.second;
+            keys(v, {"supports", "support", "zone", "config", "absent"}, "a position's meaning");
+            PositionSpec spec;
+            spec.line = kv.first.Mark().line + 1;
+            spec.col = kv.first.Mark().column + 1;
+            int kinds = 0;
+            if (const YAML::Node s = v["support"] ? v["support"] : v["supports"]) {
+              ++kinds;
+              spec.kind = PositionSpec::Kind::Supports;
+              std::vector<YAML::Node> names;
+              if (s.IsSequence())
+                for (const auto& x : s) names.push_back(x);
+              else
+                names.push_back(s);
+              for (const auto& x : names) {
+                const std::string n = str(x, "a support name");
+                const int id = w.support_index(n);
+                if (id < 0) fail(x, "unknown support '" + n + "'; expected a support of the world");
+                spec.supports.push_back(id);
               }
-              if (!std::isfinite(spec.config.back())) fail(x, "expected a finite number");
             }
-          }
-          if (kinds != 1)
-            fail(v, "a position's meaning needs exactly one of 'supports', 'zone' or 'config'");
-          into[lower(kv.first.Scalar())] = spec;
-        });
-  }
+            if (const YAML::Node z = v["zone"]) {
+              ++kinds;
+              spec.kind = PositionSpec::Kind::Zone;
+              const std::string n = str(z, "a zone name");
+              spec.zone = w.zone_index(n);
+              if (spec.zone < 0) fail(z, "unknown zone '" + n + "'; expected a zone of the world");
+            }
+            if (const YAML::Node q = v["config"]) {
+              ++kinds;
+              spec.kind = PositionSpec::Kind::Config;
+              if (!q.IsSequence()) fail(q, "expected a list of numbers for 'config'");
+              for (const auto& x : q) {
+                try {
+                  spec.config.push_back(x.as<double>());
+                } catch (const YAML::Exception&) {
+                  fail(x, "expected a number in 'config'");
+                }
+                if (!std::isfinite(spec.config.back())) fail(x, "expected a finite number");
+              }
+            }
+            if (kinds != 1)
+              fail(v, "a position's meaning needs exactly one of 'supports', 'zone' or 'config'");
+            into[lower(kv.first.Scalar())] = spec;
+          });
+    }
   };
   spec_map("positions", L.positions);
   spec_map("goals", L.goals);
-  if (const YAML::Node fs = root["facts"]) {
+  if (const YAML::Node fs = root["facts"]; fs && !fs.IsNull()) {
     item([&] {
       if (!fs.IsSequence()) fail(fs, "expected a list of fact effects for 'facts'");
     });
@@ -228,7 +235,8 @@ std::variant<Links, Diagnostics> parse_links(const std::string& text, const std:
             fail(f["fact"], "malformed fact '" + fact_text + "'; expected \"(predicate arg ...)\"");
           const std::string on = str(f["object"], "the world object the fact moves");
           fe.object = w.object_index(on);
-          if (fe.object < 0) fail(f["object"], "unknown object '" + on + "'; expected a world object");
+          if (fe.object < 0)
+            fail(f["object"], "unknown object '" + on + "'; expected a world object");
           if (const YAML::Node a = f["absent"]) fe.absent = a.as<bool>();
           if (const YAML::Node s = f["support"]) {
             const std::string sn = str(s, "a support name");
@@ -269,7 +277,7 @@ namespace {
 
 /// The special predicates, aliases folded: the canonical name and the argument order.
 struct Special {
-  std::string name;              ///< canonical
+  std::string name;               ///< canonical
   std::vector<std::string> args;  ///< canonical order
 };
 bool special(const std::string& pred, const std::vector<std::string>& args, Special& out) {
@@ -300,12 +308,22 @@ std::variant<Model, Diagnostics> bind(const pddl::Domain& domain, const pddl::Pr
   Model m;
   Diagnostics errs;
   const std::string& pfile = problem.file;
+  // Errors about ground facts or operators point at the init atom they come from, or at the
+  // problem's first line when there is none.
   auto err_at = [&](const pddl::Loc& loc, std::string msg) {
-    errs.push_back(Diagnostic::at(Diagnostic::Kind::Syntax, pfile, loc.line, loc.col, std::move(msg)));
+    const int line = loc.line > 0 ? loc.line : 1, col = loc.line > 0 ? loc.col : 1;
+    errs.push_back(Diagnostic::at(Diagnostic::Kind::Syntax, pfile, line, col, std::move(msg)));
+  };
+  auto atom_loc = [&](const std::string& pred, const std::vector<std::string>& args) {
+    for (const auto& a : problem.init)
+      if (a.predicate == pred && a.args == args) return a.loc;
+    for (const auto& a : problem.init)
+      for (const auto& x : a.args)
+        if (!args.empty() && x == args[0]) return a.loc;
+    return pddl::Loc{};
   };
   auto links_err = [&](int line, int col, std::string msg) {
-    errs.push_back(
-        Diagnostic::at(Diagnostic::Kind::Syntax, links.file, line, col, std::move(msg)));
+    errs.push_back(Diagnostic::at(Diagnostic::Kind::Syntax, links.file, line, col, std::move(msg)));
   };
   std::map<std::string, int> entity_ix, position_ix;
   auto entity = [&](const std::string& name, const pddl::Loc& loc) -> int {
@@ -412,7 +430,8 @@ std::variant<Model, Diagnostics> bind(const pddl::Domain& domain, const pddl::Pr
       else if (t == "grasp-placement" || t == "grasp" || t == "grasp-placement-road")
         pos.road = RoadType::GraspPlacement;
       else {
-        err_at(a.loc, "unknown road type '" + t + "'; expected transit, transfer or grasp-placement");
+        err_at(a.loc,
+               "unknown road type '" + t + "'; expected transit, transfer or grasp-placement");
         continue;
       }
       if (pos.entity >= 0 && pos.entity != e) {
@@ -445,8 +464,9 @@ std::variant<Model, Diagnostics> bind(const pddl::Domain& domain, const pddl::Pr
     auto it = position_ix.find(name);
     if (it == position_ix.end()) {
       links_err(spec.line, spec.col,
-                "position '" + name + "' is not a position of the problem; expected a name "
-                "used in its (belongs-to ...) facts");
+                "position '" + name +
+                    "' is not a position of the problem; expected a name "
+                    "used in its (belongs-to ...) facts");
       continue;
     }
     Position& p = m.positions[it->second];
@@ -484,7 +504,8 @@ std::variant<Model, Diagnostics> bind(const pddl::Domain& domain, const pddl::Pr
     } else if (!p.specific.empty() && p.spec == Position::Spec::Any) {
       err_at(loc, "position '" + p.name + "' is specific (" + p.specific +
                       ") but the links file gives it no geometric meaning; expected a "
-                      "'positions: " + p.name + ": {supports|zone|config: ...}' entry");
+                      "'positions: " +
+                      p.name + ": {supports|zone|config: ...}' entry");
     }
     const Entity& e = m.entities[p.entity];
     if (p.spec == Position::Spec::Zone && e.kind == Entity::Kind::Object)
@@ -493,8 +514,8 @@ std::variant<Model, Diagnostics> bind(const pddl::Domain& domain, const pddl::Pr
     if (p.spec == Position::Spec::Config) {
       const std::string why = world::check_bounds(w.robots.at(e.robot), p.config);
       if (e.kind == Entity::Kind::Object || !why.empty())
-        err_at(loc, "position '" + p.name + "': the links' configuration is not one of '" +
-                        e.name + "': " + (why.empty() ? "objects have no configuration" : why));
+        err_at(loc, "position '" + p.name + "': the links' configuration is not one of '" + e.name +
+                        "': " + (why.empty() ? "objects have no configuration" : why));
     }
   }
   // Grasp links: a robot transit position connected to a grasp∩placement position of one of
@@ -528,13 +549,14 @@ std::variant<Model, Diagnostics> bind(const pddl::Domain& domain, const pddl::Pr
       auto e = entity_ix.find(args[0]);
       auto p = position_ix.find(args[1]);
       if (e == entity_ix.end()) {
-        err_at({}, "'" + args[0] + "' in (on " + args[0] + " " + args[1] +
-                       ") is no robot the problem's compose/belongs-to facts define");
+        err_at(atom_loc(pred, args),
+               "'" + args[0] + "' in (on " + args[0] + " " + args[1] +
+                   ") is no robot the problem's compose/belongs-to facts define");
         continue;
       }
       if (p == position_ix.end()) {
-        err_at({}, "'" + args[1] + "' in (on " + args[0] + " " + args[1] +
-                       ") has no (belongs-to ...) fact; expected a position");
+        err_at(atom_loc(pred, args), "'" + args[1] + "' in (on " + args[0] + " " + args[1] +
+                                         ") has no (belongs-to ...) fact; expected a position");
         continue;
       }
       if (m.positions[p->second].entity != e->second) {
@@ -553,9 +575,10 @@ std::variant<Model, Diagnostics> bind(const pddl::Domain& domain, const pddl::Pr
     bool declared = false;
     for (const auto& p : domain.predicates) declared = declared || p.name == fe.predicate;
     if (!declared)
-      links_err(fe.line, fe.col, "fact effect on '" + fe.predicate +
-                                     "', which the domain does not declare; expected a predicate "
-                                     "of the domain");
+      links_err(fe.line, fe.col,
+                "fact effect on '" + fe.predicate +
+                    "', which the domain does not declare; expected a predicate "
+                    "of the domain");
     (void)used;
   }
   // Entities that must start somewhere: every robot and object of the problem.
@@ -564,11 +587,14 @@ std::variant<Model, Diagnostics> bind(const pddl::Domain& domain, const pddl::Pr
     if (m.on_of[f].first >= 0) ++starts[m.on_of[f].first];
   for (int e = 0; e < static_cast<int>(m.entities.size()); ++e) {
     if (starts[e] > 1)
-      err_at({}, "'" + m.entities[e].name + "' is on two positions in the initial state; "
+      err_at(atom_loc("on", {m.entities[e].name}),
+             "'" + m.entities[e].name +
+                 "' is on two positions in the initial state; "
                  "expected one (on ...) fact per robot");
     if (m.entities[e].kind != Entity::Kind::Composite && starts[e] == 0)
-      err_at({}, "'" + m.entities[e].name + "' has no initial (on " + m.entities[e].name +
-                     " ?p) fact; expected one");
+      err_at(atom_loc("on", {m.entities[e].name}),
+             "'" + m.entities[e].name + "' has no initial (on " + m.entities[e].name +
+                 " ?p) fact; expected one");
   }
   for (int o = 0; o < static_cast<int>(w.objects.size()); ++o)
     if (m.entity_of_object(o) < 0) m.unbound_objects.push_back(o);
@@ -600,8 +626,9 @@ std::variant<Model, Diagnostics> bind(const pddl::Domain& domain, const pddl::Pr
       for (const auto& ce : op.cond)
         for (int f : ce.add)
           if (m.on_of[f].first >= 0)
-            err_at({}, "operator " + op.name +
-                           " changes (on ...) under a condition; expected unconditional on-effects");
+            err_at({},
+                   "operator " + op.name +
+                       " changes (on ...) under a condition; expected unconditional on-effects");
     if (del.empty() && add.empty()) continue;  // symbolic
     auto bad = [&](const std::string& why) {
       err_at({}, "operator " + op.name + ": " + why +

@@ -45,7 +45,9 @@ const char* to_string(Heuristic h) {
   }
   return "?";
 }
-const char* to_string(Strategy s) { return s == Strategy::PlanGuided ? "plan-guided" : "uniform"; }
+const char* to_string(Strategy s) {
+  return s == Strategy::PlanGuided ? "plan-guided" : "uniform";
+}
 
 namespace {
 
@@ -125,7 +127,7 @@ struct State {
   std::vector<int> tried;  ///< ops applied (child made), invalid, or duplicates
   std::vector<Pending> pending;
   std::map<int, int> retries;  ///< per op: times it was found blocked again after re-enabling
-  int stale = 0;  ///< selections that added no state
+  int stale = 0;               ///< selections that added no state
 };
 
 struct GP {
@@ -214,12 +216,12 @@ struct Planner::Impl {
   std::vector<roadmap::Roadmap> rms;
   std::vector<std::string> rm_names;
   std::vector<GP> gps;
-  std::vector<std::vector<int>> gp_of;      // per roadmap: node -> gp id
-  std::vector<std::vector<int>> comp_gps;   // per composite
+  std::vector<std::vector<int>> gp_of;     // per roadmap: node -> gp id
+  std::vector<std::vector<int>> comp_gps;  // per composite
   std::map<std::vector<std::uint64_t>, std::vector<int>> fixed_gps;
   std::vector<int> init_node;
-  std::map<int, int> config_node;            // position -> node
-  std::vector<std::vector<int>> on_facts;    // per entity: its (on e p) ground facts
+  std::map<int, int> config_node;          // position -> node
+  std::vector<std::vector<int>> on_facts;  // per entity: its (on e p) ground facts
   std::vector<State> states;
   std::map<std::vector<std::uint64_t>, int> seen;
   std::map<Packed, SymInfo> sym_cache;
@@ -255,8 +257,9 @@ struct Planner::Impl {
   // ------------------------------------------------------------------------------ set-up
   roadmap::Params params(int id) const {
     roadmap::Params p;
-    p.seed = static_cast<std::uint32_t>((opt.seed * 1000003ull + static_cast<std::uint64_t>(id) * 7919ull) &
-                                        0x7fffffffu) + 1u;
+    p.seed = static_cast<std::uint32_t>(
+                 (opt.seed * 1000003ull + static_cast<std::uint64_t>(id) * 7919ull) & 0x7fffffffu) +
+             1u;
     p.resolution = opt.resolution;
     return p;
   }
@@ -281,8 +284,7 @@ struct Planner::Impl {
     }
     for (int c = 0; c < static_cast<int>(m.composites.size()); ++c) {
       const Composite& comp = m.composites[c];
-      roadmap::Roadmap rm(checker, comp.composition, roadmap::RoadType::Transfer,
-                          params(R + c));
+      roadmap::Roadmap rm(checker, comp.composition, roadmap::RoadType::Transfer, params(R + c));
       std::vector<collision::ContactAllowance> contacts;
       std::set<std::pair<int, int>> seen_pairs;
       for (const auto& p : w.placements) {
@@ -453,8 +455,8 @@ struct Planner::Impl {
     std::vector<ObjectWant> out;
     if (og.carrier < 0 && !og.absent && comp.object_entity >= 0) {
       const int here = position_of(sym, comp.object_entity);
-      if (here >= 0 &&
-          std::find(pos.grasp_links.begin(), pos.grasp_links.end(), here) != pos.grasp_links.end()) {
+      if (here >= 0 && std::find(pos.grasp_links.begin(), pos.grasp_links.end(), here) !=
+                           pos.grasp_links.end()) {
         ObjectWant wnt;
         wnt.kind = ObjectWant::Kind::AtPose;
         wnt.pose = og.pose;
@@ -483,8 +485,7 @@ struct Planner::Impl {
   /// Inserts the grasp∩placement configurations of composite c with its object at `pose`
   /// (and the poses its symmetry makes equal): IK for the grasp, its approach node in the
   /// transit roadmap and its lift node in the transfer roadmap. Returns the new gp ids.
-  std::vector<int> generate_gp(int c, const Pose& pose, int support,
-                               roadmap::ExtendStats* stats) {
+  std::vector<int> generate_gp(int c, const Pose& pose, int support, roadmap::ExtendStats* stats) {
     const Composite& comp = m.composites[c];
     const world::Robot& robot = w.robots[comp.robot];
     const world::Grasp& grasp = w.grasps[comp.grasp];
@@ -501,8 +502,7 @@ struct Planner::Impl {
         const Pose link0 = world::forward_kinematics(robot, zero)[grasp.link];
         const Eigen::Vector3d x = target.linear().col(0);
         const double yaw = std::atan2(x.y(), x.x());
-        const Eigen::Vector2d off =
-            Eigen::Rotation2Dd(yaw) * link0.translation().head<2>();
+        const Eigen::Vector2d off = Eigen::Rotation2Dd(yaw) * link0.translation().head<2>();
         seed[0] = target.translation().x() - off.x();
         seed[1] = target.translation().y() - off.y();
         seed[2] = yaw;
@@ -569,8 +569,7 @@ struct Planner::Impl {
     auto it = fixed_gps.find(k);
     if (it != fixed_gps.end()) return it->second;
     roadmap::ExtendStats st;
-    std::vector<int> ids =
-        generate_gp(c, pose, support_of(m.composites[c].object, pose, g), &st);
+    std::vector<int> ids = generate_gp(c, pose, support_of(m.composites[c].object, pose, g), &st);
     counters.nodes += static_cast<std::uint64_t>(st.nodes_added);
     return fixed_gps.emplace(k, std::move(ids)).first->second;
   }
@@ -642,7 +641,8 @@ struct Planner::Impl {
         if (wnt.kind == ObjectWant::Kind::AtPose && generate) fixed_gp(c, wnt.pose, g);
         for (int id : comp_gps[c]) {
           const GP& gp = gps[id];
-          if (satisfies(gp, wnt, g)) out.push_back(transit_side ? gp.transit_node : gp.transfer_node);
+          if (satisfies(gp, wnt, g))
+            out.push_back(transit_side ? gp.transit_node : gp.transfer_node);
         }
       }
     };
@@ -711,7 +711,8 @@ struct Planner::Impl {
             if (!checker.valid(q)) {
               out.kind = Outcome::Kind::Blocked;
               out.blocker = {1, r};
-              out.why = "object '" + w.objects[o].name + "' would hit robot '" + w.robots[r].name + "'";
+              out.why =
+                  "object '" + w.objects[o].name + "' would hit robot '" + w.robots[r].name + "'";
               return out;
             }
           }
@@ -725,7 +726,8 @@ struct Planner::Impl {
         const ObjectGeo& ob = g.objects[comp.object];
         const GP* gp = rg.comp < 0 ? gp_at(comp.robot, rg.node) : nullptr;
         out.step.robot = comp.robot;
-        if (!gp || gp->comp != og.composite || ob.carrier >= 0 || !same_pose(gp->pose, ob.pose, 1e-5)) {
+        if (!gp || gp->comp != og.composite || ob.carrier >= 0 ||
+            !same_pose(gp->pose, ob.pose, 1e-5)) {
           out.why = "robot '" + w.robots[comp.robot].name + "' is not at a grasp of '" +
                     w.objects[comp.object].name + "' where it rests";
           return out;
@@ -808,9 +810,10 @@ struct Planner::Impl {
       if (road.connected(n, t)) Tc.push_back(t);
     if (Tc.empty()) {
       out.kind = Outcome::Kind::Pending;
-      out.why = T.empty() ? "no node of " + rm_names[rm] + " satisfies '" + m.positions[og.to].name + "' yet"
-                          : "'" + m.positions[og.to].name + "' is not connected to the current node in " +
-                                rm_names[rm];
+      out.why = T.empty() ? "no node of " + rm_names[rm] + " satisfies '" +
+                                m.positions[og.to].name + "' yet"
+                          : "'" + m.positions[og.to].name +
+                                "' is not connected to the current node in " + rm_names[rm];
       return out;
     }
     std::vector<collision::ObjectAt> objects;
@@ -818,9 +821,10 @@ struct Planner::Impl {
     constraints(g, robot, objects, robots);
     for (const Blocker& b : ignore) {
       if (b.kind == 0)
-        objects.erase(std::remove_if(objects.begin(), objects.end(),
-                                     [&](const collision::ObjectAt& o) { return o.object == b.index; }),
-                      objects.end());
+        objects.erase(
+            std::remove_if(objects.begin(), objects.end(),
+                           [&](const collision::ObjectAt& o) { return o.object == b.index; }),
+            objects.end());
       else
         robots.erase(std::remove_if(robots.begin(), robots.end(),
                                     [&](const collision::RobotAt& r) {
@@ -944,7 +948,9 @@ struct Planner::Impl {
     struct Timer {
       double& acc;
       std::chrono::steady_clock::time_point t0;
-      ~Timer() { acc += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); }
+      ~Timer() {
+        acc += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      }
     } timer{counters.heuristic_s, th};
     SymInfo info;
     if (opt.heuristic == Heuristic::Relaxed) {
@@ -1003,7 +1009,8 @@ struct Planner::Impl {
     return pen;
   }
   double heuristic(const Packed& sym, const Geo& g) {
-    if (opt.heuristic == Heuristic::None) return tr.is_goal(sym.data()) ? 0 : (sym_info(sym).length < kInf ? 0 : kInf);
+    if (opt.heuristic == Heuristic::None)
+      return tr.is_goal(sym.data()) ? 0 : (sym_info(sym).length < kInf ? 0 : kInf);
     const SymInfo& info = sym_info(sym);
     if (info.length == kInf) return kInf;
     double h = info.length;
@@ -1066,26 +1073,29 @@ struct Planner::Impl {
         grasp_side(nd.position);
       else
         for (int pc : pos.grasp_links) grasp_side(pc);
-      if (pos.spec == Position::Spec::Zone) extra += sample_zone(nd.rm, pos.zone, grasps_per_position, st);
+      if (pos.spec == Position::Spec::Zone)
+        extra += sample_zone(nd.rm, pos.zone, grasps_per_position, st);
       total.nodes_added += st.nodes_added;
       total.edges_added += st.edges_added;
       total.samples += st.samples;
       total.checks += st.checks;
       total.merges += st.merges;
       if (!detail.empty()) detail += ", ";
-      detail += "{\"roadmap\": " + json_str(rm_names[nd.rm]) + ", \"position\": " +
-                json_str(pos.name) + ", \"nodes\": " + std::to_string(st.nodes_added) +
+      detail += "{\"roadmap\": " + json_str(rm_names[nd.rm]) +
+                ", \"position\": " + json_str(pos.name) +
+                ", \"nodes\": " + std::to_string(st.nodes_added) +
                 ", \"targets\": " + std::to_string(extra) + "}";
     }
     if (total.samples > 0) success = 0.7 * success + 0.3 * total.success_rate();
     counters.nodes += static_cast<std::uint64_t>(total.nodes_added);
     counters.edges += static_cast<std::uint64_t>(total.edges_added);
     counters.samples += total.samples;
-    return "\"nodes\": " + std::to_string(total.nodes_added) + ", \"edges\": " +
-           std::to_string(total.edges_added) + ", \"samples\": " + std::to_string(total.samples) +
-           ", \"checks\": " + std::to_string(total.checks) + ", \"merges\": " +
-           std::to_string(total.merges) + ", \"success\": " + num(total.success_rate()) +
-           ", \"roadmaps\": [" + detail + "]";
+    return "\"nodes\": " + std::to_string(total.nodes_added) +
+           ", \"edges\": " + std::to_string(total.edges_added) +
+           ", \"samples\": " + std::to_string(total.samples) +
+           ", \"checks\": " + std::to_string(total.checks) +
+           ", \"merges\": " + std::to_string(total.merges) +
+           ", \"success\": " + num(total.success_rate()) + ", \"roadmaps\": [" + detail + "]";
   }
   int sample_zone(int rm, int zone, int count, roadmap::ExtendStats& st) {
     const world::Robot& r = w.robots[rms[rm].composition().robot];
@@ -1121,6 +1131,7 @@ struct Planner::Impl {
     }
     states[0].h = heuristic(states[0].sym, states[0].geo);
     states[0].goal = tr.is_goal(states[0].sym.data());
+    if (states[0].h == kInf) states[0].closed = true;  // proven unsolvable symbolically
     if (opt.learning) return;
     const auto t0 = std::chrono::steady_clock::now();
     for (auto& rm : rms) {
@@ -1148,13 +1159,14 @@ struct Planner::Impl {
     std::string sizes;
     for (std::size_t i = 0; i < rms.size(); ++i)
       sizes += (i ? ", " : "") + std::string("{\"roadmap\": ") + json_str(rm_names[i]) +
-               ", \"nodes\": " + std::to_string(rms[i].node_count()) + ", \"components\": " +
-               std::to_string(rms[i].component_count()) + "}";
+               ", \"nodes\": " + std::to_string(rms[i].node_count()) +
+               ", \"components\": " + std::to_string(rms[i].component_count()) + "}";
     emit("\"event\": \"static-roadmaps\", \"roadmaps\": [" + sizes + "]");
   }
 
   // ------------------------------------------------------------------ states
-  int add_state(const State& parent, int op, Outcome&& oc, std::vector<Step>&& chain, int revision) {
+  int add_state(const State& parent, int op, Outcome&& oc, std::vector<Step>&& chain,
+                int revision) {
     State s;
     s.id = static_cast<int>(states.size());
     s.parent = parent.id;
@@ -1175,10 +1187,11 @@ struct Planner::Impl {
     states.push_back(std::move(s));
     ++counters.states;
     const State& n = states.back();
-    emit("\"event\": \"state-added\", \"state\": " + std::to_string(n.id) + ", \"parent\": " +
-         std::to_string(n.parent) + ", \"action\": " + json_str(task.ops[op].name) +
-         ", \"h\": " + num(n.h) + ", \"g\": " + num(n.g) + ", \"depth\": " +
-         std::to_string(n.depth) + ", \"revision\": " + std::to_string(n.revision));
+    emit("\"event\": \"state-added\", \"state\": " + std::to_string(n.id) +
+         ", \"parent\": " + std::to_string(n.parent) +
+         ", \"action\": " + json_str(task.ops[op].name) + ", \"h\": " + num(n.h) +
+         ", \"g\": " + num(n.g) + ", \"depth\": " + std::to_string(n.depth) +
+         ", \"revision\": " + std::to_string(n.revision));
     return n.id;
   }
 
@@ -1264,7 +1277,8 @@ struct Planner::Impl {
     mo.resolution = opt.resolution;
     const roadmap::Roadmap& road = rms[wp.rm];
     for (std::size_t i = 0; i + 1 < wp.nodes.size(); ++i)
-      if (!checker.motion_valid(q, road.node(wp.nodes[i]).q, road.node(wp.nodes[i + 1]).q, mo).valid)
+      if (!checker.motion_valid(q, road.node(wp.nodes[i]).q, road.node(wp.nodes[i + 1]).q, mo)
+               .valid)
         return false;
     if (wp.nodes.size() == 1) {
       q.q = road.node(wp.nodes[0]).q;
@@ -1339,9 +1353,9 @@ struct Planner::Impl {
       ++counters.reinstantiations;
       emit("\"event\": \"reinstantiated\", \"body\": " +
            json_str(b.kind == 0 ? w.objects[b.index].name : w.robots[b.index].name) +
-           ", \"at_step\": " + std::to_string(j) + ", \"action\": " +
-           json_str(task.ops[h.chain[j].op].name) + ", \"revalidated\": " +
-           std::to_string(h.chain.size() - static_cast<std::size_t>(j)));
+           ", \"at_step\": " + std::to_string(j) +
+           ", \"action\": " + json_str(task.ops[h.chain[j].op].name) +
+           ", \"revalidated\": " + std::to_string(h.chain.size() - static_cast<std::size_t>(j)));
       rev.geo = std::move(g);
       rev.sym = std::move(sym);
       h = std::move(rev);
@@ -1350,9 +1364,9 @@ struct Planner::Impl {
     }
     emit("\"event\": \"reinstantiation-failed\", \"body\": " +
          json_str(b.kind == 0 ? w.objects[b.index].name : w.robots[b.index].name) +
-         ", \"at_step\": " + std::to_string(j) + ", \"candidates\": " +
-         std::to_string(cands.size()) + ", \"off_the_way\": " +
-         std::to_string(cands.size() - static_cast<std::size_t>(filtered)) +
+         ", \"at_step\": " + std::to_string(j) +
+         ", \"candidates\": " + std::to_string(cands.size()) +
+         ", \"off_the_way\": " + std::to_string(cands.size() - static_cast<std::size_t>(filtered)) +
          ", \"history_invalid\": " + std::to_string(fail_chain) +
          ", \"still_blocked\": " + std::to_string(fail_op));
     return false;
@@ -1430,8 +1444,8 @@ struct Planner::Impl {
       emit("\"event\": \"no-plan\", \"reason\": \"every state of the front is closed\"");
       return status;
     }
-    emit("\"event\": \"state-selected\", \"state\": " + std::to_string(sid) + ", \"h\": " +
-         num(states[sid].h));
+    emit("\"event\": \"state-selected\", \"state\": " + std::to_string(sid) +
+         ", \"h\": " + num(states[sid].h));
     // Applicable actions: symbolically applicable, not yet tried, pending ones only when a
     // roadmap they wait on changed.
     std::vector<int> ops;
@@ -1477,11 +1491,13 @@ struct Planner::Impl {
             best = std::min(best, rms[rm].distance(rms[rm].node(rg.node).q, rms[rm].node(t).q));
         if (best == kInf) {
           State& s2 = states[sid];
-          s2.pending.push_back({op, {{rm, rms[rm].version()}},
-                                T.empty() ? "no target node yet" : "target not connected", {}});
+          s2.pending.push_back({op,
+                                {{rm, rms[rm].version()}},
+                                T.empty() ? "no target node yet" : "target not connected",
+                                {}});
           evaluated += (evaluated.empty() ? "" : ", ") + std::string("{\"action\": ") +
-                       json_str(task.ops[op].name) + ", \"status\": \"pending\", \"targets\": " +
-                       std::to_string(T.size()) + "}";
+                       json_str(task.ops[op].name) +
+                       ", \"status\": \"pending\", \"targets\": " + std::to_string(T.size()) + "}";
           continue;
         }
         o.cost = 1 + best / 10;
@@ -1513,8 +1529,9 @@ struct Planner::Impl {
       learn_opt.cost = learning_cost(s);
       learn_opt.h = s.h;
       options.push_back(learn_opt);
-      evaluated += (evaluated.empty() ? "" : ", ") + std::string("{\"action\": \"learn\", \"cost\": ") +
-                   num(learn_opt.cost) + ", \"h\": " + num(learn_opt.h) + "}";
+      evaluated += (evaluated.empty() ? "" : ", ") +
+                   std::string("{\"action\": \"learn\", \"cost\": ") + num(learn_opt.cost) +
+                   ", \"h\": " + num(learn_opt.h) + "}";
     }
     emit("\"event\": \"actions-evaluated\", \"state\": " + std::to_string(sid) +
          ", \"actions\": [" + evaluated + "]");
@@ -1532,15 +1549,16 @@ struct Planner::Impl {
         if (options[i].value() < options[pick].value() - 1e-12) pick = i;
     }
     const Option chosen = options[pick];
-    emit("\"event\": \"action-chosen\", \"state\": " + std::to_string(sid) + ", \"action\": " +
-         json_str(chosen.op < 0 ? "learn" : task.ops[chosen.op].name) + ", \"value\": " +
-         num(chosen.value()));
+    emit("\"event\": \"action-chosen\", \"state\": " + std::to_string(sid) +
+         ", \"action\": " + json_str(chosen.op < 0 ? "learn" : task.ops[chosen.op].name) +
+         ", \"value\": " + num(chosen.value()));
     if (chosen.op < 0) {
       ++counters.learning_steps;
       ++s.stale;
       const auto tl = std::chrono::steady_clock::now();
       const std::string summary = learn(s, opt.learn_nodes, opt.learn_grasps);
-      counters.learn_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - tl).count();
+      counters.learn_s +=
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - tl).count();
       emit("\"event\": \"learning\", \"state\": " + std::to_string(sid) + ", " + summary);
     } else {
       expand(sid, chosen.op);
@@ -1554,14 +1572,15 @@ struct Planner::Impl {
   void expand(int sid, int op) {
     const auto tv = std::chrono::steady_clock::now();
     Outcome oc = realize(states[sid].geo, states[sid].sym, op, -1);
-    counters.validate_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - tv).count();
+    counters.validate_s +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - tv).count();
     std::vector<Step> chain;
     int revision = 0;
     if (oc.kind == Outcome::Kind::Blocked) {
       std::string names;
       for (const Blocker& b : oc.blockers)
-        names += (names.empty() ? "" : ", ") + json_str(b.kind == 0 ? w.objects[b.index].name
-                                                                    : w.robots[b.index].name);
+        names += (names.empty() ? "" : ", ") +
+                 json_str(b.kind == 0 ? w.objects[b.index].name : w.robots[b.index].name);
       emit("\"event\": \"validation-failed\", \"state\": " + std::to_string(sid) +
            ", \"action\": " + json_str(task.ops[op].name) + ", \"reason\": " + json_str(oc.why) +
            ", \"blocking\": [" + names + "]");
@@ -1571,7 +1590,8 @@ struct Planner::Impl {
         oc = std::move(re);
         revision = 1;
       }
-      counters.adapt_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - ta).count();
+      counters.adapt_s +=
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - ta).count();
     }
     State& s = states[sid];
     if (oc.kind == Outcome::Kind::Ok) {
@@ -1590,8 +1610,8 @@ struct Planner::Impl {
       if (states[id].goal) {
         goal_state = id;
         status = Status::Solved;
-        emit("\"event\": \"goal-reached\", \"state\": " + std::to_string(id) + ", \"depth\": " +
-             std::to_string(states[id].depth));
+        emit("\"event\": \"goal-reached\", \"state\": " + std::to_string(id) +
+             ", \"depth\": " + std::to_string(states[id].depth));
       }
       return;
     }
@@ -1607,7 +1627,8 @@ struct Planner::Impl {
                        rms[rm_of(s.geo.robots[oc.blocker.index], oc.blocker.index)].version()});
     if (oc.blocker.index >= 0 && oc.blocker.kind == 0)
       for (int c = 0; c < static_cast<int>(m.composites.size()); ++c)
-        if (m.composites[c].object == oc.blocker.index) watch.push_back({R + c, rms[R + c].version()});
+        if (m.composites[c].object == oc.blocker.index)
+          watch.push_back({R + c, rms[R + c].version()});
     if (oc.kind == Outcome::Kind::Blocked) ++s.retries[op];
     Pending pend{op, watch, oc.why, {}};
     for (const Blocker& b : oc.blockers) {
@@ -1618,8 +1639,8 @@ struct Planner::Impl {
       pend.watch.push_back({s.chain[j].rm, rms[s.chain[j].rm].version()});
     }
     s.pending.push_back(std::move(pend));
-    emit("\"event\": \"pending\", \"state\": " + std::to_string(sid) + ", \"action\": " +
-         json_str(task.ops[op].name) + ", \"reason\": " + json_str(oc.why));
+    emit("\"event\": \"pending\", \"state\": " + std::to_string(sid) +
+         ", \"action\": " + json_str(task.ops[op].name) + ", \"reason\": " + json_str(oc.why));
   }
 
   // ------------------------------------------------------------------ post-processing
@@ -1684,7 +1705,7 @@ struct Planner::Impl {
           const Composite& comp = m.composites[m.ops[st.op].composite];
           trajectory::StepChange ch;
           ch.kind = st.kind == OpGeom::Kind::Compose ? trajectory::StepChange::Kind::Attach
-                                                      : trajectory::StepChange::Kind::Detach;
+                                                     : trajectory::StepChange::Kind::Detach;
           ch.object = comp.object;
           ch.robot = comp.robot;
           const State* after = nullptr;
@@ -1748,8 +1769,12 @@ Planner::~Planner() = default;
 void Planner::set_event_sink(std::function<void(const std::string&)> sink) {
   impl_->sink = std::move(sink);
 }
-void Planner::prepare(Budget* budget) { impl_->prepare(budget); }
-Status Planner::step(Budget* budget) { return impl_->step(budget); }
+void Planner::prepare(Budget* budget) {
+  impl_->prepare(budget);
+}
+Status Planner::step(Budget* budget) {
+  return impl_->step(budget);
+}
 Status Planner::run(int max_steps, Budget* budget) {
   while (impl_->status == Status::Running) {
     if (impl_->counters.steps >= max_steps) {
@@ -1760,9 +1785,15 @@ Status Planner::run(int max_steps, Budget* budget) {
   }
   return impl_->status;
 }
-PlanResult Planner::post_process() { return impl_->post_process(); }
-Status Planner::status() const { return impl_->status; }
-const Counters& Planner::counters() const { return impl_->counters; }
+PlanResult Planner::post_process() {
+  return impl_->post_process();
+}
+Status Planner::status() const {
+  return impl_->status;
+}
+const Counters& Planner::counters() const {
+  return impl_->counters;
+}
 std::vector<StateInfo> Planner::states() const {
   std::vector<StateInfo> out;
   for (const State& s : impl_->states) {
@@ -1781,8 +1812,12 @@ std::vector<StateInfo> Planner::states() const {
   }
   return out;
 }
-const std::vector<roadmap::Roadmap>& Planner::roadmaps() const { return impl_->rms; }
-std::vector<std::string> Planner::roadmap_names() const { return impl_->rm_names; }
+const std::vector<roadmap::Roadmap>& Planner::roadmaps() const {
+  return impl_->rms;
+}
+std::vector<std::string> Planner::roadmap_names() const {
+  return impl_->rm_names;
+}
 std::vector<std::string> Planner::plan_actions() const {
   std::vector<std::string> out;
   if (impl_->goal_state < 0) return out;
@@ -1790,6 +1825,8 @@ std::vector<std::string> Planner::plan_actions() const {
     out.push_back(impl_->task.ops[st.op].name);
   return out;
 }
-double Planner::roadmap_seconds() const { return impl_->roadmap_s; }
+double Planner::roadmap_seconds() const {
+  return impl_->roadmap_s;
+}
 
 }  // namespace asymov::hybrid

@@ -55,7 +55,7 @@ struct PlannerOptions {
   std::uint64_t seed = 1;
   Heuristic heuristic = Heuristic::Hybrid;
   Strategy strategy = Strategy::PlanGuided;
-  bool learning = true;  ///< false: static roadmaps built before the search, no learning action
+  bool learning = true;     ///< false: static roadmaps built before the search, no learning action
   double randomness = 0.1;  ///< probability of a uniform random choice (probabilistic completeness)
   double resolution = 0.02;  ///< motion-check resolution, metres of swept distance
   /// Learning: nodes one learning step adds to each roadmap it extends, and grasp∩placement
@@ -63,10 +63,10 @@ struct PlannerOptions {
   int learn_nodes = 20;
   int learn_grasps = 3;
   /// Static roadmaps (learning = false): the fixed budget built before the search.
-  int static_nodes = 800;        ///< per transit and transfer roadmap
-  int static_grasps = 60;        ///< per grasp∩placement position
-  int static_zone_nodes = 8;     ///< per zone position and robot
-  double learning_scale = 300;   ///< nodes at which learning costs as much as one action
+  int static_nodes = 800;       ///< per transit and transfer roadmap
+  int static_grasps = 60;       ///< per grasp∩placement position
+  int static_zone_nodes = 8;    ///< per zone position and robot
+  double learning_scale = 300;  ///< nodes at which learning costs as much as one action
   int reinstantiation_candidates = 12;
   int shortcut_iterations = 60;
   trajectory::CoordinationOptions coordination;
@@ -97,7 +97,7 @@ struct StateInfo {
   std::string action;  ///< the action that produced it ("" for the root)
   double h = 0, g = 0;
   bool goal = false, closed = false;
-  int pending = 0;  ///< pending (not yet geometrically applicable) actions
+  int pending = 0;   ///< pending (not yet geometrically applicable) actions
   int revision = 0;  ///< > 0 when reaching it re-instantiated earlier positions
 };
 

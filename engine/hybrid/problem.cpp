@@ -15,12 +15,14 @@ std::variant<std::unique_ptr<Problem>, Diagnostics> load_problem(const std::stri
   if (auto* ds = std::get_if<world::Diagnostics>(&sc)) return *ds;
   p->scenario = std::move(std::get<world::Scenario>(sc));
   const world::Scenario& s = p->scenario;
-  for (auto [key, path] : {std::pair{"domain", &s.domain_file}, std::pair{"problem", &s.problem_file},
-                           std::pair{"links", &s.links_file}})
+  for (auto [key, path] :
+       {std::pair{"domain", &s.domain_file}, std::pair{"problem", &s.problem_file},
+        std::pair{"links", &s.links_file}})
     if (path->empty())
       return Diagnostics{Diagnostic::at(Diagnostic::Kind::Syntax, file, 1, 1,
                                         std::string("the scenario names no ") + key +
-                                            " file; expected '" + key + ": FILE' for hybrid planning")};
+                                            " file; expected '" + key +
+                                            ": FILE' for hybrid planning")};
   auto d = pddl::parse_domain_file(s.domain_file);
   if (!d.ok()) return Diagnostics{d.error};
   p->domain = std::move(*d.value);

@@ -58,8 +58,8 @@ double composition_reach(const world::Robot& r, const std::vector<double>& extra
   }
   double reach = 0;
   for (std::size_t i = 0; i < r.links.size(); ++i)
-    reach = std::max(reach, d[i] + world::link_radius(r.links[i]) +
-                                (i < extra.size() ? extra[i] : 0.0));
+    reach = std::max(reach,
+                     d[i] + world::link_radius(r.links[i]) + (i < extra.size() ? extra[i] : 0.0));
   return reach;
 }
 

@@ -47,6 +47,15 @@ std::vector<ContactAllowance> handling_contacts(const World& w, const Trajectory
         allow(out, {BodyRef::Kind::Link, c.robot, l}, obj, tol);
       if (std::find(held[c.robot].begin(), held[c.robot].end(), ot.object) == held[c.robot].end())
         held[c.robot].push_back(ot.object);
+      // A carried object may touch (within tol) any surface it can be placed on, as the
+      // planner's transfer roadmaps allow: setting a box down on the sill it passes over.
+      for (const world::Placement& p : w.placements) {
+        if (p.object != ot.object) continue;
+        const world::Support& su = w.supports[p.support];
+        if (su.body >= 0) allow(out, {BodyRef::Kind::Static, su.body, -1}, obj, tol);
+        if (su.object >= 0 && su.object != ot.object)
+          allow(out, {BodyRef::Kind::Object, su.object, -1}, obj, tol);
+      }
       for (double t : {c.from, c.to}) {
         const WorldState s = sample(w, tr, t);
         const int sup = support_of(w, ot.object, s.objects[ot.object], s.objects);

@@ -557,10 +557,9 @@ World world_from(Reader& rd, const YAML::Node& root) {
   if (const auto l = list("objects"))
     for (const auto& n : l)
       rd.item([&] {
-        Reader::keys(n,
-                     {"name", "pose", "shapes", "visual", "grasps", "placements", "supports",
-                      "symmetry"},
-                     "an object");
+        Reader::keys(
+            n, {"name", "pose", "shapes", "visual", "grasps", "placements", "supports", "symmetry"},
+            "an object");
         Object o;
         o.name = Reader::str(Reader::req(n, "name", "an object"), "object name");
         names.add(rd, n["name"], "object");
@@ -568,8 +567,9 @@ World world_from(Reader& rd, const YAML::Node& root) {
         if (const auto sy = n["symmetry"]) {
           const double v = Reader::num(sy, "object symmetry");
           if (v < 1 || v > 64 || v != std::floor(v))
-            fail(sy, "expected a whole number from 1 to 64 for 'symmetry' (rotations about z "
-                     "that leave the object the same)");
+            fail(sy,
+                 "expected a whole number from 1 to 64 for 'symmetry' (rotations about z "
+                 "that leave the object the same)");
           o.symmetry = static_cast<int>(v);
         }
         rd.body_shapes(n, "an object", o.collision, o.visual);
@@ -820,9 +820,9 @@ std::variant<Scenario, Diagnostics> load_scenario(const std::string& path, MeshC
       if (p["heuristic"]) {
         sc.planner.heuristic = Reader::str(p["heuristic"], "heuristic");
         if (sc.planner.heuristic != "hybrid" && sc.planner.heuristic != "symbolic" &&
-            sc.planner.heuristic != "none")
+            sc.planner.heuristic != "relaxed" && sc.planner.heuristic != "none")
           fail(p["heuristic"], "unknown heuristic '" + sc.planner.heuristic +
-                                   "'; expected hybrid, symbolic or none");
+                                   "'; expected hybrid, symbolic, relaxed or none");
       }
       if (p["strategy"]) {
         sc.planner.strategy = Reader::str(p["strategy"], "strategy");

@@ -104,8 +104,8 @@ objects:
     placements:
       - {support: floor, rotation: free}
       - {supports: [table-left, table-right, window], rotation: fixed}
-  # A sliding door: closed, it fills the passage (1 cm from each side); open, it stands along
-  # the west face of the wall, clear of the passage.
+  # A sliding door: closed, it fills the passage (1 cm from each side); open, it has slid
+  # straight down into a slot under the floor (support door-open), clear of the passage.
   - name: door
     pose: {xyz: [0, -2.35, 0]}
     shapes:
@@ -141,7 +141,7 @@ supports:
     frame: {xyz: [0, -2.35, 0]}
     region: {min: [0, 0], max: [0, 0]}
   - name: door-open
-    frame: {xyz: [-0.2, -1.0, 0]}
+    frame: {xyz: [0, -2.35, -2.05]}
     region: {min: [0, 0], max: [0, 0]}
   - name: key-stand
     body: key-stand

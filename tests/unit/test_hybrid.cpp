@@ -1,0 +1,363 @@
+// The hybrid planner: links files, the binding of PDDL to the world (special predicates and
+// their aliases), the search on the paper's scenarios (both solutions of problems 1 and 2,
+// re-instantiation), determinism, no-plan endings, name independence, collision-free replays.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <regex>
+#include <set>
+#include <sstream>
+
+#include "hybrid/model.hpp"
+#include "hybrid/planner.hpp"
+#include "hybrid/problem.hpp"
+#include "trajectory/replay.hpp"
+
+namespace {
+
+using namespace asymov;
+namespace fs = std::filesystem;
+
+std::string asset_dir(const std::string& scenario) {
+  return std::string(ASYMOV_SOURCE_DIR) + "/assets/scenarios/" + scenario;
+}
+std::string read(const fs::path& p) {
+  std::ifstream in(p);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+void write(const fs::path& p, const std::string& text) {
+  std::ofstream(p) << text;
+}
+
+/// A copy of a scenario folder in a fresh temporary folder, with `edit` applied to each file.
+fs::path copy_scenario(const std::string& scenario, const std::string& tag,
+                       const std::function<std::string(const std::string&, std::string)>& edit) {
+  const fs::path dst =
+      fs::temp_directory_path() / ("asymov-hybrid-" + tag + "-" + std::to_string(::getpid()));
+  fs::remove_all(dst);
+  fs::create_directories(dst);
+  for (const auto& f : fs::directory_iterator(asset_dir(scenario)))
+    write(dst / f.path().filename(), edit(f.path().filename().string(), read(f.path())));
+  return dst;
+}
+
+std::unique_ptr<hybrid::Problem> load(const std::string& file) {
+  auto r = hybrid::load_problem(file);
+  if (auto* ds = std::get_if<hybrid::Diagnostics>(&r)) {
+    for (const auto& d : *ds) ADD_FAILURE() << d.str();
+    return nullptr;
+  }
+  return std::move(std::get<std::unique_ptr<hybrid::Problem>>(r));
+}
+
+struct Outcome {
+  hybrid::Status status;
+  int steps;
+  std::vector<std::string> plan;
+  hybrid::PlanResult result;
+};
+Outcome plan(const hybrid::Problem& p, std::uint64_t seed, int max_steps = 4000,
+             hybrid::Heuristic h = hybrid::Heuristic::Hybrid, bool learning = true) {
+  hybrid::PlannerOptions o;
+  o.seed = seed;
+  o.heuristic = h;
+  o.learning = learning;
+  hybrid::Planner planner(p.task, p.model, *p.checker, o);
+  Outcome r;
+  r.status = planner.run(max_steps);
+  r.steps = planner.counters().steps;
+  r.plan = planner.plan_actions();
+  r.result = planner.post_process();
+  return r;
+}
+bool mentions(const std::vector<std::string>& plan, const std::string& s) {
+  for (const auto& a : plan)
+    if (a.find(s) != std::string::npos) return true;
+  return false;
+}
+
+// ------------------------------------------------------------------------------ links files
+
+TEST(Links, ErrorsAreLocated) {
+  world::MeshCache meshes;
+  auto sc = world::load_scenario(asset_dir("forklifts-blocked") + "/scenario.yaml", meshes);
+  const auto& w = std::get<world::Scenario>(sc).world;
+  const std::string text =
+      "compositions:\n"
+      "  - {name: c1, robot: forklift-1, object: flat-box, grasp: nope}\n"
+      "positions:\n"
+      "  p1: {supports: [no-such-support]}\n"
+      "  p2: {config: [0, 0, 0, 0], supports: [floor]}\n"
+      "facts:\n"
+      "  - {fact: (door-open), object: ghost, support: floor}\n"
+      "bogus: 1\n";
+  auto r = hybrid::parse_links(text, "links.yaml", w);
+  ASSERT_TRUE(std::holds_alternative<hybrid::Diagnostics>(r));
+  const auto& ds = std::get<hybrid::Diagnostics>(r);
+  ASSERT_EQ(ds.size(), 1u);  // the unknown top-level key stops the reading
+  EXPECT_EQ(ds[0].line, 8);
+  EXPECT_NE(ds[0].message.find("unknown key 'bogus'"), std::string::npos);
+  auto r2 = hybrid::parse_links(text.substr(0, text.rfind("bogus")), "links.yaml", w);
+  const auto& d2 = std::get<hybrid::Diagnostics>(r2);
+  ASSERT_EQ(d2.size(), 4u);
+  EXPECT_EQ(d2[0].line, 2);
+  EXPECT_NE(d2[0].message.find("no grasp 'nope'"), std::string::npos);
+  EXPECT_EQ(d2[1].line, 4);
+  EXPECT_NE(d2[1].message.find("unknown support 'no-such-support'"), std::string::npos);
+  EXPECT_EQ(d2[2].line, 5);
+  EXPECT_NE(d2[2].message.find("exactly one of"), std::string::npos);
+  EXPECT_EQ(d2[3].line, 7);
+  EXPECT_NE(d2[3].message.find("unknown object 'ghost'"), std::string::npos);
+  for (const auto& d : d2) EXPECT_GT(d.col, 0);
+}
+
+TEST(Links, BindingErrorsNameTheFileAndLine) {
+  // A composition of the wrong robot, and a specific position without a meaning.
+  const fs::path dir =
+      copy_scenario("forklifts-blocked", "bind", [](const std::string& f, std::string t) {
+        if (f == "links.yaml") {
+          t = std::regex_replace(t,
+                                 std::regex("name: forklift-1-carry-flat-box, robot: forklift-1"),
+                                 "name: forklift-1-carry-flat-box, robot: forklift-2");
+          t = std::regex_replace(
+              t, std::regex("  flat-box-goal: \\{supports: \\[table-left\\]\\}\n"), "");
+        }
+        return t;
+      });
+  auto r = hybrid::load_problem((dir / "scenario.yaml").string());
+  ASSERT_TRUE(std::holds_alternative<hybrid::Diagnostics>(r));
+  const auto& ds = std::get<hybrid::Diagnostics>(r);
+  bool compose = false, meaning = false;
+  for (const auto& d : ds) {
+    EXPECT_NE(d.file.find("problem.pddl"), std::string::npos) << d.str();
+    EXPECT_GT(d.line, 0) << d.str();
+    compose = compose || d.message.find("does not match the links") != std::string::npos;
+    meaning = meaning || d.message.find("gives it no geometric meaning") != std::string::npos;
+  }
+  EXPECT_TRUE(compose);
+  EXPECT_TRUE(meaning);
+  fs::remove_all(dir);
+}
+
+TEST(Links, PaperAliasesAreAccepted) {
+  // §4.2 writes (link p1 p2), (composed c r o) and the road type grasp.
+  const fs::path dir =
+      copy_scenario("forklifts-blocked", "alias", [](const std::string& f, std::string t) {
+        if (f == "domain.pddl") {
+          t = std::regex_replace(t, std::regex("\\(connection "), "(link ");
+          t = std::regex_replace(
+              t, std::regex("\\(compose \\?r1 - robot \\?r2 - robot \\?r3 - robot\\)"),
+              "(composed ?r3 - robot ?r1 - robot ?r2 - robot)");
+          t = std::regex_replace(t, std::regex("\\(compose \\?r \\?o \\?c\\)"),
+                                 "(composed ?c ?r ?o)");
+          t = std::regex_replace(t, std::regex("grasp-placement"), "grasp");
+        }
+        if (f == "problem.pddl") {
+          t = std::regex_replace(t, std::regex("\\(connection "), "(link ");
+          t = std::regex_replace(t,
+                                 std::regex("\\(compose ([a-z0-9-]+) ([a-z0-9-]+) ([a-z0-9-]+)\\)"),
+                                 "(composed $3 $1 $2)");
+          t = std::regex_replace(t, std::regex(" grasp-placement\\)"), " grasp)");
+        }
+        return t;
+      });
+  auto aliased = load((dir / "scenario.yaml").string());
+  auto canonical = load(asset_dir("forklifts-blocked") + "/scenario.yaml");
+  ASSERT_TRUE(aliased && canonical);
+  auto kinds = [](const hybrid::Model& m) {
+    std::map<int, int> k;
+    for (const auto& o : m.ops) ++k[static_cast<int>(o.kind)];
+    return k;
+  };
+  EXPECT_EQ(kinds(aliased->model), kinds(canonical->model));
+  EXPECT_EQ(aliased->model.composites.size(), 4u);
+  fs::remove_all(dir);
+}
+
+// -------------------------------------------------------------------- special predicates
+
+TEST(Semantics, OperatorsTakeTheirMeaningFromTheSpecialPredicates) {
+  auto p = load(asset_dir("forklifts-door") + "/scenario.yaml");
+  ASSERT_TRUE(p);
+  std::map<hybrid::OpGeom::Kind, int> k;
+  for (const auto& o : p->model.ops) ++k[o.kind];
+  EXPECT_GT(k[hybrid::OpGeom::Kind::Motion], 0);     // (path p1 p2)
+  EXPECT_GT(k[hybrid::OpGeom::Kind::Compose], 0);    // pick: (compose r o c) + connection
+  EXPECT_GT(k[hybrid::OpGeom::Kind::Decompose], 0);  // place
+  EXPECT_GT(k[hybrid::OpGeom::Kind::Symbolic], 0);   // get-the-key, open-door
+  EXPECT_EQ(k[hybrid::OpGeom::Kind::Impossible], 0);
+  // (door-open) moves the door body; nothing symbolic encodes the passage.
+  ASSERT_EQ(p->model.fact_effects.size(), 1u);
+  EXPECT_EQ(p->scenario.world.objects[p->model.fact_effects[0].object].name, "door");
+  for (const auto& f : p->task.facts) EXPECT_EQ(f.find("passage"), std::string::npos);
+  // Zones give key-position and door-position their meaning.
+  int zones = 0;
+  for (const auto& pos : p->model.positions) zones += pos.spec == hybrid::Position::Spec::Zone;
+  EXPECT_EQ(zones, 4);
+}
+
+TEST(Semantics, MotionsWaitOnTheRoadmapsAndLearningEnablesThem) {
+  // From empty roadmaps nothing the plan needs is connected: the first step learns, and the
+  // actions it could not do are pending, not failed.
+  auto p = load(asset_dir("forklifts-blocked") + "/scenario.yaml");
+  ASSERT_TRUE(p);
+  hybrid::PlannerOptions o;
+  hybrid::Planner planner(p->task, p->model, *p->checker, o);
+  std::vector<std::string> events;
+  planner.set_event_sink([&](const std::string& e) { events.push_back(e); });
+  for (int i = 0; i < 30 && planner.status() == hybrid::Status::Running; ++i) planner.step();
+  bool pending = false, learned = false, added = false, reenabled = false;
+  for (const auto& e : events) {
+    EXPECT_NE(e.find("\"schema\": \"asymov-trace/1\""), std::string::npos);
+    pending = pending || e.find("\"status\": \"pending\"") != std::string::npos;
+    learned = learned || e.find("\"event\": \"learning\"") != std::string::npos;
+    added = added || e.find("\"event\": \"state-added\"") != std::string::npos;
+    reenabled = reenabled || e.find("\"event\": \"pending-reenabled\"") != std::string::npos;
+  }
+  EXPECT_TRUE(pending);
+  EXPECT_TRUE(learned);
+  EXPECT_TRUE(added);
+  EXPECT_TRUE(reenabled);
+  EXPECT_GT(planner.counters().learning_steps, 0);
+}
+
+// ------------------------------------------------------------------------ the paper's table
+
+/// Which of §6's solutions a forklifts plan is: the flat-box handed over through the window
+/// (both forklifts carried it), the door opened with the key, or the big-box moved.
+std::string kind(const std::vector<std::string>& plan) {
+  if (mentions(plan, "forklift-1-carry-flat-box") && mentions(plan, "forklift-2-carry-flat-box"))
+    return "hand-over";
+  if (mentions(plan, "(open-door")) return "key+door";
+  if (mentions(plan, "big-box")) return "big-box moved";
+  return "other";
+}
+
+// Seeds are fixed (runs are deterministic); `asymov bench paper` shows how often each
+// solution comes across seeds.
+TEST(Paper, Problem1BothSolutionsAndTheyReplayWithoutCollision) {
+  auto p = load(asset_dir("forklifts-blocked") + "/scenario.yaml");
+  ASSERT_TRUE(p);
+  std::set<std::string> kinds;
+  for (std::uint64_t seed : {9u, 7u}) {
+    const Outcome r = plan(*p, seed, 3000, hybrid::Heuristic::Symbolic, false);
+    ASSERT_EQ(r.status, hybrid::Status::Solved) << "seed " << seed;
+    kinds.insert(kind(r.plan));
+    std::string actions;
+    for (const auto& a : r.plan) actions += a + "\n";
+    SCOPED_TRACE("seed " + std::to_string(seed) + ": " + kind(r.plan) + "\n" + actions);
+    const auto rep = trajectory::replay(*p->checker, r.result.coordinated.trajectory, 0.05);
+    EXPECT_TRUE(rep.valid) << "seed " << seed << ": " << rep.message;
+  }
+  std::string found;
+  for (const auto& k : kinds) found += k + "; ";
+  EXPECT_EQ(kinds, (std::set<std::string>{"big-box moved", "hand-over"})) << found;
+}
+
+TEST(Paper, Problem2HandOverAndKeyDoor) {
+  auto p = load(asset_dir("forklifts-door") + "/scenario.yaml");
+  ASSERT_TRUE(p);
+  std::set<std::string> kinds;
+  for (std::uint64_t seed : {9u, 16u}) {
+    const Outcome r = plan(*p, seed, 3000, hybrid::Heuristic::Symbolic, false);
+    ASSERT_EQ(r.status, hybrid::Status::Solved) << "seed " << seed;
+    kinds.insert(kind(r.plan));
+    if (mentions(r.plan, "(open-door")) {
+      EXPECT_TRUE(mentions(r.plan, "(get-the-key")) << "the door opens only with the key";
+    }
+    const auto rep = trajectory::replay(*p->checker, r.result.coordinated.trajectory, 0.05);
+    EXPECT_TRUE(rep.valid) << "seed " << seed << ": " << rep.message;
+  }
+  std::string found;
+  for (const auto& k : kinds) found += k + "; ";
+  EXPECT_EQ(kinds, (std::set<std::string>{"hand-over", "key+door"})) << found;
+}
+
+TEST(Paper, WindowClosedLeavesOnlyKeyAndDoor) {
+  const fs::path dir =
+      copy_scenario("forklifts-door", "window", [](const std::string& f, std::string t) {
+        if (f == "world.yaml")
+          t = std::regex_replace(t, std::regex("(  - name: wall\n    shapes:\n)"),
+                                 "$1      - {box: [0.2, 0.8, 0.8], pose: {xyz: [0, 1.4, 1.2]}}   # "
+                                 "the window, walled up\n");
+        return t;
+      });
+  auto p = load((dir / "scenario.yaml").string());
+  ASSERT_TRUE(p);
+  int solved = 0;
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    const Outcome r = plan(*p, seed, 4000, hybrid::Heuristic::Symbolic, false);
+    if (r.status != hybrid::Status::Solved) continue;
+    ++solved;
+    EXPECT_TRUE(mentions(r.plan, "(open-door")) << "seed " << seed;
+  }
+  EXPECT_GT(solved, 0);
+  fs::remove_all(dir);
+}
+
+TEST(Paper, SameSeedSameStepsAndPlan) {
+  auto p = load(asset_dir("forklifts-blocked") + "/scenario.yaml");
+  ASSERT_TRUE(p);
+  const Outcome a = plan(*p, 7), b = plan(*p, 7);
+  ASSERT_EQ(a.status, hybrid::Status::Solved);
+  EXPECT_EQ(a.steps, b.steps);
+  EXPECT_EQ(a.plan, b.plan);
+  ASSERT_EQ(a.result.coordinated.schedule.size(), b.result.coordinated.schedule.size());
+  for (std::size_t i = 0; i < a.result.coordinated.schedule.size(); ++i)
+    EXPECT_DOUBLE_EQ(a.result.coordinated.schedule[i].end, b.result.coordinated.schedule[i].end);
+}
+
+TEST(Paper, UnsolvableVariantEndsWithNoPlan) {
+  // Nothing connects the flat-box to its goal position: symbolically unsolvable.
+  const fs::path dir =
+      copy_scenario("forklifts-blocked", "unsolvable", [](const std::string& f, std::string t) {
+        if (f == "problem.pddl")
+          t = std::regex_replace(
+              t, std::regex("    \\(connection [a-z0-9-]*-at-goal flat-box-goal\\)\n"), "");
+        return t;
+      });
+  auto p = load((dir / "scenario.yaml").string());
+  ASSERT_TRUE(p);
+  const Outcome r = plan(*p, 1, 200);
+  EXPECT_EQ(r.status, hybrid::Status::NoPlan);
+  EXPECT_LT(r.steps, 5);
+  fs::remove_all(dir);
+}
+
+TEST(Paper, PermutedNamesGiveTheSameSteps) {
+  // Every PDDL and world name changed (robots, objects, positions, actions, tables): the
+  // planner decides on structure, never on names.
+  const std::vector<std::pair<std::string, std::string>> ren = {
+      {"forklift-1", "truck-north"}, {"forklift-2", "truck-south"},
+      {"flat-box", "crate-a"},       {"big-box", "crate-b"},
+      {"table-left", "bench-w"},     {"table-right", "bench-e"},
+      {"goto", "move-to"},           {"pick", "take"},
+      {"place", "put-down"},         {"-carry-", "-holding-"}};
+  const fs::path dir =
+      copy_scenario("forklifts-blocked", "names", [&](const std::string& f, std::string t) {
+        for (const auto& [a, b] : ren) {
+          const bool action = a == "goto" || a == "pick" || a == "place";
+          if (action && f != "domain.pddl") continue;
+          t = std::regex_replace(t, std::regex(action ? "\\(:action " + a + "\n" : a),
+                                 action ? "(:action " + b + "\n" : b);
+        }
+        return t;
+      });
+  auto renamed = load((dir / "scenario.yaml").string());
+  auto original = load(asset_dir("forklifts-blocked") + "/scenario.yaml");
+  ASSERT_TRUE(renamed && original);
+  const Outcome a = plan(*original, 3, 4000, hybrid::Heuristic::Symbolic, false);
+  const Outcome b = plan(*renamed, 3, 4000, hybrid::Heuristic::Symbolic, false);
+  EXPECT_EQ(a.status, b.status);
+  EXPECT_EQ(a.steps, b.steps);
+  EXPECT_EQ(a.plan.size(), b.plan.size());
+  fs::remove_all(dir);
+}
+
+}  // namespace
