@@ -61,6 +61,8 @@ struct Outcome {
   int steps;
   std::vector<std::string> plan;
   hybrid::PlanResult result;
+  int reinstantiations = 0;
+  std::vector<hybrid::StateInfo> states;
 };
 Outcome plan(const hybrid::Problem& p, std::uint64_t seed, int max_steps = 4000,
              hybrid::Heuristic h = hybrid::Heuristic::Hybrid, bool learning = true) {
@@ -74,6 +76,8 @@ Outcome plan(const hybrid::Problem& p, std::uint64_t seed, int max_steps = 4000,
   r.steps = planner.counters().steps;
   r.plan = planner.plan_actions();
   r.result = planner.post_process();
+  r.reinstantiations = planner.counters().reinstantiations;
+  r.states = planner.states();
   return r;
 }
 bool mentions(const std::vector<std::string>& plan, const std::string& s) {
@@ -249,6 +253,12 @@ TEST(Paper, Problem1BothSolutionsAndTheyReplayWithoutCollision) {
     const Outcome r = plan(*p, seed, 3000, hybrid::Heuristic::Symbolic, false);
     ASSERT_EQ(r.status, hybrid::Status::Solved) << "seed " << seed;
     kinds.insert(kind(r.plan));
+    // Validation found the way blocked and adapted by re-instantiating earlier positions:
+    // some state of the tree was reached only with a revised history (§4.3, §6).
+    EXPECT_GT(r.reinstantiations, 0) << "seed " << seed;
+    int revised = 0;
+    for (const auto& st : r.states) revised += st.revision > 0;
+    EXPECT_GT(revised, 0) << "seed " << seed;
     std::string actions;
     for (const auto& a : r.plan) actions += a + "\n";
     SCOPED_TRACE("seed " + std::to_string(seed) + ": " + kind(r.plan) + "\n" + actions);
