@@ -8,7 +8,7 @@
 #include <fstream>
 #include <functional>
 #include <map>
-#include <regex>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -33,6 +33,23 @@ std::string read(const fs::path& p) {
 }
 void write(const fs::path& p, const std::string& text) {
   std::ofstream(p) << text;
+}
+
+/// Every occurrence of `from` replaced by `to` (plain text: GCC 12's std::regex trips
+/// -Wmaybe-uninitialized under the sanitizer build's -O1).
+std::string replace_all(std::string t, const std::string& from, const std::string& to) {
+  for (std::size_t i = t.find(from); i != std::string::npos; i = t.find(from, i + to.size()))
+    t.replace(i, from.size(), to);
+  return t;
+}
+/// Each line for which `f` returns nothing is dropped; otherwise replaced by what it returns.
+std::string map_lines(const std::string& t,
+                      const std::function<std::optional<std::string>(const std::string&)>& f) {
+  std::istringstream in(t);
+  std::string line, out;
+  while (std::getline(in, line))
+    if (auto r = f(line)) out += *r + "\n";
+  return out;
 }
 
 /// A copy of a scenario folder in a fresh temporary folder, with `edit` applied to each file.
@@ -126,11 +143,9 @@ TEST(Links, BindingErrorsNameTheFileAndLine) {
   const fs::path dir =
       copy_scenario("forklifts-blocked", "bind", [](const std::string& f, std::string t) {
         if (f == "links.yaml") {
-          t = std::regex_replace(t,
-                                 std::regex("name: forklift-1-carry-flat-box, robot: forklift-1"),
-                                 "name: forklift-1-carry-flat-box, robot: forklift-2");
-          t = std::regex_replace(
-              t, std::regex("  flat-box-goal: \\{supports: \\[table-left\\]\\}\n"), "");
+          t = replace_all(t, "name: forklift-1-carry-flat-box, robot: forklift-1",
+                          "name: forklift-1-carry-flat-box, robot: forklift-2");
+          t = replace_all(t, "  flat-box-goal: {supports: [table-left]}\n", "");
         }
         return t;
       });
@@ -154,20 +169,25 @@ TEST(Links, PaperAliasesAreAccepted) {
   const fs::path dir =
       copy_scenario("forklifts-blocked", "alias", [](const std::string& f, std::string t) {
         if (f == "domain.pddl") {
-          t = std::regex_replace(t, std::regex("\\(connection "), "(link ");
-          t = std::regex_replace(
-              t, std::regex("\\(compose \\?r1 - robot \\?r2 - robot \\?r3 - robot\\)"),
-              "(composed ?r3 - robot ?r1 - robot ?r2 - robot)");
-          t = std::regex_replace(t, std::regex("\\(compose \\?r \\?o \\?c\\)"),
-                                 "(composed ?c ?r ?o)");
-          t = std::regex_replace(t, std::regex("grasp-placement"), "grasp");
+          t = replace_all(t, "(connection ", "(link ");
+          t = replace_all(t, "(compose ?r1 - robot ?r2 - robot ?r3 - robot)",
+                          "(composed ?r3 - robot ?r1 - robot ?r2 - robot)");
+          t = replace_all(t, "(compose ?r ?o ?c)", "(composed ?c ?r ?o)");
+          t = replace_all(t, "grasp-placement", "grasp");
         }
         if (f == "problem.pddl") {
-          t = std::regex_replace(t, std::regex("\\(connection "), "(link ");
-          t = std::regex_replace(t,
-                                 std::regex("\\(compose ([a-z0-9-]+) ([a-z0-9-]+) ([a-z0-9-]+)\\)"),
-                                 "(composed $3 $1 $2)");
-          t = std::regex_replace(t, std::regex(" grasp-placement\\)"), " grasp)");
+          t = replace_all(t, "(connection ", "(link ");
+          t = replace_all(t, " grasp-placement)", " grasp)");
+          // (compose r o c) -> (composed c r o)
+          t = map_lines(t, [](const std::string& line) -> std::optional<std::string> {
+            const std::size_t k = line.find("(compose ");
+            if (k == std::string::npos) return line;
+            std::istringstream w(line.substr(k + 9));
+            std::string r, o, c;
+            w >> r >> o >> c;
+            c.pop_back();  // ')'
+            return line.substr(0, k) + "(composed " + c + " " + r + " " + o + ")";
+          });
         }
         return t;
       });
@@ -293,9 +313,10 @@ TEST(Paper, WindowClosedLeavesOnlyKeyAndDoor) {
   const fs::path dir =
       copy_scenario("forklifts-door", "window", [](const std::string& f, std::string t) {
         if (f == "world.yaml")
-          t = std::regex_replace(t, std::regex("(  - name: wall\n    shapes:\n)"),
-                                 "$1      - {box: [0.2, 0.8, 0.8], pose: {xyz: [0, 1.4, 1.2]}}   # "
-                                 "the window, walled up\n");
+          t = replace_all(
+              t, "  - name: wall\n    shapes:\n",
+              "  - name: wall\n    shapes:\n"
+              "      - {box: [0.2, 0.8, 0.8], pose: {xyz: [0, 1.4, 1.2]}}   # walled up\n");
         return t;
       });
   auto p = load((dir / "scenario.yaml").string());
@@ -328,8 +349,11 @@ TEST(Paper, UnsolvableVariantEndsWithNoPlan) {
   const fs::path dir =
       copy_scenario("forklifts-blocked", "unsolvable", [](const std::string& f, std::string t) {
         if (f == "problem.pddl")
-          t = std::regex_replace(
-              t, std::regex("    \\(connection [a-z0-9-]*-at-goal flat-box-goal\\)\n"), "");
+          t = map_lines(t, [](const std::string& line) -> std::optional<std::string> {
+            const bool drop = line.find("(connection ") != std::string::npos &&
+                              line.find("-at-goal flat-box-goal)") != std::string::npos;
+            return drop ? std::nullopt : std::optional<std::string>(line);
+          });
         return t;
       });
   auto p = load((dir / "scenario.yaml").string());
@@ -354,8 +378,8 @@ TEST(Paper, PermutedNamesGiveTheSameSteps) {
         for (const auto& [a, b] : ren) {
           const bool action = a == "goto" || a == "pick" || a == "place";
           if (action && f != "domain.pddl") continue;
-          t = std::regex_replace(t, std::regex(action ? "\\(:action " + a + "\n" : a),
-                                 action ? "(:action " + b + "\n" : b);
+          t = action ? replace_all(t, "(:action " + a + "\n", "(:action " + b + "\n")
+                     : replace_all(t, a, b);
         }
         return t;
       });
