@@ -4,7 +4,7 @@
 #  2. the headless build (ASYMOV_BUILD_UI=OFF) of the CLI, as the test of the layer boundary,
 #     which must plan the default scenario;
 #  3. the unit tests again under ASan + UBSan (at -O1: the Eigen-heavy roadmap tests are
-#     minutes slower at -O0), the hybrid planner's among them;
+#     minutes slower at -O0), the hybrid planner's among them (not its whole-scenario runs);
 #  4. the tests that share one collision checker between threads, under TSan.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -27,7 +27,9 @@ cmake --build --preset headless --target asymov
 cmake --preset asan
 cmake --build --preset asan --target asymov_unit_tests asymov_geometry_tests asymov_roadmap_tests \
   asymov_trajectory_tests asymov_hybrid_tests
-ctest --preset asan
+# The whole-scenario planning runs (unit.Paper.*) are some 30 times slower under ASan at -O1
+# (minutes each): they run in the ci stage; the hybrid planner's other tests run here.
+ctest --preset asan -E '^unit[.]Paper[.]'
 
 cmake --preset tsan -DASYMOV_BUILD_UI=OFF
 cmake --build --preset tsan --target asymov_thread_tests
