@@ -124,14 +124,12 @@ int run_hybrid_plan(const HybridArgs& a) {
   if (!a.trace.empty()) planner.set_event_sink([&](const std::string& e) { trace += e + "\n"; });
   Budget budget;
   budget.set_timeout(a.timeout);
-  const auto t0 = std::chrono::steady_clock::now();
   planner.prepare(&budget);
   const auto t1 = std::chrono::steady_clock::now();
   hybrid::Status st = planner.run(a.max_steps, &budget);
   hybrid::PlanResult res = planner.post_process();
   const double time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
-  (void)t0;
   const auto& c = planner.counters();
   // stdout is deterministic (no times); times go to stderr.
   std::printf(

@@ -304,7 +304,6 @@ bool special(const std::string& pred, const std::vector<std::string>& args, Spec
 std::variant<Model, Diagnostics> bind(const pddl::Domain& domain, const pddl::Problem& problem,
                                       const task::GroundTask& task, const world::World& w,
                                       Links links) {
-  (void)domain;
   Model m;
   Diagnostics errs;
   const std::string& pfile = problem.file;
@@ -570,8 +569,6 @@ std::variant<Model, Diagnostics> bind(const pddl::Domain& domain, const pddl::Pr
         m.fact_effects.push_back({f, fe.object, fe.support, fe.absent});
   }
   for (const auto& fe : links.facts) {
-    bool used = false;
-    for (const auto& g : m.fact_effects) used = used || g.object == fe.object;
     bool declared = false;
     for (const auto& p : domain.predicates) declared = declared || p.name == fe.predicate;
     if (!declared)
@@ -579,7 +576,6 @@ std::variant<Model, Diagnostics> bind(const pddl::Domain& domain, const pddl::Pr
                 "fact effect on '" + fe.predicate +
                     "', which the domain does not declare; expected a predicate "
                     "of the domain");
-    (void)used;
   }
   // Entities that must start somewhere: every robot and object of the problem.
   std::vector<int> starts(m.entities.size(), 0);

@@ -837,20 +837,7 @@ struct Planner::Impl {
     // under the constraints (a goal-directed lazy A*, cheaper than the whole accessibility).
     if (forced >= 0 && std::binary_search(Tc.begin(), Tc.end(), forced)) {
       std::vector<int> path = road.shortest_path(n, forced, objects, robots);
-      if (!path.empty()) {
-        double len = 0;
-        for (std::size_t i = 0; i + 1 < path.size(); ++i)
-          len += road.distance(road.node(path[i]).q, road.node(path[i + 1]).q);
-        out.kind = Outcome::Kind::Ok;
-        out.cost = len;
-        out.step.path = std::move(path);
-        out.step.target = forced;
-        out.step.candidates = {forced};
-        RobotGeo& ra = out.after.robots[robot];
-        ra.node = forced;
-        ra.q = road.node(forced).q;
-        return out;
-      }
+      if (!path.empty()) return arrive(std::move(out), road, robot, std::move(path), {forced});
     }
     std::vector<int> Ta;
     if (probe) {
@@ -926,14 +913,22 @@ struct Planner::Impl {
       out.why = "no path found";
       return out;
     }
+    return arrive(std::move(out), road, robot, std::move(path), std::move(Ta));
+  }
+
+  /// A motion that succeeded: its path, length (the action's cost), target and
+  /// accessibility list, and the robot at the target afterwards.
+  static Outcome arrive(Outcome out, const roadmap::Roadmap& road, int robot, std::vector<int> path,
+                        std::vector<int> candidates) {
     double len = 0;
     for (std::size_t i = 0; i + 1 < path.size(); ++i)
       len += road.distance(road.node(path[i]).q, road.node(path[i + 1]).q);
+    const int t = path.back();
     out.kind = Outcome::Kind::Ok;
     out.cost = len;
     out.step.path = std::move(path);
     out.step.target = t;
-    out.step.candidates = std::move(Ta);
+    out.step.candidates = std::move(candidates);
     RobotGeo& ra = out.after.robots[robot];
     ra.node = t;
     ra.q = road.node(t).q;
@@ -1708,8 +1703,6 @@ struct Planner::Impl {
                                                      : trajectory::StepChange::Kind::Detach;
           ch.object = comp.object;
           ch.robot = comp.robot;
-          const State* after = nullptr;
-          (void)after;
           const Geo& g_after = i + 1 < goal.chain.size() ? goal.chain[i + 1].before : goal.geo;
           ch.pose = g_after.objects[comp.object].pose;
           ps.changes.push_back(ch);

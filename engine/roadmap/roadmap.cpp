@@ -498,11 +498,10 @@ Roadmap::Constraint Roadmap::constraint(const std::vector<collision::ObjectAt>& 
   return c;
 }
 
-std::vector<int> Roadmap::accessible(int from, const std::vector<collision::ObjectAt>& objects,
-                                     const std::vector<collision::RobotAt>& robots) {
-  Constraint c = constraint(objects, robots);
-  std::vector<int> out;
-  if (from < 0 || from >= node_count() || !c.node_ok(from)) return out;
+/// Breadth-first over the nodes and edges valid under `c` from `from` (which must be valid);
+/// `visit(u)` returning true stops the search.
+template <class Visit>
+void Roadmap::bfs(int from, Constraint& c, Visit&& visit) const {
   std::vector<char> seen(nodes_.size(), 0);
   std::queue<int> todo;
   todo.push(from);
@@ -510,7 +509,7 @@ std::vector<int> Roadmap::accessible(int from, const std::vector<collision::Obje
   while (!todo.empty()) {
     const int u = todo.front();
     todo.pop();
-    out.push_back(u);
+    if (visit(u)) return;
     for (const auto& [v, e] : adj_[u]) {
       if (seen[v]) continue;
       if (!c.node_ok(v) || !c.edge_ok(e)) continue;
@@ -518,6 +517,17 @@ std::vector<int> Roadmap::accessible(int from, const std::vector<collision::Obje
       todo.push(v);
     }
   }
+}
+
+std::vector<int> Roadmap::accessible(int from, const std::vector<collision::ObjectAt>& objects,
+                                     const std::vector<collision::RobotAt>& robots) {
+  Constraint c = constraint(objects, robots);
+  std::vector<int> out;
+  if (from < 0 || from >= node_count() || !c.node_ok(from)) return out;
+  bfs(from, c, [&](int u) {
+    out.push_back(u);
+    return false;
+  });
   std::sort(out.begin(), out.end());
   return out;
 }
@@ -528,22 +538,13 @@ int Roadmap::reach_any(int from, const std::vector<int>& targets,
   if (from < 0 || from >= node_count() || targets.empty()) return -1;
   Constraint c = constraint(objects, robots);
   if (!c.node_ok(from)) return -1;
-  std::vector<char> seen(nodes_.size(), 0);
-  std::queue<int> todo;
-  todo.push(from);
-  seen[from] = 1;
-  while (!todo.empty()) {
-    const int u = todo.front();
-    todo.pop();
-    if (std::binary_search(targets.begin(), targets.end(), u)) return u;
-    for (const auto& [v, e] : adj_[u]) {
-      if (seen[v]) continue;
-      if (!c.node_ok(v) || !c.edge_ok(e)) continue;
-      seen[v] = 1;
-      todo.push(v);
-    }
-  }
-  return -1;
+  int found = -1;
+  bfs(from, c, [&](int u) {
+    if (!std::binary_search(targets.begin(), targets.end(), u)) return false;
+    found = u;
+    return true;
+  });
+  return found;
 }
 
 std::vector<int> Roadmap::shortest_path(int a, int b,

@@ -184,6 +184,8 @@ class Roadmap {
                         const std::vector<collision::RobotAt>& robots);
   template <class NodeOk, class EdgeOk>
   std::vector<int> astar(int a, int b, NodeOk&& node_ok, EdgeOk&& edge_ok) const;
+  template <class Visit>
+  void bfs(int from, Constraint& c, Visit&& visit) const;
   int find(int x) const;
   bool unite(int a, int b);
   bool edge_valid(const Config& a, const Config& b, ExtendStats* s) const;
