@@ -8,6 +8,10 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(ASYMOV_BUILD_UI "Build ui/ (renderer, editor). OFF builds the headless faces only." ON)
+# The editor's planner worker (ui/session: no GL, no ImGui) — with the UI, and on its own for
+# the TSan stage, which builds the thread tests without the renderer.
+option(ASYMOV_BUILD_SESSION "Build ui/session (the planner worker thread) without the rest of ui/"
+       OFF)
 option(ASYMOV_BUILD_TESTS "Build the tests" ON)
 option(ASYMOV_BUILD_BENCH "Build the benchmarks in tests/bench" ON)
 option(ASYMOV_WERROR "Treat warnings as errors (CI turns this on)" OFF)
@@ -26,6 +30,8 @@ find_package(fmt REQUIRED)
 add_subdirectory(engine)
 if(ASYMOV_BUILD_UI)
   add_subdirectory(ui)
+elseif(ASYMOV_BUILD_SESSION)
+  add_subdirectory(ui/session)
 endif()
 add_subdirectory(app)
 

@@ -32,24 +32,16 @@ bool parse_hybrid_options(const HybridArgs& a, const world::PlannerDefaults& def
                           hybrid::PlannerOptions& o, std::string& error) {
   o.seed = a.seed_given ? a.seed : defaults.seed;
   const std::string h = a.heuristic.empty() ? defaults.heuristic : a.heuristic;
-  if (h == "hybrid")
-    o.heuristic = hybrid::Heuristic::Hybrid;
-  else if (h == "symbolic")
-    o.heuristic = hybrid::Heuristic::Symbolic;
-  else if (h == "relaxed")
-    o.heuristic = hybrid::Heuristic::Relaxed;
-  else if (h == "none")
-    o.heuristic = hybrid::Heuristic::None;
-  else {
+  if (auto x = hybrid::parse_heuristic(h)) {
+    o.heuristic = *x;
+  } else {
     error = "--heuristic: '" + h + "'; expected hybrid, symbolic, relaxed or none";
     return false;
   }
   const std::string s = a.strategy.empty() ? defaults.strategy : a.strategy;
-  if (s == "plan-guided")
-    o.strategy = hybrid::Strategy::PlanGuided;
-  else if (s == "uniform")
-    o.strategy = hybrid::Strategy::Uniform;
-  else {
+  if (auto x = hybrid::parse_strategy(s)) {
+    o.strategy = *x;
+  } else {
     error = "--strategy: '" + s + "'; expected plan-guided or uniform";
     return false;
   }

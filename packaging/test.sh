@@ -5,7 +5,8 @@
 #     which must plan the default scenario;
 #  3. the unit tests again under ASan + UBSan (at -O1: the Eigen-heavy roadmap tests are
 #     minutes slower at -O0), the hybrid planner's among them (not its whole-scenario runs);
-#  4. the tests that share one collision checker between threads, under TSan.
+#  4. the tests that share one collision checker between threads, and the editor's planner
+#     worker (ui/session, built without the renderer), under TSan.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash packaging/install-deps.sh
@@ -31,6 +32,6 @@ cmake --build --preset asan --target asymov_unit_tests asymov_geometry_tests asy
 # (minutes each): they run in the ci stage; the hybrid planner's other tests run here.
 ctest --preset asan -E '^unit[.]Paper[.]'
 
-cmake --preset tsan -DASYMOV_BUILD_UI=OFF
-cmake --build --preset tsan --target asymov_thread_tests
+cmake --preset tsan -DASYMOV_BUILD_UI=OFF -DASYMOV_BUILD_SESSION=ON
+cmake --build --preset tsan --target asymov_thread_tests asymov_session_tests
 ctest --preset tsan

@@ -90,6 +90,23 @@ gtest_discover_tests(asymov_thread_tests
   NO_PRETTY_VALUES
   PROPERTIES LABELS "threads" TIMEOUT 300)
 
+# The editor's planner worker (ui/session): label "threads" too, so the tsan preset runs it
+# (packaging/test.sh builds ui/session alone there, ASYMOV_BUILD_SESSION=ON).
+if(TARGET asymov_session)
+  add_executable(asymov_session_tests unit/test_session.cpp)
+  target_link_libraries(asymov_session_tests PRIVATE asymov_session GTest::gtest_main
+                        asymov::warnings)
+  target_compile_definitions(asymov_session_tests PRIVATE
+    ASYMOV_TEST_DATA="${ASYMOV_TEST_DATA_DIR}"
+    ASYMOV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(asymov_session_tests
+    TEST_PREFIX "threads."
+    WORKING_DIRECTORY "${ASYMOV_TEST_DATA_DIR}"
+    DISCOVERY_TIMEOUT 60
+    NO_PRETTY_VALUES
+    PROPERTIES LABELS "threads" TIMEOUT 900)
+endif()
+
 # ----------------------------------------------------------------------------------- suite
 # One test per instance of ../shared/benchmarks/pddl/MANIFEST.tsv (found relative to the
 # project root; skipped with a loud message when absent). Each instance test writes its plan

@@ -24,3 +24,14 @@ add_library(asymov_video STATIC video/video.cpp)
 target_include_directories(asymov_video PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(asymov_video PUBLIC asymov_render asymov::warnings
                       PRIVATE PkgConfig::LIBAV Threads::Threads)
+
+# The planner worker thread and its snapshots (no GL): also built alone for the TSan stage.
+add_subdirectory(session)
+
+# The editor (issue 7): layout, panels, viewport, scripting. Depends on the renderer, the
+# video encoder and the session.
+add_library(asymov_editor STATIC editor/search_panels.cpp)
+target_include_directories(asymov_editor PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(asymov_editor PUBLIC asymov_session asymov_render asymov_video
+                                           asymov::warnings
+                      PRIVATE PkgConfig::IMGUI PkgConfig::GLFW3 PkgConfig::EPOXY)

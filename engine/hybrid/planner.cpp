@@ -223,6 +223,7 @@ struct Planner::Impl {
   std::map<int, int> config_node;          // position -> node
   std::vector<std::vector<int>> on_facts;  // per entity: its (on e p) ground facts
   std::vector<State> states;
+  std::vector<int> touched;  ///< states changed after they were added (Planner::changed_states)
   std::map<std::vector<std::uint64_t>, int> seen;
   std::map<Packed, SymInfo> sym_cache;
   std::map<std::vector<std::uint64_t>, std::vector<int>> candidate_cache;
@@ -1115,6 +1116,105 @@ struct Planner::Impl {
     return added;
   }
 
+  // ------------------------------------------------------------------ inspection
+  StateDetail detail(int id) const {
+    const State& s = states[static_cast<std::size_t>(id)];
+    StateDetail d;
+    d.info.id = s.id;
+    d.info.parent = s.parent;
+    d.info.depth = s.depth;
+    d.info.action = s.op >= 0 ? task.ops[s.op].name : "";
+    d.info.h = s.h;
+    d.info.g = s.g;
+    d.info.goal = s.goal;
+    d.info.closed = s.closed;
+    d.info.pending = static_cast<int>(s.pending.size());
+    d.info.revision = s.revision;
+    const auto holds = [&](const Packed& p, int f) {
+      return symbolic::StateLayout::test(p.data(), f);
+    };
+    const auto shown = [&](int f) { return task.facts[f].rfind("(not ", 0) != 0; };
+    const State* parent = s.parent >= 0 ? &states[static_cast<std::size_t>(s.parent)] : nullptr;
+    for (int f = 0; f < static_cast<int>(task.facts.size()); ++f) {
+      if (!shown(f)) continue;
+      const bool now = holds(s.sym, f);
+      if (now) {
+        d.facts.push_back(task.facts[f]);
+        if (f < static_cast<int>(m.on_of.size()) && m.on_of[f].first >= 0)
+          d.on_facts.push_back(task.facts[f]);
+      }
+      if (parent && now != holds(parent->sym, f))
+        (now ? d.added : d.removed).push_back(task.facts[f]);
+    }
+    std::sort(d.facts.begin(), d.facts.end());
+    std::sort(d.on_facts.begin(), d.on_facts.end());
+    for (int r = 0; r < R; ++r) {
+      const RobotGeo& g = s.geo.robots[r];
+      RobotPosition p;
+      p.robot = w.robots[r].name;
+      p.carrying = g.comp >= 0 ? m.composites[g.comp].name : "";
+      p.roadmap = rm_of(g, r);
+      p.node = g.node;
+      p.q = g.q;
+      d.robots.push_back(std::move(p));
+      d.world.robots.push_back(g.q);
+    }
+    for (std::size_t o = 0; o < w.objects.size(); ++o) {
+      const ObjectGeo& g = s.geo.objects[o];
+      ObjectPosition p;
+      p.object = w.objects[o].name;
+      p.support = g.support >= 0 && g.carrier < 0 && !g.absent
+                      ? w.supports[static_cast<std::size_t>(g.support)].name
+                      : "";
+      p.carrier = g.carrier >= 0 ? w.robots[g.carrier].name : "";
+      p.absent = g.absent;
+      p.pose = g.pose;
+      d.objects.push_back(std::move(p));
+      d.world.objects.push_back(g.pose);
+      d.absent.push_back(g.absent);
+    }
+    // The last motion of each robot along the chain, with its accessibility and constraint
+    // lists: every other robot and every object not carried or absent stood in its way.
+    std::vector<int> last(static_cast<std::size_t>(R), -1);
+    for (std::size_t j = 0; j < s.chain.size(); ++j)
+      if (s.chain[j].kind == OpGeom::Kind::Motion && s.chain[j].robot >= 0)
+        last[static_cast<std::size_t>(s.chain[j].robot)] = static_cast<int>(j);
+    for (int r = 0; r < R; ++r) {
+      if (last[r] < 0) continue;
+      const Step& st = s.chain[static_cast<std::size_t>(last[r])];
+      MotionInfo mi;
+      mi.action = task.ops[st.op].name;
+      mi.robot = w.robots[r].name;
+      mi.roadmap = st.rm;
+      mi.from = st.path.empty() ? -1 : st.path.front();
+      mi.target = st.target;
+      mi.accessibility = st.candidates;
+      mi.path_nodes = static_cast<int>(st.path.size());
+      for (int o = 0; o < R; ++o)
+        if (o != r) mi.constraints.push_back(w.robots[o].name);
+      for (std::size_t o = 0; o < w.objects.size() && o < st.before.objects.size(); ++o) {
+        const ObjectGeo& og = st.before.objects[o];
+        if (og.absent || og.carrier == r) continue;
+        mi.constraints.push_back(w.objects[o].name);
+      }
+      d.motions.push_back(std::move(mi));
+    }
+    for (const Pending& p : s.pending) {
+      PendingInfo pi;
+      pi.action = task.ops[p.op].name;
+      pi.why = p.why;
+      for (const Watch& wt : p.watch) {
+        const std::string& n = rm_names[static_cast<std::size_t>(wt.rm)];
+        if (std::find(pi.waits_on.begin(), pi.waits_on.end(), n) == pi.waits_on.end())
+          pi.waits_on.push_back(n);
+      }
+      if (auto it = s.retries.find(p.op); it != s.retries.end()) pi.retries = it->second;
+      d.pending.push_back(std::move(pi));
+    }
+    for (int op : s.tried) d.tried.push_back(task.ops[op].name);
+    return d;
+  }
+
   // ------------------------------------------------------------------ static roadmaps
   void prepare(Budget* budget) {
     if (prepared) return;
@@ -1127,6 +1227,7 @@ struct Planner::Impl {
     states[0].h = heuristic(states[0].sym, states[0].geo);
     states[0].goal = tr.is_goal(states[0].sym.data());
     if (states[0].h == kInf) states[0].closed = true;  // proven unsolvable symbolically
+    touched.push_back(0);
     if (opt.learning) return;
     const auto t0 = std::chrono::steady_clock::now();
     for (auto& rm : rms) {
@@ -1151,6 +1252,7 @@ struct Planner::Impl {
     }
     roadmap_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     states[0].h = heuristic(states[0].sym, states[0].geo);
+    touched.push_back(0);
     std::string sizes;
     for (std::size_t i = 0; i < rms.size(); ++i)
       sizes += (i ? ", " : "") + std::string("{\"roadmap\": ") + json_str(rm_names[i]) +
@@ -1461,6 +1563,7 @@ struct Planner::Impl {
         const std::uint64_t need = tries == 0 ? 1 : (20ull << std::min(tries, 12));
         if (grown < need) continue;
         s.pending.erase(pit);
+        touched.push_back(sid);
         ++counters.pending_reenabled;
         emit("\"event\": \"pending-reenabled\", \"state\": " + std::to_string(sid) +
              ", \"action\": " + json_str(task.ops[op].name));
@@ -1490,6 +1593,7 @@ struct Planner::Impl {
                                 {{rm, rms[rm].version()}},
                                 T.empty() ? "no target node yet" : "target not connected",
                                 {}});
+          touched.push_back(sid);
           evaluated += (evaluated.empty() ? "" : ", ") + std::string("{\"action\": ") +
                        json_str(task.ops[op].name) +
                        ", \"status\": \"pending\", \"targets\": " + std::to_string(T.size()) + "}";
@@ -1532,6 +1636,7 @@ struct Planner::Impl {
          ", \"actions\": [" + evaluated + "]");
     if (options.empty()) {
       s.closed = true;
+      touched.push_back(sid);
       emit("\"event\": \"state-closed\", \"state\": " + std::to_string(sid));
       search_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       return status;
@@ -1634,6 +1739,7 @@ struct Planner::Impl {
       pend.watch.push_back({s.chain[j].rm, rms[s.chain[j].rm].version()});
     }
     s.pending.push_back(std::move(pend));
+    touched.push_back(sid);
     emit("\"event\": \"pending\", \"state\": " + std::to_string(sid) +
          ", \"action\": " + json_str(task.ops[op].name) + ", \"reason\": " + json_str(oc.why));
   }
@@ -1787,23 +1893,50 @@ Status Planner::status() const {
 const Counters& Planner::counters() const {
   return impl_->counters;
 }
+std::optional<Heuristic> parse_heuristic(const std::string& s) {
+  for (Heuristic h : {Heuristic::Hybrid, Heuristic::Symbolic, Heuristic::Relaxed, Heuristic::None})
+    if (s == to_string(h)) return h;
+  return std::nullopt;
+}
+std::optional<Strategy> parse_strategy(const std::string& s) {
+  for (Strategy x : {Strategy::PlanGuided, Strategy::Uniform})
+    if (s == to_string(x)) return x;
+  return std::nullopt;
+}
 std::vector<StateInfo> Planner::states() const {
   std::vector<StateInfo> out;
-  for (const State& s : impl_->states) {
-    StateInfo i;
-    i.id = s.id;
-    i.parent = s.parent;
-    i.depth = s.depth;
-    i.action = s.op >= 0 ? impl_->task.ops[s.op].name : "";
-    i.h = s.h;
-    i.g = s.g;
-    i.goal = s.goal;
-    i.closed = s.closed;
-    i.pending = static_cast<int>(s.pending.size());
-    i.revision = s.revision;
-    out.push_back(i);
-  }
+  out.reserve(impl_->states.size());
+  for (int i = 0; i < state_count(); ++i) out.push_back(state_info(i));
   return out;
+}
+int Planner::state_count() const {
+  return static_cast<int>(impl_->states.size());
+}
+StateInfo Planner::state_info(int id) const {
+  const State& s = impl_->states[static_cast<std::size_t>(id)];
+  StateInfo i;
+  i.id = s.id;
+  i.parent = s.parent;
+  i.depth = s.depth;
+  i.action = s.op >= 0 ? impl_->task.ops[s.op].name : "";
+  i.h = s.h;
+  i.g = s.g;
+  i.goal = s.goal;
+  i.closed = s.closed;
+  i.pending = static_cast<int>(s.pending.size());
+  i.revision = s.revision;
+  return i;
+}
+const std::vector<int>& Planner::changed_states() const {
+  return impl_->touched;
+}
+int Planner::front_size() const {
+  int n = 0;
+  for (const State& s : impl_->states) n += !s.closed && !s.goal;
+  return n;
+}
+StateDetail Planner::state_detail(int id) const {
+  return impl_->detail(id);
 }
 const std::vector<roadmap::Roadmap>& Planner::roadmaps() const {
   return impl_->rms;

@@ -29,6 +29,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -76,6 +77,10 @@ enum class Status { Running, Solved, NoPlan, StepLimit, Stopped };
 const char* to_string(Status s);
 const char* to_string(Heuristic h);
 const char* to_string(Strategy s);
+/// "hybrid" | "symbolic" | "relaxed" | "none"; nullopt otherwise.
+std::optional<Heuristic> parse_heuristic(const std::string& s);
+/// "plan-guided" | "uniform"; nullopt otherwise.
+std::optional<Strategy> parse_strategy(const std::string& s);
 
 struct Counters {
   int steps = 0;
@@ -99,6 +104,55 @@ struct StateInfo {
   bool goal = false, closed = false;
   int pending = 0;   ///< pending (not yet geometrically applicable) actions
   int revision = 0;  ///< > 0 when reaching it re-instantiated earlier positions
+};
+
+/// A robot's geometric position in a state (§4.3): the node chosen in its current roadmap.
+struct RobotPosition {
+  std::string robot;
+  std::string carrying;  ///< the composition it forms ("" when alone: transit)
+  int roadmap = -1;      ///< index into Planner::roadmaps()
+  int node = -1;
+  world::Config q;
+};
+struct ObjectPosition {
+  std::string object;
+  std::string support;  ///< the body it rests on ("" when carried or absent)
+  std::string carrier;  ///< the robot carrying it, or ""
+  bool absent = false;  ///< removed by a fact effect (a door while it is open)
+  world::Pose pose = world::Pose::Identity();
+};
+/// The last motion of a robot on the way to a state: the target node was chosen from the
+/// accessibility list (the nodes reachable with every other body standing where it stood),
+/// and the constraint list names those bodies.
+struct MotionInfo {
+  std::string action;
+  std::string robot;
+  int roadmap = -1;
+  int from = -1, target = -1;
+  std::vector<int> accessibility;  ///< candidate target nodes, the chosen one among them
+  std::vector<std::string> constraints;
+  int path_nodes = 0;
+};
+/// An action that holds symbolically but that the roadmaps cannot provide yet (§5.1).
+struct PendingInfo {
+  std::string action;
+  std::string why;
+  std::vector<std::string> waits_on;  ///< roadmaps whose growth re-enables it
+  int retries = 0;
+};
+/// Everything the editor's inspector shows of one hybrid state.
+struct StateDetail {
+  StateInfo info;
+  std::vector<std::string> facts;           ///< true facts, sorted, complements left out
+  std::vector<std::string> added, removed;  ///< against the parent
+  std::vector<std::string> on_facts;        ///< the `on` facts among them
+  std::vector<RobotPosition> robots;
+  std::vector<ObjectPosition> objects;
+  std::vector<MotionInfo> motions;  ///< per robot that moved on the way, its last motion
+  std::vector<PendingInfo> pending;
+  std::vector<std::string> tried;  ///< actions applied from it, found invalid or duplicate
+  trajectory::WorldState world;    ///< every robot and object where the state has it
+  std::vector<bool> absent;        ///< per object: absent in this state
 };
 
 struct PlanResult {
@@ -133,6 +187,15 @@ class Planner {
   Status status() const;
   const Counters& counters() const;
   std::vector<StateInfo> states() const;
+  int state_count() const;
+  StateInfo state_info(int id) const;
+  /// Ids of states changed since they were added (closed, pending actions, re-instantiated),
+  /// in the order of the changes, repeats included; append-only, so a reader keeps a cursor.
+  const std::vector<int>& changed_states() const;
+  /// The inspector's view of a state; `id` must be in [0, state_count()).
+  StateDetail state_detail(int id) const;
+  /// Size of the front (states neither closed nor goal) — for plots.
+  int front_size() const;
   const std::vector<roadmap::Roadmap>& roadmaps() const;
   /// Roadmap labels ("forklift-1 transit", "forklift-1-carry-flat-box transfer").
   std::vector<std::string> roadmap_names() const;

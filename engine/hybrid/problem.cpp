@@ -1,25 +1,24 @@
 #include "hybrid/problem.hpp"
 
 #include <chrono>
+#include <filesystem>
 
 #include "pddl/parser.hpp"
 #include "task/grounder.hpp"
 
 namespace asymov::hybrid {
 
-std::variant<std::unique_ptr<Problem>, Diagnostics> load_problem(const std::string& file) {
-  const auto t0 = std::chrono::steady_clock::now();
-  auto p = std::make_unique<Problem>();
-  world::MeshCache meshes;
-  auto sc = world::load_scenario(file, meshes);
-  if (auto* ds = std::get_if<world::Diagnostics>(&sc)) return *ds;
-  p->scenario = std::move(std::get<world::Scenario>(sc));
+namespace {
+
+/// Parses, grounds and binds what p->scenario names (its world already loaded).
+std::variant<std::unique_ptr<Problem>, Diagnostics> finish(
+    std::unique_ptr<Problem> p, const std::chrono::steady_clock::time_point t0) {
   const world::Scenario& s = p->scenario;
   for (auto [key, path] :
        {std::pair{"domain", &s.domain_file}, std::pair{"problem", &s.problem_file},
         std::pair{"links", &s.links_file}})
     if (path->empty())
-      return Diagnostics{Diagnostic::at(Diagnostic::Kind::Syntax, file, 1, 1,
+      return Diagnostics{Diagnostic::at(Diagnostic::Kind::Syntax, s.file, 1, 1,
                                         std::string("the scenario names no ") + key +
                                             " file; expected '" + key +
                                             ": FILE' for hybrid planning")};
@@ -41,6 +40,35 @@ std::variant<std::unique_ptr<Problem>, Diagnostics> load_problem(const std::stri
   p->checker = std::make_unique<collision::Checker>(*p->collision);
   p->load_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return p;
+}
+
+}  // namespace
+
+std::variant<std::unique_ptr<Problem>, Diagnostics> load_problem(const std::string& file) {
+  const auto t0 = std::chrono::steady_clock::now();
+  auto p = std::make_unique<Problem>();
+  world::MeshCache meshes;
+  auto sc = world::load_scenario(file, meshes);
+  if (auto* ds = std::get_if<world::Diagnostics>(&sc)) return *ds;
+  p->scenario = std::move(std::get<world::Scenario>(sc));
+  return finish(std::move(p), t0);
+}
+
+std::variant<std::unique_ptr<Problem>, Diagnostics> load_problem(const ProblemFiles& files) {
+  const auto t0 = std::chrono::steady_clock::now();
+  auto p = std::make_unique<Problem>();
+  world::MeshCache meshes;
+  auto wr = world::load_world(files.world, meshes);
+  if (auto* ds = std::get_if<world::Diagnostics>(&wr)) return *ds;
+  world::Scenario& s = p->scenario;
+  s.world = std::move(std::get<world::World>(wr));
+  s.file = files.world;
+  s.name = std::filesystem::path(files.world).stem().string();
+  s.world_file = files.world;
+  s.domain_file = files.domain;
+  s.problem_file = files.problem;
+  s.links_file = files.links;
+  return finish(std::move(p), t0);
 }
 
 }  // namespace asymov::hybrid

@@ -32,4 +32,12 @@ struct Problem {
 /// located diagnostics; the first one's kind gives the exit code.
 std::variant<std::unique_ptr<Problem>, Diagnostics> load_problem(const std::string& scenario_file);
 
+/// The four inputs named one by one instead of by a scenario file (the editor's "open
+/// separately"): the scenario takes the world file's name, default planner settings and the
+/// world's camera.
+struct ProblemFiles {
+  std::string world, domain, problem, links;
+};
+std::variant<std::unique_ptr<Problem>, Diagnostics> load_problem(const ProblemFiles& files);
+
 }  // namespace asymov::hybrid
