@@ -18,6 +18,11 @@ Runner add_gen_pddl(CLI::App& app);
 // cmd_render.cpp, built only with ASYMOV_BUILD_UI (ASYMOV_HAVE_UI defined).
 Runner add_render(CLI::App& app);
 Runner add_export_video(CLI::App& app);
+// cmd_edit.cpp (ASYMOV_HAVE_UI): the editor, windowed or headless with a script.
+Runner add_edit(CLI::App& app);
+/// The main job without a subcommand: the editor on the bundled forklifts-blocked scenario
+/// when a display is available; headless, what to run instead (exit 0).
+int run_default_editor();
 /// `asymov bench render`: frame time and video export throughput (prints a table).
 int run_bench_render();
 

@@ -61,6 +61,11 @@ int main(int argc, char** argv) {
     CLI::App* sub = app.add_subcommand("export-video", "Headless MP4 video of a plan");
     runners[sub] = asymov::app::add_export_video(*sub);
   }
+  {
+    CLI::App* sub = app.add_subcommand(
+        "edit", "The editor (GLFW window); --headless: scripted on EGL, with a screenshot");
+    runners[sub] = asymov::app::add_edit(*sub);
+  }
 #endif
   {
     CLI::App* sub = app.add_subcommand(
@@ -77,10 +82,14 @@ int main(int argc, char** argv) {
     for (auto& [sub, run] : runners) {
       if (sub->parsed()) return run();
     }
-    // No subcommand: the main job. Until the hybrid planner and the editor exist, it is the
-    // symbolic planner on the bundled example (README "Run").
+    // No subcommand: the main job. With a display it is the editor on the bundled
+    // forklifts-blocked scenario; headless it says what to run instead (README "The editor").
+#ifdef ASYMOV_HAVE_UI
+    return asymov::app::run_default_editor();
+#else
     std::fputs(app.help().c_str(), stdout);
     return 0;
+#endif
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr, "asymov: out of memory\n");
     return static_cast<int>(ExitCode::MemoryLimit);

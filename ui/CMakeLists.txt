@@ -30,7 +30,8 @@ add_subdirectory(session)
 
 # The editor (issue 7): layout, panels, viewport, scripting. Depends on the renderer, the
 # video encoder and the session.
-add_library(asymov_editor STATIC editor/search_panels.cpp)
+add_library(asymov_editor STATIC editor/search_panels.cpp editor/editor.cpp editor/script.cpp
+                                  editor/settings.cpp editor/world_edit.cpp)
 target_include_directories(asymov_editor PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(asymov_editor PUBLIC asymov_session asymov_render asymov_video
                                            asymov::warnings
