@@ -90,8 +90,8 @@ gtest_discover_tests(asymov_thread_tests
   NO_PRETTY_VALUES
   PROPERTIES LABELS "threads" TIMEOUT 300)
 
-# The editor's planner worker (ui/session): label "threads" too, so the tsan preset runs it
-# (packaging/test.sh builds ui/session alone there, ASYMOV_BUILD_SESSION=ON).
+# The editor's planner worker (ui/session). Its thread tests have label "threads", so the tsan
+# preset runs them (packaging/test.sh builds ui/session alone there, ASYMOV_BUILD_SESSION=ON).
 if(TARGET asymov_session)
   add_executable(asymov_session_tests unit/test_session.cpp)
   target_link_libraries(asymov_session_tests PRIVATE asymov_session GTest::gtest_main
@@ -99,12 +99,22 @@ if(TARGET asymov_session)
   target_compile_definitions(asymov_session_tests PRIVATE
     ASYMOV_TEST_DATA="${ASYMOV_TEST_DATA_DIR}"
     ASYMOV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # SessionRun: tens of planner steps each (the ci stage only: minutes under TSan).
   gtest_discover_tests(asymov_session_tests
-    TEST_PREFIX "threads."
+    TEST_PREFIX "unit."
+    TEST_FILTER "SessionRun.*"
     WORKING_DIRECTORY "${ASYMOV_TEST_DATA_DIR}"
     DISCOVERY_TIMEOUT 60
     NO_PRETTY_VALUES
-    PROPERTIES LABELS "threads" TIMEOUT 900)
+    PROPERTIES LABELS "unit" TIMEOUT 300)
+  # SessionThreads: the concurrency, few steps each (the ci stage and TSan).
+  gtest_discover_tests(asymov_session_tests
+    TEST_PREFIX "threads."
+    TEST_FILTER "SessionThreads.*"
+    WORKING_DIRECTORY "${ASYMOV_TEST_DATA_DIR}"
+    DISCOVERY_TIMEOUT 60
+    NO_PRETTY_VALUES
+    PROPERTIES LABELS "threads" TIMEOUT 600)
 endif()
 
 # ----------------------------------------------------------------------------------- suite

@@ -8,3 +8,11 @@ find_package(fcl REQUIRED)
 add_executable(asymov_bench_collision collision_bench.cpp)
 target_link_libraries(asymov_bench_collision PRIVATE asymov::engine fcl)
 target_compile_definitions(asymov_bench_collision PRIVATE ASYMOV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The editor worker: snapshot publication at 1,000 and 100,000 roadmap nodes, step and pause
+# latency, memory (issue 7 "Targets"). Needs ui/session.
+if(TARGET asymov_session)
+  add_executable(asymov_bench_session session_bench.cpp)
+  target_link_libraries(asymov_bench_session PRIVATE asymov_session)
+  target_compile_definitions(asymov_bench_session PRIVATE ASYMOV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

@@ -1,9 +1,13 @@
 // PlannerSession (ui/session): the planner in a worker thread, driven by commands, observed
-// through immutable snapshots. These tests run in the ci stage and under TSan (label
-// "threads"): a session's steps give exactly what the planner gives when called directly, also
-// across pauses and resumes; storms of commands from one thread while another walks every
-// snapshot it can get; loading while running; located load errors; the chunked sequences'
-// copy on write; the trace replay against the run that wrote the trace.
+// through immutable snapshots.
+// * SessionRun (label "unit", the ci stage): a session's steps give exactly what the planner
+//   gives when called directly, also across pauses and resumes; state detail; a run to the
+//   plan; located load errors; the trace replay against the run that wrote the trace. They
+//   plan tens of steps, which take minutes under TSan.
+// * SessionThreads (label "threads": the ci stage and TSan): storms of commands from one thread
+//   while another walks every snapshot it can get, a pause and resume compared with a direct
+//   run, loading while running, destruction while running, the chunked sequences' copy on
+//   write — few planner steps each, so TSan gets through them quickly.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -66,7 +70,7 @@ void expect_same_tree(const Snapshot& s, const hybrid::Planner& p) {
   }
 }
 
-TEST(Chunked, CopyOnWriteKeepsPublishedViews) {
+TEST(SessionThreads, ChunkedCopyOnWriteKeepsPublishedViews) {
   ChunkedBuilder<int, 4> b;
   for (int i = 0; i < 10; ++i) b.push_back(i);
   const Chunked<int, 4> v1 = b.publish();
@@ -95,7 +99,7 @@ TEST(Chunked, CopyOnWriteKeepsPublishedViews) {
   }
 }
 
-TEST(Session, StepsGiveWhatThePlannerGives) {
+TEST(SessionRun, StepsGiveWhatThePlannerGives) {
   PlannerSession s;
   s.send(cmd::Load{kScenario, {}});
   s.send(cmd::Step{30});
@@ -121,7 +125,7 @@ TEST(Session, StepsGiveWhatThePlannerGives) {
   EXPECT_EQ(rv.node(rv.node_count() - 1), d.planner->roadmaps()[0].node(rv.node_count() - 1).q);
 }
 
-TEST(Session, SelectGivesTheStateDetail) {
+TEST(SessionRun, SelectGivesTheStateDetail) {
   PlannerSession s;
   s.send(cmd::Load{kScenario, {}});
   s.send(cmd::Step{30});
@@ -147,7 +151,7 @@ TEST(Session, SelectGivesTheStateDetail) {
   }
 }
 
-TEST(Session, PausesAndResumesAsIfUninterrupted) {
+TEST(SessionRun, PausesAndResumesAsIfUninterrupted) {
   PlannerSession s;
   s.send(cmd::Load{kScenario, {}});
   ASSERT_TRUE(s.wait_idle(kWait));
@@ -168,7 +172,7 @@ TEST(Session, PausesAndResumesAsIfUninterrupted) {
   expect_same_tree(*snap, *d.planner);
 }
 
-TEST(Session, RunSolvesAndPostProcesses) {
+TEST(SessionRun, RunSolvesAndPostProcesses) {
   PlannerSession s;
   s.send(cmd::Load{kScenario, {}});
   s.send(cmd::Run{});
@@ -186,7 +190,7 @@ TEST(Session, RunSolvesAndPostProcesses) {
   EXPECT_EQ(s.snapshot()->phase, Phase::Solved);
 }
 
-TEST(Session, LoadErrorsAreLocated) {
+TEST(SessionRun, LoadErrorsAreLocated) {
   const fs::path dir = fs::temp_directory_path() / ("asymov-session-" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
@@ -214,7 +218,7 @@ TEST(Session, LoadErrorsAreLocated) {
   fs::remove_all(dir);
 }
 
-TEST(Session, LoadWhileRunningStartsOver) {
+TEST(SessionThreads, LoadWhileRunningStartsOver) {
   PlannerSession s;
   s.send(cmd::Load{kScenario, {}});
   s.send(cmd::Run{});
@@ -229,7 +233,7 @@ TEST(Session, LoadWhileRunningStartsOver) {
   EXPECT_EQ(snap->states.size(), 1u);
 }
 
-TEST(Session, CommandStormWhileAnotherThreadReads) {
+TEST(SessionThreads, CommandStormWhileAnotherThreadReads) {
   PlannerSession s;
   std::atomic<bool> stop{false};
   std::atomic<long> walked{0};
@@ -295,7 +299,23 @@ TEST(Session, CommandStormWhileAnotherThreadReads) {
   EXPECT_GT(walked.load(), 0);
 }
 
-TEST(Session, DestroyedWhileRunning) {
+TEST(SessionThreads, PauseAndResumeFewSteps) {
+  PlannerSession s;
+  s.send(cmd::Load{kScenario, {}});
+  s.send(cmd::Step{4});
+  s.send(cmd::Pause{});  // overtakes the queued steps: none, or some, are made
+  ASSERT_TRUE(s.wait_idle(kWait));
+  const int made = s.snapshot()->counters.steps;
+  EXPECT_LE(made, 4);
+  s.send(cmd::Step{2});
+  ASSERT_TRUE(s.wait_idle(kWait));
+  const auto snap = s.snapshot();
+  EXPECT_EQ(snap->counters.steps, made + 2);
+  Direct d(made + 2);
+  expect_same_tree(*snap, *d.planner);
+}
+
+TEST(SessionThreads, DestroyedWhileRunning) {
   for (int i = 0; i < 3; ++i) {
     PlannerSession s;
     s.send(cmd::Load{kScenario, {}});
@@ -305,7 +325,7 @@ TEST(Session, DestroyedWhileRunning) {
   SUCCEED();
 }
 
-TEST(TraceReplay, ReplaysTheRunThatWroteIt) {
+TEST(SessionRun, TraceReplaysTheRunThatWroteIt) {
   Direct d(40);
   const fs::path file =
       fs::temp_directory_path() / ("asymov-trace-" + std::to_string(::getpid()) + ".jsonl");
