@@ -1,14 +1,18 @@
 #!/usr/bin/env bash
 # The main job, from a fresh Debian 12 machine: install what is needed, build (release), run.
-# Until the editor exists (issue 7) the main job is the headless one on the paper's default
-# scenario, forklifts-blocked (seed §6, problem 1): plan it with the hybrid planner, replay the
-# plan (symbolic validity and no collision between any bodies), and export its video.
+# With a display the main job is the editor (issue 7) on the paper's default scenario,
+# forklifts-blocked (seed §6, problem 1). Headless it plans that scenario with the hybrid planner,
+# replays the plan (symbolic validity and no collision between any bodies), and exports its
+# video.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash packaging/install-deps.sh
 cmake --preset release
 cmake --build --preset release
 sc=assets/scenarios/forklifts-blocked/scenario.yaml
+if [[ -n "${DISPLAY:-}" || -n "${WAYLAND_DISPLAY:-}" ]]; then
+  exec ./build/release/app/asymov edit "$sc"
+fi
 mkdir -p out
 ./build/release/app/asymov plan "$sc" --json out/forklifts-blocked.plan.json \
   --trace out/forklifts-blocked.trace.jsonl

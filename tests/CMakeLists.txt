@@ -674,6 +674,68 @@ if(ASYMOV_BUILD_UI)
   endif()
 endif()
 
+# ---------------------------------------------------------------------- the editor (issue 7)
+# Golden images of the editor headless (tests/golden/test_editor.cpp, label "golden") and the
+# `asymov edit` command lines (label "cli"): scripts, their errors, a broken PDDL file shown in
+# the UI, no display.
+if(ASYMOV_BUILD_UI)
+  add_executable(asymov_editor_golden_tests golden/test_editor.cpp)
+  target_link_libraries(asymov_editor_golden_tests PRIVATE asymov_editor asymov_render
+                        GTest::gtest asymov::warnings)
+  target_compile_definitions(asymov_editor_golden_tests PRIVATE
+    ASYMOV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    ASYMOV_GOLDEN_OUT="${CMAKE_CURRENT_BINARY_DIR}/golden-out")
+  gtest_discover_tests(asymov_editor_golden_tests
+    TEST_PREFIX "golden."
+    DISCOVERY_TIMEOUT 60
+    PROPERTIES LABELS golden TIMEOUT 180 ENVIRONMENT "${ASYMOV_MESA_ENV}"
+               SKIP_REGULAR_EXPRESSION "golden test NOT run")
+
+  asymov_cli_test(edit.headless_screenshot --file-match @TMP@/e.png PNG
+                  0 [=[e\.png: 480x270, forklifts-blocked, search state 2]=]
+                  -- edit ${FB} --headless --size 480x270 --seed 1 --screenshot @TMP@/e.png
+                     --do "run-steps 5; select-state 2; toggle-roadmaps; camera top")
+  asymov_cli_test(edit.unknown_command --no-file @TMP@/e.png
+                  35 [=[--do: command 2 'frobnicate 3': unknown command 'frobnicate'; expected one of run-steps]=]
+                  -- edit ${FB} --headless --screenshot @TMP@/e.png --do "run-steps 2; frobnicate 3")
+  asymov_cli_test(edit.bad_argument 35 [=[--do: command 1 'run-steps x': argument 1 'x' is not an integer]=]
+                  -- edit ${FB} --headless --do "run-steps x")
+  asymov_cli_test(edit.no_such_state 30 [=[command 2 'select-state 99': no state 99]=]
+                  -- edit ${FB} --headless --seed 1 --do "run-steps 2; select-state 99")
+  asymov_cli_test(edit.scrub_without_plan 30 [=[command 1 'scrub 3': no plan yet]=]
+                  -- edit ${FB} --headless --do "scrub 3")
+  foreach(t edit.headless_screenshot edit.no_such_state edit.scrub_without_plan)
+    set_tests_properties(cli.${t} PROPERTIES ENVIRONMENT "${ASYMOV_MESA_ENV}")
+  endforeach()
+  # Without a display and without --headless: a clear message and exit 24, not a crash in
+  # glfwInit.
+  add_test(NAME cli.edit.no_display
+           COMMAND bash "${ASYMOV_CLI_SCRIPT}" 24 [=[no display .* the editor window cannot open]=]
+                   -- env -u DISPLAY -u WAYLAND_DISPLAY "$<TARGET_FILE:asymov>" edit ${FB})
+  set_tests_properties(cli.edit.no_display PROPERTIES LABELS cli TIMEOUT 60)
+  # A broken PDDL domain (a copy of forklifts-blocked with a stray token) loads into the UI's
+  # error view: the screenshot is written, the located error is printed, exit 30.
+  get_filename_component(FB_DIR ${FB} DIRECTORY)
+  add_test(NAME cli.edit.broken_pddl_shown
+           COMMAND bash -c [=[
+set -u
+asymov=$1 src=$2
+t=$(mktemp -d "${TMPDIR:-/tmp}/asymov-edit.XXXXXX") || exit 2
+trap 'rm -rf "$t"' EXIT
+cp "$src"/*.yaml "$src"/*.pddl "$t"/
+sed -i '3s/^/  (:frobnicate)\n/' "$t/domain.pddl"
+out=$("$asymov" edit "$t/scenario.yaml" --headless --size 640x360 --screenshot "$t/e.png" 2>&1)
+rc=$?
+echo "$out"
+[ "$rc" = 30 ] || { echo "FAIL: expected exit 30, got $rc"; exit 1; }
+grep -Eq 'domain\.pddl:3:[0-9]+: ' <<<"$out" || { echo "FAIL: no error located at domain.pddl:3"; exit 1; }
+[ -s "$t/e.png" ] || { echo "FAIL: no screenshot"; exit 1; }
+echo PASS
+]=] bash "$<TARGET_FILE:asymov>" "${FB_DIR}")
+  set_tests_properties(cli.edit.broken_pddl_shown PROPERTIES LABELS cli TIMEOUT 60
+                       ENVIRONMENT "${ASYMOV_MESA_ENV}")
+endif()
+
 # The hybrid planner (links, binding, search, the paper's scenarios): label "unit".
 add_executable(asymov_hybrid_tests unit/test_hybrid.cpp)
 target_link_libraries(asymov_hybrid_tests PRIVATE asymov::engine GTest::gtest_main

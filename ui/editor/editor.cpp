@@ -282,7 +282,7 @@ class Editor {
   double t_ = 0;
   bool playing_ = false;
   BottomTab want_tab_ = BottomTab::Log;
-  bool tab_request_ = false;
+  bool tab_request_ = true;  // the Log tab first; the Timeline once a plan exists
   bool plan_seen_ = false;
 
   std::string scene_key_;
@@ -1307,8 +1307,13 @@ void Editor::viewport_tab() {
                     IM_COL32(20, 20, 24, 170), 3 * scale_);
   dl->AddText(a, IM_COL32(235, 235, 235, 255), line.c_str());
   if (!edit_warnings_.empty()) {
-    const std::string w = "! " + edit_warnings_.front();
-    dl->AddText(ImVec2(a.x, a.y + ts.y + 6 * scale_), IM_COL32(255, 150, 80, 255), w.c_str());
+    const std::string w = "warning: " + edit_warnings_.front();
+    const ImVec2 b(a.x, a.y + ts.y + 8 * scale_);
+    const ImVec2 ws = ImGui::CalcTextSize(w.c_str());
+    dl->AddRectFilled(ImVec2(b.x - 4 * scale_, b.y - 2 * scale_),
+                      ImVec2(b.x + ws.x + 4 * scale_, b.y + ws.y + 2 * scale_),
+                      IM_COL32(60, 20, 10, 200), 3 * scale_);
+    dl->AddText(b, IM_COL32(255, 170, 110, 255), w.c_str());
   }
 }
 
