@@ -104,9 +104,18 @@ void rebuild(TreeOrder& t, const Snapshot& s, const char* filter) {
   t.seq = s.seq;
 }
 
-void legend_item(const ImVec4& c, const char* label) {
-  ImGui::TextColored(c, "o");
+/// A filled disc of colour `c` at the cursor, one text line high, then the cursor after it.
+void dot(const ImVec4& c) {
+  const float h = ImGui::GetTextLineHeight();
+  const ImVec2 p = ImGui::GetCursorScreenPos();
+  ImGui::GetWindowDrawList()->AddCircleFilled(ImVec2(p.x + h * 0.4f, p.y + h * 0.5f), h * 0.3f,
+                                              ImGui::GetColorU32(c));
+  ImGui::Dummy(ImVec2(h * 0.8f, h));
   ImGui::SameLine(0, 2);
+}
+
+void legend_item(const ImVec4& c, const char* label) {
+  dot(c);
   ImGui::TextUnformatted(label);
   ImGui::SameLine();
 }
@@ -162,23 +171,22 @@ void search_tree_panel(const Snapshot& s, Selection& sel, PanelOutput& out) {
       const int id = tree.shown[static_cast<std::size_t>(row)];
       const hybrid::StateInfo& i = s.states[static_cast<std::size_t>(id)];
       const TreeStatus st = status_of(i, tree.on_plan[static_cast<std::size_t>(id)] != 0);
-      const float x = ImGui::GetCursorPosX();
-      ImGui::SetCursorPosX(x + indent * static_cast<float>(std::min(i.depth, 40)));
+      // The whole row is the selectable; its contents are drawn over it.
       ImGui::PushID(id);
-      ImGui::PushStyleColor(ImGuiCol_Text, color_of(st));
-      char label[96];
-      std::snprintf(label, sizeof label, "%s #%d", i.goal ? "*" : "o", i.id);
-      if (ImGui::Selectable(label, sel.state == id, 0,
-                            ImVec2(ImGui::CalcTextSize(label).x + 4, 0))) {
+      const float x = ImGui::GetCursorPosX();
+      if (ImGui::Selectable("##row", sel.state == id, ImGuiSelectableFlags_AllowItemOverlap)) {
         sel.follow_newest = false;
         select_state(sel, out, id);
       }
-      ImGui::PopStyleColor();
+      ImGui::SameLine(x + indent * static_cast<float>(std::min(i.depth, 40)), 0);
+      dot(color_of(st));
+      ImGui::TextColored(color_of(st), "#%d", i.id);
       ImGui::SameLine();
       ImGui::TextUnformatted(i.action.empty() ? "(initial state)" : i.action.c_str());
       ImGui::SameLine();
-      ImGui::TextColored(kDim, "h %.3g  g %.3g%s%s", i.h, i.g,
-                         i.pending > 0 ? ("  pending " + std::to_string(i.pending)).c_str() : "",
+      char extra[64] = "";
+      if (i.pending > 0) std::snprintf(extra, sizeof extra, "  pending %d", i.pending);
+      ImGui::TextColored(kDim, "h %.3g  g %.3g%s%s", i.h, i.g, extra,
                          i.revision > 0 ? "  re-instantiated" : "");
       ImGui::PopID();
     }
@@ -355,46 +363,34 @@ void roadmap_panel(const Snapshot& s, Selection& sel, PanelOutput& out) {
   if (sel.roadmap_visible.size() < s.roadmaps.size())
     sel.roadmap_visible.resize(s.roadmaps.size(), 1);
   ImGui::Checkbox("show roadmaps", &sel.roadmaps_shown);
+  ImGui::TextUnformatted("colour:");
   ImGui::SameLine();
   int by = sel.color_by == scene::ColorBy::Component ? 1 : 0;
-  ImGui::RadioButton("by road type", &by, 0);
+  ImGui::RadioButton("road type", &by, 0);
   ImGui::SameLine();
-  ImGui::RadioButton("by component", &by, 1);
+  ImGui::RadioButton("component", &by, 1);
   sel.color_by = by ? scene::ColorBy::Component : scene::ColorBy::RoadType;
   if (s.roadmaps.empty()) {
     ImGui::TextDisabled("no roadmaps yet");
     return;
   }
-  if (ImGui::BeginTable("##rms", 5,
-                        ImGuiTableFlags_RowBg | ImGuiTableFlags_SizingStretchProp |
-                            ImGuiTableFlags_BordersInnerV)) {
-    ImGui::TableSetupColumn("", ImGuiTableColumnFlags_WidthFixed, ImGui::GetFontSize() * 1.6f);
-    ImGui::TableSetupColumn("roadmap");
-    ImGui::TableSetupColumn("nodes", ImGuiTableColumnFlags_WidthFixed, ImGui::GetFontSize() * 3.5f);
-    ImGui::TableSetupColumn("edges", ImGuiTableColumnFlags_WidthFixed, ImGui::GetFontSize() * 3.5f);
-    ImGui::TableSetupColumn("comp.", ImGuiTableColumnFlags_WidthFixed, ImGui::GetFontSize() * 2.8f);
-    ImGui::TableHeadersRow();
-    for (std::size_t i = 0; i < s.roadmaps.size(); ++i) {
-      const RoadmapView& r = s.roadmaps[i];
-      ImGui::TableNextRow();
-      ImGui::PushID(static_cast<int>(i));
-      ImGui::TableNextColumn();
-      bool vis = sel.roadmap_visible[i] != 0;
-      if (ImGui::Checkbox("##v", &vis)) sel.roadmap_visible[i] = vis ? 1 : 0;
-      ImGui::TableNextColumn();
-      if (ImGui::Selectable(r.name.c_str(), sel.roadmap == static_cast<int>(i))) {
-        sel.roadmap = static_cast<int>(i);
-        sel.node = std::clamp(sel.node, 0, std::max(0, r.node_count() - 1));
-      }
-      ImGui::TableNextColumn();
-      ImGui::Text("%d", r.node_count());
-      ImGui::TableNextColumn();
-      ImGui::Text("%zu", r.edges.size());
-      ImGui::TableNextColumn();
-      ImGui::Text("%d", r.components);
-      ImGui::PopID();
+  // One entry a roadmap (the left column is narrow): visibility and name, then its figures.
+  for (std::size_t i = 0; i < s.roadmaps.size(); ++i) {
+    const RoadmapView& r = s.roadmaps[i];
+    ImGui::PushID(static_cast<int>(i));
+    bool vis = sel.roadmap_visible[i] != 0;
+    if (ImGui::Checkbox("##v", &vis)) sel.roadmap_visible[i] = vis ? 1 : 0;
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("show this roadmap in the viewport");
+    ImGui::SameLine();
+    if (ImGui::Selectable(r.name.c_str(), sel.roadmap == static_cast<int>(i))) {
+      sel.roadmap = static_cast<int>(i);
+      sel.node = std::clamp(sel.node, 0, std::max(0, r.node_count() - 1));
     }
-    ImGui::EndTable();
+    ImGui::Indent(ImGui::GetFrameHeight() + ImGui::GetStyle().ItemSpacing.x);
+    ImGui::TextColored(kDim, "%d nodes  %zu edges  %d comp.", r.node_count(), r.edges.size(),
+                       r.components);
+    ImGui::Unindent(ImGui::GetFrameHeight() + ImGui::GetStyle().ItemSpacing.x);
+    ImGui::PopID();
   }
   if (sel.roadmap >= 0 && static_cast<std::size_t>(sel.roadmap) < s.roadmaps.size()) {
     const RoadmapView& r = s.roadmaps[static_cast<std::size_t>(sel.roadmap)];
