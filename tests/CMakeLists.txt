@@ -691,21 +691,34 @@ if(ASYMOV_BUILD_UI)
     PROPERTIES LABELS golden TIMEOUT 180 ENVIRONMENT "${ASYMOV_MESA_ENV}"
                SKIP_REGULAR_EXPRESSION "golden test NOT run")
 
-  asymov_cli_test(edit.headless_screenshot --file-match @TMP@/e.png PNG
-                  0 [=[e\.png: 480x270, forklifts-blocked, search state 2]=]
-                  -- edit ${FB} --headless --size 480x270 --seed 1 --screenshot @TMP@/e.png
-                     --do "run-steps 5; select-state 2; toggle-roadmaps; camera top")
-  asymov_cli_test(edit.unknown_command --no-file @TMP@/e.png
-                  35 [=[--do: command 2 'frobnicate 3': unknown command 'frobnicate'; expected one of run-steps]=]
-                  -- edit ${FB} --headless --screenshot @TMP@/e.png --do "run-steps 2; frobnicate 3")
-  asymov_cli_test(edit.bad_argument 35 [=[--do: command 1 'run-steps x': argument 1 'x' is not an integer]=]
-                  -- edit ${FB} --headless --do "run-steps x")
-  asymov_cli_test(edit.no_such_state 30 [=[command 2 'select-state 99': no state 99]=]
-                  -- edit ${FB} --headless --seed 1 --do "run-steps 2; select-state 99")
-  asymov_cli_test(edit.scrub_without_plan 30 [=[command 1 'scrub 3': no plan yet]=]
-                  -- edit ${FB} --headless --do "scrub 3")
-  foreach(t edit.headless_screenshot edit.no_such_state edit.scrub_without_plan)
-    set_tests_properties(cli.${t} PROPERTIES ENVIRONMENT "${ASYMOV_MESA_ENV}")
+  # Scripts hold semicolons, which asymov_cli_test's argument list would split: these call
+  # the runner directly, each script one bracket argument.
+  add_test(NAME cli.edit.headless_screenshot
+           COMMAND bash "${ASYMOV_CLI_SCRIPT}" --file-match @TMP@/e.png PNG
+                   0 [=[e\.png: 480x270, forklifts-blocked, search state 1]=]
+                   -- "$<TARGET_FILE:asymov>" edit ${FB} --headless --size 480x270 --seed 1
+                      --screenshot @TMP@/e.png
+                      --do [=[run-steps 5; select-state 1; toggle-roadmaps; camera top]=])
+  add_test(NAME cli.edit.unknown_command
+           COMMAND bash "${ASYMOV_CLI_SCRIPT}" --no-file @TMP@/e.png
+                   35 [=[--do: command 2 'frobnicate 3': unknown command 'frobnicate'. expected one of run-steps]=]
+                   -- "$<TARGET_FILE:asymov>" edit ${FB} --headless --screenshot @TMP@/e.png
+                      --do [=[run-steps 2; frobnicate 3]=])
+  add_test(NAME cli.edit.bad_argument
+           COMMAND bash "${ASYMOV_CLI_SCRIPT}"
+                   35 [=[--do: command 1 'run-steps x': argument 1 'x' is not an integer]=]
+                   -- "$<TARGET_FILE:asymov>" edit ${FB} --headless --do [=[run-steps x]=])
+  add_test(NAME cli.edit.no_such_state
+           COMMAND bash "${ASYMOV_CLI_SCRIPT}" 30 [=[command 2 'select-state 99': no state 99]=]
+                   -- "$<TARGET_FILE:asymov>" edit ${FB} --headless --seed 1
+                      --do [=[run-steps 2; select-state 99]=])
+  add_test(NAME cli.edit.scrub_without_plan
+           COMMAND bash "${ASYMOV_CLI_SCRIPT}" 30 [=[command 1 'scrub 3': no plan yet]=]
+                   -- "$<TARGET_FILE:asymov>" edit ${FB} --headless --do [=[scrub 3]=])
+  foreach(t headless_screenshot unknown_command bad_argument no_such_state scrub_without_plan)
+    set_tests_properties(cli.edit.${t} PROPERTIES LABELS cli TIMEOUT 60
+                         WORKING_DIRECTORY "${ASYMOV_TEST_DATA_DIR}"
+                         ENVIRONMENT "${ASYMOV_MESA_ENV}")
   endforeach()
   # Without a display and without --headless: a clear message and exit 24, not a crash in
   # glfwInit.
