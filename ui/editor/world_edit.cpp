@@ -183,9 +183,11 @@ bool value_span(const std::string& t, const YAML::Node& node, const std::string&
   }
   const std::size_t eol = t.find('\n', static_cast<std::size_t>(name_key.Mark().pos));
   const std::size_t at = eol == std::string::npos ? t.size() : eol;
-  r = {at, at,
-       "\n" + std::string(static_cast<std::size_t>(name_key.Mark().column), ' ') + key + ": " +
-           value};
+  // Built by appends: GCC 12's -Wrestrict misfires on "literal" + std::string here.
+  std::string line(1, '\n');
+  line.append(static_cast<std::size_t>(name_key.Mark().column), ' ');
+  line.append(key).append(": ").append(value);
+  r = {at, at, std::move(line)};
   return true;
 }
 
