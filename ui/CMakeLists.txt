@@ -20,6 +20,8 @@ target_link_libraries(asymov_render PUBLIC asymov_scene asymov::warnings
 
 # MP4 files from frames (libavcodec / libavformat / libswscale), encoded on a thread of its own.
 find_package(Threads REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(yaml-cpp REQUIRED)
 add_library(asymov_video STATIC video/video.cpp)
 target_include_directories(asymov_video PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(asymov_video PUBLIC asymov_render asymov::warnings
@@ -35,4 +37,5 @@ add_library(asymov_editor STATIC editor/search_panels.cpp editor/editor.cpp edit
 target_include_directories(asymov_editor PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(asymov_editor PUBLIC asymov_session asymov_render asymov_video
                                            asymov::warnings
-                      PRIVATE PkgConfig::IMGUI PkgConfig::GLFW3 PkgConfig::EPOXY)
+                      PRIVATE PkgConfig::IMGUI PkgConfig::GLFW3 PkgConfig::EPOXY yaml-cpp
+                              nlohmann_json::nlohmann_json)

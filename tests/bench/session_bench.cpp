@@ -73,9 +73,8 @@ void publication_at(roadmap::Roadmap& rm, int nodes, int rounds) {
   double mean = 0;
   for (double x : us) mean += x;
   mean /= static_cast<double>(us.size());
-  std::printf("  %7d nodes %7d edges: publication mean %.1f us, median %.1f us, max %.1f us\n",
-              rm.node_count(), rm.edge_count(), mean, percentile(us, 0.5),
-              *std::max_element(us.begin(), us.end()));
+  std::printf("  %7d-%d nodes: publication mean %.1f us, median %.1f us, max %.1f us\n", nodes,
+              rm.node_count(), mean, percentile(us, 0.5), *std::max_element(us.begin(), us.end()));
 }
 
 long peak_rss_mb() {
@@ -112,12 +111,12 @@ int main(int argc, char** argv) {
   std::printf("snapshot publication (roadmap part; 20 nodes added between publications):\n");
   {
     roadmap::Roadmap small(checker, comp, roadmap::RoadType::Transit, params);
-    publication_at(small, 1000, 200);
+    publication_at(small, 1000, 50);
   }
   {
     roadmap::Roadmap large(checker, comp, roadmap::RoadType::Transit, params);
     const auto t0 = Clock::now();
-    publication_at(large, big, 200);
+    publication_at(large, big, 50);
     std::printf("  (growing the large roadmap took %.1f s)\n", us_since(t0) / 1e6);
   }
   std::filesystem::remove(wf);

@@ -482,7 +482,7 @@ void log_panel(const Snapshot& s) {
   static std::size_t seen = 0;
   static std::string last_filter;
   ImGui::SetNextItemWidth(-1);
-  ImGui::InputTextWithHint("##logfilter", "filter events (text or event name)", filter,
+  ImGui::InputTextWithHint("##logfilter", "filter events (action, body, event name)", filter,
                            sizeof filter);
   if (gen != s.generation || last_filter != filter || seen > s.log.size()) {
     shown.clear();
@@ -492,8 +492,7 @@ void log_panel(const Snapshot& s) {
   }
   for (; seen < s.log.size(); ++seen) {
     const LogLine& l = s.log[seen];
-    if (contains_ci(l.text, filter) || contains_ci(l.event, filter))
-      shown.push_back(static_cast<int>(seen));
+    if (contains_ci(l.json, filter)) shown.push_back(static_cast<int>(seen));
   }
   ImGui::BeginChild("##log", ImVec2(0, 0), false, ImGuiWindowFlags_HorizontalScrollbar);
   const bool at_bottom = ImGui::GetScrollY() >= ImGui::GetScrollMaxY() - 2;
@@ -502,17 +501,18 @@ void log_panel(const Snapshot& s) {
   while (clip.Step())
     for (int row = clip.DisplayStart; row < clip.DisplayEnd; ++row) {
       const LogLine& l = s.log[static_cast<std::size_t>(shown[static_cast<std::size_t>(row)])];
+      const std::string text = log_text(l);
       ImGui::TextColored(kDim, "%5d", l.step);
       ImGui::SameLine();
       const bool warn = l.event == "validation-failed" || l.event == "pending" ||
                         l.event == "reinstantiation-failed" || l.event == "error";
       const bool good = l.event == "goal-reached" || l.event == "reinstantiated";
       if (warn)
-        ImGui::TextColored(kPending, "%s", l.text.c_str());
+        ImGui::TextColored(kPending, "%s", text.c_str());
       else if (good)
-        ImGui::TextColored(kOnPlan, "%s", l.text.c_str());
+        ImGui::TextColored(kOnPlan, "%s", text.c_str());
       else
-        ImGui::TextUnformatted(l.text.c_str());
+        ImGui::TextUnformatted(text.c_str());
     }
   clip.End();
   if (at_bottom) ImGui::SetScrollHereY(1.0f);

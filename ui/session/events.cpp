@@ -1,5 +1,6 @@
 #include "session/events.hpp"
 
+#include <cstdlib>
 #include <string>
 
 namespace asymov::ui {
@@ -18,11 +19,30 @@ std::string state(const nlohmann::json& e, const char* key = "state") {
 
 }  // namespace
 
-LogLine describe_event(const nlohmann::json& e) {
+LogLine log_line(std::string json) {
   LogLine l;
-  l.step = e.value("step", 0);
-  l.event = e.value("event", std::string("?"));
-  const std::string& ev = l.event;
+  // The planner writes `"step": N` and `"event": "NAME"` (planner.cpp emit()); anything else is
+  // still shown, as its JSON.
+  if (const auto p = json.find("\"step\": "); p != std::string::npos)
+    l.step = std::atoi(json.c_str() + p + 8);
+  if (const auto p = json.find("\"event\": \""); p != std::string::npos) {
+    const auto q = json.find('"', p + 10);
+    if (q != std::string::npos) l.event = json.substr(p + 10, q - p - 10);
+  }
+  l.json = std::move(json);
+  return l;
+}
+
+std::string log_text(const LogLine& l) {
+  const nlohmann::json j = nlohmann::json::parse(l.json, nullptr, false);
+  return j.is_discarded() ? l.json : describe_event(j);
+}
+
+std::string describe_event(const nlohmann::json& e) {
+  struct {
+    std::string text;
+  } l;
+  const std::string ev = e.value("event", std::string("?"));
   if (ev == "state-selected") {
     l.text = "selected " + state(e) + " (h " + str(e, "h") + ")";
   } else if (ev == "actions-evaluated") {
@@ -74,7 +94,7 @@ LogLine describe_event(const nlohmann::json& e) {
   } else {
     l.text = e.dump();
   }
-  return l;
+  return l.text;
 }
 
 }  // namespace asymov::ui

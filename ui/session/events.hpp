@@ -9,6 +9,6 @@
 namespace asymov::ui {
 
 /// A readable one-line summary of one event.
-LogLine describe_event(const nlohmann::json& e);
+std::string describe_event(const nlohmann::json& e);
 
 }  // namespace asymov::ui

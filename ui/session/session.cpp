@@ -5,8 +5,6 @@
 #include <exception>
 #include <utility>
 
-#include "session/events.hpp"
-
 namespace asymov::ui {
 
 const char* to_string(Phase p) {
@@ -455,13 +453,12 @@ struct PlannerSession::Impl {
       if (selected >= 0 && selected < n)
         s->detail = std::make_shared<const hybrid::StateDetail>(planner->state_detail(selected));
     }
-    for (const std::string& e : pending_events) {
+    for (std::string& e : pending_events) {
       if (log.size() >= static_cast<std::size_t>(opt.max_log_lines)) {
         ++log_dropped;
         continue;
       }
-      const nlohmann::json j = nlohmann::json::parse(e, nullptr, false);
-      if (!j.is_discarded()) log.push_back(describe_event(j));
+      log.push_back(log_line(std::move(e)));
     }
     pending_events.clear();
     s->log = log.publish();

@@ -159,12 +159,18 @@ class ComponentTracker {
   int count_ = 0;
 };
 
-/// One line of the step log: a planner event (asymov-trace/1) as a short sentence.
+/// One line of the step log: a planner event (asymov-trace/1), kept as the planner wrote it;
+/// the readable sentence is made when a line is shown (log_text), so publishing costs no JSON
+/// parsing.
 struct LogLine {
   int step = 0;
   std::string event;  ///< "state-added", "learning", ...
-  std::string text;   ///< readable summary
+  std::string json;   ///< the event's JSON line
 };
+/// Step and event name read from an event's JSON line (without parsing all of it).
+LogLine log_line(std::string json);
+/// A readable one-line summary of the event ("added state 12 <- 7 by (goto ...)").
+std::string log_text(const LogLine& l);
 
 /// Figures after each step, for the plots.
 struct StepSample {

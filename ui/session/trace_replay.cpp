@@ -153,7 +153,7 @@ std::variant<TraceReplay, std::string> TraceReplay::load(const std::string& path
     } else if (ev == "reinstantiated") {
       ++counters.reinstantiations;
     }
-    log.push_back(describe_event(e));
+    log.push_back(log_line(line));
   }
   close_step();
   if (lineno == 0) return path + ":1: empty trace; expected asymov-trace/1 events";
