@@ -24,6 +24,7 @@ struct EditArgs {
   std::uint64_t seed = 0;
   bool seed_given = false;
   double load_timeout = 120;
+  int measure_frames = 0;
 };
 
 bool parse_size(const std::string& s, int& w, int& h) {
@@ -51,6 +52,7 @@ int run_edit(const EditArgs& a) {
   o.trace = a.trace;
   o.settings_file = a.settings;
   o.load_timeout_s = a.load_timeout;
+  o.measure_frames = a.measure_frames;
   if (a.seed_given) o.seed = a.seed;
   return ui::run_editor(o);
 }
@@ -77,6 +79,9 @@ Runner add_edit(CLI::App& app) {
                  "$XDG_CONFIG_HOME/asymov-studio/settings.json); never used headless");
   app.add_option("--load-timeout", a->load_timeout, "Seconds a script waits for a load")
       ->capture_default_str();
+  app.add_option("--measure-frames", a->measure_frames,
+                 "Window mode: run the search, draw N frames, print their times (to buffer "
+                 "swap), quit");
   app.footer(
       "Exit codes: 0 done; 20 a script's run timed out; 24 no display (and no --headless);\n"
       "30 a script command could not run, or the scenario did not load (the screenshot,\n"

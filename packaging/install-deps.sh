@@ -33,6 +33,8 @@ PACKAGES=(
   # the label font); video (ui/video): libavcodec/libavformat/libswscale (libx264 comes with them)
   libepoxy-dev libegl-dev libgl1 libegl-mesa0 libgl1-mesa-dri libglfw3-dev libimgui-dev libstb-dev
   libavcodec-dev libavformat-dev libavutil-dev libswscale-dev
+  # tests of the editor's window mode (GLFW on GLX) on a virtual X server: xvfb-run needs xauth
+  xvfb xauth
 )
 
 missing=()

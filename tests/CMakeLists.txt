@@ -460,7 +460,10 @@ asymov_cli_test(validate_hybrid.deterministic --repeat-same 0 - -- validate ${LA
 # --- the command line itself (35)
 asymov_cli_test(usage.version 0 [=[^asymov [0-9]+\.[0-9]+\.[0-9]+]=] -- --version)
 asymov_cli_test(usage.help 0 [=[pddl-plan]=] -- --help)
-asymov_cli_test(usage.no_subcommand 0 [=[Exit codes]=] --)
+# No subcommand is the main job: headless (no display) it says what to run instead of opening
+# the editor; without the UI it prints the help.
+asymov_cli_test(usage.no_subcommand 0 [=[no display, so the editor window does not open|Exit codes]=] --)
+set_tests_properties(cli.usage.no_subcommand PROPERTIES ENVIRONMENT "DISPLAY=;WAYLAND_DISPLAY=")
 asymov_cli_test(usage.unknown_subcommand 35 - -- frobnicate)
 asymov_cli_test(usage.missing_problem 35 - -- pddl-plan ${G_DOM})
 asymov_cli_test(usage.bad_search 35 [=[--search]=] -- pddl-plan ${G_DOM} ${G_P01} --search dfs)
@@ -726,6 +729,24 @@ if(ASYMOV_BUILD_UI)
            COMMAND bash "${ASYMOV_CLI_SCRIPT}" 24 [=[no display .* the editor window cannot open]=]
                    -- env -u DISPLAY -u WAYLAND_DISPLAY "$<TARGET_FILE:asymov>" edit ${FB})
   set_tests_properties(cli.edit.no_display PROPERTIES LABELS cli TIMEOUT 60)
+  # The window mode itself (GLFW, GLX on Mesa) on a virtual X server, where xvfb-run exists
+  # (packaging/install-deps.sh installs it): load, run the search flat out while drawing 60
+  # frames to buffer swap, print the frame times, quit. Skipped loudly without Xvfb.
+  find_program(XVFB_RUN xvfb-run)
+  if(XVFB_RUN)
+    add_test(NAME cli.edit.window_xvfb
+             COMMAND bash "${ASYMOV_CLI_SCRIPT}" 0
+                     [=[measure-frames: 60 frames at [0-9]+x[0-9]+ in the window, to buffer swap]=]
+                     -- ${XVFB_RUN} -a -s "-screen 0 1280x800x24" "$<TARGET_FILE:asymov>" edit ${FB}
+                        --size 960x540 --seed 1 --measure-frames 60)
+    set_tests_properties(cli.edit.window_xvfb PROPERTIES LABELS cli TIMEOUT 180
+                         ENVIRONMENT "${ASYMOV_MESA_ENV}")
+  else()
+    add_test(NAME cli.edit.window_xvfb
+             COMMAND bash -c "echo 'window test NOT run: xvfb-run not found (apt-get install xvfb)'")
+    set_tests_properties(cli.edit.window_xvfb PROPERTIES LABELS cli
+                         SKIP_REGULAR_EXPRESSION "window test NOT run")
+  endif()
   # A broken PDDL domain (a copy of forklifts-blocked with a stray token) loads into the UI's
   # error view: the screenshot is written, the located error is printed, exit 30.
   get_filename_component(FB_DIR ${FB} DIRECTORY)

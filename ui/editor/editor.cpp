@@ -286,6 +286,8 @@ class Editor {
   bool plan_seen_ = false;
 
   std::string scene_key_;
+  std::string rendered_key_;  ///< scene key + view + size of the picture the renderer holds
+  long renders_ = 0;          ///< 3D frames drawn (the others reused the last picture)
   scene::Scene scene_;
   std::string shown_;  ///< what the viewport shows, in words
   int vp_w_ = 640, vp_h_ = 360;
@@ -329,7 +331,7 @@ class Editor {
 Editor::Editor(const EditorOptions& o, GlContext& ctx)
     : opt_(o), ctx_(ctx), overlay_(o.headless ? 0.0 : 0.25), width_(o.width), height_(o.height) {
   glfw_ = ctx.window() != nullptr;
-  persist_ = !o.headless;
+  persist_ = !o.headless && o.measure_frames <= 0;
   if (persist_) {
     settings_file_ = o.settings_file.empty() ? settings_path() : o.settings_file;
     std::string err;
@@ -683,8 +685,9 @@ void Editor::update_scene() {
   } else if (m == Mode::State) {
     ws = snap_->detail->world;
     absent = &snap_->detail->absent;
-    key += "|state " + std::to_string(sel_.state) + " " +
-           std::to_string(reinterpret_cast<std::uintptr_t>(snap_->detail.get()));
+    // A state's geometry never changes once it exists (re-instantiation makes new states),
+    // so its id is the key: a newer detail of the same state (pending actions) draws the same.
+    key += "|state " + std::to_string(sel_.state);
     shown_ = "search state " + std::to_string(sel_.state);
   } else {
     ws = edited_initial_state(*w, edits_);
@@ -696,8 +699,9 @@ void Editor::update_scene() {
          std::to_string(static_cast<int>(sel_.color_by));
   for (const auto& h : sel_.highlight) key += "," + h;
   for (char v : sel_.roadmap_visible) key += v ? '1' : '0';
-  if (sel_.roadmaps_shown || sel_.node >= 0) key += "|" + std::to_string(snap_->seq);
   overlay_.update(*snap_, sel_, opt_.headless ? 1e9 + static_cast<double>(snap_->seq) : now_s());
+  // The overlays' geometry changes only when a roadmap's is rebuilt (throttled while it grows).
+  key += "|overlay " + std::to_string(overlay_.version());
   if (key == scene_key_) return;
   scene_key_ = key;
   scene_ = scene::build_scene(*w, ws, snap_->problem->scenario.camera, meshes_);
@@ -719,7 +723,19 @@ void Editor::update_scene() {
 void Editor::render_3d() {
   update_scene();
   if (!world() || !camera_ready_) return;
-  renderer_->render(scene_, camera_.view(), std::max(16, vp_w_), std::max(16, vp_h_));
+  // The resolved image of the last render stays on screen while nothing it shows changed: the
+  // same scene, camera and viewport size (on llvmpipe a 3D frame is most of a frame's cost).
+  const View v = camera_.view();
+  const int w = std::max(16, vp_w_), h = std::max(16, vp_h_);
+  char view[160];
+  std::snprintf(view, sizeof view, "|%.6g %.6g %.6g %.6g %.6g %.6g %.6g %.6g %.6g %.6g|%dx%d",
+                v.eye.x(), v.eye.y(), v.eye.z(), v.target.x(), v.target.y(), v.target.z(), v.up.x(),
+                v.up.y(), v.up.z(), v.fov_deg, w, h);
+  const std::string key = scene_key_ + view;
+  if (key == rendered_key_) return;
+  rendered_key_ = key;
+  renderer_->render(scene_, v, w, h);
+  ++renders_;
 }
 
 void Editor::pick(float x, float y, float w, float h) {
@@ -1277,9 +1293,23 @@ void Editor::viewport_tab() {
         ImGui::GetColorU32(ImGuiCol_TextDisabled), msg);
     return;
   }
+  // The 3D picture is opaque and drawn 1:1: without blending and with nearest sampling (the
+  // same picture at a fraction of the fill cost on llvmpipe), then the backend's state is
+  // restored.
+  ImDrawList* vp_dl = ImGui::GetWindowDrawList();
+  vp_dl->AddCallback(
+      [](const ImDrawList*, const ImDrawCmd* c) {
+        glDisable(GL_BLEND);
+        glBindTexture(GL_TEXTURE_2D,
+                      static_cast<GLuint>(reinterpret_cast<std::uintptr_t>(c->UserCallbackData)));
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+      },
+      reinterpret_cast<void*>(static_cast<std::uintptr_t>(renderer_->resolved_texture())));
   ImGui::Image(
       reinterpret_cast<ImTextureID>(static_cast<std::uintptr_t>(renderer_->resolved_texture())),
       size, ImVec2(0, 1), ImVec2(1, 0));
+  vp_dl->AddCallback(ImDrawCallback_ResetRenderState, nullptr);
   // Mouse: left drag orbits, right or middle drag pans, wheel zooms, a click picks.
   const ImGuiIO& io = ImGui::GetIO();
   const bool hovered = ImGui::IsItemHovered();
@@ -1851,6 +1881,32 @@ void Editor::export_slice() {
 
 // ------------------------------------------------------------------------------ window loop
 
+namespace {
+
+/// For the frame-time measurements: keeps the worker searching flat out (the same search again
+/// from the start once it ends) and counts the steps it made.
+struct BusyPlanner {
+  std::uint64_t restarted = ~0ull;  ///< generation of the run last restarted
+  int done = 0, start = 0;
+  void begin(const Snapshot& s, PlannerSession& ps) {
+    start = s.counters.steps;
+    ps.send(cmd::Run{});
+  }
+  void poll(const Snapshot& s, PlannerSession& ps) {
+    if ((s.phase == Phase::Solved || s.phase == Phase::NoPlan) && s.generation != restarted) {
+      restarted = s.generation;
+      done += s.counters.steps;
+      ps.send(cmd::Reset{});
+      ps.send(cmd::Run{});
+    }
+  }
+  int steps(const Snapshot& s) const {
+    return done + (s.generation != restarted ? s.counters.steps : 0) - start;
+  }
+};
+
+}  // namespace
+
 int Editor::run_window() {
   GLFWwindow* win = ctx_.window();
   glfwSetWindowUserPointer(win, this);
@@ -1877,9 +1933,16 @@ int Editor::run_window() {
     }
   });
   double last = glfwGetTime();
+  // --measure-frames: frame times to buffer swap while the worker runs the search flat out.
+  std::vector<double> measured;
+  int measured_running = 0;
+  bool measuring = false;
+  BusyPlanner busy_planner;
+  long renders0 = 0;
   while (!quit_) {
     const bool busy = snap_->phase == Phase::Running || snap_->phase == Phase::Loading ||
-                      playing_ || export_ != nullptr;
+                      playing_ || export_ != nullptr || opt_.measure_frames > 0;
+    const double t_frame = glfwGetTime();
     // Idle: wake at least twice a second (file watching); the worker's publications and any
     // input wake the loop at once (glfwPostEmptyEvent from the publish callback).
     if (busy)
@@ -1898,6 +1961,37 @@ int Editor::run_window() {
     last = now;
     frame(dt, true);
     ctx_.swap();
+    if (opt_.measure_frames > 0) {
+      if (!measuring && snap_->phase == Phase::Ready) {
+        measuring = true;
+        renders0 = renders_;
+        busy_planner.begin(*snap_, *session_);
+      } else if (measuring) {
+        measured.push_back((glfwGetTime() - t_frame) * 1000);
+        measured_running += snap_->phase == Phase::Running;
+        busy_planner.poll(*snap_, *session_);
+        if (static_cast<int>(measured.size()) >= opt_.measure_frames) quit_ = true;
+      } else if (snap_->phase == Phase::Error || glfwGetTime() > 120) {
+        std::fprintf(stderr, "asymov edit: --measure-frames: nothing to run (%s)\n",
+                     snap_->message.c_str());
+        return 30;
+      }
+    }
+  }
+  if (!measured.empty()) {
+    session_->send(cmd::Pause{});
+    std::vector<double> s = measured;
+    std::sort(s.begin(), s.end());
+    const auto pct = [&](double p) {
+      return s[std::min(s.size() - 1, static_cast<std::size_t>(p * static_cast<double>(s.size())))];
+    };
+    int fw = 0, fh = 0;
+    glfwGetFramebufferSize(win, &fw, &fh);
+    std::printf(
+        "measure-frames: %zu frames at %dx%d in the window, to buffer swap (%d while the planner "
+        "ran, %d steps, %ld with a new 3D view): median %.2f ms, p99 %.2f ms, max %.2f ms\n",
+        s.size(), fw, fh, measured_running, busy_planner.steps(*current()), renders_ - renders0,
+        pct(0.5), pct(0.99), s.back());
   }
   return 0;
 }
@@ -2042,6 +2136,40 @@ int Editor::exec(const ScriptCommand& c) {
   } else if (n == "frames") {
     const long long k = std::clamp(arg_i(0), 0LL, 1000LL);
     for (long long i = 0; i < k; ++i) frame(1.0f / 60.0f, true);
+  } else if (n == "measure-frames") {
+    // The frame-time target (issue 7): whole frames (scene, 3D view, UI), each finished on the
+    // GPU (glFinish: headless there is no buffer swap), while the worker runs the search flat
+    // out on the other core. Printed; the screenshot is unaffected by the timing.
+    if (!need_problem()) return fail("nothing is loaded (or the load failed)");
+    const long long k = std::clamp(arg_i(0), 1LL, 100000LL);
+    BusyPlanner busy_planner;
+    busy_planner.begin(*current(), *session_);
+    const long renders0 = renders_;
+    std::vector<double> ms;
+    int running = 0;
+    for (long long i = 0; i < k; ++i) {
+      const auto t0 = std::chrono::steady_clock::now();
+      frame(1.0f / 60.0f, true);
+      glFinish();
+      ms.push_back(
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+      running += snap_->phase == Phase::Running;
+      busy_planner.poll(*snap_, *session_);
+    }
+    session_->send(cmd::Pause{});
+    wait(60);
+    snap_ = current();
+    std::vector<double> sorted = ms;
+    std::sort(sorted.begin(), sorted.end());
+    const auto pct = [&](double p) {
+      return sorted[std::min(sorted.size() - 1,
+                             static_cast<std::size_t>(p * static_cast<double>(sorted.size())))];
+    };
+    std::printf(
+        "measure-frames: %lld frames at %dx%d (%d while the planner ran, %d steps, %ld with a "
+        "new 3D view): median %.2f ms, p99 %.2f ms, max %.2f ms\n",
+        k, width_, height_, running, busy_planner.steps(*current()), renders_ - renders0, pct(0.5),
+        pct(0.99), sorted.back());
   } else if (n == "load") {
     load(cmd::Load{c.args[0], std::nullopt});
     wait(opt_.load_timeout_s);

@@ -33,6 +33,10 @@ struct EditorOptions {
   double load_timeout_s = 120;        ///< scripts: waiting for a load
   /// Window mode only: where layout and settings persist ("" : settings_path()).
   std::string settings_file;
+  /// Window mode: > 0 runs the search flat out once loaded, draws this many frames, prints the
+  /// frame times (each from the start of a frame to the return of its buffer swap) and quits.
+  /// No settings are read or written then.
+  int measure_frames = 0;
 };
 
 /// Runs the editor; returns the process exit code. Headless: the script's commands, then a few

@@ -33,6 +33,7 @@ const std::vector<Spec>& specs() {
       {"panel", {Arg::Word, Arg::Word}, 0},
       {"tab", {Arg::Word}, 0},
       {"frames", {Arg::Int}, 0},
+      {"measure-frames", {Arg::Int}, 0},
       {"load", {Arg::Rest}, 0},
       {"load-trace", {Arg::Rest}, 0},
       {"trace-step", {Arg::Int}, 0},
@@ -126,6 +127,7 @@ const char* script_reference() {
          "panel NAME on|off    left, right, bottom, tree, inspector\n"
          "tab NAME             bottom tab: timeline, log, plots, planner\n"
          "frames N             draw N more frames\n"
+         "measure-frames N     draw N frames while the planner runs flat out, print frame times\n"
          "load FILE            load a scenario\n"
          "load-trace FILE      replay a recorded search (asymov plan --trace)\n"
          "trace-step K         show the replayed search after step K\n"

@@ -525,6 +525,7 @@ void SearchOverlay::update(const Snapshot& s, const Selection& sel, double now_s
   if (generation_ != s.generation) {
     cache_.clear();
     generation_ = s.generation;
+    ++version_;
   }
   cache_.resize(s.roadmaps.size());
   if (!s.problem) return;
@@ -560,6 +561,7 @@ void SearchOverlay::update(const Snapshot& s, const Selection& sel, double now_s
     c.edges = static_cast<int>(r.edges.size());
     c.by = sel.color_by;
     c.built_at = now_s;
+    ++version_;
   }
 }
 

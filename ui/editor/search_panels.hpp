@@ -9,6 +9,7 @@
 // here blocks or touches the planner.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -71,6 +72,9 @@ class SearchOverlay {
               scene::MeshCache& meshes) const;
   /// Component count of roadmap i as the overlay tracks it (0 before the first update).
   int components(std::size_t i) const;
+  /// Increases whenever the geometry append() adds may have changed (a roadmap rebuilt or
+  /// dropped): part of the editor's scene cache key.
+  std::uint64_t version() const { return version_; }
 
  private:
   struct Cached {
@@ -82,6 +86,7 @@ class SearchOverlay {
   };
   std::vector<Cached> cache_;
   std::uint64_t generation_ = ~0ull;
+  std::uint64_t version_ = 0;
   double interval_;
 };
 

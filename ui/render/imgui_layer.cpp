@@ -2,8 +2,10 @@
 
 #include <backends/imgui_impl_glfw.h>
 #include <backends/imgui_impl_opengl3.h>
+#include <epoxy/gl.h>
 #include <imgui.h>
 
+#include <cstdint>
 #include <stdexcept>
 
 namespace asymov::ui {
@@ -11,6 +13,7 @@ namespace asymov::ui {
 namespace {
 bool g_alive = false;  // one ImGui context at a time (its state is global)
 bool g_glfw = false;
+ImTextureID g_font_tex = nullptr;  // the font atlas whose filtering was set
 }  // namespace
 
 ImGuiLayer::ImGuiLayer(GLFWwindow* window) {
@@ -37,10 +40,23 @@ ImGuiLayer::~ImGuiLayer() {
   if (g_glfw) ImGui_ImplGlfw_Shutdown();
   ImGui::DestroyContext();
   g_alive = false;
+  g_font_tex = nullptr;
 }
 
 void ImGuiLayer::begin_frame(int width, int height, float dt) {
-  ImGui_ImplOpenGL3_NewFrame();
+  ImGui_ImplOpenGL3_NewFrame();  // (re)creates the font atlas texture when it is missing
+  // ImGui draws every glyph and panel on whole pixels at the atlas' own scale, so nearest
+  // sampling gives the same picture as the backend's linear filter at a quarter of the texture
+  // reads — on llvmpipe the UI's fill is most of a frame.
+  if (ImTextureID t = ImGui::GetIO().Fonts->TexID; t && t != g_font_tex) {
+    GLint bound = 0;
+    glGetIntegerv(GL_TEXTURE_BINDING_2D, &bound);
+    glBindTexture(GL_TEXTURE_2D, static_cast<GLuint>(reinterpret_cast<std::uintptr_t>(t)));
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glBindTexture(GL_TEXTURE_2D, static_cast<GLuint>(bound));
+    g_font_tex = t;
+  }
   if (g_glfw) {
     ImGui_ImplGlfw_NewFrame();
   } else {

@@ -5,6 +5,12 @@
 #include <exception>
 #include <utility>
 
+#ifdef __linux__
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+#endif
+
 namespace asymov::ui {
 
 const char* to_string(Phase p) {
@@ -155,7 +161,13 @@ struct PlannerSession::Impl {
   std::thread worker;
 
   explicit Impl(SessionOptions o) : opt(o) {
-    worker = std::thread([this] { loop(); });
+    worker = std::thread([this] {
+#ifdef __linux__
+      if (opt.worker_nice != 0)  // this thread only (Linux's per-thread niceness); best effort
+        (void)setpriority(PRIO_PROCESS, static_cast<id_t>(::syscall(SYS_gettid)), opt.worker_nice);
+#endif
+      loop();
+    });
   }
 
   ~Impl() {
