@@ -768,6 +768,32 @@ echo PASS
 ]=] bash "$<TARGET_FILE:asymov>" "${FB_DIR}")
   set_tests_properties(cli.edit.broken_pddl_shown PROPERTIES LABELS cli TIMEOUT 60
                        ENVIRONMENT "${ASYMOV_MESA_ENV}")
+  # A recorded search replayed in the editor: `plan --trace`, then load-trace / trace-step /
+  # select-state; the replayed tree has the run's states, a bad trace line is located.
+  add_test(NAME cli.edit.trace_replay
+           COMMAND bash -c [=[
+set -u
+asymov=$1 sc=$2
+t=$(mktemp -d "${TMPDIR:-/tmp}/asymov-trace.XXXXXX") || exit 2
+trap 'rm -rf "$t"' EXIT
+"$asymov" plan "$sc" --seed 1 --max-steps 60 --trace "$t/run.jsonl" >/dev/null 2>&1
+[ -s "$t/run.jsonl" ] || { echo "FAIL: no trace written"; exit 1; }
+out=$("$asymov" edit "$sc" --headless --size 640x360 --screenshot "$t/e.png" \
+      --do "load-trace $t/run.jsonl; trace-step 40; select-state 3; tab log" 2>&1)
+rc=$?
+echo "$out"
+[ "$rc" = 0 ] || { echo "FAIL: expected exit 0, got $rc"; exit 1; }
+[ -s "$t/e.png" ] || { echo "FAIL: no screenshot"; exit 1; }
+head -c 300 "$t/run.jsonl" > "$t/bad.jsonl"; printf '\n{oops\n' >> "$t/bad.jsonl"
+out=$("$asymov" edit "$sc" --headless --size 640x360 --do "load-trace $t/bad.jsonl" 2>&1)
+rc=$?
+echo "$out"
+[ "$rc" = 30 ] || { echo "FAIL: expected exit 30 for a bad trace, got $rc"; exit 1; }
+grep -Eq 'bad\.jsonl:[0-9]+: ' <<<"$out" || { echo "FAIL: the bad line is not located"; exit 1; }
+echo PASS
+]=] bash "$<TARGET_FILE:asymov>" "${FB}")
+  set_tests_properties(cli.edit.trace_replay PROPERTIES LABELS cli TIMEOUT 120
+                       ENVIRONMENT "${ASYMOV_MESA_ENV}")
 endif()
 
 # The hybrid planner (links, binding, search, the paper's scenarios): label "unit".

@@ -410,7 +410,16 @@ void Editor::note(const std::string& s) {
 }
 
 std::shared_ptr<const Snapshot> Editor::current() const {
-  if (replay_) return replay_->at(std::clamp(replay_step_, 0, replay_->steps()));
+  if (replay_) {
+    // The recorded search at the chosen step, with the selected state's detail as far as the
+    // trace tells it; the world shown is the loaded scenario's (a trace records no geometry).
+    auto r = replay_->at(std::clamp(replay_step_, 0, replay_->steps()), sel_.state);
+    const auto live = session_->snapshot();
+    if (!live->problem) return r;
+    auto s = std::make_shared<Snapshot>(*r);  // its chunks are shared, not copied
+    s->problem = live->problem;
+    return s;
+  }
   return session_->snapshot();
 }
 
@@ -672,6 +681,10 @@ void Editor::update_scene() {
   const trajectory::Trajectory* traj = nullptr;
   Mode m = mode_;
   if (m == Mode::Plan && !snap_->plan) m = Mode::Initial;
+  // A replayed state has no geometry: the initial world stands in for it.
+  if (m == Mode::State && snap_->detail && snap_->detail->info.id == sel_.state &&
+      snap_->detail->world.robots.size() != w->robots.size())
+    m = Mode::Initial;
   if (m == Mode::State && !(snap_->detail && snap_->detail->info.id == sel_.state)) {
     if (!scene_key_.empty()) return;  // detail not published yet: keep the last picture
     m = Mode::Initial;
@@ -1640,9 +1653,14 @@ void Editor::status_bar() {
                                                  : ImVec4(0.85f, 0.85f, 0.85f, 1);
   ImGui::SetCursorPosX(ImGui::GetCursorPosX() + 4 * scale_);
   ImGui::TextColored(col, "%s", replay_ ? "replay" : to_string(s.phase));
+  // The roadmaps' own sizes (the counter counts only what the search added); a replayed
+  // trace has no roadmaps, only the counter.
+  std::uint64_t nodes = 0;
+  for (const RoadmapView& r : s.roadmaps) nodes += static_cast<std::uint64_t>(r.node_count());
+  if (s.roadmaps.empty()) nodes = s.counters.nodes;
   std::string rest = "  |  step " + std::to_string(s.counters.steps) + "  |  " +
-                     std::to_string(s.states.size()) + " states  |  " +
-                     std::to_string(s.counters.nodes) + " roadmap nodes";
+                     std::to_string(s.states.size()) + " states  |  " + std::to_string(nodes) +
+                     " roadmap nodes";
   if (timings())
     rest +=
         "  |  " + fmt("%.2f s", s.elapsed_s) + "  |  " + fmt("%.0f", s.checks_per_s) + " checks/s";

@@ -246,13 +246,17 @@ void inspector_panel(const Snapshot& s, Selection& sel, PanelOutput& out) {
   ImGui::SetNextItemWidth(-1);
   ImGui::InputTextWithHint("##factfilter", "filter facts", filter, sizeof filter);
 
-  if (ImGui::CollapsingHeader("Symbolic state", ImGuiTreeNodeFlags_DefaultOpen)) {
+  // A replayed trace tells the tree, h, g and the pending actions, not the facts or geometry.
+  const bool recorded = !d.facts.empty() || !d.robots.empty();
+  if (!recorded) {
+    ImGui::TextDisabled("facts and geometric positions: not in a trace (replayed search)");
+  } else if (ImGui::CollapsingHeader("Symbolic state", ImGuiTreeNodeFlags_DefaultOpen)) {
     fact_list("added", d.added, &kAdded, "+ ", filter);
     fact_list("removed", d.removed, &kRemoved, "- ", filter);
     fact_list("on facts", d.on_facts, &kFront, "", filter);
     fact_list("all facts", d.facts, nullptr, "", filter);
   }
-  if (ImGui::CollapsingHeader("Geometric positions", ImGuiTreeNodeFlags_DefaultOpen)) {
+  if (recorded && ImGui::CollapsingHeader("Geometric positions", ImGuiTreeNodeFlags_DefaultOpen)) {
     if (ImGui::BeginTable("##robots", 4, ImGuiTableFlags_RowBg | ImGuiTableFlags_SizingFixedFit)) {
       ImGui::TableSetupColumn("robot");
       ImGui::TableSetupColumn("as");
@@ -305,8 +309,8 @@ void inspector_panel(const Snapshot& s, Selection& sel, PanelOutput& out) {
     }
   }
   std::vector<std::string> hovered;
-  if (ImGui::CollapsingHeader("Motions: accessibility and constraints",
-                              ImGuiTreeNodeFlags_DefaultOpen)) {
+  if (recorded && ImGui::CollapsingHeader("Motions: accessibility and constraints",
+                                          ImGuiTreeNodeFlags_DefaultOpen)) {
     if (d.motions.empty()) ImGui::TextDisabled("no robot has moved on the way here");
     for (const hybrid::MotionInfo& m : d.motions) {
       ImGui::PushID(m.robot.c_str());
@@ -444,9 +448,13 @@ void plot(const char* label, const std::vector<float>& v, const char* unit) {
   std::snprintf(overlay, sizeof overlay, "%s: %.4g%s", label, v.empty() ? 0.0f : v.back(), unit);
   float hi = 0;
   for (float x : v) hi = std::max(hi, x);
-  ImGui::PlotLines(("##" + std::string(label)).c_str(), v.data(), static_cast<int>(v.size()), 0,
-                   overlay, 0.0f, hi > 0 ? hi * 1.05f : 1.0f,
-                   ImVec2(-1, ImGui::GetFontSize() * 3.2f));
+  // An explicit size: 1.86's PlotLines takes no negative ("fill") width.
+  const ImVec2 avail = ImGui::GetContentRegionAvail();
+  ImGui::PlotLines(
+      ("##" + std::string(label)).c_str(), v.data(), static_cast<int>(v.size()), 0, overlay, 0.0f,
+      hi > 0 ? hi * 1.05f : 1.0f,
+      ImVec2(std::max(avail.x, 40.0f), std::max(ImGui::GetFontSize() * 2.5f,
+                                                (avail.y - ImGui::GetStyle().ItemSpacing.y) / 2)));
 }
 
 }  // namespace
@@ -466,11 +474,19 @@ void plots_panel(const Snapshot& s) {
     ImGui::TextDisabled("plots appear once the search steps");
     return;
   }
-  ImGui::Text("over %zu steps", s.series.size());
-  plot("front size", c.front, "");
-  plot("roadmap nodes", c.nodes, "");
-  plot("components", c.comps, "");
-  plot("time per step", c.ms, " ms");
+  ImGui::Text("over %zu steps (each point: the largest value of its bucket)", s.series.size());
+  // Two by two: front and nodes, components and time per step.
+  if (ImGui::BeginTable("##plots", 2, ImGuiTableFlags_SizingStretchSame,
+                        ImGui::GetContentRegionAvail())) {
+    ImGui::TableNextRow();
+    ImGui::TableNextColumn();
+    plot("front size", c.front, "");
+    plot("components", c.comps, "");
+    ImGui::TableNextColumn();
+    plot("roadmap nodes", c.nodes, "");
+    plot("time per step", c.ms, " ms");
+    ImGui::EndTable();
+  }
 }
 
 // ------------------------------------------------------------------ log

@@ -111,6 +111,9 @@ std::variant<TraceReplay, std::string> TraceReplay::load(const std::string& path
                std::to_string(states.size()) + " (states are numbered in order)";
       states.push_back(i);
       front += !i.closed;
+    } else if (ev == "state-selected") {
+      // The root's h is first written here (it is not added by an event of its own).
+      set(sid, [&](hybrid::StateInfo& i) { i.h = e.value("h", i.h); });
     } else if (ev == "state-closed") {
       set(sid, [](hybrid::StateInfo& i) { i.closed = true; });
     } else if (ev == "goal-reached") {
