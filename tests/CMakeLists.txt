@@ -666,10 +666,19 @@ if(ASYMOV_BUILD_UI)
             export_video.plans_first export_video.unknown_encoder)
     set_tests_properties(cli.${t} PROPERTIES ENVIRONMENT "${ASYMOV_MESA_ENV}")
   endforeach()
-  # The GLFW backend needs a display: skipped loudly without one.
+  # The GLFW backend needs a display: the configure-time one, else a virtual X server
+  # (xvfb-run, installed by packaging/install-deps.sh); skipped loudly without either.
+  find_program(XVFB_RUN xvfb-run)
   if(DEFINED ENV{DISPLAY} AND NOT "$ENV{DISPLAY}" STREQUAL "")
     asymov_cli_test(render.glfw_backend --file-match @TMP@/g.png PNG 0 [=[GLFW]=]
                     -- render ${FB} -o @TMP@/g.png --size 320x180 --backend glfw)
+  elseif(XVFB_RUN)
+    add_test(NAME cli.render.glfw_backend_xvfb
+             COMMAND bash "${ASYMOV_CLI_SCRIPT}" 0 [=[GLFW]=]
+                     -- ${XVFB_RUN} -a -s "-screen 0 640x480x24" "$<TARGET_FILE:asymov>" render ${FB}
+                        -o ${CMAKE_CURRENT_BINARY_DIR}/glfw-xvfb.png --size 320x180 --backend glfw)
+    set_tests_properties(cli.render.glfw_backend_xvfb PROPERTIES LABELS cli TIMEOUT 120
+                         ENVIRONMENT "${ASYMOV_MESA_ENV}")
   else()
     add_test(NAME cli.render.glfw_backend_SKIPPED
              COMMAND bash -c "echo 'SKIPPED: no DISPLAY at configure time: the GLFW-window render test did NOT run' >&2; exit 77")
@@ -732,7 +741,6 @@ if(ASYMOV_BUILD_UI)
   # The window mode itself (GLFW, GLX on Mesa) on a virtual X server, where xvfb-run exists
   # (packaging/install-deps.sh installs it): load, run the search flat out while drawing 60
   # frames to buffer swap, print the frame times, quit. Skipped loudly without Xvfb.
-  find_program(XVFB_RUN xvfb-run)
   if(XVFB_RUN)
     add_test(NAME cli.edit.window_xvfb
              COMMAND bash "${ASYMOV_CLI_SCRIPT}" 0
