@@ -20,6 +20,7 @@
 #include <memory>
 #include <sstream>
 #include <string>
+#include <type_traits>
 #include <variant>
 #include <vector>
 
@@ -228,7 +229,15 @@ class Editor {
   // ---- actions
   void load(const cmd::Load& l);
   void reload();
-  void step(int n) { out_.commands.push_back(cmd::Step{n}); }
+  void step(int n) { post(cmd::Step{n}); }
+  /// Sends one command to the worker now (a replay has no worker: only loads go through). The
+  /// Command is built in place from `c`: no std::variant is moved in this file (GCC 12 reports
+  /// -Wmaybe-uninitialized false positives on inlined variant moves).
+  template <class C>
+  void post(C&& c) {
+    if (replay_ && !std::is_same_v<std::decay_t<C>, cmd::Load>) return;
+    session_->send(std::forward<C>(c));
+  }
   void run_pause();
   void reset();
   void frame_selection();
@@ -428,14 +437,14 @@ std::shared_ptr<const Snapshot> Editor::current() const {
 void Editor::load(const cmd::Load& l) {
   last_load_ = l;
   replay_.reset();
-  out_.commands.push_back(l);
+  post(l);
   if (persist_) add_recent(settings_, l.scenario.empty() && l.files ? l.files->world : l.scenario);
   watched_.clear();
 }
 
 void Editor::reload() {
   if (last_load_.scenario.empty() && !last_load_.files) return;
-  out_.commands.push_back(last_load_);
+  post(last_load_);
   note("reloading " +
        (last_load_.scenario.empty() ? last_load_.files->world : last_load_.scenario));
 }
@@ -635,20 +644,20 @@ bool Editor::save_edits(std::string& error) {
 
 void Editor::run_pause() {
   if (snap_->phase == Phase::Running)
-    out_.commands.push_back(cmd::Pause{});
+    post(cmd::Pause{});
   else
-    out_.commands.push_back(cmd::Run{});
+    post(cmd::Run{});
 }
 
 void Editor::reset() {
-  out_.commands.push_back(cmd::SetOptions{options_edit_});
-  out_.commands.push_back(cmd::Reset{});
+  post(cmd::SetOptions{options_edit_});
+  post(cmd::Reset{});
 }
 
 void Editor::flush_output() {
-  for (auto& c : out_.commands) {
+  for (const Command& c : out_.commands) {
     if (replay_ && !std::holds_alternative<cmd::Load>(c)) continue;  // a replay has no worker
-    session_->send(std::move(c));
+    session_->send(c);
   }
   out_.commands.clear();
   if (out_.frame_selection) frame_selection();
@@ -2064,13 +2073,13 @@ int Editor::exec(const ScriptCommand& c) {
     if (!need_problem()) return fail("nothing is loaded (or the load failed)");
     const long long k = c.args.empty() ? 1 : arg_i(0);
     if (k < 1) return fail("the step count must be at least 1");
-    out_.commands.push_back(cmd::Step{static_cast<int>(k)});
+    post(cmd::Step{static_cast<int>(k)});
     if (n == "run-steps" && !wait(3600)) return fail("the worker did not finish", 20);
     if (n == "step") flush_output();
   } else if (n == "run") {
     if (!need_problem()) return fail("nothing is loaded (or the load failed)");
     const double timeout = c.args.empty() ? 300 : arg_d(0);
-    out_.commands.push_back(cmd::Run{});
+    post(cmd::Run{});
     if (!wait(timeout)) {
       session_->send(cmd::Pause{});
       session_->wait_idle(10);
@@ -2082,7 +2091,7 @@ int Editor::exec(const ScriptCommand& c) {
     std::fprintf(stderr, "asymov edit: run: %s after %d steps\n", to_string(snap_->phase),
                  snap_->counters.steps);
   } else if (n == "pause") {
-    out_.commands.push_back(cmd::Pause{});
+    post(cmd::Pause{});
     wait(30);
   } else if (n == "reset") {
     reset();
@@ -2100,7 +2109,7 @@ int Editor::exec(const ScriptCommand& c) {
     sel_.follow_newest = false;
     mode_ = Mode::State;
     last_sel_state_ = sel_.state;
-    out_.commands.push_back(cmd::Select{sel_.state});
+    post(cmd::Select{sel_.state});
     wait(30);
   } else if (n == "select-body") {
     if (!world() || ref_of(c.args[0]).index < 0) return fail("no body named '" + c.args[0] + "'");
@@ -2194,7 +2203,7 @@ int Editor::exec(const ScriptCommand& c) {
     if (opt_.seed && snap_->problem) {
       options_edit_ = snap_->options;
       options_edit_.seed = *opt_.seed;
-      out_.commands.push_back(cmd::SetOptions{options_edit_});
+      post(cmd::SetOptions{options_edit_});
       wait(30);
     }
   } else if (n == "load-trace") {

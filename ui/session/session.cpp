@@ -492,7 +492,7 @@ struct PlannerSession::Impl {
 PlannerSession::PlannerSession(SessionOptions options) : impl_(std::make_unique<Impl>(options)) {}
 PlannerSession::~PlannerSession() = default;
 
-void PlannerSession::send(Command c) {
+void PlannerSession::send(const Command& c) {
   if (std::holds_alternative<cmd::Pause>(c)) {
     impl_->pause_flag = true;
     impl_->interrupt = true;
@@ -508,7 +508,7 @@ void PlannerSession::send(Command c) {
   }
   {
     std::lock_guard lk(impl_->q_mu);
-    impl_->queue.push_back(std::move(c));
+    impl_->queue.push_back(c);
   }
   impl_->q_cv.notify_all();
 }

@@ -270,7 +270,7 @@ class PlannerSession {
 
   /// Queues a command; never waits for the worker. Pause and Cancel also raise flags the
   /// worker reads between steps, so they overtake queued steps.
-  void send(Command c);
+  void send(const Command& c);
   /// The newest snapshot (never null).
   std::shared_ptr<const Snapshot> snapshot() const;
   /// Blocks until the queue is empty and the worker is not stepping, or `timeout_s` passed.
