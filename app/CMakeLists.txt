@@ -1,6 +1,16 @@
 add_executable(asymov main.cpp cmd_pddl.cpp cmd_check.cpp cmd_plan.cpp cmd_bench.cpp cmd_hybrid.cpp
                       cmd_bench_paper.cpp)
 target_compile_definitions(asymov PRIVATE ASYMOV_VERSION="${PROJECT_VERSION}")
+# `asymov --version`'s second line: the commit, refreshed at every build (cmake/git_version.cmake
+# rewrites git_version.hpp only when it changes).
+add_custom_target(
+  asymov_git_version
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/git_version.hpp -P ${PROJECT_SOURCE_DIR}/cmake/git_version.cmake
+  BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/git_version.hpp
+  VERBATIM)
+add_dependencies(asymov asymov_git_version)
+target_include_directories(asymov PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 target_link_libraries(asymov PRIVATE asymov::engine CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -8,6 +8,7 @@
 
 #include "commands.hpp"
 #include "common/diagnostic.hpp"
+#include "git_version.hpp"  // ASYMOV_GIT_COMMIT, generated at build time (cmake/git_version.cmake)
 
 #ifndef ASYMOV_VERSION
 #define ASYMOV_VERSION "0.0.0"
@@ -17,7 +18,10 @@ int main(int argc, char** argv) {
   using asymov::ExitCode;
   CLI::App app{"aSyMov Studio: hybrid task + motion + manipulation planning (PDDL 2.1 + roadmaps)",
                "asymov"};
-  app.set_version_flag("--version", std::string("asymov ") + ASYMOV_VERSION);
+  // "asymov X.Y.Z" (CMake's PROJECT_VERSION), then the commit built when it is known.
+  std::string version = std::string("asymov ") + ASYMOV_VERSION;
+  if (std::string commit = ASYMOV_GIT_COMMIT; !commit.empty()) version += "\ncommit " + commit;
+  app.set_version_flag("--version", version);
   app.require_subcommand(0, 1);
   app.footer(
       "Exit codes: 0 success; 10-19 no plan (10 proven unsolvable, 11 search space exhausted);\n"
