@@ -34,6 +34,8 @@ elseif(ASYMOV_BUILD_SESSION)
   add_subdirectory(ui/session)
 endif()
 add_subdirectory(app)
+# Install rules, the man page and the Debian package (CPack DEB): README "Packaging".
+add_subdirectory(packaging)
 
 if(ASYMOV_BUILD_TESTS)
   enable_testing()

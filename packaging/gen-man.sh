@@ -1,0 +1,211 @@
+#!/usr/bin/env bash
+# Generates the man page asymov(1) from the program's own help: `asymov --help` and each
+# subcommand's `--help` (the subcommands are read from the top-level help), so the page never
+# drifts from the CLI. Built by packaging/CMakeLists.txt (target asymov_man) and installed gzip'd.
+#
+#   bash packaging/gen-man.sh ASYMOV_BINARY OUTPUT      # OUTPUT ending in .gz is gzip'd (-9n)
+#   man -l OUTPUT                                       # to read it
+#
+# The help is CLI11's layout: a description, "Usage: ...", sections ("Positionals:",
+# "Options:", "Subcommands:") of items "  NAME<padding to column 31>DESCRIPTION" with
+# continuation lines indented 30 columns, then the footer (exit codes).
+set -euo pipefail
+
+if [ "$#" -ne 2 ]; then
+  echo "usage: gen-man.sh ASYMOV_BINARY OUTPUT[.gz]" >&2
+  exit 35
+fi
+bin=$1
+out=$2
+
+help_top=$("$bin" --help)
+version_line=$("$bin" --version | head -n 1)  # "asymov X.Y.Z"
+version=${version_line#asymov }
+mapfile -t subcommands < <(printf '%s\n' "$help_top" |
+  awk '/^Subcommands:/ { on = 1; next } on && /^$/ { on = 0 } on && /^  [^ ]/ { print $1 }')
+if [ "${#subcommands[@]}" -eq 0 ]; then
+  echo "gen-man.sh: no subcommands found in '$bin --help'" >&2
+  exit 40
+fi
+# Each subcommand's help, read once (every run of the program loads its libraries).
+declare -A sub_help
+for s in "${subcommands[@]}"; do
+  sub_help[$s]=$("$bin" "$s" --help)
+done
+# The footer shared by most subcommands (the exit codes): printed once, under EXIT STATUS.
+common_footer=$(printf '%s\n' "$help_top" | awk '/^Exit codes:/ { on = 1 } on')
+
+# man(7) date: SOURCE_DATE_EPOCH when set (reproducible builds), else none.
+date_str=""
+if [ -n "${SOURCE_DATE_EPOCH:-}" ]; then
+  date_str=$(date -u -d "@$SOURCE_DATE_EPOCH" +%Y-%m-%d)
+fi
+
+# One help text (stdin) as man(7) source. mode=top: options only (description, usage and
+# subcommands are written by the caller); mode=sub: a .SS section per subcommand.
+# common: the footer not to repeat.
+help_to_man() {
+  awk -v mode="$1" -v common="$common_footer" '
+    function esc(s) {
+      gsub(/\\/, "\\e", s)
+      gsub(/-/, "\\-", s)
+      sub(/^[.'\'']/, "\\\\\\&&", s)
+      return s
+    }
+    # An item is its first line and its continuation lines (indented 30). CLI11 pads a name
+    # shorter than 28 to column 31 and starts the description there; a longer name stands alone
+    # and its description follows on the next line.
+    function flush_item(   first, term, desc, k, n, w, i, flags, rest) {
+      if (nraw == 0) return
+      first = raw[1]; k = 2
+      if (length(first) > 30 && (substr(first, 29, 2) == "  " || (substr(first, 30, 1) == " " && nraw == 1))) {
+        term = substr(first, 1, 30); desc = substr(first, 31)
+      } else {
+        term = first; desc = (nraw >= 2 ? raw[2] : ""); k = 3
+      }
+      sub(/^ +/, "", term); sub(/ +$/, "", term); sub(/^ +/, "", desc)
+      # "-o,--output TEXT REQUIRED": the flags bold, their argument type italic.
+      n = split(term, w, " ")
+      flags = w[1]
+      gsub(/,/, ", ", flags)
+      rest = ""
+      for (i = 2; i <= n; i++) rest = rest (i > 2 ? " " : "") w[i]
+      print ".TP"
+      if (rest != "") print "\\fB" esc(flags) "\\fR \\fI" esc(rest) "\\fR"
+      else print "\\fB" esc(flags) "\\fR"
+      print esc(desc)
+      for (i = k; i <= nraw; i++) {
+        line = raw[i]; sub(/^ +/, "", line)
+        if (line == "") continue
+        print ".br"; print "\\&" esc(line)
+      }
+      nraw = 0
+    }
+    BEGIN { state = "head"; nraw = 0; nfoot = 0; nhead = 0 }
+    state == "head" && /^Usage: / { state = "body"; next }
+    state == "head" { next }
+    state == "body" && /^(Positionals|Options|Subcommands):$/ {
+      section = $0; sub(/:$/, "", section)
+      emit = (mode == "sub" && section != "Subcommands") || (mode == "top" && section == "Options")
+      if (emit && mode == "sub") { print ".PP"; print "\\fI" section ":\\fR" }
+      state = "items"; next
+    }
+    state == "items" && /^$/ { if (emit) flush_item(); state = "body"; next }
+    state == "items" && /^                              / { if (emit) raw[++nraw] = $0; next }
+    state == "items" && /^  [^ ]/ {
+      if (emit) { flush_item(); raw[++nraw] = $0 }
+      next
+    }
+    state == "body" && /^$/ { next }
+    state == "body" { foot[++nfoot] = $0; next }
+    END {
+      if (state == "items" && emit) flush_item()
+      if (mode == "sub") {
+        f = ""
+        for (i = 1; i <= nfoot; i++) f = f (i > 1 ? "\n" : "") foot[i]
+        if (nfoot > 0 && f != common) {
+          print ".PP"
+          for (i = 1; i <= nfoot; i++) { print esc(foot[i]); if (i < nfoot) print ".br" }
+        }
+      }
+    }
+  '
+}
+
+# The header lines of a subcommand's help: its description (first line) and usage.
+sub_head() {
+  awk '/^Usage: / { sub(/^Usage: /, ""); print "USAGE\t" $0; exit } { print "DESC\t" $0 }'
+}
+
+esc() { printf '%s' "$1" | sed -e 's/\\/\\e/g' -e 's/-/\\-/g'; }
+
+{
+  printf '.\\" Generated by packaging/gen-man.sh from asymov --help and each subcommand --help.\n'
+  printf '.TH ASYMOV 1 "%s" "asymov %s" "aSyMov Studio"\n' "$date_str" "$version"
+  printf '.SH NAME\n'
+  printf 'asymov \\- %s\n' "$(esc "$(printf '%s\n' "$help_top" | head -n 1)")"
+  printf '.SH SYNOPSIS\n'
+  printf '.B asymov\n[\\fIOPTIONS\\fR]\n.br\n'
+  for s in "${subcommands[@]}"; do
+    usage=$(printf '%s\n' "${sub_help[$s]}" | sub_head | awk -F '\t' '$1 == "USAGE" { print $2 }')
+    printf '\\fBasymov %s\\fR%s\n.br\n' "$(esc "$s")" "$(esc "${usage#asymov "$s"}")"
+  done
+  cat <<'EOF'
+.SH DESCRIPTION
+aSyMov Studio plans for robots that must both decide what to do (a PDDL 2.1 task) and how to
+move (roadmaps in their configuration spaces), shows the search and its plans in an editor,
+and renders screenshots and videos headless.
+.PP
+With no subcommand,
+.B asymov
+opens the editor on the bundled
+.I forklifts\-blocked
+scenario when a display is available; without one it prints the headless commands to run
+instead.
+.SH OPTIONS
+EOF
+  printf '%s\n' "$help_top" | help_to_man top
+  printf '.SH COMMANDS\n'
+  for s in "${subcommands[@]}"; do
+    h=${sub_help[$s]}
+    usage=$(printf '%s\n' "$h" | sub_head | awk -F '\t' '$1 == "USAGE" { print $2 }')
+    printf '.SS "%s"\n' "$(esc "$usage")"
+    printf '%s\n' "$h" | sub_head | awk -F '\t' '$1 == "DESC" && $2 != "" { print $2 }' |
+      sed -e 's/\\/\\e/g' -e 's/-/\\-/g' -e "s/^[.']/\\\\\\&&/"
+    printf '%s\n' "$h" | help_to_man sub
+  done
+  printf '.SH "EXIT STATUS"\n'
+  printf '%s\n' "$common_footer" | sed -e 's/\\/\\e/g' -e 's/-/\\-/g' -e "s/^[.']/\\\\\\&&/"
+  cat <<'EOF'
+.PP
+A subcommand whose exit codes differ says so under its own entry above.
+.SH ENVIRONMENT
+.TP
+.B ASYMOV_DATA_DIR
+The folder that holds
+.I assets/
+(or
+.I assets/
+itself). When set it is the only place looked at; otherwise the program looks at
+.I <executable>/../share/asymov\-studio
+(the installed layout), then at the nearest folder above the executable that holds
+.I assets/scenarios
+(a source tree).
+.TP
+.B XDG_CONFIG_HOME
+The editor's window mode keeps its settings in
+.IR $XDG_CONFIG_HOME/asymov\-studio/settings.json .
+.SH FILES
+.TP
+.I /usr/share/asymov\-studio/assets/scenarios/
+The bundled scenarios (worlds, PDDL domain and problem, links files), one folder each;
+.I forklifts\-blocked/scenario.yaml
+is the default one.
+.TP
+.I /usr/share/asymov\-studio/assets/pddl/
+Bundled PDDL 2.1 domains and problems.
+.SH EXAMPLES
+.nf
+asymov check /usr/share/asymov\-studio/assets/scenarios/forklifts\-blocked/scenario.yaml
+asymov plan /usr/share/asymov\-studio/assets/scenarios/forklifts\-blocked/scenario.yaml \e
+    \-\-json plan.json
+asymov export\-video /usr/share/asymov\-studio/assets/scenarios/forklifts\-blocked/scenario.yaml \e
+    \-\-plan plan.json \-o plan.mp4
+.fi
+.SH COPYRIGHT
+GPL\-3.0\-or\-later; see
+.IR /usr/share/doc/asymov\-studio/copyright .
+.SH "SEE ALSO"
+.I /usr/share/doc/asymov\-studio/README.md
+(the editor, hybrid planning, limits, rendering, benchmarks) and
+.I /usr/share/asymov\-studio/assets/README.md
+(the scenario, world, links, plan and trace file formats).
+EOF
+} >"$out.tmp"
+
+if [[ "$out" == *.gz ]]; then
+  gzip -9n -c "$out.tmp" >"$out"
+  rm -f "$out.tmp"
+else
+  mv "$out.tmp" "$out"
+fi
