@@ -16,7 +16,9 @@
 #include <fstream>
 #include <map>
 #include <queue>
+#include <type_traits>
 #include <unordered_map>
+#include <variant>
 
 #include "world/kinematics.hpp"
 
@@ -25,7 +27,7 @@ namespace asymov::roadmap {
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr char kMagic[8] = {'A', 'S', 'Y', 'R', 'O', 'A', 'D', '1'};
-constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kVersion = 2;  // 2: the world fingerprint after the header
 
 /// FNV-1a over the saved payload: a truncated or altered file is refused, not half-loaded.
 std::uint64_t fnv(const std::string& s) {
@@ -33,6 +35,53 @@ std::uint64_t fnv(const std::string& s) {
   for (unsigned char c : s) h = (h ^ c) * 1099511628211ull;
   return h;
 }
+
+/// FNV-1a, fed field by field (Roadmap::world_fingerprint).
+struct Hasher {
+  std::uint64_t h = 1469598103934665603ull;
+  void bytes(const void* p, std::size_t n) {
+    const auto* c = static_cast<const unsigned char*>(p);
+    for (std::size_t i = 0; i < n; ++i) h = (h ^ c[i]) * 1099511628211ull;
+  }
+  void u(std::uint64_t v) { bytes(&v, sizeof v); }
+  void d(double v) { bytes(&v, sizeof v); }
+  void pose(const world::Pose& p) {
+    for (int i = 0; i < 16; ++i) d(p.matrix().data()[i]);
+  }
+  void vec(const Eigen::Vector3d& v) {
+    d(v.x());
+    d(v.y());
+    d(v.z());
+  }
+  void geoms(const std::vector<world::Geom>& gs) {
+    u(gs.size());
+    for (const world::Geom& g : gs) {
+      u(g.shape.index());
+      pose(g.origin);
+      std::visit(
+          [&](const auto& sh) {
+            using T = std::decay_t<decltype(sh)>;
+            if constexpr (std::is_same_v<T, world::Box>) {
+              vec(sh.size);
+            } else if constexpr (std::is_same_v<T, world::Cylinder> ||
+                                 std::is_same_v<T, world::Capsule>) {
+              d(sh.radius);
+              d(sh.length);
+            } else if constexpr (std::is_same_v<T, world::Sphere>) {
+              d(sh.radius);
+            } else {
+              vec(sh.scale);
+              u(sh.mesh ? sh.mesh->vertices.size() : 0);
+              if (sh.mesh) {
+                for (const auto& v : sh.mesh->vertices) vec(v);
+                for (const auto& t : sh.mesh->triangles) bytes(t.data(), sizeof t);
+              }
+            }
+          },
+          g.shape);
+    }
+  }
+};
 
 /// A body standing still while the roadmap is queried, keyed by its exact pose / configuration
 /// bits (a cache hit needs the same pose, not a nearby one).
@@ -594,12 +643,57 @@ std::size_t Roadmap::memory_bytes() const {
   return b;
 }
 
+std::uint64_t Roadmap::world_fingerprint() const {
+  const world::World& w = checker_->world();
+  Hasher h;
+  h.u(w.statics.size());
+  for (const world::StaticBody& b : w.statics) {
+    h.pose(b.pose);
+    h.geoms(b.collision);
+  }
+  const world::Robot& r = w.robots.at(comp_.robot);
+  h.u(static_cast<std::uint64_t>(r.base));
+  h.pose(r.base_origin);
+  h.vec(r.position_min);
+  h.vec(r.position_max);
+  h.u(r.links.size());
+  for (const world::Link& l : r.links) h.geoms(l.collision);
+  h.u(r.joints.size());
+  for (const world::Joint& j : r.joints) {
+    h.u(static_cast<std::uint64_t>(j.type));
+    h.u(static_cast<std::uint64_t>(j.parent));
+    h.u(static_cast<std::uint64_t>(j.child));
+    h.pose(j.origin);
+    h.vec(j.axis);
+    h.d(j.lower);
+    h.d(j.upper);
+  }
+  h.u(comp_.attachments.size());
+  for (const world::Attachment& a : comp_.attachments) {
+    h.u(static_cast<std::uint64_t>(a.object));
+    h.u(static_cast<std::uint64_t>(a.link + 1));
+    h.u(static_cast<std::uint64_t>(a.parent_attachment + 1));
+    h.pose(a.transform);
+    h.geoms(w.objects.at(static_cast<std::size_t>(a.object)).collision);
+  }
+  h.u(w.allowed_collisions.size());
+  for (const auto& [a, b] : w.allowed_collisions)
+    for (const world::BodyRef& x : {a, b}) {
+      h.u(static_cast<std::uint64_t>(x.kind));
+      h.u(static_cast<std::uint64_t>(x.index + 1));
+      h.u(static_cast<std::uint64_t>(x.link + 1));
+    }
+  h.u(static_cast<std::uint64_t>(type_));
+  return h.h;
+}
+
 bool Roadmap::save(const std::string& path, std::string* error) const {
   const world::Robot& r = checker_->world().robots.at(comp_.robot);
   std::string body;
   auto put = [&](const void* p, std::size_t n) { body.append(static_cast<const char*>(p), n); };
   auto u32 = [&](std::uint32_t v) { put(&v, 4); };
   auto u64 = [&](std::uint64_t v) { put(&v, 8); };
+  u64(world_fingerprint());
   u32(static_cast<std::uint32_t>(type_));
   u32(static_cast<std::uint32_t>(r.dof()));
   u32(static_cast<std::uint32_t>(r.name.size()));
@@ -690,6 +784,7 @@ std::variant<Roadmap, Diagnostic> Roadmap::load(const std::string& path,
     return v;
   };
   const world::Robot& r = checker.world().robots.at(composition.robot);
+  const std::uint64_t saved_world = u64();
   const std::uint32_t t = u32(), dof = u32(), name_len = u32();
   if (short_read || name_len > 4096)
     return fail(Diagnostic::Kind::Syntax, "roadmap header is malformed");
@@ -709,6 +804,16 @@ std::variant<Roadmap, Diagnostic> Roadmap::load(const std::string& path,
     if (u32() != static_cast<std::uint32_t>(composition.attachments[i].object))
       return fail(Diagnostic::Kind::Syntax, "roadmap was built for another composition");
   Roadmap rm(checker, std::move(composition), type, params);
+  if (const std::uint64_t here = rm.world_fingerprint(); here != saved_world) {
+    char fp[96];
+    std::snprintf(fp, sizeof fp, "fingerprint %016llx, here %016llx",
+                  static_cast<unsigned long long>(saved_world),
+                  static_cast<unsigned long long>(here));
+    return fail(Diagnostic::Kind::Syntax,
+                "roadmap was built in another world (its static bodies, the robot or what it "
+                "carries differ: " +
+                    std::string(fp) + "); build it again in this world");
+  }
   const std::uint64_t n = u64();
   if (short_read || n > (body.size() - pos) / std::max<std::size_t>(8, dof * 8))
     return fail(Diagnostic::Kind::Syntax, "roadmap node count is malformed");

@@ -151,10 +151,18 @@ class Roadmap {
   /// Bytes held by nodes, edges, adjacency and the neighbour structure (reported).
   std::size_t memory_bytes() const;
 
-  /// Binary, versioned; atomic (temporary file renamed into place). Components survive.
+  /// Binary, versioned; atomic (temporary file renamed into place). Components survive. The
+  /// file records world_fingerprint(), so it loads only where its nodes and edges still hold.
   bool save(const std::string& path, std::string* error) const;
-  /// Loads a roadmap saved for the same robot (name, dof) and road type; every node and edge is
-  /// taken as saved (roadmaps are built against the static world, which must be the same).
+  /// What decides which of this roadmap's nodes and edges are valid: every static body (pose,
+  /// collision shapes, mesh data), the robot (base, bounds, links' collision shapes, joints),
+  /// what it carries (the objects' shapes and grasp transforms), the allowed collision pairs,
+  /// and the road type (FNV-1a over their exact values; names and colours do not count).
+  std::uint64_t world_fingerprint() const;
+  /// Loads a roadmap saved for the same robot (name, dof) and road type in the same world (the
+  /// same world_fingerprint(): a roadmap learned on one problem is reused on another in the
+  /// same world, §5.3; in another world it is refused, with both fingerprints named); every
+  /// node and edge is taken as saved.
   static std::variant<Roadmap, Diagnostic> load(const std::string& path,
                                                 const collision::Checker& checker,
                                                 world::Composition composition, RoadType type,

@@ -964,6 +964,30 @@ void poke(std::string& file, std::size_t at, T v) {
   std::memcpy(file.data() + at, &v, sizeof v);
 }
 
+TEST(RoadmapSaveLoad, RefusesARoadmapOfAnotherWorld) {
+  // Saved in the split room; the room with an opening has other static bodies: its nodes and
+  // edges would not hold there, so the load is refused, naming both fingerprints.
+  const auto split = make_env(room_world(false));
+  const auto open = make_env(room_world(true));
+  Roadmap rm = transit(*split, 44);
+  rm.extend(30);
+  TempDir dir;
+  ASSERT_FALSE(dir.path.empty());
+  const fs::path f = dir.path / "split.roadmap";
+  std::string err;
+  ASSERT_TRUE(rm.save(f.string(), &err)) << err;
+  EXPECT_TRUE(std::holds_alternative<Roadmap>(load_transit(*split, f)));
+  auto r = load_transit(*open, f);
+  const Diagnostic* d = std::get_if<Diagnostic>(&r);
+  ASSERT_NE(d, nullptr) << "a roadmap of another world was loaded";
+  EXPECT_NE(d->message.find("built in another world"), std::string::npos) << d->str();
+  EXPECT_NE(d->message.find("fingerprint"), std::string::npos) << d->str();
+  // The same world rebuilt from scratch (a second load of the same file) has the same
+  // fingerprint; a different road type or robot does not.
+  EXPECT_EQ(transit(*split, 1).world_fingerprint(), rm.world_fingerprint());
+  EXPECT_NE(transit(*open, 1).world_fingerprint(), rm.world_fingerprint());
+}
+
 TEST(RoadmapSaveLoad, RefusesStructurallyBrokenFilesBehindAValidChecksum) {
   const auto env = make_env(room_world(false));
   Roadmap rm = transit(*env, 43);
@@ -976,10 +1000,12 @@ TEST(RoadmapSaveLoad, RefusesStructurallyBrokenFilesBehindAValidChecksum) {
   ASSERT_TRUE(rm.save(good.string(), &err)) << err;
   const std::string bytes = read_bytes(good);
   const std::size_t n = 20, dof = 3, name = 7;  // "box-bot"
-  const std::size_t at_dof = 20 + 4, at_n = 20 + 12 + name + 4, at_nodes = at_n + 8;
+  // v2: magic, version, checksum (20 bytes), the world fingerprint (8), then v1's body.
+  const std::size_t head = 20 + 8;
+  const std::size_t at_dof = head + 4, at_n = head + 12 + name + 4, at_nodes = at_n + 8;
   const std::size_t at_m = at_nodes + n * dof * 8, at_edges = at_m + 8;
   const std::size_t at_labels = at_edges + static_cast<std::size_t>(rm.edge_count()) * 16;
-  ASSERT_EQ(bytes.size(), at_labels + n * 4) << "the v1 layout described above changed";
+  ASSERT_EQ(bytes.size(), at_labels + n * 4) << "the v2 layout described above changed";
   {
     std::uint64_t saved_n = 0;
     std::memcpy(&saved_n, bytes.data() + at_n, 8);
@@ -1023,9 +1049,10 @@ TEST(RoadmapSaveLoad, RefusesStructurallyBrokenFilesBehindAValidChecksum) {
   refused(f, "4 dofs for a 3-dof robot");
   refused(bytes + std::string(8, '\0'), "trailing data");
   refused(bytes.substr(0, at_labels), "no component labels");
-  // Another format version: refused as unsupported, whatever the checksum.
+  // Another format version (1: before the world fingerprint): refused as unsupported, whatever
+  // the checksum.
   f = bytes;
-  poke<std::uint32_t>(f, 8, 2u);
+  poke<std::uint32_t>(f, 8, 1u);
   write_bytes(bad, f);
   auto r = load_transit(*env, bad);
   const Diagnostic* d = std::get_if<Diagnostic>(&r);
@@ -1033,7 +1060,7 @@ TEST(RoadmapSaveLoad, RefusesStructurallyBrokenFilesBehindAValidChecksum) {
   EXPECT_EQ(d->kind, Diagnostic::Kind::Unsupported) << d->str();
 }
 
-/// A roadmap file (format version 1, layout above) for robot `robot` of `w` holding the given
+/// A roadmap file (format version 2, layout above) for robot `robot` of `w` holding the given
 /// nodes and edges, each edge as long as the roadmap's distance() makes it, component labels
 /// the smallest node id of each component (the labels union-find gives them).
 std::string roadmap_file(const Roadmap& metric, const world::Robot& robot,
@@ -1043,6 +1070,7 @@ std::string roadmap_file(const Roadmap& metric, const world::Robot& robot,
   auto put = [&](const void* p, std::size_t n) { body.append(static_cast<const char*>(p), n); };
   auto u32 = [&](std::uint32_t v) { put(&v, 4); };
   auto u64 = [&](std::uint64_t v) { put(&v, 8); };
+  u64(metric.world_fingerprint());  // `metric` is a roadmap of the same robot in the same world
   u32(static_cast<std::uint32_t>(RoadType::Transit));
   u32(static_cast<std::uint32_t>(robot.dof()));
   u32(static_cast<std::uint32_t>(robot.name.size()));
@@ -1068,7 +1096,7 @@ std::string roadmap_file(const Roadmap& metric, const world::Robot& robot,
   for (std::size_t i = 0; i < nodes.size(); ++i)
     u32(static_cast<std::uint32_t>(find(static_cast<int>(i))));
   std::string file("ASYROAD1", 8);
-  const std::uint32_t version = 1;
+  const std::uint32_t version = 2;
   file.append(reinterpret_cast<const char*>(&version), 4);
   const std::uint64_t sum = fnv1a(body);
   file.append(reinterpret_cast<const char*>(&sum), 8);
