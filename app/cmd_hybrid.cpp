@@ -1,6 +1,7 @@
 // `asymov plan SCENARIO` (hybrid planning, seed §5) and `asymov gen-pddl SCENARIO`.
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -111,7 +112,26 @@ int run_hybrid_plan(const HybridArgs& a) {
     std::fprintf(stderr, "%s\n", err.c_str());
     return static_cast<int>(ExitCode::Usage);
   }
+  opt.roadmaps_in = a.roadmaps_in;
+  if (!a.roadmaps_in.empty() && !std::filesystem::is_directory(a.roadmaps_in)) {
+    std::fprintf(stderr, "%s: --roadmap-in: not a directory of saved roadmaps\n",
+                 a.roadmaps_in.c_str());
+    return static_cast<int>(ExitCode::MissingFile);
+  }
   hybrid::Planner planner(p.task, p.model, *p.checker, opt);
+  if (!a.roadmaps_in.empty()) {
+    // A refused roadmap file is bad input, not a failed search.
+    if (planner.roadmaps_loaded() == 0 || !planner.error().empty()) {
+      std::fprintf(
+          stderr, "%s\n",
+          planner.error().empty()
+              ? (a.roadmaps_in + ": --roadmap-in: no roadmap of this scenario there").c_str()
+              : planner.error().c_str());
+      return static_cast<int>(planner.error().empty() ? ExitCode::MissingFile : ExitCode::BadInput);
+    }
+    std::fprintf(stderr, "loaded %d roadmaps from %s\n", planner.roadmaps_loaded(),
+                 a.roadmaps_in.c_str());
+  }
   std::string trace;
   if (!a.trace.empty()) planner.set_event_sink([&](const std::string& e) { trace += e + "\n"; });
   Budget budget;
@@ -140,6 +160,10 @@ int run_hybrid_plan(const HybridArgs& a) {
                "symbolic %.3f; post-processing %.3f), static roadmaps %.3f s, load %.3f s\n",
                time_s, res.search_s, c.learn_s, c.validate_s, c.adapt_s, c.heuristic_s, res.post_s,
                res.roadmap_s, p.load_s);
+  if (!a.roadmaps_out.empty() && !planner.save_roadmaps(a.roadmaps_out, err)) {
+    std::fprintf(stderr, "%s\n", err.c_str());
+    return static_cast<int>(ExitCode::MissingFile);
+  }
   if (!a.trace.empty() && !write_file_atomic(a.trace, trace, err)) {
     std::fprintf(stderr, "%s\n", err.c_str());
     return static_cast<int>(ExitCode::MissingFile);

@@ -179,8 +179,12 @@ Runner add_plan(CLI::App& app) {
   app.add_option("--shortcut", a->shortcut, "Shortcut attempts on the path")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--json", a->json, "Write status, time, roadmap figures and the path as JSON");
-  app.add_option("--roadmap-in", a->roadmap_in, "Start from a saved roadmap");
-  app.add_option("--roadmap-out", a->roadmap_out, "Save the roadmap afterwards");
+  app.add_option("--roadmap-in", a->roadmap_in,
+                 "Start from a saved roadmap (one robot: a FILE; a scenario: the DIRECTORY "
+                 "--roadmap-out wrote, in the same world)");
+  app.add_option("--roadmap-out", a->roadmap_out,
+                 "Save the roadmap afterwards (one robot: a FILE; a scenario: a DIRECTORY, one "
+                 "file per robot and composition)");
   app.add_option("--robot", a->robot,
                  "Scenario robot to plan for (from its initial configuration)");
   app.add_option("--goal", a->goal, "Goal configuration of --robot: \"q1 q2 ...\"");
@@ -206,6 +210,8 @@ Runner add_plan(CLI::App& app) {
       h.seed = a->seed;
       h.seed_given = seed->count() > 0;
       h.timeout = a->timeout;
+      h.roadmaps_in = a->roadmap_in;
+      h.roadmaps_out = a->roadmap_out;
       return run_hybrid_plan(h);
     }
     return run_plan(*a);

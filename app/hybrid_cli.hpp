@@ -12,6 +12,8 @@ namespace asymov::app {
 
 struct HybridArgs {
   std::string scenario, json, trace, heuristic, strategy, roadmaps = "learn";
+  /// Directories of saved roadmaps: read before the search, written after it (§5.3 reuse).
+  std::string roadmaps_in, roadmaps_out;
   std::uint64_t seed = 1;
   bool seed_given = false;
   int max_steps = 20000;

@@ -573,6 +573,32 @@ asymov_cli_test(plan.hybrid_step_limit 22 [=[step-limit after 3 steps]=]
                 -- plan ${FB} --max-steps 3)
 asymov_cli_test(plan.hybrid_bad_heuristic 35 [=[heuristic: 'fast'. expected hybrid]=]
                 -- plan ${FB} --heuristic fast)
+# Roadmaps learned on one run are reused by the next in the same world (§5.3): --roadmap-out
+# DIR writes one file per roadmap, --roadmap-in DIR starts from them; the reused run is solved
+# in fewer steps, twice the same way; a roadmap of another world is refused (exit 30).
+add_test(NAME cli.plan.hybrid_roadmap_reuse
+         COMMAND bash -c [=[
+set -u
+asymov=$1 fb=$2 door=$3
+t=$(mktemp -d "${TMPDIR:-/tmp}/asymov-reuse.XXXXXX") || exit 2
+trap 'rm -rf "$t"' EXIT
+steps() { sed -n 's/.*solved after \([0-9]*\) steps.*/\1/p' <<<"$1"; }
+a=$("$asymov" plan "$fb" --seed 1 --roadmap-out "$t/rm" 2>&1) || { echo "$a"; echo "FAIL: first run"; exit 1; }
+ls "$t/rm"/*.roadmap >/dev/null || { echo "FAIL: no roadmap files"; exit 1; }
+b=$("$asymov" plan "$fb" --seed 1 --roadmap-in "$t/rm" 2>&1) || { echo "$b"; echo "FAIL: reuse run"; exit 1; }
+c=$("$asymov" plan "$fb" --seed 1 --roadmap-in "$t/rm" 2>/dev/null)
+echo "first: $(steps "$a") steps; reused: $(steps "$b") steps"
+grep -q "loaded 6 roadmaps" <<<"$b" || { echo "$b"; echo "FAIL: roadmaps not loaded"; exit 1; }
+[ "$(steps "$b")" -lt "$(steps "$a")" ] || { echo "FAIL: reuse did not save steps"; exit 1; }
+[ "$(grep -v '^loaded' <<<"$b" | grep -v '^time ')" = "$c" ] || { echo "FAIL: reuse not deterministic"; exit 1; }
+d=$("$asymov" plan "$door" --roadmap-in "$t/rm" 2>&1); rc=$?
+echo "$d"
+[ "$rc" = 30 ] || { echo "FAIL: another world's roadmap: expected exit 30, got $rc"; exit 1; }
+grep -q "built in another world" <<<"$d" || { echo "FAIL: no fingerprint message"; exit 1; }
+echo PASS
+]=] bash "$<TARGET_FILE:asymov>" "${FB}"
+            "${PROJECT_SOURCE_DIR}/assets/scenarios/forklifts-door/scenario.yaml")
+set_tests_properties(cli.plan.hybrid_roadmap_reuse PROPERTIES LABELS cli TIMEOUT 300)
 asymov_cli_test(plan.missing_roadmap 32 [=[no-such\.rm: cannot open roadmap file]=]
                 -- plan ${FB} --robot forklift-1 --goal "-3 2.0 1.57 0" --roadmap-in no-such.rm)
 asymov_cli_test(plan.roadmap_not_a_roadmap 30 [=[: not an aSyMov roadmap file]=]

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <limits>
 #include <map>
 #include <set>
@@ -235,6 +236,7 @@ struct Planner::Impl {
   bool prepared = false;
   double roadmap_s = 0, search_s = 0;
   std::string init_error;
+  int loaded_roadmaps = 0;
 
   Impl(const task::GroundTask& t, const Model& model, const collision::Checker& c, PlannerOptions o)
       : task(t),
@@ -256,6 +258,27 @@ struct Planner::Impl {
   }
 
   // ------------------------------------------------------------------------------ set-up
+  /// A roadmap's file in a roadmaps directory.
+  static std::string roadmap_file(const std::string& dir, std::string name) {
+    std::replace(name.begin(), name.end(), ' ', '.');
+    return (std::filesystem::path(dir) / (name + ".roadmap")).string();
+  }
+  /// Roadmap `index` empty, or from its file in opt.roadmaps_in (reuse, §5.3).
+  roadmap::Roadmap initial_roadmap(const std::string& name, world::Composition comp,
+                                   roadmap::RoadType type, int index) {
+    if (!opt.roadmaps_in.empty()) {
+      const std::string f = roadmap_file(opt.roadmaps_in, name);
+      if (std::filesystem::exists(f)) {
+        auto r = roadmap::Roadmap::load(f, checker, comp, type, params(index));
+        if (auto* rm = std::get_if<roadmap::Roadmap>(&r)) {
+          ++loaded_roadmaps;
+          return std::move(*rm);
+        }
+        if (init_error.empty()) init_error = std::get<Diagnostic>(r).str();
+      }
+    }
+    return roadmap::Roadmap(checker, std::move(comp), type, params(index));
+  }
   roadmap::Params params(int id) const {
     roadmap::Params p;
     p.seed = static_cast<std::uint32_t>(
@@ -270,7 +293,8 @@ struct Planner::Impl {
     for (int r = 0; r < R; ++r) {
       world::Composition alone;
       alone.robot = r;
-      roadmap::Roadmap rm(checker, alone, roadmap::RoadType::Transit, params(r));
+      roadmap::Roadmap rm =
+          initial_roadmap(w.robots[r].name + " transit", alone, roadmap::RoadType::Transit, r);
       std::vector<collision::ContactAllowance> contacts;
       for (const auto& g : w.grasps)
         if (g.robot == r) {
@@ -285,7 +309,8 @@ struct Planner::Impl {
     }
     for (int c = 0; c < static_cast<int>(m.composites.size()); ++c) {
       const Composite& comp = m.composites[c];
-      roadmap::Roadmap rm(checker, comp.composition, roadmap::RoadType::Transfer, params(R + c));
+      roadmap::Roadmap rm = initial_roadmap(comp.name + " transfer", comp.composition,
+                                            roadmap::RoadType::Transfer, R + c);
       std::vector<collision::ContactAllowance> contacts;
       std::set<std::pair<int, int>> seen_pairs;
       for (const auto& p : w.placements) {
@@ -1950,6 +1975,29 @@ std::vector<std::string> Planner::plan_actions() const {
   for (const Step& st : impl_->states[impl_->goal_state].chain)
     out.push_back(impl_->task.ops[st.op].name);
   return out;
+}
+const std::string& Planner::error() const {
+  return impl_->init_error;
+}
+int Planner::roadmaps_loaded() const {
+  return impl_->loaded_roadmaps;
+}
+bool Planner::save_roadmaps(const std::string& dir, std::string& error) const {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) {
+    error = dir + ": cannot create the roadmap directory: " + ec.message();
+    return false;
+  }
+  for (std::size_t i = 0; i < impl_->rms.size(); ++i) {
+    std::string why;
+    const std::string f = Impl::roadmap_file(dir, impl_->rm_names[i]);
+    if (!impl_->rms[i].save(f, &why)) {
+      error = f + ": " + why;
+      return false;
+    }
+  }
+  return true;
 }
 double Planner::roadmap_seconds() const {
   return impl_->roadmap_s;

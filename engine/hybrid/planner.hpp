@@ -71,6 +71,11 @@ struct PlannerOptions {
   int reinstantiation_candidates = 12;
   int shortcut_iterations = 60;
   trajectory::CoordinationOptions coordination;
+  /// A directory of roadmaps saved by Planner::save_roadmaps (another problem in the same
+  /// world, §5.3): each transit / transfer roadmap starts from its file there when there is one
+  /// (`<roadmap name>.roadmap`, spaces as '.'), else empty. A file of another world or robot is
+  /// refused (Planner::error()).
+  std::string roadmaps_in;
 };
 
 enum class Status { Running, Solved, NoPlan, StepLimit, Stopped };
@@ -201,6 +206,14 @@ class Planner {
   std::vector<std::string> roadmap_names() const;
   /// The plan's actions once solved.
   std::vector<std::string> plan_actions() const;
+  /// Why the planner cannot start ("" when it can): a roadmap file refused, an initial
+  /// configuration in collision. A planner with an error ends its first step with NoPlan.
+  const std::string& error() const;
+  /// Saves every transit and transfer roadmap into `dir` (created), one file each, atomically;
+  /// roadmaps_in reads them back. Returns false and says why in `error`.
+  bool save_roadmaps(const std::string& dir, std::string& error) const;
+  /// How many roadmaps came from roadmaps_in, and their nodes.
+  int roadmaps_loaded() const;
   double roadmap_seconds() const;
 
  private:
