@@ -16,6 +16,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -46,6 +47,8 @@ struct BenchArgs {
   std::string setting;
   int max_steps = 5000;
   bool runs_given = false, limit_given = false;
+  std::string shard = "1/1", jsonl;  ///< paper: the part of the sweep, the JSON-lines output
+  std::vector<std::string> files;    ///< merge: the shards' JSON-lines files
 };
 
 struct Problem {
@@ -247,8 +250,18 @@ Row run_ours(const Problem& p, const BenchArgs& a, Row* reuse, double* bytes_nod
 }
 
 int run_bench(const BenchArgs& a) {
+  if (a.what == "merge") return run_bench_merge(a.files);
   if (a.what == "paper") {
     PaperArgs pa;
+    char slash = 0;
+    std::istringstream sh(a.shard);
+    if (!(sh >> pa.shard >> slash >> pa.shards) || slash != '/' || !sh.eof() || pa.shards < 1 ||
+        pa.shard < 1 || pa.shard > pa.shards) {
+      std::fprintf(stderr, "--shard '%s': expected I/N with 1 <= I <= N (e.g. 3/8)\n",
+                   a.shard.c_str());
+      return static_cast<int>(ExitCode::Usage);
+    }
+    pa.jsonl = a.jsonl;
     pa.runs = a.runs_given ? a.runs : 10;
     pa.scenarios = a.scenarios;
     pa.setting = a.setting;
@@ -265,7 +278,8 @@ int run_bench(const BenchArgs& a) {
 #endif
   }
   if (a.what != "roadmap") {
-    std::fprintf(stderr, "asymov bench: unknown benchmark '%s'; expected: paper, roadmap, render\n",
+    std::fprintf(stderr,
+                 "asymov bench: unknown benchmark '%s'; expected: paper, merge, roadmap, render\n",
                  a.what.c_str());
     return static_cast<int>(ExitCode::Usage);
   }
@@ -366,7 +380,17 @@ int run_bench(const BenchArgs& a) {
 
 Runner add_bench(CLI::App& app) {
   auto a = std::make_shared<BenchArgs>();
-  app.add_option("benchmark", a->what, "Which benchmark: paper, roadmap, render")->required();
+  app.add_option("benchmark", a->what,
+                 "Which benchmark: paper, roadmap, render; or merge (the JSON lines of paper "
+                 "shards)")
+      ->required();
+  app.add_option("files", a->files, "merge: the --jsonl files of the shards");
+  app.add_option("--shard", a->shard,
+                 "paper: run only part I of N of the sweep (scenario x setting x seed), e.g. "
+                 "2/8; combine the parts with bench merge")
+      ->capture_default_str();
+  app.add_option("--jsonl", a->jsonl,
+                 "paper: write one JSON line per run (schema asymov-bench-paper/1) to FILE");
   auto* runs = app.add_option("--runs", a->runs,
                               "Runs per planner and problem (paper: seeds per setting, 10)")
                    ->check(CLI::PositiveNumber);

@@ -4,15 +4,26 @@
 // roadmaps (the paper's table is "without learning") and with learning from empty roadmaps.
 // Columns: mean steps, mean CPU time (`time_s`: search + post-processing), success rate, and
 // which solution was found. The paper's own figures are printed beside ours.
+//
+// Beyond one machine: `--shard I/N` runs every N-th run (scenario x setting x seed, in order)
+// and `--jsonl FILE` writes one JSON line per run; `asymov bench merge FILE...` reads the
+// shards' lines back and prints the tables one unsharded run would (README "Benchmarks").
 #include <sys/resource.h>
+#include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <ctime>
+#include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
+#include <set>
 #include <string>
+#include <tuple>
 #include <vector>
 
+#include "atomic_write.hpp"
 #include "bench_paper.hpp"
 #include "common/budget.hpp"
 #include "common/diagnostic.hpp"
@@ -23,6 +34,8 @@
 namespace asymov::app {
 
 namespace {
+
+constexpr const char* kSchema = "asymov-bench-paper/1";
 
 double cpu_seconds() {
   return static_cast<double>(std::clock()) / CLOCKS_PER_SEC;
@@ -45,88 +58,76 @@ std::string solution_kind(const std::string& scenario, const std::vector<std::st
   return std::to_string(plan.size()) + " actions";
 }
 
+struct Setting {
+  const char* label;
+  hybrid::Heuristic h;
+  bool learning;
+};
+const Setting kSettings[] = {
+    {"static, symbolic", hybrid::Heuristic::Symbolic, false},
+    {"static, none", hybrid::Heuristic::None, false},
+    {"static, hybrid", hybrid::Heuristic::Hybrid, false},
+    {"learn, symbolic", hybrid::Heuristic::Symbolic, true},
+    {"learn, none", hybrid::Heuristic::None, true},
+    {"learn, hybrid", hybrid::Heuristic::Hybrid, true},
+};
+
+/// One run's outcome: a row of the JSON lines, and what the tables sum.
+struct Record {
+  std::string scenario, setting, status, solution;
+  int seed = 0, steps = 0;
+  double time_s = 0, cpu_s = 0;
+  // The sweep it belongs to (so a merge can tell missing runs and mixed sweeps).
+  int runs = 0, max_steps = 0;
+  double timeout = 0;
+  bool solved() const { return status == "solved"; }
+};
+
+nlohmann::json to_json(const Record& r, const std::string& host) {
+  return {{"schema", kSchema},  {"scenario", r.scenario},   {"setting", r.setting},
+          {"seed", r.seed},     {"status", r.status},       {"steps", r.steps},
+          {"time_s", r.time_s}, {"cpu_s", r.cpu_s},         {"solution", r.solution},
+          {"runs", r.runs},     {"max_steps", r.max_steps}, {"timeout_s", r.timeout},
+          {"host", host}};
+}
+
 struct Cell {
   int runs = 0, solved = 0;
   double steps = 0, time = 0, cpu = 0;
   std::map<std::string, int> kinds;
 };
 
-}  // namespace
-
-int run_bench_paper(const PaperArgs& a) {
-  const std::string root = project_root();
-  std::vector<std::string> names = a.scenarios;
-  if (names.empty()) names = {"forklifts-blocked", "forklifts-door", "hanoi-p0", "hanoi-p0bis"};
-  struct Setting {
-    const char* label;
-    hybrid::Heuristic h;
-    bool learning;
-  };
-  const Setting settings[] = {
-      {"static, symbolic", hybrid::Heuristic::Symbolic, false},
-      {"static, none", hybrid::Heuristic::None, false},
-      {"static, hybrid", hybrid::Heuristic::Hybrid, false},
-      {"learn, symbolic", hybrid::Heuristic::Symbolic, true},
-      {"learn, none", hybrid::Heuristic::None, true},
-      {"learn, hybrid", hybrid::Heuristic::Hybrid, true},
-  };
-  std::printf(
-      "asymov bench paper: %d seeded runs per setting (seeds 1..%d), at most %d steps "
-      "and %.0f s each; time = search + post-processing (time_s), CPU seconds\n",
-      a.runs, a.runs, a.max_steps, a.timeout);
+/// The tables of `records` (scenarios in first-seen order, settings in the table's order):
+/// what run_bench_paper prints after its runs, and bench merge after reading the shards.
+void print_tables(const std::vector<Record>& records) {
+  std::vector<std::string> names;
+  for (const Record& r : records)
+    if (std::find(names.begin(), names.end(), r.scenario) == names.end())
+      names.push_back(r.scenario);
   for (const std::string& name : names) {
-    const std::string file = name.find('/') != std::string::npos
-                                 ? name
-                                 : root + "/assets/scenarios/" + name + "/scenario.yaml";
-    auto loaded = hybrid::load_problem(file);
-    if (auto* ds = std::get_if<std::vector<Diagnostic>>(&loaded)) {
-      for (const auto& d : *ds) std::fprintf(stderr, "%s\n", d.str().c_str());
-      return static_cast<int>(ExitCode::BadInput);
-    }
-    const hybrid::Problem& p = *std::get<std::unique_ptr<hybrid::Problem>>(loaded);
     std::printf("\n%s\n", name.c_str());
     std::printf("  %-18s %9s %9s %9s %8s  %s\n", "setting", "steps", "time_s", "cpu_s", "solved",
                 "solutions");
     std::map<std::string, Cell> cells;
-    for (const Setting& st : settings) {
-      if (!a.setting.empty() && a.setting != st.label) continue;
+    for (const Setting& st : kSettings) {
       Cell& c = cells[st.label];
-      for (int seed = 1; seed <= a.runs; ++seed) {
-        hybrid::PlannerOptions opt;
-        opt.seed = static_cast<std::uint64_t>(seed);
-        opt.heuristic = st.h;
-        opt.learning = st.learning;
-        opt.strategy = p.scenario.planner.strategy == "uniform" ? hybrid::Strategy::Uniform
-                                                                : hybrid::Strategy::PlanGuided;
-        hybrid::Planner planner(p.task, p.model, *p.checker, opt);
-        Budget budget;
-        budget.set_timeout(a.timeout);
-        planner.prepare(&budget);
-        const auto t0 = std::chrono::steady_clock::now();
-        const double c0 = cpu_seconds();
-        const hybrid::Status s = planner.run(a.max_steps, &budget);
-        const hybrid::PlanResult res = planner.post_process();
-        const double t =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        const double cpu = cpu_seconds() - c0;
+      for (const Record& r : records) {
+        if (r.scenario != name || r.setting != st.label) continue;
         ++c.runs;
-        if (s == hybrid::Status::Solved) {
-          ++c.solved;
-          c.steps += planner.counters().steps;
-          c.time += t;
-          c.cpu += cpu;
-          ++c.kinds[solution_kind(name, planner.plan_actions())];
-        }
-        std::fprintf(stderr, "  %s / %s / seed %d: %s, %d steps, %.3f s\n", name.c_str(), st.label,
-                     seed, hybrid::to_string(s), planner.counters().steps, t);
+        if (!r.solved()) continue;
+        ++c.solved;
+        c.steps += r.steps;
+        c.time += r.time_s;
+        c.cpu += r.cpu_s;
+        ++c.kinds[r.solution];
       }
+      if (c.runs == 0) continue;
       std::string kinds;
       for (const auto& [k, n] : c.kinds)
         kinds += (kinds.empty() ? "" : ", ") + k + " " + std::to_string(n);
       const double n = std::max(1, c.solved);
       std::printf("  %-18s %9.1f %9.3f %9.3f %5d/%-2d  %s\n", st.label, c.steps / n, c.time / n,
                   c.cpu / n, c.solved, c.runs, kinds.c_str());
-      std::fflush(stdout);
     }
     auto gain = [&](const char* with, const char* without) {
       const Cell &w = cells[with], &o = cells[without];
@@ -148,10 +149,188 @@ int run_bench_paper(const PaperArgs& a) {
           "  paper (P4 1.6 GHz, static roadmaps): with heuristic 92 steps / 0.04 s, "
           "without 401 / 0.08 s: gain x4.35 / x2\n");
   }
+  std::fflush(stdout);
+}
+
+std::string host_name() {
+  char h[256] = "";
+  if (gethostname(h, sizeof h - 1) != 0) return "?";
+  return h;
+}
+
+}  // namespace
+
+int run_bench_paper(const PaperArgs& a) {
+  const std::string root = project_root();
+  std::vector<std::string> names = a.scenarios;
+  if (names.empty()) names = {"forklifts-blocked", "forklifts-door", "hanoi-p0", "hanoi-p0bis"};
+  if (a.shards < 1 || a.shard < 1 || a.shard > a.shards) {
+    std::fprintf(stderr, "--shard %d/%d: expected I/N with 1 <= I <= N\n", a.shard, a.shards);
+    return static_cast<int>(ExitCode::Usage);
+  }
+  std::printf(
+      "asymov bench paper: %d seeded runs per setting (seeds 1..%d), at most %d steps "
+      "and %.0f s each; time = search + post-processing (time_s), CPU seconds\n",
+      a.runs, a.runs, a.max_steps, a.timeout);
+  if (a.shards > 1)
+    std::printf("shard %d of %d: every %d-th run of the sweep; bench merge combines the shards\n",
+                a.shard, a.shards, a.shards);
+  const std::string host = host_name();
+  std::vector<Record> records;
+  std::string lines;
+  std::string err;
+  int index = 0;  // position in the whole sweep (scenario x setting x seed)
+  for (const std::string& name : names) {
+    const std::string file = name.find('/') != std::string::npos
+                                 ? name
+                                 : root + "/assets/scenarios/" + name + "/scenario.yaml";
+    // Only the shard's runs are made, but every shard walks the same sweep.
+    std::vector<std::pair<const Setting*, int>> mine;
+    for (const Setting& st : kSettings) {
+      if (!a.setting.empty() && a.setting != st.label) continue;
+      for (int seed = 1; seed <= a.runs; ++seed, ++index)
+        if (index % a.shards == a.shard - 1) mine.emplace_back(&st, seed);
+    }
+    if (mine.empty()) continue;
+    auto loaded = hybrid::load_problem(file);
+    if (auto* ds = std::get_if<std::vector<Diagnostic>>(&loaded)) {
+      for (const auto& d : *ds) std::fprintf(stderr, "%s\n", d.str().c_str());
+      return static_cast<int>(ExitCode::BadInput);
+    }
+    const hybrid::Problem& p = *std::get<std::unique_ptr<hybrid::Problem>>(loaded);
+    for (const auto& [st, seed] : mine) {
+      hybrid::PlannerOptions opt;
+      opt.seed = static_cast<std::uint64_t>(seed);
+      opt.heuristic = st->h;
+      opt.learning = st->learning;
+      opt.strategy = p.scenario.planner.strategy == "uniform" ? hybrid::Strategy::Uniform
+                                                              : hybrid::Strategy::PlanGuided;
+      hybrid::Planner planner(p.task, p.model, *p.checker, opt);
+      Budget budget;
+      budget.set_timeout(a.timeout);
+      planner.prepare(&budget);
+      const auto t0 = std::chrono::steady_clock::now();
+      const double c0 = cpu_seconds();
+      const hybrid::Status s = planner.run(a.max_steps, &budget);
+      const hybrid::PlanResult res = planner.post_process();
+      Record r;
+      r.scenario = name;
+      r.setting = st->label;
+      r.seed = seed;
+      r.status = hybrid::to_string(s);
+      r.steps = planner.counters().steps;
+      r.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      r.cpu_s = cpu_seconds() - c0;
+      if (s == hybrid::Status::Solved) r.solution = solution_kind(name, planner.plan_actions());
+      r.runs = a.runs;
+      r.max_steps = a.max_steps;
+      r.timeout = a.timeout;
+      std::fprintf(stderr, "  %s / %s / seed %d: %s, %d steps, %.3f s\n", name.c_str(), st->label,
+                   seed, r.status.c_str(), r.steps, r.time_s);
+      records.push_back(r);
+      if (!a.jsonl.empty()) {
+        // Rewritten whole after every run (atomically): a killed shard keeps what it finished.
+        lines += to_json(r, host).dump() + "\n";
+        if (!write_file_atomic(a.jsonl, lines, err)) {
+          std::fprintf(stderr, "%s\n", err.c_str());
+          return static_cast<int>(ExitCode::MissingFile);
+        }
+      }
+    }
+  }
+  print_tables(records);
   rusage ru{};
   getrusage(RUSAGE_SELF, &ru);
   std::printf("\npeak resident memory of the benchmark process: %.1f MB\n",
               static_cast<double>(ru.ru_maxrss) / 1024.0);
+  return 0;
+}
+
+int run_bench_merge(const std::vector<std::string>& files) {
+  if (files.empty()) {
+    std::fprintf(stderr,
+                 "asymov bench merge: no files; expected the --jsonl files of the shards\n");
+    return static_cast<int>(ExitCode::Usage);
+  }
+  std::vector<Record> records;
+  std::map<std::tuple<std::string, std::string, int>, std::string> seen;  // run -> where
+  std::set<std::tuple<int, int, double>> sweeps;
+  std::set<std::string> hosts;
+  for (const std::string& f : files) {
+    std::ifstream in(f);
+    if (!in) {
+      std::fprintf(stderr, "%s: cannot open\n", f.c_str());
+      return static_cast<int>(ExitCode::MissingFile);
+    }
+    std::string line;
+    for (int no = 1; std::getline(in, line); ++no) {
+      if (line.empty()) continue;
+      const std::string at = f + ":" + std::to_string(no) + ": ";
+      const nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
+      if (j.is_discarded() || !j.is_object()) {
+        std::fprintf(stderr, "%snot a JSON object; expected one run a line\n", at.c_str());
+        return static_cast<int>(ExitCode::BadInput);
+      }
+      if (j.value("schema", std::string()) != kSchema) {
+        std::fprintf(stderr, "%sschema '%s'; expected \"%s\"\n", at.c_str(),
+                     j.value("schema", std::string()).c_str(), kSchema);
+        return static_cast<int>(ExitCode::BadInput);
+      }
+      Record r;
+      try {
+        r.scenario = j.at("scenario").get<std::string>();
+        r.setting = j.at("setting").get<std::string>();
+        r.seed = j.at("seed").get<int>();
+        r.status = j.at("status").get<std::string>();
+        r.steps = j.at("steps").get<int>();
+        r.time_s = j.at("time_s").get<double>();
+        r.cpu_s = j.at("cpu_s").get<double>();
+        r.solution = j.value("solution", std::string());
+        r.runs = j.at("runs").get<int>();
+        r.max_steps = j.at("max_steps").get<int>();
+        r.timeout = j.at("timeout_s").get<double>();
+      } catch (const nlohmann::json::exception& e) {
+        std::fprintf(stderr, "%sa field is missing or of the wrong type (%s)\n", at.c_str(),
+                     e.what());
+        return static_cast<int>(ExitCode::BadInput);
+      }
+      const auto key = std::make_tuple(r.scenario, r.setting, r.seed);
+      if (auto it = seen.find(key); it != seen.end()) {
+        std::fprintf(stderr,
+                     "%s%s / %s / seed %d is also at %s; expected each run once (the same shard "
+                     "given twice?)\n",
+                     at.c_str(), r.scenario.c_str(), r.setting.c_str(), r.seed, it->second.c_str());
+        return static_cast<int>(ExitCode::BadInput);
+      }
+      seen[key] = at.substr(0, at.size() - 2);
+      sweeps.insert({r.runs, r.max_steps, r.timeout});
+      hosts.insert(j.value("host", std::string("?")));
+      records.push_back(std::move(r));
+    }
+  }
+  if (records.empty()) {
+    std::fprintf(stderr, "asymov bench merge: the files hold no runs\n");
+    return static_cast<int>(ExitCode::BadInput);
+  }
+  const auto& [runs, max_steps, timeout] = *sweeps.begin();
+  std::printf(
+      "asymov bench merge: %zu runs from %zu files (%zu hosts); %d seeded runs per setting, at "
+      "most %d steps and %.0f s each\n",
+      records.size(), files.size(), hosts.size(), runs, max_steps, timeout);
+  if (sweeps.size() > 1)
+    std::printf(
+        "warning: the files come from %zu sweeps with different --runs, --max-steps or "
+        "--time-limit\n",
+        sweeps.size());
+  // Runs of the sweep no file holds (a shard missing or killed early).
+  int missing = 0;
+  std::set<std::pair<std::string, std::string>> cells;
+  for (const Record& r : records) cells.insert({r.scenario, r.setting});
+  for (const auto& [sc, st] : cells)
+    for (int seed = 1; seed <= runs; ++seed)
+      if (!seen.count({sc, st, seed})) ++missing;
+  if (missing) std::printf("warning: %d runs of the sweep are in no file\n", missing);
+  print_tables(records);
   return 0;
 }
 

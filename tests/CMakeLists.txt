@@ -599,6 +599,35 @@ echo PASS
 ]=] bash "$<TARGET_FILE:asymov>" "${FB}"
             "${PROJECT_SOURCE_DIR}/assets/scenarios/forklifts-door/scenario.yaml")
 set_tests_properties(cli.plan.hybrid_roadmap_reuse PROPERTIES LABELS cli TIMEOUT 300)
+# bench paper across hosts: two shards with --jsonl, merged, give the unsharded table; merge
+# locates bad lines and refuses a run given twice.
+add_test(NAME cli.bench.paper_shards_merge
+         COMMAND bash -c [=[
+set -u
+asymov=$1
+t=$(mktemp -d "${TMPDIR:-/tmp}/asymov-shards.XXXXXX") || exit 2
+trap 'rm -rf "$t"' EXIT
+args=(bench paper --scenario forklifts-blocked --setting "learn, symbolic" --runs 3 --max-steps 25 --time-limit 60)
+whole=$("$asymov" "${args[@]}" 2>/dev/null | grep 'learn, symbolic') || { echo "FAIL: unsharded run"; exit 1; }
+"$asymov" "${args[@]}" --shard 1/2 --jsonl "$t/a.jsonl" >/dev/null 2>&1 || { echo "FAIL: shard 1"; exit 1; }
+"$asymov" "${args[@]}" --shard 2/2 --jsonl "$t/b.jsonl" >/dev/null 2>&1 || { echo "FAIL: shard 2"; exit 1; }
+[ "$(wc -l < "$t/a.jsonl")" = 2 ] && [ "$(wc -l < "$t/b.jsonl")" = 1 ] || { echo "FAIL: shard sizes"; exit 1; }
+merged=$("$asymov" bench merge "$t/b.jsonl" "$t/a.jsonl") || { echo "FAIL: merge"; exit 1; }
+echo "$merged"
+m=$(grep 'learn, symbolic' <<<"$merged")
+# time columns differ run to run: compare steps, solved and solutions
+cut_cols() { awk '{ $4=""; $5=""; print }' <<<"$1"; }
+[ "$(cut_cols "$whole")" = "$(cut_cols "$m")" ] || { echo "FAIL: merged '$m' != unsharded '$whole'"; exit 1; }
+out=$("$asymov" bench merge "$t/a.jsonl" "$t/a.jsonl" 2>&1); rc=$?
+[ "$rc" = 30 ] && grep -q "expected each run once" <<<"$out" || { echo "$out"; echo "FAIL: duplicate run"; exit 1; }
+printf '{"schema": "asymov-bench-paper/1"}\nnot json\n' > "$t/bad.jsonl"
+out=$("$asymov" bench merge "$t/bad.jsonl" 2>&1); rc=$?
+[ "$rc" = 30 ] && grep -q 'bad.jsonl:1: a field is missing' <<<"$out" || { echo "$out"; echo "FAIL: bad line"; exit 1; }
+out=$("$asymov" bench paper --shard 0/2 2>&1); rc=$?
+[ "$rc" = 35 ] || { echo "$out"; echo "FAIL: bad shard"; exit 1; }
+echo PASS
+]=] bash "$<TARGET_FILE:asymov>")
+set_tests_properties(cli.bench.paper_shards_merge PROPERTIES LABELS cli TIMEOUT 300)
 asymov_cli_test(plan.missing_roadmap 32 [=[no-such\.rm: cannot open roadmap file]=]
                 -- plan ${FB} --robot forklift-1 --goal "-3 2.0 1.57 0" --roadmap-in no-such.rm)
 asymov_cli_test(plan.roadmap_not_a_roadmap 30 [=[: not an aSyMov roadmap file]=]
