@@ -28,6 +28,7 @@ struct PlanArgs {
   std::uint32_t seed = 1;
   double timeout = 60, resolution = 0, bridge = 0;
   int max_nodes = 200000, shortcut = 200;
+  std::uint64_t max_work = 0;  ///< samples drawn (counted work; 0: no limit)
 };
 
 int fail(const std::string& msg, ExitCode code) {
@@ -104,6 +105,7 @@ int run_plan(const PlanArgs& a) {
   }
   Budget budget;
   budget.set_timeout(a.timeout);
+  if (a.max_work > 0) budget.set_work_limit(a.max_work);
   // The other robots and the objects stand where they start: the path avoids them too.
   const collision::Query env = collision::initial_query(w, robot, start);
   const roadmap::Solution sol =
@@ -112,6 +114,10 @@ int run_plan(const PlanArgs& a) {
   ExitCode rc = ExitCode::Ok;
   if (sol.status == roadmap::Solution::Status::NodeLimit) {
     status = "node-limit";
+    rc = ExitCode::StepLimit;
+  } else if (sol.status == roadmap::Solution::Status::Stopped &&
+             budget.stopped() == Budget::Stop::Work) {
+    status = "work-limit";  // counted work, so the same seed stops at the same place
     rc = ExitCode::StepLimit;
   } else if (sol.status == roadmap::Solution::Status::Stopped) {
     status = "timeout";
@@ -167,6 +173,9 @@ Runner add_plan(CLI::App& app) {
   app.add_option("--seed", a->seed, "Seed of the roadmap's sampler (same seed, same run)");
   app.add_option("--timeout", a->timeout, "Wall-clock limit in seconds (exit 20)")
       ->check(CLI::PositiveNumber);
+  app.add_option("--max-work", a->max_work,
+                 "Work budget: configurations sampled (deterministic, unlike --timeout; exit 22 "
+                 "when reached)");
   app.add_option("--max-nodes", a->max_nodes, "Roadmap node budget (exit 22 when reached)")
       ->check(CLI::PositiveNumber);
   app.add_option("--resolution", a->resolution,

@@ -561,6 +561,9 @@ asymov_cli_test(plan.scenario_blocked_times_out 20 [=[: timeout. ]=]
                 -- plan ${FB} --robot forklift-1 --goal "3 -2.35 0 0" --timeout 1)
 asymov_cli_test(plan.scenario_blocked_node_limit 22 [=[: node-limit. ]=]
                 -- plan ${FB} --robot forklift-1 --goal "3 -2.35 0 0" --max-nodes 300)
+# A work budget (samples drawn) stops at the same place every run, unlike --timeout.
+asymov_cli_test(plan.scenario_blocked_work_limit --repeat-same 22 [=[: work-limit. .* 2000 samples]=]
+                -- plan ${FB} --robot forklift-1 --goal "3 -2.35 0 0" --max-work 2000)
 asymov_cli_test(plan.goal_in_collision 30 [=[goal configuration is invalid: link 'forklift-1/.*' collides with static body 'wall']=]
                 -- plan ${FB} --robot forklift-1 --goal "0 0 0 0")
 asymov_cli_test(plan.goal_wrong_size 35 [=[--goal needs 4 numbers]=]
