@@ -870,9 +870,7 @@ struct Planner::Impl {
       const int t = road.reach_any(n, Tc, objects, robots);
       if (t >= 0) Ta.push_back(t);
     } else {
-      const std::vector<int> acc = road.accessible(n, objects, robots);
-      for (int t : Tc)
-        if (std::binary_search(acc.begin(), acc.end(), t)) Ta.push_back(t);
+      Ta = road.reach_all(n, Tc, objects, robots);  // accessibility ∩ targets
     }
     if (probe && Ta.empty()) {
       ++counters.validation_failures;
@@ -897,10 +895,7 @@ struct Planner::Impl {
           else
             r2.push_back(robots[i - objects.size()]);
         }
-        const std::vector<int> a2 = road.accessible(n, o2, r2);
-        for (int t : Tc)
-          if (std::binary_search(a2.begin(), a2.end(), t)) return true;
-        return false;
+        return road.reach_any(n, Tc, o2, r2) >= 0;
       };
       bool open = false;
       for (int i = 0; i < nb && !open; ++i) {

@@ -596,6 +596,21 @@ int Roadmap::reach_any(int from, const std::vector<int>& targets,
   return found;
 }
 
+std::vector<int> Roadmap::reach_all(int from, const std::vector<int>& targets,
+                                    const std::vector<collision::ObjectAt>& objects,
+                                    const std::vector<collision::RobotAt>& robots) {
+  std::vector<int> out;
+  if (from < 0 || from >= node_count() || targets.empty()) return out;
+  Constraint c = constraint(objects, robots);
+  if (!c.node_ok(from)) return out;
+  bfs(from, c, [&](int u) {
+    if (std::binary_search(targets.begin(), targets.end(), u)) out.push_back(u);
+    return out.size() == targets.size();
+  });
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
 std::vector<int> Roadmap::shortest_path(int a, int b,
                                         const std::vector<collision::ObjectAt>& objects,
                                         const std::vector<collision::RobotAt>& robots) {

@@ -128,6 +128,12 @@ class Roadmap {
   int reach_any(int from, const std::vector<int>& targets,
                 const std::vector<collision::ObjectAt>& objects,
                 const std::vector<collision::RobotAt>& robots = {});
+  /// The `targets` (sorted ids) reachable from `from` under the given bodies: accessible(from)
+  /// ∩ targets, found by the same breadth-first walk, which stops once every target is found
+  /// (the same answer with fewer edge checks when the targets are near).
+  std::vector<int> reach_all(int from, const std::vector<int>& targets,
+                             const std::vector<collision::ObjectAt>& objects,
+                             const std::vector<collision::RobotAt>& robots = {});
 
   /// shortest_path through nodes and edges valid against the given bodies (lazily checked,
   /// cached as for accessible()).

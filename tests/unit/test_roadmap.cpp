@@ -26,6 +26,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <memory>
 #include <queue>
@@ -669,6 +670,15 @@ TEST(RoadmapShortestPath, EmptyWhenNotConnectedOrIdsInvalid) {
 void expect_accessible(Roadmap& rm, int from, const std::vector<ObjectAt>& objects,
                        const std::vector<RobotAt>& robots = {}) {
   const std::vector<int> want = brute_accessible(rm, from, objects, robots);
+  // reach_all (first, on cold caches): the accessible ones of a target set, the same walk
+  // stopped once all are found.
+  std::vector<int> targets, both;
+  for (int u = 0; u < rm.node_count(); u += 3) targets.push_back(u);
+  std::set_intersection(want.begin(), want.end(), targets.begin(), targets.end(),
+                        std::back_inserter(both));
+  EXPECT_EQ(rm.reach_all(from, targets, objects, robots), both) << "from " << from;
+  if (!both.empty())
+    EXPECT_EQ(rm.reach_all(from, {both.front()}, objects, robots), std::vector<int>{both.front()});
   EXPECT_EQ(rm.accessible(from, objects, robots), want) << "from " << from;
   EXPECT_EQ(rm.accessible(from, objects, robots), want) << "from " << from << ", cached";
 }
