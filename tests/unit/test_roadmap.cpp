@@ -677,8 +677,9 @@ void expect_accessible(Roadmap& rm, int from, const std::vector<ObjectAt>& objec
   std::set_intersection(want.begin(), want.end(), targets.begin(), targets.end(),
                         std::back_inserter(both));
   EXPECT_EQ(rm.reach_all(from, targets, objects, robots), both) << "from " << from;
-  if (!both.empty())
+  if (!both.empty()) {
     EXPECT_EQ(rm.reach_all(from, {both.front()}, objects, robots), std::vector<int>{both.front()});
+  }
   EXPECT_EQ(rm.accessible(from, objects, robots), want) << "from " << from;
   EXPECT_EQ(rm.accessible(from, objects, robots), want) << "from " << from << ", cached";
 }
