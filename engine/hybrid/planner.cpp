@@ -228,6 +228,10 @@ struct Planner::Impl {
   std::map<std::vector<std::uint64_t>, int> seen;
   std::map<Packed, SymInfo> sym_cache;
   std::map<std::vector<std::uint64_t>, std::vector<int>> candidate_cache;
+  /// clears() answers: a pure function of the wanted path and where the body would stand (a
+  /// grasp∩placement record's pose, or a roadmap node), asked again and again as the same
+  /// blocked action is retried from the states that share the step.
+  mutable std::map<std::vector<std::uint64_t>, bool> clears_cache;
   Rng rng;
   Status status = Status::Running;
   int goal_state = -1;
@@ -1376,6 +1380,17 @@ struct Planner::Impl {
   }
   /// Whether body b, re-instantiated at node t of step sj's roadmap, stays off the path.
   bool clears(const WantedPath& wp, const Blocker& b, const Step& sj, int t) const {
+    std::vector<std::uint64_t> key{
+        static_cast<std::uint64_t>(wp.robot), static_cast<std::uint64_t>(wp.rm),
+        static_cast<std::uint64_t>(b.kind),   static_cast<std::uint64_t>(b.index),
+        static_cast<std::uint64_t>(sj.rm),    static_cast<std::uint64_t>(t)};
+    for (int n : wp.nodes) key.push_back(static_cast<std::uint64_t>(n));
+    if (auto it = clears_cache.find(key); it != clears_cache.end()) return it->second;
+    const bool ok = clears_uncached(wp, b, sj, t);
+    clears_cache.emplace(std::move(key), ok);
+    return ok;
+  }
+  bool clears_uncached(const WantedPath& wp, const Blocker& b, const Step& sj, int t) const {
     collision::Query q = collision::query_for(wp.robot, {});
     q.composition = rms[wp.rm].composition();
     q.contacts = rms[wp.rm].contacts();
