@@ -16,6 +16,8 @@ option(ASYMOV_BUILD_TESTS "Build the tests" ON)
 option(ASYMOV_BUILD_BENCH "Build the benchmarks in tests/bench" ON)
 option(ASYMOV_WERROR "Treat warnings as errors (CI turns this on)" OFF)
 set(ASYMOV_SANITIZE "" CACHE STRING "Sanitizers: empty, 'address,undefined' or 'thread'")
+# libFuzzer targets in tests/fuzz (clang; the `fuzz` preset, README "Fuzzing").
+option(ASYMOV_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only)" OFF)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -26,6 +28,19 @@ list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(AsymovWarnings)
 
 find_package(fmt REQUIRED)
+
+if(ASYMOV_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "ASYMOV_FUZZ needs clang (libFuzzer): use the fuzz preset")
+  endif()
+  if(ASYMOV_SANITIZE)
+    message(FATAL_ERROR "ASYMOV_FUZZ brings its own sanitizers: leave ASYMOV_SANITIZE empty")
+  endif()
+  # Every library the fuzzers link is instrumented for coverage, ASan and UBSan (UB aborts).
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 add_subdirectory(engine)
 if(ASYMOV_BUILD_UI)
@@ -43,4 +58,7 @@ if(ASYMOV_BUILD_TESTS)
 endif()
 if(ASYMOV_BUILD_BENCH)
   add_subdirectory(tests/bench)
+endif()
+if(ASYMOV_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

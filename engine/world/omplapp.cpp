@@ -54,13 +54,24 @@ const std::set<std::string>& problem_keys() {
 }  // namespace
 
 std::variant<Scenario, Diagnostics> load_omplapp(const std::string& cfg, MeshCache& meshes) {
-  Diagnostics errs;
   std::error_code ec;
   if (fs::is_directory(cfg, ec))
     return Diagnostics{
         diag(cfg, 0, 0, "is a directory, expected a .cfg file", Diagnostic::Kind::Io)};
   std::ifstream in(cfg, std::ios::binary);
   if (!in) return Diagnostics{diag(cfg, 0, 0, "cannot open file", Diagnostic::Kind::Io)};
+  if (const auto size = fs::file_size(cfg, ec); !ec && size > kMaxCfgBytes)
+    return Diagnostics{
+        diag(cfg, 0, 0, "file is over the limit of 16 MiB", Diagnostic::Kind::Limit)};
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return parse_omplapp(ss.str(), cfg, meshes);
+}
+
+std::variant<Scenario, Diagnostics> parse_omplapp(const std::string& text, const std::string& cfg,
+                                                  MeshCache& meshes) {
+  Diagnostics errs;
+  std::istringstream in(text);
   std::map<std::string, Entry> problem;
   std::string line, section;
   bool saw_problem = false;

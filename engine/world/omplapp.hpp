@@ -17,7 +17,14 @@
 
 namespace asymov::world {
 
+/// Largest .cfg file read (the limit of a scenario YAML).
+inline constexpr std::uintmax_t kMaxCfgBytes = 16ull << 20;
+
 std::variant<Scenario, Diagnostics> load_omplapp(const std::string& cfg_path, MeshCache& meshes);
+/// Parses `.cfg` text; `cfg_path` names it in messages, and the meshes are resolved against its
+/// folder.
+std::variant<Scenario, Diagnostics> parse_omplapp(const std::string& text,
+                                                  const std::string& cfg_path, MeshCache& meshes);
 
 /// Reads an OMPL.app path file: one state per line, `x y z qx qy qz qw`; blank lines and
 /// trailing spaces are fine; quaternions within 1e-3 of unit length are renormalised.
