@@ -90,6 +90,21 @@ gtest_discover_tests(asymov_thread_tests
   NO_PRETTY_VALUES
   PROPERTIES LABELS "threads" TIMEOUT 300)
 
+# The fuzzers' regression inputs (tests/data/fuzz/TARGET/), replayed through the fuzz harnesses
+# themselves (tests/fuzz/harness.cpp, here without libFuzzer), label "unit".
+add_executable(asymov_fuzz_regression_tests unit/test_fuzz_regressions.cpp fuzz/harness.cpp)
+target_link_libraries(asymov_fuzz_regression_tests PRIVATE asymov::engine GTest::gtest_main
+                      asymov::warnings)
+target_compile_definitions(asymov_fuzz_regression_tests PRIVATE
+  ASYMOV_TEST_DATA="${ASYMOV_TEST_DATA_DIR}"
+  ASYMOV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(asymov_fuzz_regression_tests
+  TEST_PREFIX "unit."
+  WORKING_DIRECTORY "${ASYMOV_TEST_DATA_DIR}"
+  DISCOVERY_TIMEOUT 60
+  NO_PRETTY_VALUES
+  PROPERTIES LABELS unit TIMEOUT 120)
+
 # The editor's planner worker (ui/session). Its thread tests have label "threads", so the tsan
 # preset runs them (packaging/test.sh builds ui/session alone there, ASYMOV_BUILD_SESSION=ON).
 if(TARGET asymov_session)

@@ -33,6 +33,13 @@ std::string str(const YAML::Node& n, const char* what) {
   return n.Scalar();
 }
 
+/// The scalar `map[key]`; a missing key is an error located at the map.
+std::string str_key(const YAML::Node& map, const char* key, const char* what) {
+  const YAML::Node n = map[key];
+  if (!n) fail(map, std::string("missing '") + key + "'; expected " + what);
+  return str(n, what);
+}
+
 void keys(const YAML::Node& n, std::initializer_list<const char*> allowed, const char* what) {
   if (!n.IsMap()) fail(n, std::string("expected a map for ") + what);
   for (const auto& kv : n) {
@@ -119,14 +126,14 @@ std::variant<Links, Diagnostics> parse_links(const std::string& text, const std:
         item([&] {
           keys(c, {"name", "robot", "object", "grasp", "t"}, "a composition");
           Links::Composition comp;
-          comp.name = lower(str(c["name"], "the composed robot's PDDL name"));
+          comp.name = lower(str_key(c, "name", "the composed robot's PDDL name"));
           comp.line = c.Mark().line + 1;
           comp.col = c.Mark().column + 1;
-          const std::string rn = str(c["robot"], "the composition's world robot");
+          const std::string rn = str_key(c, "robot", "the composition's world robot");
           comp.robot = w.robot_index(rn);
           if (comp.robot < 0)
             fail(c["robot"], "unknown robot '" + rn + "'; expected a world robot");
-          const std::string on = str(c["object"], "the composition's world object");
+          const std::string on = str_key(c, "object", "the composition's world object");
           comp.object = w.object_index(on);
           if (comp.object < 0)
             fail(c["object"], "unknown object '" + on + "'; expected a world object");
@@ -230,10 +237,10 @@ std::variant<Links, Diagnostics> parse_links(const std::string& text, const std:
           Links::FactEffect fe;
           fe.line = f.Mark().line + 1;
           fe.col = f.Mark().column + 1;
-          const std::string fact_text = str(f["fact"], "a fact such as \"(door-open)\"");
+          const std::string fact_text = str_key(f, "fact", "a fact such as \"(door-open)\"");
           if (!parse_fact(fact_text, fe.predicate, fe.args))
             fail(f["fact"], "malformed fact '" + fact_text + "'; expected \"(predicate arg ...)\"");
-          const std::string on = str(f["object"], "the world object the fact moves");
+          const std::string on = str_key(f, "object", "the world object the fact moves");
           fe.object = w.object_index(on);
           if (fe.object < 0)
             fail(f["object"], "unknown object '" + on + "'; expected a world object");

@@ -39,9 +39,10 @@ struct Bad {
   throw Bad{n.Mark(), std::move(msg)};
 }
 
-const YAML::Node& need(const YAML::Node& map, const char* key, const char* what) {
-  static thread_local YAML::Node found;
-  found = map[key];
+// By value: assigning to a kept YAML::Node would rebind the node it held (yaml-cpp's
+// operator= writes through), throw InvalidNode for a missing key and keep every document alive.
+YAML::Node need(const YAML::Node& map, const char* key, const char* what) {
+  YAML::Node found = map[key];
   if (!found) fail(map, std::string("missing '") + key + "'; expected " + what);
   return found;
 }
@@ -79,7 +80,9 @@ std::vector<double> times(const YAML::Node& n) {
 
 PlanFile parse_root(const YAML::Node& root, const world::World& w) {
   PlanFile pf;
-  if (!root.IsMap()) fail(root, "expected a JSON object at the top level");
+  if (!root.IsMap())  // an empty document has no mark: its error is at 1:1
+    throw Bad{root.Mark().is_null() ? YAML::Mark() : root.Mark(),
+              "expected a JSON object at the top level"};
   const YAML::Node schema = need(root, "schema", "\"asymov-plan/1\"");
   if (!schema.IsScalar() || schema.Scalar() != "asymov-plan/1")
     fail(schema, "unknown plan schema; expected \"asymov-plan/1\"");

@@ -5,6 +5,7 @@
 // the public functions return a whole value or the list of diagnostics.
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
@@ -722,8 +723,11 @@ std::variant<std::string, Diagnostic> read_text(const std::string& path) {
   std::ostringstream ss;
   ss << in.rdbuf();
   std::string text = ss.str();
-  if (text.find('\0') != std::string::npos) {
+  if (const auto nul = text.find('\0'); nul != std::string::npos) {
     d.kind = Diagnostic::Kind::Syntax;
+    const auto nl = text.rfind('\n', nul);
+    d.line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + nul, '\n'));
+    d.col = static_cast<int>(nl == std::string::npos ? nul + 1 : nul - nl);
     d.message = "binary data; expected a YAML text file";
     return d;
   }
@@ -734,7 +738,9 @@ std::optional<YAML::Node> parse_yaml(Reader& rd, const std::string& text) {
   try {
     YAML::Node root = YAML::Load(text);
     if (!root.IsMap()) {
-      rd.report(root.Mark(), "expected a YAML map at the top level, got " + describe(root),
+      // An empty document has no mark: its error is at 1:1.
+      rd.report(root.Mark().is_null() ? YAML::Mark() : root.Mark(),
+                "expected a YAML map at the top level, got " + describe(root),
                 Diagnostic::Kind::Syntax);
       return std::nullopt;
     }

@@ -1,0 +1,2 @@
+compositions:
+  - {name: c, object: flat-box}

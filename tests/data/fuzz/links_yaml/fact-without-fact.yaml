@@ -1,0 +1,2 @@
+facts:
+  - {object: flat-box}
