@@ -26,8 +26,9 @@ PACKAGES=(
   libeigen3-dev libassimp-dev liburdfdom-dev liburdfdom-headers-dev libfcl-dev libccd-dev
   # motion planning (OMPL needs these Boost parts beside it)
   libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
-  # tests and benchmarks
-  libgtest-dev libgmock-dev libbenchmark-dev
+  # tests and benchmarks; clang + its runtimes for the libFuzzer targets (tests/fuzz: libFuzzer
+  # and the sanitizer runtimes are in libclang-rt-14-dev, only a Recommends of clang)
+  libgtest-dev libgmock-dev libbenchmark-dev clang libclang-rt-14-dev
   # renderer (ui/render): GL through libepoxy, EGL headless on Mesa (llvmpipe without a GPU),
   # GLFW windows, Dear ImGui (its OpenGL3 backend loads libGL.so.1 even under EGL), stb (PNG,
   # the label font); video (ui/video): libavcodec/libavformat/libswscale (libx264 comes with them)

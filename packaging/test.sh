@@ -6,7 +6,8 @@
 #  3. the unit tests again under ASan + UBSan (at -O1: the Eigen-heavy roadmap tests are
 #     minutes slower at -O0), the hybrid planner's among them (not its whole-scenario runs);
 #  4. the tests that share one collision checker between threads, and the editor's planner
-#     worker (ui/session, built without the renderer), under TSan.
+#     worker (ui/session, built without the renderer), under TSan;
+#  5. a fuzz smoke: each libFuzzer target of tests/fuzz for 10 s (70 s in all; README "Fuzzing").
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash packaging/install-deps.sh
@@ -35,3 +36,6 @@ ctest --preset asan -E '^unit[.]Paper[.]'
 cmake --preset tsan -DASYMOV_BUILD_UI=OFF -DASYMOV_BUILD_SESSION=ON
 cmake --build --preset tsan --target asymov_thread_tests asymov_session_tests
 ctest --preset tsan
+
+# Fuzz smoke: the fuzz preset (clang, only the engine libraries the targets link), 10 s each.
+tests/fuzz/run.sh 10
