@@ -1397,21 +1397,45 @@ struct Planner::Impl {
     q.statics = false;
     q.self_collision = false;
     q.check_bounds = false;
+    // The body's bounding sphere: an edge whose base stays farther from it than the body's
+    // radius plus the mover's reach cannot touch it, and is not checked (a conservative cull:
+    // the edges that are checked are checked exactly as before).
+    Eigen::Vector3d centre;
+    double radius = 0;
     if (b.kind == 0) {
       const GP* gp = gp_at(sj.rm, t);
       if (!gp) return true;
       q.objects = {{b.index, gp->pose, gp->support}};
+      world::Link as_link;
+      as_link.collision = w.objects[b.index].collision;
+      centre = gp->pose.translation();
+      radius = world::link_radius(as_link);
     } else {
       world::Composition c = rms[sj.rm].composition();
+      const world::Robot& other = w.robots[c.robot];
+      centre = world::base_pose(other, rms[sj.rm].node(t).q).translation();
+      radius = roadmap::composition_reach(other, world::attachment_reach(w, c));
       q.robots = {{c, rms[sj.rm].node(t).q}};
     }
     collision::MotionOptions mo;
     mo.resolution = opt.resolution;
     const roadmap::Roadmap& road = rms[wp.rm];
-    for (std::size_t i = 0; i + 1 < wp.nodes.size(); ++i)
-      if (!checker.motion_valid(q, road.node(wp.nodes[i]).q, road.node(wp.nodes[i + 1]).q, mo)
-               .valid)
-        return false;
+    const world::Robot& mover = w.robots[wp.robot];
+    const double clear = radius + road.reach();
+    const auto far = [&](const Config& qa, const Config& qb) {
+      const Eigen::Vector3d pa = world::base_pose(mover, qa).translation();
+      const Eigen::Vector3d pb = world::base_pose(mover, qb).translation();
+      const Eigen::Vector3d d = pb - pa;
+      const double len2 = d.squaredNorm();
+      const double s = len2 > 1e-12 ? std::clamp((centre - pa).dot(d) / len2, 0.0, 1.0) : 0.0;
+      return (pa + s * d - centre).norm() > clear * (1 + 1e-9) + 1e-9;
+    };
+    for (std::size_t i = 0; i + 1 < wp.nodes.size(); ++i) {
+      const Config& qa = road.node(wp.nodes[i]).q;
+      const Config& qb = road.node(wp.nodes[i + 1]).q;
+      if (far(qa, qb)) continue;
+      if (!checker.motion_valid(q, qa, qb, mo).valid) return false;
+    }
     if (wp.nodes.size() == 1) {
       q.q = road.node(wp.nodes[0]).q;
       return checker.valid(q);

@@ -97,6 +97,14 @@ struct BodyKey {
 /// Radius around the base origin that holds every point of the robot (and what its links
 /// carry) at any configuration: along each chain, joint offsets plus prismatic travel, plus the
 /// link's own radius. Conservative, used only to skip exact checks for far-away bodies.
+
+void put_bits(std::vector<std::uint64_t>& out, double d) {
+  std::uint64_t u;
+  std::memcpy(&u, &d, sizeof u);
+  out.push_back(u);
+}
+}  // namespace
+
 double composition_reach(const world::Robot& r, const std::vector<double>& extra) {
   std::vector<double> d(r.links.size(), 0.0);
   for (const world::Joint& j : r.joints) {
@@ -111,13 +119,6 @@ double composition_reach(const world::Robot& r, const std::vector<double>& extra
                      d[i] + world::link_radius(r.links[i]) + (i < extra.size() ? extra[i] : 0.0));
   return reach;
 }
-
-void put_bits(std::vector<std::uint64_t>& out, double d) {
-  std::uint64_t u;
-  std::memcpy(&u, &d, sizeof u);
-  out.push_back(u);
-}
-}  // namespace
 
 const char* to_string(RoadType t) {
   switch (t) {

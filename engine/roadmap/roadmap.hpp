@@ -37,6 +37,9 @@ using world::Config;
 
 enum class RoadType { Transit, Transfer, GraspPlacement };
 const char* to_string(RoadType t);
+/// The farthest any collision shape of robot `r` gets from its base frame origin, with `extra`
+/// (per link: the reach of what hangs on it, world::attachment_reach) added.
+double composition_reach(const world::Robot& r, const std::vector<double>& extra);
 
 struct Params {
   std::uint32_t seed = 1;
@@ -149,6 +152,9 @@ class Roadmap {
   std::vector<Config> densify(const std::vector<Config>& path, double step) const;
 
   const world::Composition& composition() const { return comp_; }
+  /// The farthest any collision shape of the composition gets from the robot's base frame
+  /// origin: a body farther than this plus its own radius from the base cannot touch it.
+  double reach() const { return reach_; }
   RoadType type() const { return type_; }
   const Params& params() const { return params_; }
   double distance(const Config& a, const Config& b) const;
