@@ -890,3 +890,21 @@ gtest_discover_tests(asymov_hybrid_tests
   DISCOVERY_TIMEOUT 60
   NO_PRETTY_VALUES
   PROPERTIES LABELS unit TIMEOUT 300)
+
+# --- the fuzzers' finds (tests/data/fuzz/, README "Fuzzing") through the CLI: each a clean,
+# located error (exit 30), never a crash
+asymov_cli_test(fuzz.plan_entry_without_action 30
+                [=[^fuzz/plan_json/action-without-action\.json:2:11: missing 'action'. expected the ground action as text$]=]
+                -- validate ${FB_SCENARIO} fuzz/plan_json/action-without-action.json)
+asymov_cli_test(fuzz.plan_empty 30
+                [=[^fuzz/plan_json/empty\.json:1:1: expected a JSON object at the top level$]=]
+                -- validate ${FB_SCENARIO} fuzz/plan_json/empty.json)
+asymov_cli_test(fuzz.world_empty 30
+                [=[^fuzz/world_yaml/empty\.yaml:1:1: expected a YAML map at the top level, got nothing$]=]
+                -- check fuzz/world_yaml/empty.yaml)
+asymov_cli_test(fuzz.scenario_nul_byte 30
+                [=[^fuzz/scenario_yaml/nul-byte\.yaml:2:9: binary data. expected a YAML text file$]=]
+                -- check fuzz/scenario_yaml/nul-byte.yaml)
+asymov_cli_test(fuzz.links_composition_without_robot 30
+                [=[composition-without-robot\.yaml:2:5: missing 'robot'. expected the composition's world robot$]=]
+                -- plan fuzz/cli/links-composition-without-robot.yaml)
