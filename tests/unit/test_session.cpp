@@ -291,12 +291,18 @@ TEST(SessionThreads, CommandStormWhileAnotherThreadReads) {
   }
   s.send(cmd::Cancel{});
   ASSERT_TRUE(s.wait_idle(kWait));
+  // The reader walks the final snapshot (a loaded problem, so a walk that sees something) at
+  // least once before it stops, however the scheduler treated it during the storm.
+  const long seen = walked.load();
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (walked.load() == seen && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::yield();
   stop = true;
   reader.join();
   const auto snap = s.snapshot();
   EXPECT_NE(snap->phase, Phase::Running);
   EXPECT_NE(snap->phase, Phase::Error) << snap->message;
-  EXPECT_GT(walked.load(), 0);
+  EXPECT_GT(walked.load(), seen);
 }
 
 TEST(SessionThreads, PauseAndResumeFewSteps) {
