@@ -23,8 +23,8 @@
 #include <tuple>
 #include <vector>
 
-#include "atomic_write.hpp"
 #include "bench_paper.hpp"
+#include "common/atomic_write.hpp"
 #include "common/budget.hpp"
 #include "common/diagnostic.hpp"
 #include "hybrid/planner.hpp"

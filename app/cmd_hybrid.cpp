@@ -6,8 +6,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "atomic_write.hpp"
 #include "commands.hpp"
+#include "common/atomic_write.hpp"
 #include "common/budget.hpp"
 #include "common/diagnostic.hpp"
 #include "hybrid/model.hpp"

@@ -11,8 +11,8 @@
 #include <variant>
 #include <vector>
 
-#include "atomic_write.hpp"
 #include "commands.hpp"
+#include "common/atomic_write.hpp"
 #include "common/budget.hpp"
 #include "common/diagnostic.hpp"
 #include "pddl/parser.hpp"

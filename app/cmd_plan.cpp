@@ -9,9 +9,9 @@
 #include <sstream>
 #include <string>
 
-#include "atomic_write.hpp"
 #include "collision/collision.hpp"
 #include "commands.hpp"
+#include "common/atomic_write.hpp"
 #include "common/budget.hpp"
 #include "common/diagnostic.hpp"
 #include "hybrid_cli.hpp"

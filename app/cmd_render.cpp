@@ -19,9 +19,9 @@
 #include <variant>
 #include <vector>
 
-#include "atomic_write.hpp"
 #include "collision/collision.hpp"
 #include "commands.hpp"
+#include "common/atomic_write.hpp"
 #include "common/budget.hpp"
 #include "common/diagnostic.hpp"
 #include "hybrid/planner.hpp"

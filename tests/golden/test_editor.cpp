@@ -12,6 +12,7 @@
 #include <string>
 
 #include "editor/editor.hpp"
+#include "golden_util.hpp"
 #include "render/context.hpp"
 #include "render/image.hpp"
 
@@ -35,8 +36,9 @@ constexpr int kMaxChannel = 255;
 
 constexpr const char* kSize = "960x540";
 
-bool g_update = false;
-std::string g_skip;
+using golden::g_skip;
+constexpr golden::Thresholds kThresholds{kPixelTolerance, kMaxDifferentFraction, kMaxMean,
+                                         kMaxChannel};
 
 std::string source_dir() {
   return ASYMOV_SOURCE_DIR;
@@ -45,20 +47,11 @@ std::string scenario() {
   return source_dir() + "/assets/scenarios/forklifts-blocked/scenario.yaml";
 }
 
-void pin_mesa() {
-  const char* mesa_vendor = "/usr/share/glvnd/egl_vendor.d/50_mesa.json";
-  if (std::filesystem::exists(mesa_vendor))
-    setenv("__EGL_VENDOR_LIBRARY_FILENAMES", mesa_vendor, 0);
-  setenv("EGL_PLATFORM", "surfaceless", 0);
-  setenv("LIBGL_ALWAYS_SOFTWARE", "1", 0);
-  setenv("GALLIUM_DRIVER", "llvmpipe", 0);
-}
-
 /// Checks once that an EGL llvmpipe context exists (then releases it: the editor makes its own).
 class Gl : public ::testing::Environment {
  public:
   void SetUp() override {
-    pin_mesa();
+    golden::pin_mesa();
     std::string error;
     auto ctx = ui::create_context(ui::Backend::Egl, {}, error);
     if (!ctx) {
@@ -71,18 +64,7 @@ class Gl : public ::testing::Environment {
   }
 };
 
-#define SKIP_WITHOUT_LLVMPIPE()                                              \
-  do {                                                                       \
-    if (!g_skip.empty()) {                                                   \
-      std::fprintf(stderr, "SKIPPED (editor golden): %s\n", g_skip.c_str()); \
-      GTEST_SKIP() << "golden test NOT run: " << g_skip;                     \
-    }                                                                        \
-  } while (0)
-
-void write(const std::string& path, const std::string& bytes) {
-  std::ofstream out(path, std::ios::binary);
-  out << bytes;
-}
+#define SKIP_WITHOUT_LLVMPIPE() ASYMOV_SKIP_WITHOUT_LLVMPIPE("editor golden")
 
 /// Runs the editor headless with `script` and compares its screenshot with editor-NAME.png.
 void check_editor(const std::string& name, const std::string& script) {
@@ -102,28 +84,10 @@ void check_editor(const std::string& name, const std::string& script) {
   std::string error;
   const auto actual = ui::read_png(shot, error);
   ASSERT_TRUE(actual) << error;
-  const std::string golden = source_dir() + "/tests/golden/editor-" + name + ".png";
-  if (g_update) {
-    write(golden, ui::encode_png(*actual));
-    std::printf("updated %s\n", golden.c_str());
-    return;
-  }
-  const auto expected = ui::read_png(golden, error);
-  ASSERT_TRUE(expected) << error << "; the actual image is " << shot
-                        << " (regenerate: tests/golden/README.md)";
-  const ui::ImageDiff d = ui::compare(*actual, *expected, kPixelTolerance);
-  ASSERT_TRUE(d.same_size) << name << ": size " << actual->width << "x" << actual->height
-                           << ", golden " << expected->width << "x" << expected->height;
-  const bool ok = d.over_fraction <= kMaxDifferentFraction && d.mean_diff <= kMaxMean &&
-                  d.max_diff <= kMaxChannel;
-  if (!ok)
-    write(out_dir + "/editor-" + name + ".diff.png", ui::encode_png(d.diff));
-  else
-    std::filesystem::remove(shot);
-  EXPECT_TRUE(ok) << name << ": different pixels " << 100 * d.over_fraction << " % (limit "
-                  << 100 * kMaxDifferentFraction << " %), mean " << d.mean_diff << " (limit "
-                  << kMaxMean << "), max " << d.max_diff << "; actual and diff images in "
-                  << out_dir;
+  std::filesystem::remove(shot);  // written again, beside its diff, when the comparison fails
+  golden::check_golden_image("editor-" + name, *actual,
+                             source_dir() + "/tests/golden/editor-" + name + ".png", out_dir,
+                             kThresholds);
 }
 
 TEST(EditorGolden, ScenarioLoaded) {
@@ -145,10 +109,7 @@ TEST(EditorGolden, SolvedPlanScrubbed) {
 
 int main(int argc, char** argv) {
   ::testing::InitGoogleTest(&argc, argv);
-  for (int i = 1; i < argc; ++i)
-    if (std::string(argv[i]) == "--update-goldens") g_update = true;
-  if (const char* e = std::getenv("ASYMOV_UPDATE_GOLDENS"); e && *e && std::string(e) != "0")
-    g_update = true;
+  golden::parse_update_flag(argc, argv);
   ::testing::AddGlobalTestEnvironment(new Gl);
   return RUN_ALL_TESTS();
 }

@@ -11,6 +11,7 @@
 #include <memory>
 #include <string>
 
+#include "golden_util.hpp"
 #include "render/context.hpp"
 #include "render/image.hpp"
 #include "render/imgui_layer.hpp"
@@ -39,8 +40,9 @@ constexpr int kMaxChannel = 128;
 
 constexpr int kWidth = 640, kHeight = 360;
 
-bool g_update = false;
-std::string g_skip;  // why every test skips, when it does
+using golden::g_skip;
+constexpr golden::Thresholds kThresholds{kPixelTolerance, kMaxDifferentFraction, kMaxMean,
+                                         kMaxChannel};
 
 std::string source_dir() {
   return ASYMOV_SOURCE_DIR;
@@ -49,21 +51,11 @@ std::string golden_dir() {
   return source_dir() + "/tests/golden";
 }
 
-/// Pins Mesa's software renderer, unless the caller already chose (README.md).
-void pin_mesa() {
-  const char* mesa_vendor = "/usr/share/glvnd/egl_vendor.d/50_mesa.json";
-  if (std::filesystem::exists(mesa_vendor))
-    setenv("__EGL_VENDOR_LIBRARY_FILENAMES", mesa_vendor, 0);
-  setenv("EGL_PLATFORM", "surfaceless", 0);
-  setenv("LIBGL_ALWAYS_SOFTWARE", "1", 0);
-  setenv("GALLIUM_DRIVER", "llvmpipe", 0);
-}
-
 /// One EGL context and renderer for the whole binary.
 class Gl : public ::testing::Environment {
  public:
   void SetUp() override {
-    pin_mesa();
+    golden::pin_mesa();
     std::string error;
     context_ = ui::create_context(ui::Backend::Egl, {}, error);
     if (!context_) {
@@ -92,13 +84,7 @@ class Gl : public ::testing::Environment {
 std::unique_ptr<ui::GlContext> Gl::context_;
 std::unique_ptr<ui::Renderer> Gl::renderer_;
 
-#define SKIP_WITHOUT_LLVMPIPE()                                       \
-  do {                                                                \
-    if (!g_skip.empty()) {                                            \
-      std::fprintf(stderr, "SKIPPED (golden): %s\n", g_skip.c_str()); \
-      GTEST_SKIP() << "golden test NOT run: " << g_skip;              \
-    }                                                                 \
-  } while (0)
+#define SKIP_WITHOUT_LLVMPIPE() ASYMOV_SKIP_WITHOUT_LLVMPIPE("golden")
 
 world::Scenario load(const std::string& name) {
   static world::MeshCache meshes;
@@ -111,45 +97,10 @@ world::Scenario load(const std::string& name) {
   return std::get<world::Scenario>(std::move(r));
 }
 
-void write(const std::string& path, const std::string& bytes) {
-  std::ofstream out(path, std::ios::binary);
-  out << bytes;
-}
-
-/// Renders, then compares with (or, updating, writes) tests/golden/NAME.png.
+/// Compares with (or, updating, writes) tests/golden/NAME.png.
 void check_golden(const std::string& name, const ui::Image& actual) {
-  const std::string golden = golden_dir() + "/" + name + ".png";
-  if (g_update) {
-    write(golden, ui::encode_png(actual));
-    std::printf("updated %s\n", golden.c_str());
-    return;
-  }
-  std::string error;
-  const auto expected = ui::read_png(golden, error);
-  const std::string out_dir = ASYMOV_GOLDEN_OUT;
-  const auto dump = [&](const ui::Image* diff) {
-    std::filesystem::create_directories(out_dir);
-    write(out_dir + "/" + name + ".actual.png", ui::encode_png(actual));
-    if (diff) write(out_dir + "/" + name + ".diff.png", ui::encode_png(*diff));
-  };
-  if (!expected) {
-    dump(nullptr);
-    FAIL() << error << "; the actual image is in " << out_dir
-           << " (regenerate: tests/golden/README.md)";
-  }
-  const ui::ImageDiff d = ui::compare(actual, *expected, kPixelTolerance);
-  if (!d.same_size) {
-    dump(nullptr);
-    FAIL() << name << ": size " << actual.width << "x" << actual.height << ", golden "
-           << expected->width << "x" << expected->height;
-  }
-  const bool ok = d.over_fraction <= kMaxDifferentFraction && d.mean_diff <= kMaxMean &&
-                  d.max_diff <= kMaxChannel;
-  if (!ok) dump(&d.diff);
-  EXPECT_TRUE(ok) << name << ": different pixels " << 100 * d.over_fraction << " % (limit "
-                  << 100 * kMaxDifferentFraction << " %), mean " << d.mean_diff << " (limit "
-                  << kMaxMean << "), max " << d.max_diff << " (limit " << kMaxChannel
-                  << "); actual and diff images in " << out_dir;
+  golden::check_golden_image(name, actual, golden_dir() + "/" + name + ".png", ASYMOV_GOLDEN_OUT,
+                             kThresholds);
 }
 
 ui::Image render(const scene::Scene& s, const ui::View& v, const ui::RenderOptions& o = {}) {
@@ -299,10 +250,7 @@ TEST(Golden, ImGuiStatusPanel) {
 
 int main(int argc, char** argv) {
   ::testing::InitGoogleTest(&argc, argv);
-  for (int i = 1; i < argc; ++i)
-    if (std::string(argv[i]) == "--update-goldens") g_update = true;
-  if (const char* e = std::getenv("ASYMOV_UPDATE_GOLDENS"); e && *e && std::string(e) != "0")
-    g_update = true;
+  golden::parse_update_flag(argc, argv);
   ::testing::AddGlobalTestEnvironment(new Gl);
   return RUN_ALL_TESTS();
 }

@@ -24,6 +24,7 @@
 #include <variant>
 #include <vector>
 
+#include "common/atomic_write.hpp"
 #include "editor/script.hpp"
 #include "editor/search_panels.hpp"
 #include "editor/settings.hpp"

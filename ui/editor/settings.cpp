@@ -12,6 +12,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "common/atomic_write.hpp"
+
 namespace asymov::ui {
 
 std::string settings_path() {
@@ -20,23 +22,6 @@ std::string settings_path() {
   const char* home = std::getenv("HOME");
   if (home && *home) return std::string(home) + "/.config/asymov-studio/settings.json";
   return {};
-}
-
-bool write_file_atomic(const std::string& path, const std::string& content, std::string& error) {
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) {
-    error = path + ": cannot write (" + std::string(std::strerror(errno)) + ")";
-    return false;
-  }
-  const bool ok = std::fwrite(content.data(), 1, content.size(), f) == content.size() &&
-                  std::fflush(f) == 0 && ::fsync(fileno(f)) == 0;
-  if (std::fclose(f) != 0 || !ok || std::rename(tmp.c_str(), path.c_str()) != 0) {
-    error = path + ": cannot write (" + std::string(std::strerror(errno)) + ")";
-    std::remove(tmp.c_str());
-    return false;
-  }
-  return true;
 }
 
 namespace {

@@ -37,8 +37,4 @@ bool save_settings(const std::string& path, const Settings& s, std::string& erro
 /// Adds `file` at the front of the recent list (no duplicates, at most 10).
 void add_recent(Settings& s, const std::string& file);
 
-/// Writes `content` to `path` through a temporary file in the same folder and a rename: a
-/// failure never leaves a half-written file and never destroys the previous one.
-bool write_file_atomic(const std::string& path, const std::string& content, std::string& error);
-
 }  // namespace asymov::ui

@@ -152,7 +152,6 @@ struct PlannerSession::Impl {
   std::size_t changed_cursor = 0;
   std::vector<RoadmapPublisher> roadmaps;
   ChunkedBuilder<LogLine, 1024> log;
-  std::size_t log_dropped = 0;
   std::vector<std::string> pending_events;  ///< from the planner's sink, parsed at publication
   ChunkedBuilder<StepSample, 1024> series;
   int selected = -1;
@@ -309,7 +308,6 @@ struct PlannerSession::Impl {
     states.clear();
     roadmaps.clear();
     log.clear();
-    log_dropped = 0;
     pending_events.clear();
     series.clear();
     changed_cursor = 0;
@@ -465,13 +463,9 @@ struct PlannerSession::Impl {
       if (selected >= 0 && selected < n)
         s->detail = std::make_shared<const hybrid::StateDetail>(planner->state_detail(selected));
     }
-    for (std::string& e : pending_events) {
-      if (log.size() >= static_cast<std::size_t>(opt.max_log_lines)) {
-        ++log_dropped;
-        continue;
-      }
-      log.push_back(log_line(std::move(e)));
-    }
+    for (std::string& e : pending_events)
+      if (log.size() < static_cast<std::size_t>(opt.max_log_lines))
+        log.push_back(log_line(std::move(e)));
     pending_events.clear();
     s->log = log.publish();
     s->series = series.publish();

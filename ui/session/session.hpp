@@ -253,7 +253,7 @@ using Command = std::variant<cmd::Load, cmd::Step, cmd::Run, cmd::Pause, cmd::Re
 
 struct SessionOptions {
   double publish_interval_s = 0.03;  ///< while running: publish at least this often
-  int max_log_lines = 200000;        ///< older events are not logged past this (counted)
+  int max_log_lines = 200000;        ///< events past this many are not logged
   /// The worker thread's niceness (Linux; 0 leaves it): the planner yields the CPU to the UI
   /// thread and the software rasterizer's threads, so frames stay on time while it runs flat
   /// out; with a free core it runs as fast as before. Results never depend on it.

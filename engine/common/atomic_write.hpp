@@ -1,5 +1,6 @@
 // Atomic file output: write a temporary file beside the target, then rename over it, so a
-// failure never leaves a half-written file and never destroys the previous one.
+// failure never leaves a half-written file and never destroys the previous one. One writer for
+// the CLI (plans, traces, PNGs), the editor (saved files, settings) and the tests.
 #pragma once
 
 #include <unistd.h>
@@ -8,7 +9,7 @@
 #include <cstring>
 #include <string>
 
-namespace asymov::app {
+namespace asymov {
 
 inline bool write_file_atomic(const std::string& path, const std::string& content,
                               std::string& error) {
@@ -28,4 +29,4 @@ inline bool write_file_atomic(const std::string& path, const std::string& conten
   return true;
 }
 
-}  // namespace asymov::app
+}  // namespace asymov
