@@ -36,9 +36,17 @@ RelaxedHeuristic::RelaxedHeuristic(const Transitions& tr, Kind kind, bool cost_p
     pre_.insert(pre_.end(), p.begin(), p.end());
     r.pre_end = static_cast<std::uint32_t>(pre_.size());
     r.add_begin = static_cast<std::uint32_t>(add_.size());
-    add_.insert(add_.end(), adds.begin(), adds.end());
+    // An add that is also a precondition can never lower that fact's cost (the operator fires
+    // at no less than it): dropping it changes no value and no supporter, only saves work.
+    for (int f : adds) {
+      if (!std::binary_search(p.begin(), p.end(), f)) add_.push_back(f);
+    }
     r.add_end = static_cast<std::uint32_t>(add_.size());
     r.num = num && !num->empty() ? num : nullptr;
+    if (op >= 0 && r.add_begin == r.add_end && !r.num) {  // no relaxed effect left
+      pre_.resize(r.pre_begin);
+      return;
+    }
     rops_.push_back(r);
   };
   for (std::size_t o = 0; o < task_.ops.size(); ++o) {
@@ -110,14 +118,21 @@ RelaxedHeuristic::RelaxedHeuristic(const Transitions& tr, Kind kind, bool cost_p
   }
   cost_.assign(num_nodes_, kInfinity);
   supporter_.assign(num_nodes_, -1);
-  unsat_.assign(rops_.size(), 0);
-  acc_.assign(rops_.size(), 0.0);
+  hot_.resize(rops_.size());
+  for (std::size_t r = 0; r < rops_.size(); ++r) {
+    const ROp& ro = rops_[r];
+    hot_[r] = Hot{0.0, 0, 0, ro.add_begin, ro.add_end, ro.pre_end - ro.pre_begin, ro.op};
+  }
   op_cost_.assign(task_.ops.size(), 0);
   for (std::size_t o = 0; o < task_.ops.size(); ++o) {
     const auto& op = task_.ops[o];
     double c = unit_ ? (op.is_goal_op ? 0 : 1) : op.cost;
     if (plus_one_ && !op.is_goal_op && !unit_) c += 1;
     op_cost_[o] = c;
+  }
+  buckets_on_ = task_.num_vars.empty() && task_.num_conditions.empty() && var_cost_ops_.empty();
+  for (double c : op_cost_) {
+    if (!(c >= 0 && c < 1e9 && c == std::floor(c))) buckets_on_ = false;
   }
   iv_.assign(nv, {0, 0});
   mark_node_.assign(num_nodes_, 0);
@@ -130,8 +145,65 @@ double RelaxedHeuristic::op_cost(int op) const {
 }
 
 void RelaxedHeuristic::push(double c, int node) {
+  if (buckets_on_ && c < static_cast<double>(kMaxBuckets)) {
+    const auto k = static_cast<std::size_t>(c);
+    if (in_bucket_ && k <= cur_bucket_) {
+      extra_.push_back(node);
+      std::push_heap(extra_.begin(), extra_.end(), std::greater<>());
+      return;
+    }
+    if (k >= buckets_.size()) buckets_.resize(k + 1);
+    buckets_[k].push_back(node);
+    if (k >= top_bucket_) top_bucket_ = k + 1;
+    return;
+  }
   heap_.emplace_back(c, node);
   std::push_heap(heap_.begin(), heap_.end(), std::greater<>());
+}
+
+void RelaxedHeuristic::settle(double c, int node) {
+  if (c > cost_[node]) return;  // stale
+  const bool is_max = kind_ == Kind::Max;
+  for (std::uint32_t i = pre_of_begin_[node]; i < pre_of_begin_[node + 1]; ++i) {
+    const int r = pre_of_[i];
+    Hot& h = touch(r);
+    h.acc = is_max ? std::max(h.acc, c) : h.acc + c;
+    if (--h.unsat == 0) {
+      fire(r);
+      if (goal_reached_) return;
+    }
+  }
+}
+
+void RelaxedHeuristic::explore_buckets() {
+  for (cur_bucket_ = 0; cur_bucket_ < top_bucket_ && !goal_reached_; ++cur_bucket_) {
+    if (buckets_[cur_bucket_].empty()) continue;
+    // the bucket in node order, merged with the nodes pushed at this cost while settling it
+    // (zero-cost operators): exactly the heap's (cost, node) order
+    std::sort(buckets_[cur_bucket_].begin(), buckets_[cur_bucket_].end());
+    in_bucket_ = true;
+    const double c = static_cast<double>(cur_bucket_);
+    std::size_t pos = 0;
+    while (!goal_reached_) {
+      const std::vector<int>& b = buckets_[cur_bucket_];  // pushes may grow buckets_
+      int node;
+      if (!extra_.empty() && (pos == b.size() || extra_.front() < b[pos])) {
+        std::pop_heap(extra_.begin(), extra_.end(), std::greater<>());
+        node = extra_.back();
+        extra_.pop_back();
+      } else if (pos < b.size()) {
+        node = b[pos++];
+      } else {
+        break;
+      }
+      settle(c, node);
+    }
+    in_bucket_ = false;
+    buckets_[cur_bucket_].clear();
+    extra_.clear();
+  }
+  for (std::size_t k = cur_bucket_; k < top_bucket_; ++k) buckets_[k].clear();
+  top_bucket_ = 0;
 }
 
 RelaxedHeuristic::Interval RelaxedHeuristic::eval_interval(const task::NumExpr& e) const {
@@ -282,14 +354,14 @@ void RelaxedHeuristic::widen(int r, double c) {
 }
 
 void RelaxedHeuristic::fire(int r) {
-  const ROp& ro = rops_[r];
   if (r == goal_rop_) {
     goal_reached_ = true;
     return;
   }
-  // acc_ holds the max (h_max) or sum (h_add) of the precondition costs, accumulated as each
+  // acc holds the max (h_max) or sum (h_add) of the precondition costs, accumulated as each
   // precondition was popped: no second pass over the preconditions here
-  const double c = acc_[r] + op_cost(ro.op);
+  const Hot& ro = touch(r);
+  const double c = ro.acc + op_cost(ro.op);
   for (std::uint32_t i = ro.add_begin; i < ro.add_end; ++i) {
     const int f = add_[i];
     if (c < cost_[f]) {
@@ -298,7 +370,7 @@ void RelaxedHeuristic::fire(int r) {
       push(c, f);
     }
   }
-  if (ro.num) {
+  if (rops_[r].num) {
     fired_[r] = 1;
     push(c, num_nodes_ + r);  // numeric effects take effect at cost c
   }
@@ -310,16 +382,18 @@ double RelaxedHeuristic::evaluate(const std::uint64_t* s) {
   const StateLayout& lay = tr_.layout();
   std::fill(cost_.begin(), cost_.end(), kInfinity);
   std::fill(supporter_.begin(), supporter_.end(), -1);
-  for (std::size_t r = 0; r < rops_.size(); ++r) {
-    unsat_[r] = static_cast<int>(rops_[r].pre_end - rops_[r].pre_begin);
+  if (++hot_epoch_ == 0) {  // wrapped: no record may look current
+    for (Hot& h : hot_) h.epoch = 0;
+    hot_epoch_ = 1;
   }
-  std::fill(acc_.begin(), acc_.end(), 0.0);
   for (int o : var_cost_ops_) {
     double c = unit_ ? 1 : tr_.cost(s, o);
     if (plus_one_ && !unit_) c += 1;
     op_cost_[o] = c;
   }
   heap_.clear();
+  top_bucket_ = 0;
+  in_bucket_ = false;
   goal_reached_ = false;
   if (!readers_.empty()) {
     std::fill(fired_.begin(), fired_.end(), 0);
@@ -348,6 +422,7 @@ double RelaxedHeuristic::evaluate(const std::uint64_t* s) {
     }
   }
   for (int r : no_pre_rops_) fire(r);
+  if (buckets_on_) explore_buckets();
   while (!heap_.empty() && !goal_reached_) {
     std::pop_heap(heap_.begin(), heap_.end(), std::greater<>());
     const auto [c, node] = heap_.back();
@@ -356,16 +431,7 @@ double RelaxedHeuristic::evaluate(const std::uint64_t* s) {
       widen(node - num_nodes_, c);
       continue;
     }
-    if (c > cost_[node]) continue;
-    const bool is_max = kind_ == Kind::Max;
-    for (std::uint32_t i = pre_of_begin_[node]; i < pre_of_begin_[node + 1]; ++i) {
-      const int r = pre_of_[i];
-      acc_[r] = is_max ? std::max(acc_[r], c) : acc_[r] + c;
-      if (--unsat_[r] == 0) {
-        fire(r);
-        if (goal_reached_) break;
-      }
-    }
+    settle(c, node);
   }
   preferred_.clear();
   plan_ops_.clear();

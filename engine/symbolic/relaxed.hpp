@@ -55,6 +55,8 @@ class RelaxedHeuristic {
   };
   void fire(int r);
   void push(double c, int node);
+  void settle(double c, int node);
+  void explore_buckets();
   Interval eval_interval(const task::NumExpr& e) const;
   bool satisfiable(const task::NumCondition& c) const;
   void widen(int r, double c);
@@ -80,13 +82,39 @@ class RelaxedHeuristic {
   std::vector<std::uint8_t> refired_;
 
   // per evaluation
-  std::vector<double> cost_;     // per node
-  std::vector<int> supporter_;   // per node: relaxed op
-  std::vector<int> unsat_;       // per relaxed op
-  std::vector<double> acc_;      // per relaxed op: max / sum of popped precondition costs
-  std::vector<double> op_cost_;  // per operator, in this state
-  std::vector<Interval> iv_;     // per numeric var
-  std::vector<std::pair<double, int>> heap_;
+  std::vector<double> cost_;    // per node
+  std::vector<int> supporter_;  // per node: relaxed op
+  // Per relaxed op, what the exploration touches, in one 32-byte record (one cache line holds
+  // two): reset lazily, when first touched in an evaluation (its epoch is stale).
+  struct Hot {
+    double acc;  // max (h_max) or sum (h_add) of the popped precondition costs
+    int unsat;   // preconditions not popped yet
+    std::uint32_t epoch;
+    std::uint32_t add_begin, add_end, npre;
+    int op;
+  };
+  Hot& touch(int r) {
+    Hot& h = hot_[r];
+    if (h.epoch != hot_epoch_) {
+      h.epoch = hot_epoch_;
+      h.unsat = static_cast<int>(h.npre);
+      h.acc = 0;
+    }
+    return h;
+  }
+  std::vector<Hot> hot_;
+  std::uint32_t hot_epoch_ = 0;
+  std::vector<double> op_cost_;               // per operator, in this state
+  std::vector<Interval> iv_;                  // per numeric var
+  std::vector<std::pair<double, int>> heap_;  // the queue (or, with buckets, keys beyond them)
+  // With integral costs and no numeric part, the queue is buckets of nodes indexed by cost,
+  // popped in the heap's order, (cost, node) ascending: the same values and supporters.
+  static constexpr std::size_t kMaxBuckets = std::size_t{1} << 18;
+  bool buckets_on_ = false;
+  std::vector<std::vector<int>> buckets_;
+  std::vector<int> extra_;  // min-heap: nodes pushed at the cost being settled
+  std::size_t cur_bucket_ = 0, top_bucket_ = 0;
+  bool in_bucket_ = false;
   std::vector<std::uint32_t> mark_node_, mark_op_;
   std::uint32_t epoch_ = 0;
   std::vector<int> stack_, preferred_, plan_ops_;
