@@ -97,8 +97,9 @@ int run_pddl_plan(const PlanArgs& a) {
                   : a.search == "wastar" ? symbolic::Algorithm::Wastar
                                          : symbolic::Algorithm::Gbfs;
   std::string h = a.heuristic;
-  if (h == "auto") h = opt.algorithm == symbolic::Algorithm::Astar ? "max" : "ff";
+  if (h == "auto") h = opt.algorithm == symbolic::Algorithm::Astar ? "lmcut" : "ff";
   opt.heuristic = h == "add"     ? symbolic::HeuristicKind::Add
+                  : h == "lmcut" ? symbolic::HeuristicKind::LmCut
                   : h == "max"   ? symbolic::HeuristicKind::Max
                   : h == "blind" ? symbolic::HeuristicKind::Blind
                                  : symbolic::HeuristicKind::FF;
@@ -217,9 +218,10 @@ Runner add_pddl_plan(CLI::App& app) {
       ->check(CLI::IsMember({"gbfs", "ehc", "astar", "wastar"}))
       ->capture_default_str();
   app.add_option("--heuristic", a->heuristic,
-                 "ff, add, max (admissible), blind; auto = max for "
-                 "astar, ff otherwise")
-      ->check(CLI::IsMember({"auto", "ff", "add", "max", "blind"}))
+                 "ff, add, max (admissible), lmcut (admissible, stronger; h_max on tasks with "
+                 "conditional effects or numeric conditions), blind; auto = lmcut for astar, "
+                 "ff otherwise")
+      ->check(CLI::IsMember({"auto", "ff", "add", "max", "lmcut", "blind"}))
       ->capture_default_str();
   app.add_option("--weight", a->weight, "weight of h in wastar (f = g + w h)")
       ->check(CLI::Range(1.0, 1000.0))

@@ -140,3 +140,175 @@ int Landmarks::count(const std::uint64_t* s, const std::uint64_t* acc) const {
 }
 
 }  // namespace asymov::symbolic
+
+namespace asymov::symbolic {
+
+LmCut::LmCut(const Transitions& tr) {
+  const task::GroundTask& t = tr.task();
+  if (!t.num_conditions.empty()) supported_ = false;
+  for (const auto& op : t.ops) {
+    if (!op.cond.empty() || !op.cost_is_const || !op.num_pre.empty()) supported_ = false;
+  }
+  if (!supported_) return;
+  const int F = static_cast<int>(t.facts.size());
+  goal_fact_ = F;
+  start_fact_ = F + 1;
+  num_facts_ = F + 2;
+  const std::size_t n = t.ops.size() + 1;  // the goal operator last
+  std::vector<int> p;
+  for (std::size_t o = 0; o < n; ++o) {
+    const bool goal_op = o + 1 == n;
+    p.assign(goal_op ? t.goal.begin() : t.ops[o].pre.begin(),
+             goal_op ? t.goal.end() : t.ops[o].pre.end());
+    if (p.empty()) p.push_back(start_fact_);
+    std::sort(p.begin(), p.end());
+    p.erase(std::unique(p.begin(), p.end()), p.end());
+    pre_begin_.push_back(static_cast<std::uint32_t>(pre_.size()));
+    pre_.insert(pre_.end(), p.begin(), p.end());
+    add_begin_.push_back(static_cast<std::uint32_t>(add_.size()));
+    if (goal_op) {
+      add_.push_back(goal_fact_);
+    } else {
+      for (int f : t.ops[o].add) {
+        if (!std::binary_search(p.begin(), p.end(), f)) add_.push_back(f);
+      }
+    }
+    base_cost_.push_back(goal_op ? 0.0 : std::max(0.0, t.ops[o].cost));
+  }
+  pre_begin_.push_back(static_cast<std::uint32_t>(pre_.size()));
+  add_begin_.push_back(static_cast<std::uint32_t>(add_.size()));
+  auto csr = [&](const std::vector<std::uint32_t>& begin, const std::vector<int>& items,
+                 std::vector<std::uint32_t>& out_begin, std::vector<int>& out) {
+    out_begin.assign(static_cast<std::size_t>(num_facts_) + 1, 0);
+    for (int f : items) ++out_begin[static_cast<std::size_t>(f) + 1];
+    for (int f = 0; f < num_facts_; ++f) out_begin[f + 1] += out_begin[f];
+    out.assign(items.size(), 0);
+    std::vector<std::uint32_t> fill(out_begin.begin(), out_begin.end() - 1);
+    for (std::size_t o = 0; o < n; ++o) {
+      for (std::uint32_t i = begin[o]; i < begin[o + 1]; ++i)
+        out[fill[items[i]]++] = static_cast<int>(o);
+    }
+  };
+  csr(pre_begin_, pre_, pre_of_begin_, pre_of_);
+  csr(add_begin_, add_, adder_begin_, adder_);
+  cost_.assign(n, 0);
+  op_hmax_.assign(n, 0);
+  unsat_.assign(n, 0);
+  pcf_.assign(n, -1);
+  in_cut_.assign(n, 0);
+  hmax_.assign(static_cast<std::size_t>(num_facts_), kInfinity);
+  zone_.assign(static_cast<std::size_t>(num_facts_), 0);
+  reached_.assign(static_cast<std::size_t>(num_facts_), 0);
+}
+
+void LmCut::hmax(const std::uint64_t* s) {
+  std::fill(hmax_.begin(), hmax_.end(), kInfinity);
+  std::fill(pcf_.begin(), pcf_.end(), -1);
+  for (std::size_t o = 0; o < unsat_.size(); ++o) {
+    unsat_[o] = static_cast<int>(pre_begin_[o + 1] - pre_begin_[o]);
+  }
+  heap_.clear();
+  auto push = [&](double c, int f) {
+    heap_.emplace_back(c, f);
+    std::push_heap(heap_.begin(), heap_.end(), std::greater<>());
+  };
+  for (int f = 0; f < goal_fact_; ++f) {
+    if (StateLayout::test(s, f)) {
+      hmax_[f] = 0;
+      push(0, f);
+    }
+  }
+  hmax_[start_fact_] = 0;
+  push(0, start_fact_);
+  while (!heap_.empty()) {
+    std::pop_heap(heap_.begin(), heap_.end(), std::greater<>());
+    const auto [c, f] = heap_.back();
+    heap_.pop_back();
+    if (c > hmax_[f]) continue;
+    for (std::uint32_t i = pre_of_begin_[f]; i < pre_of_begin_[f + 1]; ++i) {
+      const int o = pre_of_[i];
+      if (--unsat_[o] != 0) continue;
+      // preconditions are popped in order of h_max: the last one is a precondition of highest
+      // h_max, the operator's supporter in the justification graph
+      pcf_[o] = f;
+      op_hmax_[o] = c;
+      const double c2 = c + cost_[o];
+      for (std::uint32_t k = add_begin_[o]; k < add_begin_[o + 1]; ++k) {
+        const int a = add_[k];
+        if (c2 < hmax_[a]) {
+          hmax_[a] = c2;
+          push(c2, a);
+        }
+      }
+    }
+  }
+}
+
+double LmCut::evaluate(const std::uint64_t* s) {
+  std::copy(base_cost_.begin(), base_cost_.end(), cost_.begin());
+  hmax(s);
+  if (hmax_[goal_fact_] == kInfinity) return kInfinity;
+  constexpr double kEps = 1e-9;
+  double h = 0;
+  while (hmax_[goal_fact_] > kEps) {
+    // the goal zone: facts reaching the goal through zero-cost supporter edges
+    std::fill(zone_.begin(), zone_.end(), 0);
+    zone_[goal_fact_] = 1;
+    stack_.assign(1, goal_fact_);
+    while (!stack_.empty()) {
+      const int f = stack_.back();
+      stack_.pop_back();
+      for (std::uint32_t i = adder_begin_[f]; i < adder_begin_[f + 1]; ++i) {
+        const int o = adder_[i];
+        const int p = pcf_[o];
+        if (p < 0 || cost_[o] > kEps || zone_[p]) continue;
+        zone_[p] = 1;
+        stack_.push_back(p);
+      }
+    }
+    // forward from the state without entering the zone: the edges into it are the cut
+    std::fill(reached_.begin(), reached_.end(), 0);
+    stack_.clear();
+    for (int f = 0; f < goal_fact_; ++f) {
+      if (StateLayout::test(s, f)) {
+        reached_[f] = 1;
+        stack_.push_back(f);
+      }
+    }
+    reached_[start_fact_] = 1;
+    stack_.push_back(start_fact_);
+    cut_.clear();
+    while (!stack_.empty()) {
+      const int f = stack_.back();
+      stack_.pop_back();
+      for (std::uint32_t i = pre_of_begin_[f]; i < pre_of_begin_[f + 1]; ++i) {
+        const int o = pre_of_[i];
+        if (pcf_[o] != f) continue;
+        for (std::uint32_t k = add_begin_[o]; k < add_begin_[o + 1]; ++k) {
+          const int a = add_[k];
+          if (zone_[a]) {
+            if (!in_cut_[o]) {
+              in_cut_[o] = 1;
+              cut_.push_back(o);
+            }
+          } else if (!reached_[a]) {
+            reached_[a] = 1;
+            stack_.push_back(a);
+          }
+        }
+      }
+    }
+    double m = kInfinity;
+    for (int o : cut_) m = std::min(m, cost_[o]);
+    if (cut_.empty() || m == kInfinity) break;  // cannot happen with h_max(goal) > 0
+    h += m;
+    for (int o : cut_) {
+      cost_[o] -= m;
+      in_cut_[o] = 0;
+    }
+    hmax(s);
+  }
+  return h;
+}
+
+}  // namespace asymov::symbolic

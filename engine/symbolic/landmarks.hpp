@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "symbolic/relaxed.hpp"
 #include "symbolic/state.hpp"
 
 namespace asymov::symbolic {
@@ -37,6 +38,50 @@ class Landmarks {
   std::vector<int> facts_;     // landmark facts
   std::vector<char> is_goal_;  // per landmark
   bool unreachable_ = false;
+};
+
+}  // namespace asymov::symbolic
+
+namespace asymov::symbolic {
+
+/// The LM-cut heuristic (Helmert & Domshlak 2009): admissible, and on most tasks far closer to
+/// the optimum than h_max, so A* proves optima h_max cannot reach in time.
+///
+/// Each round computes h_max under the current (reduced) costs, takes every operator's
+/// precondition of highest h_max as its supporter, and finds the cut between the facts that
+/// reach the goal through zero-cost supporter edges (the goal zone) and those reached from the
+/// state without entering it: a disjunctive action landmark. Its cheapest operator's cost is
+/// added to h and taken off every operator of the cut; rounds end when h_max of the goal is 0.
+///
+/// Defined for tasks without conditional effects, numeric conditions or effects, and
+/// state-dependent costs (supported() is false otherwise: a split conditional operator would
+/// be counted once per effect, which is not admissible). Costs are the operators' own (unit
+/// for plan length); goal operators of disjunctive goals cost 0. Allocation-free after
+/// construction.
+class LmCut {
+ public:
+  explicit LmCut(const Transitions& tr);
+  bool supported() const { return supported_; }
+  /// The LM-cut value of `s`, or kInfinity when the goal is relaxed-unreachable.
+  double evaluate(const std::uint64_t* s);
+
+ private:
+  void hmax(const std::uint64_t* s);
+
+  bool supported_ = true;
+  int num_facts_ = 0;  // facts, then the artificial goal fact G and start fact I
+  int goal_fact_ = 0, start_fact_ = 0;
+  std::vector<double> base_cost_;  // per operator (the goal operator last)
+  std::vector<std::uint32_t> pre_begin_, add_begin_;
+  std::vector<int> pre_, add_;
+  std::vector<std::uint32_t> pre_of_begin_, adder_begin_;  // CSR: fact -> ops
+  std::vector<int> pre_of_, adder_;
+  // per evaluation
+  std::vector<double> cost_, hmax_, op_hmax_;
+  std::vector<int> unsat_, pcf_;
+  std::vector<std::uint8_t> zone_, reached_, in_cut_;
+  std::vector<std::pair<double, int>> heap_;
+  std::vector<int> stack_, cut_;
 };
 
 }  // namespace asymov::symbolic

@@ -55,6 +55,8 @@ const char* to_string(HeuristicKind h) {
       return "max";
     case HeuristicKind::Blind:
       return "blind";
+    case HeuristicKind::LmCut:
+      return "lmcut";
   }
   return "?";
 }
@@ -213,6 +215,8 @@ struct Searcher::Impl {
   std::vector<std::uint64_t> buf;
   std::vector<int> ops, pref;
   std::unique_ptr<RelaxedHeuristic> hff, hff1, hadd, hmax;
+  std::unique_ptr<LmCut> lmcut;
+  LmCut* lc = nullptr;  // evaluates instead of the relaxed heuristic, when the search's is LM-cut
   SearchStats stats;
   std::uint64_t peak = 0;
 
@@ -220,9 +224,16 @@ struct Searcher::Impl {
     buf.resize(W);
   }
 
+  /// The relaxed heuristic of kind `k` (null for blind and for LM-cut, which then evaluates).
   RelaxedHeuristic* heuristic(HeuristicKind k, bool plus_one) {
     const bool unit = task.unit_cost;
+    lc = nullptr;
     switch (k) {
+      case HeuristicKind::LmCut:
+        if (!lmcut) lmcut = std::make_unique<LmCut>(tr);
+        if (!lmcut->supported()) return heuristic(HeuristicKind::Max, false);
+        lc = lmcut.get();
+        return nullptr;
       case HeuristicKind::FF:
         if (plus_one && !unit) {
           if (!hff1)
@@ -247,6 +258,7 @@ struct Searcher::Impl {
 
   double evaluate(RelaxedHeuristic* rh, const std::uint64_t* s) {
     ++stats.evaluated;
+    if (lc) return lc->evaluate(s);
     if (!rh) return tr.is_goal(s) ? 0 : (task.unit_cost ? 1 : 0);
     return rh->evaluate(s);
   }
@@ -441,7 +453,8 @@ struct Searcher::Impl {
     SearchResult res;
     reset();
     RelaxedHeuristic* rh = heuristic(hk, plus_one);
-    const bool admissible = hk == HeuristicKind::Max || hk == HeuristicKind::Blind;
+    const bool admissible =
+        hk == HeuristicKind::Max || hk == HeuristicKind::Blind || hk == HeuristicKind::LmCut;
     bool fresh;
     const StateId s0 = add_state(start, fresh);
     g[s0] = 0;

@@ -23,7 +23,9 @@
 namespace asymov::symbolic {
 
 enum class Algorithm { Gbfs, Ehc, Astar, Wastar };
-enum class HeuristicKind { FF, Add, Max, Blind };
+/// LmCut (symbolic/landmarks.hpp) is admissible like Max and much stronger; on tasks it does
+/// not support (conditional effects, numeric conditions, state-dependent costs) it is h_max.
+enum class HeuristicKind { FF, Add, Max, Blind, LmCut };
 
 struct SearchOptions {
   Algorithm algorithm = Algorithm::Gbfs;

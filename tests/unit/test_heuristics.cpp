@@ -1,5 +1,6 @@
 // Delete-relaxation heuristics: values computed by hand on tiny tasks, h_max <= h_add (and
-// h_max <= h*), dead ends, goal states, preferred operators, costs, numeric relaxation.
+// h_max <= h*), dead ends, goal states, preferred operators, costs, numeric relaxation; LM-cut
+// between h_max and h*.
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -7,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "symbolic/landmarks.hpp"
 #include "symbolic/relaxed.hpp"
 #include "symbolic/search.hpp"
 #include "symbolic/state.hpp"
@@ -354,6 +356,72 @@ TEST(Heuristics, EvaluationsAreCountedAndRepeatable) {
   }
   EXPECT_EQ(ff.evaluations(), 2 * states.size());
   EXPECT_EQ(ff.kind(), HK::FF);
+}
+
+// ------------------------------------------------------------------------------ LM-cut
+
+TEST(Heuristics, LmCutGripperInitial) {
+  auto t = make("gripper");
+  ASSERT_TRUE(t.l);
+  symbolic::LmCut lc(*t.tr);
+  ASSERT_TRUE(lc.supported());
+  // Landmarks {drop b1}, {drop b2}, {pick b1}, {pick b2}, {move ra rb}: 5, the optimum
+  // (h_max says 2).
+  EXPECT_DOUBLE_EQ(lc.evaluate(init(*t.tr).data()), 5);
+}
+
+TEST(Heuristics, LmCutUnsupportedWithConditionalEffects) {
+  auto t = make("briefcase");
+  ASSERT_TRUE(t.l);
+  EXPECT_FALSE(symbolic::LmCut(*t.tr).supported());
+}
+
+TEST(Heuristics, LmCutBetweenMaxAndOptimalAlongOptimalPlans) {
+  int supported = 0;
+  for (const char* dir :
+       {"gripper", "doors", "blocks", "amphibian", "lights", "roads", "fuel", "bank", "trap"}) {
+    auto t = make(dir, std::string(dir) == "trap" ? "p03.pddl" : "p01.pddl");
+    ASSERT_TRUE(t.l);
+    symbolic::LmCut lc(*t.tr);
+    if (!lc.supported()) continue;
+    ++supported;
+    symbolic::Searcher searcher(*t.tr);
+    symbolic::SearchOptions opt;
+    opt.algorithm = symbolic::Algorithm::Astar;
+    opt.heuristic = symbolic::HeuristicKind::Blind;
+    Budget b;
+    auto res = searcher.solve(opt, b);
+    if (res.status != symbolic::SearchStatus::Solved) {
+      // unsolvable: LM-cut may say so only where the relaxation does
+      RelaxedHeuristic hmax(*t.tr, HK::Max);
+      const auto s0 = init(*t.tr);
+      EXPECT_EQ(lc.evaluate(s0.data()) == kInfinity, hmax.evaluate(s0.data()) == kInfinity);
+      continue;
+    }
+    RelaxedHeuristic hmax(*t.tr, HK::Max);
+    std::vector<int> prefix;
+    for (std::size_t i = 0; i <= res.plan.size(); ++i) {
+      const auto s = state_after(*t.tr, prefix);
+      const std::vector<int> rest(res.plan.begin() + static_cast<std::ptrdiff_t>(i),
+                                  res.plan.end());
+      const double hstar = searcher.plan_cost(s.data(), rest);
+      const double v = lc.evaluate(s.data());
+      EXPECT_LE(v, hstar + 1e-9) << dir << " step " << i;
+      EXPECT_GE(v, hmax.evaluate(s.data()) - 1e-9) << dir << " step " << i;
+      EXPECT_DOUBLE_EQ(lc.evaluate(s.data()), v) << "repeatable";
+      if (i < res.plan.size()) prefix.push_back(res.plan[i]);
+    }
+    // random states too: never above h_max's dead-end verdict, zero exactly at goals
+    for (const auto& s : walk(*t.tr, 40, 11)) {
+      const double m = hmax.evaluate(s.data()), v = lc.evaluate(s.data());
+      EXPECT_EQ(m == kInfinity, v == kInfinity) << dir;
+      if (m != kInfinity) {
+        EXPECT_GE(v, m - 1e-9) << dir;
+      }
+      EXPECT_EQ(v == 0, t.tr->is_goal(s.data())) << dir;
+    }
+  }
+  EXPECT_GE(supported, 3);
 }
 
 }  // namespace

@@ -100,6 +100,9 @@ const Config kConfigs[] = {
     {"ehc_add", Algorithm::Ehc, HeuristicKind::Add, true, false, false},
     {"astar_max", Algorithm::Astar, HeuristicKind::Max, true, true, true},
     {"astar_blind", Algorithm::Astar, HeuristicKind::Blind, true, true, true},
+    // LM-cut, or h_max where it is not defined (conditional effects, numeric conditions)
+    {"astar_lmcut", Algorithm::Astar, HeuristicKind::LmCut, true, true, true},
+    {"gbfs_lmcut", Algorithm::Gbfs, HeuristicKind::LmCut, true, true, false},
     {"astar_ff", Algorithm::Astar, HeuristicKind::FF, true, true, false},
     {"wastar_ff", Algorithm::Wastar, HeuristicKind::FF, true, true, false},
     {"wastar_add", Algorithm::Wastar, HeuristicKind::Add, true, true, false},
@@ -232,7 +235,7 @@ TEST(Search, DefaultSearchSolvesAssignFromAFluent) {
 TEST(Search, AstarUsesActionCostsNotPlanLength) {
   auto t = make("roads");
   ASSERT_TRUE(t.l);
-  for (HeuristicKind h : {HeuristicKind::Max, HeuristicKind::Blind}) {
+  for (HeuristicKind h : {HeuristicKind::Max, HeuristicKind::Blind, HeuristicKind::LmCut}) {
     Budget budget;
     const SearchResult res = t.searcher->solve(options(Algorithm::Astar, h), budget);
     ASSERT_EQ(res.status, SearchStatus::Solved);
@@ -288,7 +291,7 @@ TEST(Search, StateDependentCosts) {
   Transitions tr(*g.task);
   Searcher searcher(tr);
   // deflate then buy: 3 + 8 = 11 > 10; buy at once: 10.
-  for (HeuristicKind h : {HeuristicKind::Max, HeuristicKind::Blind}) {
+  for (HeuristicKind h : {HeuristicKind::Max, HeuristicKind::Blind, HeuristicKind::LmCut}) {
     Budget budget;
     const SearchResult res = searcher.solve(options(Algorithm::Astar, h), budget);
     ASSERT_EQ(res.status, SearchStatus::Solved);
@@ -360,6 +363,7 @@ TEST(Search, NamesOfEnums) {
   EXPECT_STREQ(symbolic::to_string(Algorithm::Wastar), "wastar");
   EXPECT_STREQ(symbolic::to_string(HeuristicKind::FF), "ff");
   EXPECT_STREQ(symbolic::to_string(HeuristicKind::Max), "max");
+  EXPECT_STREQ(symbolic::to_string(HeuristicKind::LmCut), "lmcut");
 }
 
 // ----------------------------------------------------------------------- determinism

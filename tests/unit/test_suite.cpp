@@ -1,8 +1,9 @@
 // Regression over the shared IPC suite (../shared/benchmarks/pddl/MANIFEST.tsv, relative to
 // the project root): every instance parses, grounds, is solved by the default search and
 // its plan validates; instances with a known optimum of at most 14 are solved optimally by
-// A* with h_max. Each instance test writes its plan cost to ASYMOV_SUITE_RESULTS_DIR, and
-// SuiteTally sums them against the manifest's reference costs (ctest runs it last).
+// A* with h_max, and those with one of at most 20 by A* with LM-cut. Each instance test writes its
+// plan cost to ASYMOV_SUITE_RESULTS_DIR, and SuiteTally sums them against the manifest's reference
+// costs (ctest runs it last).
 //
 // The manifest is tab-separated with '#' comment lines: domain_dir, domain_file,
 // problem_file, features_used, optimal_cost (may be empty), reference_cost (may be empty).
@@ -39,6 +40,9 @@ namespace fs = std::filesystem;
 
 /// Largest optimal cost for which A* with h_max is asked to prove the optimum.
 constexpr double kMaxOptimalForAstar = 14;
+/// The same for A* with LM-cut (each within a few seconds; h_max does not prove satellite p05's
+/// 15 in a minute, LM-cut proves satellite p06's 20 in about 6 s on a loaded 2-core machine).
+constexpr double kMaxOptimalForLmCut = 20;
 
 const std::string& suite_dir() {
   static const std::string d = std::string(ASYMOV_SOURCE_DIR) + "/../shared/benchmarks/pddl";
@@ -127,10 +131,10 @@ const std::vector<Instance>& instances() {
   return all;
 }
 
-std::vector<Instance> small_optimal_instances() {
+std::vector<Instance> small_optimal_instances(double max_optimal = kMaxOptimalForAstar) {
   std::vector<Instance> out;
   for (const auto& i : instances()) {
-    if (i.optimal && *i.optimal <= kMaxOptimalForAstar) out.push_back(i);
+    if (i.optimal && *i.optimal <= max_optimal) out.push_back(i);
   }
   return out;
 }
@@ -215,8 +219,9 @@ TEST(SuiteManifest, Present) {
       EXPECT_LE(*i.optimal, *i.reference) << describe(i);
     }
   }
-  std::printf("[ suite    ] %zu instances, %zu with an optimum <= %g\n", instances().size(),
-              small_optimal_instances().size(), kMaxOptimalForAstar);
+  std::printf("[ suite    ] %zu instances, %zu with an optimum <= %g, %zu <= %g\n",
+              instances().size(), small_optimal_instances().size(), kMaxOptimalForAstar,
+              small_optimal_instances(kMaxOptimalForLmCut).size(), kMaxOptimalForLmCut);
 }
 
 class SuiteInstance : public ::testing::TestWithParam<Instance> {};
@@ -273,14 +278,41 @@ TEST_P(SuiteOptimal, AstarMaxFindsTheOptimum) {
   EXPECT_DOUBLE_EQ(*cost, *inst.optimal);
 }
 
+class SuiteOptimalLmCut : public ::testing::TestWithParam<Instance> {};
+
+TEST_P(SuiteOptimalLmCut, AstarLmCutFindsTheOptimum) {
+  const Instance& inst = GetParam();
+  SCOPED_TRACE(describe(inst));
+  auto s = load(inst);
+  ASSERT_TRUE(s);
+  symbolic::Transitions tr(s->task);
+  symbolic::Searcher searcher(tr);
+  symbolic::SearchOptions opt;
+  opt.algorithm = symbolic::Algorithm::Astar;
+  opt.heuristic = symbolic::HeuristicKind::LmCut;
+  Budget budget;
+  budget.set_timeout(60);
+  const symbolic::SearchResult res = searcher.solve(opt, budget);
+  ASSERT_EQ(res.status, symbolic::SearchStatus::Solved) << symbolic::to_string(res.status);
+  EXPECT_DOUBLE_EQ(res.cost, *inst.optimal);
+  EXPECT_LE(res.stats.initial_h, *inst.optimal + 1e-9) << "LM-cut above the optimum";
+  const std::optional<double> cost = validate(*s, res.plan);
+  ASSERT_TRUE(cost.has_value());
+  EXPECT_DOUBLE_EQ(*cost, *inst.optimal);
+}
+
 std::string instance_name(const ::testing::TestParamInfo<Instance>& p) {
   return p.param.name;
 }
 
 GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(SuiteInstance);
 GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(SuiteOptimal);
+GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(SuiteOptimalLmCut);
 INSTANTIATE_TEST_SUITE_P(Ipc, SuiteInstance, ::testing::ValuesIn(instances()), instance_name);
 INSTANTIATE_TEST_SUITE_P(Ipc, SuiteOptimal, ::testing::ValuesIn(small_optimal_instances()),
+                         instance_name);
+INSTANTIATE_TEST_SUITE_P(Ipc, SuiteOptimalLmCut,
+                         ::testing::ValuesIn(small_optimal_instances(kMaxOptimalForLmCut)),
                          instance_name);
 
 // ----------------------------------------------------------------------------- tally
