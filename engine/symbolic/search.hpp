@@ -48,9 +48,13 @@ struct SearchOptions {
   bool improve = true;
   /// Heuristic evaluations the improvement phases may use together:
   /// clamp(improve_factor * evaluations of the first search, improve_min, improve_max).
+  /// The eager phases evaluate every successor they generate, so where they help they do so
+  /// early: over the shared suite no phase found a cheaper plan after its first 2 900
+  /// evaluations, while 30 000 cost seconds on large tasks for nothing (rovers p35 3.4 s,
+  /// tidybot p06 7 s of CPU). Hence the small cap.
   std::uint64_t improve_min = 3'000;
   double improve_factor = 1;
-  std::uint64_t improve_max = 30'000;
+  std::uint64_t improve_max = 4'000;
   /// Memory limit for the search's own structures (bytes; 0 = none).
   std::uint64_t memory_limit = 0;
 };
