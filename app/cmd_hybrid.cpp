@@ -54,6 +54,8 @@ bool parse_hybrid_options(const HybridArgs& a, const world::PlannerDefaults& def
     error = "--roadmaps: '" + a.roadmaps + "'; expected learn or static";
     return false;
   }
+  if (a.static_nodes > 0) o.static_nodes = a.static_nodes;
+  if (a.static_grasps > 0) o.static_grasps = a.static_grasps;
   return true;
 }
 

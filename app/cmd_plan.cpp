@@ -204,6 +204,13 @@ Runner add_plan(CLI::App& app) {
                  "Roadmap extension strategy: plan-guided or uniform (default: the scenario's)");
   app.add_option("--roadmaps", a->hybrid.roadmaps,
                  "learn (grow roadmaps during the search) or static (built first, no learning)");
+  app.add_option("--static-nodes", a->hybrid.static_nodes,
+                 "--roadmaps static: nodes built per transit and transfer roadmap before the "
+                 "search (default 800)")
+      ->check(CLI::Range(1, 1000000));
+  app.add_option("--static-grasps", a->hybrid.static_grasps,
+                 "--roadmaps static: grasp-placement samples per position (default 60)")
+      ->check(CLI::Range(1, 100000));
   app.add_option("--max-steps", a->hybrid.max_steps, "Step limit of the hybrid search (exit 22)")
       ->check(CLI::PositiveNumber);
   app.add_option("--trace", a->hybrid.trace,

@@ -17,6 +17,8 @@ struct HybridArgs {
   std::uint64_t seed = 1;
   bool seed_given = false;
   int max_steps = 20000;
+  /// Static roadmaps' budget (--roadmaps static); 0: PlannerOptions' default.
+  int static_nodes = 0, static_grasps = 0;
   double timeout = 600;
 };
 

@@ -304,6 +304,32 @@ struct CollisionModel::Impl {
     return id;
   }
 
+  /// The smallest gap between box b and the box of a static part that `ref` may touch, or
+  /// `best` when none is nearer (the tree is pruned by its nodes' boxes).
+  double static_gap(const Box3& b, const BodyRef& ref, const World& w, double best) const {
+    if (tree.empty()) return best;
+    int stack[64];
+    int top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+      const Node& n = tree[stack[--top]];
+      if (n.box.distance(b) >= best) continue;
+      if (n.left < 0) {
+        for (int i = n.first; i < n.first + n.count; ++i) {
+          const StaticPart& sp = statics[order[i]];
+          const double d = sp.box.distance(b);
+          if (d >= best || w.collision_allowed(ref, {BodyRef::Kind::Static, sp.body, -1})) continue;
+          best = d;
+          if (best <= 0) return 0;
+        }
+        continue;
+      }
+      stack[top++] = n.left;
+      stack[top++] = n.right;
+    }
+    return best;
+  }
+
   template <class F>
   void query_tree(const Box3& b, F&& f) const {
     if (tree.empty()) return;
@@ -394,6 +420,7 @@ struct Scratch {
   std::vector<Pose> links, att;
   std::vector<ContactAllowance> contacts;
   std::vector<int> first;
+  std::vector<Moving> box_mine, box_others;  // motion_valid's box advancement
 };
 Scratch& scratch() {
   thread_local Scratch s;
@@ -749,16 +776,71 @@ MotionResult Checker::motion_valid(const Query& q, const Config& a, const Config
       if (!check(k)) return res;
     return res;
   }
-  if (!check(0) || !check(n)) return res;
-  // Bisection order: midpoints of ever finer intervals (OMPL's DiscreteMotionValidator).
-  std::vector<std::pair<int, int>> todo{{0, n}};
-  for (std::size_t i = 0; i < todo.size(); ++i) {
-    const auto [lo, hi] = todo[i];
-    if (hi - lo < 2) continue;
-    const int mid = (lo + hi) / 2;
-    if (!check(mid)) return res;
-    todo.emplace_back(lo, mid);
-    todo.emplace_back(mid, hi);
+  // Box advancement: walk the same grid in order and skip the samples that cannot touch
+  // anything. The parts' boxes hold the parts, so the smallest gap g between the moving parts'
+  // boxes and the boxes of what they may hit (statics, the query's objects and robots) bounds
+  // the clearance from below, and no point moves more than swept / n per sample: the next
+  // floor(g n / swept) samples touch nothing. Every other sample is checked exactly, so the
+  // answer is the grid's, with far fewer exact checks — most samples of a roadmap edge are
+  // far from the obstacles. Self-collision (links that can meet, carried objects) is checked
+  // exactly at every sample; bounds hold between in-bounds ends (they are boxes in the
+  // interpolated coordinates).
+  if (q.check_bounds &&
+      (!world::check_bounds(r, a).empty() || !world::check_bounds(r, b).empty())) {
+    if (check(0)) check(n);  // reports the out-of-bounds end
+    return res;
+  }
+  const Impl& m = model_.impl();
+  const bool self = q.self_collision && (!m.self_pairs[q.composition.robot].empty() ||
+                                         !q.composition.attachments.empty());
+  std::vector<Moving>& others = scratch().box_others;
+  others.clear();
+  for (const ObjectAt& o : q.objects)
+    add_body(others, m.objects.at(o.object), o.pose, {BodyRef::Kind::Object, o.object, -1});
+  for (const RobotAt& o : q.robots) compose(m, w, o.composition, o.q, others, nullptr);
+  Query self_q = q;
+  self_q.statics = false;
+  self_q.check_bounds = false;
+  self_q.objects.clear();
+  self_q.robots.clear();
+  const double per_sample = swept() / n;
+  std::vector<Moving>& mine = scratch().box_mine;
+  // The gap at sample k, or 0 once the sample is checked exactly and found valid; -1: invalid.
+  auto gap_at = [&](int k, const Config& qk) {
+    mine.clear();
+    compose(m, w, q.composition, qk, mine, nullptr);
+    double gap = std::numeric_limits<double>::infinity();
+    for (const Moving& pa : mine) {
+      if (q.statics) gap = m.static_gap(pa.box, pa.ref, w, gap);
+      for (const Moving& pb : others)
+        if (!w.collision_allowed(pa.ref, pb.ref)) gap = std::min(gap, pa.box.distance(pb.box));
+      if (gap <= 0) break;
+    }
+    if (gap > 0) return gap;
+    return check(k) ? 0.0 : -1.0;
+  };
+  // The middle first: near an obstacle, it finds most invalid edges with one check, as
+  // bisection does.
+  if (n >= 2 && gap_at(n / 2, world::interpolate(r, a, b, static_cast<double>(n / 2) / n)) < 0)
+    return res;
+  for (int k = 0, free_until = -1; k <= n; ++k) {
+    const Config qk = world::interpolate(r, a, b, static_cast<double>(k) / n);
+    if (k > free_until) {
+      const double gap = gap_at(k, qk);
+      if (gap < 0) return res;
+      if (gap == 0) continue;  // checked exactly
+      // Samples k + j with j * per_sample < gap are strictly clear.
+      free_until =
+          per_sample > 0 ? k + static_cast<int>(std::ceil(std::min(gap / per_sample, 1e9))) - 1 : n;
+    }
+    if (!self) continue;
+    self_q.q = qk;
+    ++res.checked;
+    if (!valid(self_q, &res.report)) {
+      res.valid = false;
+      res.first_invalid = static_cast<double>(k) / n;
+      return res;
+    }
   }
   return res;
 }

@@ -164,7 +164,8 @@ class Checker {
                         double tolerance = 0.005) const;
 
   /// Checks interpolate(a, b, s) for s on a grid of the motion's swept distance
-  /// (MotionOptions), in bisection order so collisions in the middle are found first.
+  /// (MotionOptions): the middle first, then in order, skipping the samples whose parts' boxes
+  /// are too far from anything to touch it (box advancement; the answer is the grid's).
   /// `q.q` is ignored; both end points are checked.
   MotionResult motion_valid(const Query& q, const Config& a, const Config& b,
                             const MotionOptions& opts = {}) const;

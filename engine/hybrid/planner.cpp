@@ -289,6 +289,7 @@ struct Planner::Impl {
                  (opt.seed * 1000003ull + static_cast<std::uint64_t>(id) * 7919ull) & 0x7fffffffu) +
              1u;
     p.resolution = opt.resolution;
+    p.cycle_factor = opt.cycle_factor;
     return p;
   }
 
@@ -1443,8 +1444,10 @@ struct Planner::Impl {
     return true;
   }
 
+  /// `off_the_way`: skip the candidates that leave b on the motion's wanted path (b blocks it);
+  /// false when b's placement decides where the motion can go at all (placement adaptation).
   bool reinstantiate(History& h, int op, const Blocker& b, const std::vector<Blocker>& ignore,
-                     Outcome& oc) {
+                     Outcome& oc, bool off_the_way = true) {
     const int j = placing_step(h.chain, b);
     if (j < 0) return false;
     // The accessibility list of that motion as the roadmaps stand now (learning grows it);
@@ -1468,7 +1471,7 @@ struct Planner::Impl {
     int fail_chain = 0, fail_op = 0;
     // The way the action wants to go (its roadmap path as if alone): a candidate that leaves
     // the body on it cannot help, and is skipped before any history is re-validated.
-    const WantedPath wp = wanted_path(h, op);
+    const WantedPath wp = off_the_way ? wanted_path(h, op) : WantedPath{};
     const Step& sj2 = h.chain[j];
     int tried = 0, filtered = 0;
     for (int t : cands) {
@@ -1562,6 +1565,44 @@ struct Planner::Impl {
     return true;
   }
 
+  /// The object a motion goes to pick, when its target is a grasp of that object where an
+  /// earlier step of the chain placed it: the motion's targets follow from that placement.
+  int placed_object_target(const State& s, int op) const {
+    const OpGeom& og = m.ops[op];
+    if (og.kind != OpGeom::Kind::Motion) return -1;
+    const Position& pos = m.positions[og.to];
+    if (pos.road == RoadType::GraspPlacement) return -1;
+    for (int pc : pos.grasp_links) {
+      const Composite& comp = m.composites[m.entities[m.positions[pc].entity].composite];
+      const ObjectGeo& ob = s.geo.objects[comp.object];
+      if (ob.carrier >= 0 || ob.absent || comp.object_entity < 0) continue;
+      const int here = position_of(s.sym, comp.object_entity);
+      const Position& pp = m.positions[pc];
+      if (here < 0 ||
+          std::find(pp.grasp_links.begin(), pp.grasp_links.end(), here) == pp.grasp_links.end())
+        continue;
+      if (placing_step(s.chain, {0, comp.object}) >= 0) return comp.object;
+    }
+    return -1;
+  }
+  /// §4.3 applied to a placement: the robot cannot reach (or reach under the constraints) any
+  /// grasp of an object where an earlier action put it — e.g. the flat-box left where the
+  /// other forklift cannot take it from. That earlier action is re-instantiated to another
+  /// placement of its accessibility list from which this motion can be done, and every motion
+  /// after it is re-validated (the hand-over through the window, §6).
+  bool adapt_placement(const State& s, int op, std::vector<Step>& chain, Outcome& oc) {
+    const int object = placed_object_target(s, op);
+    if (object < 0) return false;
+    History h{s.chain, s.geo, s.sym};
+    Outcome probe;
+    if (!reinstantiate(h, op, {0, object}, {}, probe, false)) return false;
+    Outcome fin = realize(h.geo, h.sym, op, -1);
+    if (fin.kind != Outcome::Kind::Ok) return false;
+    chain = std::move(h.chain);
+    oc = std::move(fin);
+    return true;
+  }
+
   // ------------------------------------------------------------------ the step (Fig. 2)
   int select_state() {
     std::vector<int> open;
@@ -1646,7 +1687,11 @@ struct Planner::Impl {
         for (int t : T)
           if (rms[rm].connected(rg.node, t))
             best = std::min(best, rms[rm].distance(rms[rm].node(rg.node).q, rms[rm].node(t).q));
-        if (best == kInf) {
+        if (best == kInf && placed_object_target(s, op) >= 0) {
+          // Unreachable where an earlier action put the object: worth an expansion, which
+          // tries another placement for it (adapt_placement).
+          best = 10;
+        } else if (best == kInf) {
           State& s2 = states[sid];
           s2.pending.push_back({op,
                                 {{rm, rms[rm].version()}},
@@ -1746,6 +1791,16 @@ struct Planner::Impl {
       Outcome re;
       const auto ta = std::chrono::steady_clock::now();
       if (!oc.blockers.empty() && adapt(states[sid], op, oc.blockers, chain, re)) {
+        oc = std::move(re);
+        revision = 1;
+      }
+      counters.adapt_s +=
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - ta).count();
+    }
+    if (!revision && (oc.kind == Outcome::Kind::Blocked || oc.kind == Outcome::Kind::Pending)) {
+      Outcome re;
+      const auto ta = std::chrono::steady_clock::now();
+      if (adapt_placement(states[sid], op, chain, re)) {
         oc = std::move(re);
         revision = 1;
       }

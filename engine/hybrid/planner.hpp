@@ -64,9 +64,12 @@ struct PlannerOptions {
   int learn_nodes = 20;
   int learn_grasps = 3;
   /// Static roadmaps (learning = false): the fixed budget built before the search.
-  int static_nodes = 800;       ///< per transit and transfer roadmap
-  int static_grasps = 60;       ///< per grasp∩placement position
-  int static_zone_nodes = 8;    ///< per zone position and robot
+  int static_nodes = 800;     ///< per transit and transfer roadmap
+  int static_grasps = 60;     ///< per grasp∩placement position
+  int static_zone_nodes = 8;  ///< per zone position and robot
+  /// Roadmaps' useful-cycle factor (roadmap::Params::cycle_factor): alternative routes round
+  /// movable bodies. 0: a forest, one edge per component.
+  double cycle_factor = 2.5;
   double learning_scale = 300;  ///< nodes at which learning costs as much as one action
   int reinstantiation_candidates = 12;
   int shortcut_iterations = 60;

@@ -14,6 +14,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <queue>
 #include <type_traits>
@@ -276,8 +277,12 @@ int Roadmap::insert(const Config& q, ExtendStats* s) {
     if (leaf_[u]) continue;
     const double len = distance(q, nodes_[u].q);
     if (params_.max_edge > 0 && len > params_.max_edge) continue;
-    // Once linked, only neighbours of other components are worth an edge check.
-    if (!adj_[id].empty() && find(u) == find(id)) continue;
+    // Once linked, only neighbours of other components are worth an edge check — or, with
+    // useful cycles, those the roadmap reaches only by a detour.
+    if (!adj_[id].empty() && find(u) == find(id) &&
+        (params_.cycle_factor <= 0 ||
+         graph_distance(id, u, params_.cycle_factor * len) <= params_.cycle_factor * len))
+      continue;
     if (!edge_valid(nodes_[u].q, q, s)) continue;
     const int e = static_cast<int>(edges_.size());
     edges_.push_back({u, id, len});
@@ -292,6 +297,29 @@ int Roadmap::insert(const Config& q, ExtendStats* s) {
   impl_->nn.add(id);
   for (auto& [key, cache] : impl_->caches) cache.nodes.push_back(0);
   return id;
+}
+
+double Roadmap::graph_distance(int from, int to, double bound) const {
+  // Local: only nodes within `bound` of `from` are settled, so a small map suffices.
+  std::unordered_map<int, double> dist{{from, 0.0}};
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
+  open.push({0.0, from});
+  while (!open.empty()) {
+    const auto [d, n] = open.top();
+    open.pop();
+    if (n == to) return d;
+    if (d > dist[n]) continue;
+    for (const auto& [v, e] : adj_[n]) {
+      const double nd = d + edges_[e].length;
+      if (nd > bound) continue;
+      auto it = dist.find(v);
+      if (it != dist.end() && it->second <= nd) continue;
+      dist[v] = nd;
+      open.push({nd, v});
+    }
+  }
+  return std::numeric_limits<double>::infinity();
 }
 
 int Roadmap::add_node(const Config& q, ExtendStats* s) {

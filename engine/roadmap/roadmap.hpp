@@ -53,6 +53,12 @@ struct Params {
   /// passages, which uniform sampling almost never hits. 0 = uniform only.
   double bridge = 0;
   double bridge_sigma = 0;  ///< 0: 8 % of the position bounds' diagonal
+  /// Useful cycles (Nieuwenhuisen & Overmars, ICRA 2004): a new node also gets an edge to a
+  /// neighbour it is already connected to when the roadmap's path between them is longer than
+  /// `cycle_factor` times their distance. Without it (0) a node links to one neighbour per
+  /// component and the roadmap is a forest, where one movable body on an edge cuts off the whole
+  /// subtree behind it — constrained accessibility (§4.3) then finds no way round.
+  double cycle_factor = 0;
 };
 
 /// What one extend() call did: the inputs of the learning action's cost (seed §5.1).
@@ -210,6 +216,8 @@ class Roadmap {
   bool unite(int a, int b);
   bool edge_valid(const Config& a, const Config& b, ExtendStats* s) const;
   int insert(const Config& q, ExtendStats* s);
+  /// Roadmap distance from `from` to `to`, or +inf when it exceeds `bound` (bounded Dijkstra).
+  double graph_distance(int from, int to, double bound) const;
 };
 
 /// One query answered with a roadmap: start and goal added as nodes, the roadmap grown in

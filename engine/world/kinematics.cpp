@@ -97,14 +97,16 @@ Config home_config(const Robot& r) {
 }
 
 std::string check_bounds(const Robot& r, const Config& q) {
-  std::ostringstream os;
+  // Called for every collision query: the message stream is built only on failure.
   if (static_cast<int>(q.size()) != r.dof()) {
+    std::ostringstream os;
     os << "robot '" << r.name << "' has " << r.dof() << " configuration coordinates, got "
        << q.size();
     return os.str();
   }
   for (std::size_t i = 0; i < q.size(); ++i)
     if (!std::isfinite(q[i])) {
+      std::ostringstream os;
       os << "coordinate " << i << " of robot '" << r.name << "' is not a finite number";
       return os.str();
     }
@@ -113,6 +115,7 @@ std::string check_bounds(const Robot& r, const Config& q) {
     const int n = r.base == BaseType::Planar ? 2 : 3;
     for (int i = 0; i < n; ++i)
       if (q[i] < r.position_min[i] - tol || q[i] > r.position_max[i] + tol) {
+        std::ostringstream os;
         os << "base "
            << "xyz"[i] << " = " << q[i] << " of robot '" << r.name << "' is outside its bounds ["
            << r.position_min[i] << ", " << r.position_max[i] << "]";
@@ -120,6 +123,7 @@ std::string check_bounds(const Robot& r, const Config& q) {
       }
   }
   if (r.base == BaseType::Free && std::abs(quat(q).norm() - 1) > 1e-6) {
+    std::ostringstream os;
     os << "base orientation of robot '" << r.name << "' is not a unit quaternion";
     return os.str();
   }
@@ -127,6 +131,7 @@ std::string check_bounds(const Robot& r, const Config& q) {
   for (int ji : r.movable_joints()) {
     const Joint& j = r.joints[ji];
     if (q[k] < j.lower - tol || q[k] > j.upper + tol) {
+      std::ostringstream os;
       os << "joint '" << j.name << "' of robot '" << r.name << "' = " << q[k]
          << " is outside its limits [" << j.lower << ", " << j.upper << "]";
       return os.str();

@@ -874,11 +874,11 @@ TEST(CollisionMotion, ThinWall) {
   EXPECT_TRUE(valid_at(c, a));
   EXPECT_TRUE(valid_at(c, b));
   // Resolution 0.01: 2 m of swept distance in 200 steps; the cube meets the wall whenever
-  // |x| < 0.0125, an interval of 0.025 > 0.01, so some sample lands in it. In bisection order
-  // the very first midpoint (x = 0) is it: 3 checks (a, b, middle).
+  // |x| < 0.0125, an interval of 0.025 > 0.01, so some sample lands in it. The middle (x = 0),
+  // checked first, is it: one exact check (the ends' boxes are far from the wall).
   MotionResult r = c.motion_valid(q, a, b);
   EXPECT_FALSE(r.valid);
-  EXPECT_EQ(r.checked, 3);
+  EXPECT_EQ(r.checked, 1);
   EXPECT_DOUBLE_EQ(r.first_invalid, 0.5);
   EXPECT_EQ(r.report.b, static_ref(0));
   // In order the first invalid sample is k = 99 (x = -0.01: the cube spans [-0.02, 0]);
@@ -894,7 +894,7 @@ TEST(CollisionMotion, ThinWall) {
   coarse.segments = 3;
   r = c.motion_valid(q, a, b, coarse);
   EXPECT_TRUE(r.valid);
-  EXPECT_EQ(r.checked, 4);
+  EXPECT_EQ(r.checked, 0);  // every sample's box is clear of the wall's
   EXPECT_EQ(r.first_invalid, 1);
   coarse.in_order = true;
   EXPECT_TRUE(c.motion_valid(q, a, b, coarse).valid);
@@ -909,27 +909,34 @@ TEST(CollisionMotion, ThinWall) {
   res.resolution = 0.001;
   EXPECT_FALSE(c.motion_valid(q, a, b, res).valid);
 
-  // Parallel to the wall: valid, every sample checked (segments = ceil(2 / 0.01)).
+  // Parallel to the wall, 1 m from it: valid; in order every sample is checked
+  // (segments = ceil(2 / 0.01)); box advancement needs no exact check at all.
   const int n = static_cast<int>(std::ceil(2.0 / 0.01));
-  r = c.motion_valid(q, Config{-1, -1, 0}, Config{-1, 1, 0});
+  r = c.motion_valid(q, Config{-1, -1, 0}, Config{-1, 1, 0}, in_order);
   EXPECT_TRUE(r.valid);
   EXPECT_EQ(r.checked, n + 1);
+  r = c.motion_valid(q, Config{-1, -1, 0}, Config{-1, 1, 0});
+  EXPECT_TRUE(r.valid);
+  EXPECT_EQ(r.checked, 0);
   // Turning on the spot: swept distance = π/2 × the cube's half diagonal (√3 / 100).
   const double turn = kPi / 2 * 0.01 * std::sqrt(3.0);
-  r = c.motion_valid(q, Config{-1, 0, 0}, Config{-1, 0, kPi / 2});
+  r = c.motion_valid(q, Config{-1, 0, 0}, Config{-1, 0, kPi / 2}, in_order);
   EXPECT_TRUE(r.valid);
   EXPECT_EQ(r.checked, static_cast<int>(std::ceil(turn / 0.01)) + 1);
-  // A zero-length motion checks its end points.
-  EXPECT_EQ(c.motion_valid(q, a, a).checked, 2);
+  // A zero-length motion checks its end points (in order); far from the wall, none exactly.
+  EXPECT_EQ(c.motion_valid(q, a, a, in_order).checked, 2);
+  EXPECT_EQ(c.motion_valid(q, a, a).checked, 0);
   // An invalid end point is reported at once.
   r = c.motion_valid(q, Config{0, 0, 0}, b);
   EXPECT_FALSE(r.valid);
   EXPECT_EQ(r.checked, 1);
   EXPECT_EQ(r.first_invalid, 0);
+  // Towards the wall, the samples are walked in order: the first invalid one is x = -0.01
+  // (k = 99 of 100); the ones before it whose boxes touch the wall's are checked exactly.
   r = c.motion_valid(q, a, Config{0, 0, 0});
   EXPECT_FALSE(r.valid);
-  EXPECT_EQ(r.checked, 2);
-  EXPECT_EQ(r.first_invalid, 1);
+  EXPECT_DOUBLE_EQ(r.first_invalid, 0.99);
+  EXPECT_LE(r.checked, 3);
 }
 
 TEST(CollisionMotion, InOrderReportsTheFirstCollision) {
@@ -993,6 +1000,44 @@ TEST(CollisionMotion, ContinuousFindsWallsOfAnyThickness) {
   EXPECT_EQ(r.first_invalid, 0);
 }
 
+TEST(CollisionMotion, BoxAdvancementGivesTheGridsAnswer) {
+  // Box advancement skips samples, never changes the answer: over random motions of the
+  // forklift (alone, and carrying the crate) among the wall, the crate and a second forklift,
+  // with statics on or off, it agrees with checking every sample in order, and checks fewer.
+  World w = forklift_world();
+  w.robots.push_back(w.robots[0]);
+  w.robots[1].name = "other";
+  const CollisionModel m(w);
+  const Checker c(m);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> xy(-4.5, 4.5), th(-kPi, kPi), lift(0, 1.5);
+  auto random_q = [&] { return Config{xy(rng), xy(rng), th(rng), lift(rng)}; };
+  MotionOptions all;
+  all.in_order = true;
+  int agree = 0, invalid = 0;
+  long exact = 0, every = 0;
+  for (int i = 0; i < 300; ++i) {
+    Query q = query_for(0, {});
+    if (i % 2) q.composition.grasp(w, 0);
+    q.statics = i % 3 != 0;
+    q.self_collision = q.statics;
+    q.check_bounds = q.statics;
+    q.objects = {{0, translation(xy(rng), xy(rng), 0.1), -1}};
+    q.robots = {{world::Composition{1, {}}, random_q()}};
+    const Config a = random_q(), b = random_q();
+    const MotionResult fast = c.motion_valid(q, a, b), full = c.motion_valid(q, a, b, all);
+    agree += fast.valid == full.valid;
+    invalid += !full.valid;
+    if (full.valid) {
+      exact += fast.checked;
+      every += full.checked;
+    }
+  }
+  EXPECT_EQ(agree, 300);
+  EXPECT_GT(invalid, 30);  // both answers are exercised
+  EXPECT_LT(exact, every / 2);
+}
+
 TEST(CollisionMotion, CarriedObjectWidensTheSweep) {
   // The forklift turning on the spot with the crate: its swept distance counts the crate's
   // reach, so more samples are checked than without it.
@@ -1003,7 +1048,9 @@ TEST(CollisionMotion, CarriedObjectWidensTheSweep) {
   with.composition.grasp(w, 0);
   const Query without = query_for(0, {});
   const Config a{-2, 0, 0, 1.0}, b{-2, 0, 1.0, 1.0};
-  const MotionResult r1 = c.motion_valid(with, a, b), r0 = c.motion_valid(without, a, b);
+  MotionOptions all;  // every sample checked, so the counts are the sample counts
+  all.in_order = true;
+  const MotionResult r1 = c.motion_valid(with, a, b, all), r0 = c.motion_valid(without, a, b, all);
   EXPECT_TRUE(r1.valid);
   EXPECT_TRUE(r0.valid);
   const auto extra = world::attachment_reach(w, with.composition);
@@ -1117,12 +1164,18 @@ TEST(CollisionCounters, CountExactly) {
   k = c.counters();
   EXPECT_EQ(k.narrow_phase, 2u);
   EXPECT_EQ(k.culled, 2u);
-  // A motion of 3 segments along y far away: 4 configurations.
+  // A motion of 3 segments along y far away: box advancement proves its 4 samples clear (their
+  // boxes are 4 m from the block) without an exact check; in order, all 4 are checked.
   MotionOptions o3;
   o3.segments = 3;
   EXPECT_TRUE(c.motion_valid(q, at(5, 0, 0), at(5, 3, 0), o3).valid);
   k = c.counters();
   EXPECT_EQ(k.motions, 1u);
+  EXPECT_EQ(k.configurations, 3u);
+  o3.in_order = true;
+  EXPECT_TRUE(c.motion_valid(q, at(5, 0, 0), at(5, 3, 0), o3).valid);
+  k = c.counters();
+  EXPECT_EQ(k.motions, 2u);
   EXPECT_EQ(k.configurations, 7u);
   EXPECT_EQ(k.culled, 6u);
   // The rotated probe's face is |(0.55, 0.55)| - 0.5 from the block's edge.

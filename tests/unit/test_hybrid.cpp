@@ -264,13 +264,15 @@ std::string kind(const std::vector<std::string>& plan) {
 }
 
 // Seeds are fixed (runs are deterministic); `asymov bench paper` shows how often each
-// solution comes across seeds.
+// solution comes across seeds. Without a heuristic (h = 0) the search finds both solutions of
+// each problem across seeds; the symbolic heuristic goes straight to the big-box (problem 1)
+// and key+door (problem 2) ones.
 TEST(Paper, Problem1BothSolutionsAndTheyReplayWithoutCollision) {
   auto p = load(asset_dir("forklifts-blocked") + "/scenario.yaml");
   ASSERT_TRUE(p);
   std::set<std::string> kinds;
-  for (std::uint64_t seed : {9u, 7u}) {
-    const Outcome r = plan(*p, seed, 3000, hybrid::Heuristic::Symbolic, false);
+  for (std::uint64_t seed : {2u, 3u}) {
+    const Outcome r = plan(*p, seed, 3000, hybrid::Heuristic::None, false);
     ASSERT_EQ(r.status, hybrid::Status::Solved) << "seed " << seed;
     kinds.insert(kind(r.plan));
     // Validation found the way blocked and adapted by re-instantiating earlier positions:
@@ -294,8 +296,8 @@ TEST(Paper, Problem2HandOverAndKeyDoor) {
   auto p = load(asset_dir("forklifts-door") + "/scenario.yaml");
   ASSERT_TRUE(p);
   std::set<std::string> kinds;
-  for (std::uint64_t seed : {9u, 16u}) {
-    const Outcome r = plan(*p, seed, 3000, hybrid::Heuristic::Symbolic, false);
+  for (std::uint64_t seed : {2u, 3u}) {
+    const Outcome r = plan(*p, seed, 3000, hybrid::Heuristic::None, false);
     ASSERT_EQ(r.status, hybrid::Status::Solved) << "seed " << seed;
     kinds.insert(kind(r.plan));
     if (mentions(r.plan, "(open-door")) {
