@@ -130,7 +130,7 @@ RelaxedHeuristic::RelaxedHeuristic(const Transitions& tr, Kind kind, bool cost_p
     if (plus_one_ && !op.is_goal_op && !unit_) c += 1;
     op_cost_[o] = c;
   }
-  buckets_on_ = task_.num_vars.empty() && task_.num_conditions.empty() && var_cost_ops_.empty();
+  buckets_on_ = var_cost_ops_.empty();
   for (double c : op_cost_) {
     if (!(c >= 0 && c < 1e9 && c == std::floor(c))) buckets_on_ = false;
   }
@@ -196,7 +196,11 @@ void RelaxedHeuristic::explore_buckets() {
       } else {
         break;
       }
-      settle(c, node);
+      if (node >= num_nodes_) {
+        widen(node - num_nodes_, c);  // numeric effects of a fired relaxed op (see fire)
+      } else {
+        settle(c, node);
+      }
     }
     in_bucket_ = false;
     buckets_[cur_bucket_].clear();

@@ -107,8 +107,9 @@ class RelaxedHeuristic {
   std::vector<double> op_cost_;               // per operator, in this state
   std::vector<Interval> iv_;                  // per numeric var
   std::vector<std::pair<double, int>> heap_;  // the queue (or, with buckets, keys beyond them)
-  // With integral costs and no numeric part, the queue is buckets of nodes indexed by cost,
-  // popped in the heap's order, (cost, node) ascending: the same values and supporters.
+  // With integral constant costs, the queue is buckets of nodes (and numeric pseudo-nodes)
+  // indexed by cost, popped in the heap's order, (cost, node) ascending: the same values and
+  // supporters.
   static constexpr std::size_t kMaxBuckets = std::size_t{1} << 18;
   bool buckets_on_ = false;
   std::vector<std::vector<int>> buckets_;
