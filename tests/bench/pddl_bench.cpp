@@ -1,6 +1,7 @@
 // The PDDL benchmark: every instance of the shared suite (MANIFEST.tsv), each in a child
 // process so peak resident memory is per instance. Prints parse / ground / search times,
-// expansions, h_FF evaluations per second, plan cost next to the manifest's costs, and RSS.
+// expansions, h_FF evaluations per second, plan cost next to the manifest's costs, RSS, and
+// the process's CPU time (user + system: on a shared machine, steadier than wall time).
 //
 //   asymov_bench_pddl [--suite DIR] [--filter SUBSTRING] [--timeout S]
 #include <sys/resource.h>
@@ -42,7 +43,13 @@ std::vector<std::string> split_tabs(const std::string& line) {
   return out;
 }
 
-int run_one(const std::string& suite, const Entry& e, double timeout) {
+/// What a child reports to the parent for the totals line.
+struct Totals {
+  double cost = 0, reference = 0, total_s = 0, cpu_s = 0;
+  int compared = 0;
+};
+
+int run_one(const std::string& suite, const Entry& e, double timeout, int report_fd) {
   using namespace asymov;
   const auto t0 = Clock::now();
   auto d = pddl::parse_domain_file(suite + "/" + e.dir + "/" + e.domain);
@@ -78,13 +85,24 @@ int run_one(const std::string& suite, const Entry& e, double timeout) {
   std::string cost = r.status == symbolic::SearchStatus::Solved
                          ? std::to_string(static_cast<long>(r.cost + 0.5))
                          : symbolic::to_string(r.status);
-  std::printf("%-24s %-24s %8.4f %8.4f %8.4f %8.4f %9llu %10.0f %8s %6s %6s %8ld\n", e.dir.c_str(),
-              e.problem.c_str(), tp, tg, ts, since(t0),
+  const double cpu = static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+                     1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+  std::printf("%-24s %-24s %8.4f %8.4f %8.4f %8.4f %9llu %10.0f %8s %6s %6s %8ld %8.3f\n",
+              e.dir.c_str(), e.problem.c_str(), tp, tg, ts, since(t0),
               static_cast<unsigned long long>(r.stats.expanded),
               ts > 0 ? static_cast<double>(r.stats.evaluated) / ts : 0.0, cost.c_str(),
               e.reference.empty() ? "-" : e.reference.c_str(),
-              e.optimal.empty() ? "-" : e.optimal.c_str(), u.ru_maxrss / 1024);
+              e.optimal.empty() ? "-" : e.optimal.c_str(), u.ru_maxrss / 1024, cpu);
   std::fflush(stdout);
+  Totals t;
+  t.total_s = since(t0);
+  t.cpu_s = cpu;
+  if (r.status == symbolic::SearchStatus::Solved && !e.reference.empty()) {
+    t.cost = r.cost;
+    t.reference = std::atof(e.reference.c_str());
+    t.compared = 1;
+  }
+  if (write(report_fd, &t, sizeof t) != static_cast<ssize_t>(sizeof t)) return 3;
   return r.status == symbolic::SearchStatus::Solved ? 0 : 2;
 }
 
@@ -122,14 +140,33 @@ int main(int argc, char** argv) {
     if ((f[0] + "/" + f[2]).find(filter) == std::string::npos) continue;
     entries.push_back({f[0], f[1], f[2], f[3], f[4], f[5]});
   }
-  std::printf("%-24s %-24s %8s %8s %8s %8s %9s %10s %8s %6s %6s %8s\n", "domain", "problem",
+  std::printf("%-24s %-24s %8s %8s %8s %8s %9s %10s %8s %6s %6s %8s %8s\n", "domain", "problem",
               "parse_s", "ground_s", "search_s", "total_s", "expanded", "evals/s", "cost", "ref",
-              "opt", "rss_MB");
+              "opt", "rss_MB", "cpu_s");
   int solved = 0, failed = 0;
+  Totals sum;
   for (const Entry& e : entries) {
     std::fflush(stdout);
+    int fd[2];
+    if (pipe(fd) != 0) {
+      std::perror("pipe");
+      return 40;
+    }
     const pid_t pid = fork();
-    if (pid == 0) _exit(run_one(suite, e, timeout));
+    if (pid == 0) {
+      close(fd[0]);
+      _exit(run_one(suite, e, timeout, fd[1]));
+    }
+    close(fd[1]);
+    Totals t;
+    if (read(fd[0], &t, sizeof t) == static_cast<ssize_t>(sizeof t)) {
+      sum.cost += t.cost;
+      sum.reference += t.reference;
+      sum.total_s += t.total_s;
+      sum.cpu_s += t.cpu_s;
+      sum.compared += t.compared;
+    }
+    close(fd[0]);
     int status = 0;
     waitpid(pid, &status, 0);
     if (WIFEXITED(status) && WEXITSTATUS(status) == 0)
@@ -138,5 +175,9 @@ int main(int argc, char** argv) {
       ++failed;
   }
   std::printf("solved %d of %zu instances (%d failed)\n", solved, entries.size(), failed);
+  std::printf(
+      "totals: total_s %.2f, cpu_s %.2f; cost %.0f against reference %.0f (%d instances "
+      "with a reference)\n",
+      sum.total_s, sum.cpu_s, sum.cost, sum.reference, sum.compared);
   return 0;
 }
