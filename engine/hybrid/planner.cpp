@@ -220,6 +220,8 @@ struct Planner::Impl {
   std::vector<std::vector<int>> gp_of;     // per roadmap: node -> gp id
   std::vector<std::vector<int>> comp_gps;  // per composite
   std::map<std::vector<std::uint64_t>, std::vector<int>> fixed_gps;
+  /// Static roadmaps: (composite, support, the supporting object's pose) already sampled.
+  std::set<std::vector<std::uint64_t>> sampled_supports;
   std::vector<int> init_node;
   std::map<int, int> config_node;          // position -> node
   std::vector<std::vector<int>> on_facts;  // per entity: its (on e p) ground facts
@@ -652,6 +654,30 @@ struct Planner::Impl {
     return added;
   }
 
+  /// Static roadmaps, no learning: a support on top of an object moves with it (a disc's top
+  /// in the Hanoi worlds), so the placements sampled before the search do not cover it where
+  /// the object has been put since. Each new pose of a supporting object gets the same fixed
+  /// share of samples (static_grasps) the first time a position asks for it.
+  void sample_moved_supports(int c, const ObjectWant& wnt, const Geo& g) {
+    for (int sp : wnt.supports) {
+      const int on = w.supports[sp].object;
+      if (on < 0 || on == m.composites[c].object) continue;
+      const ObjectGeo& og = g.objects[on];
+      if (og.carrier >= 0 || og.absent) continue;
+      const world::Object& ob = w.objects[on];
+      if (same_pose(og.pose, ob.initial)) continue;  // sampled before the search
+      std::vector<std::uint64_t> k{static_cast<std::uint64_t>(c), static_cast<std::uint64_t>(sp)};
+      for (int i = 0; i < 12; ++i) put_bits(k, og.pose.matrix().data()[i]);
+      if (!sampled_supports.insert(std::move(k)).second) continue;
+      ObjectWant one;
+      one.kind = ObjectWant::Kind::Supports;
+      one.supports = {sp};
+      roadmap::ExtendStats st;
+      sample_gp(c, one, g, opt.static_grasps, st);
+      counters.nodes += static_cast<std::uint64_t>(st.nodes_added);
+    }
+  }
+
   // ------------------------------------------------------------------ targets (§3 meaning)
   bool in_zone(int zone, const world::Robot& r, const Config& q) const {
     const world::Zone& z = w.zones[zone];
@@ -670,6 +696,8 @@ struct Planner::Impl {
       const int c = m.entities[m.positions[pc].entity].composite;
       for (const ObjectWant& wnt : wants(pc, sym, g)) {
         if (wnt.kind == ObjectWant::Kind::AtPose && generate) fixed_gp(c, wnt.pose, g);
+        if (wnt.kind == ObjectWant::Kind::Supports && generate && !opt.learning)
+          sample_moved_supports(c, wnt, g);
         for (int id : comp_gps[c]) {
           const GP& gp = gps[id];
           if (satisfies(gp, wnt, g))

@@ -26,6 +26,10 @@
 namespace asymov::roadmap {
 
 namespace {
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+}  // namespace
+
+namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr char kMagic[8] = {'A', 'S', 'Y', 'R', 'O', 'A', 'D', '1'};
 constexpr std::uint32_t kVersion = 2;  // 2: the world fingerprint after the header
@@ -145,6 +149,10 @@ struct Roadmap::Impl {
     std::unordered_map<int, std::int8_t> edges;
   };
   std::map<BodyKey, BodyCache> caches;
+  // graph_distance's scratch (growth is single-threaded, like every mutation of a roadmap).
+  std::vector<double> gd_dist;
+  std::vector<int> gd_touched;
+  std::vector<std::pair<double, int>> gd_open;
 
   const Config& cfg(int i) const { return i < 0 ? query : (*nodes)[i].q; }
 };
@@ -300,26 +308,43 @@ int Roadmap::insert(const Config& q, ExtendStats* s) {
 }
 
 double Roadmap::graph_distance(int from, int to, double bound) const {
-  // Local: only nodes within `bound` of `from` are settled, so a small map suffices.
-  std::unordered_map<int, double> dist{{from, 0.0}};
-  using Item = std::pair<double, int>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
-  open.push({0.0, from});
+  // Local: only nodes within `bound` of `from` are settled; the distance array is kept between
+  // calls and only the entries touched are reset.
+  std::vector<double>& dist = impl_->gd_dist;
+  std::vector<int>& touched = impl_->gd_touched;
+  auto& open = impl_->gd_open;
+  if (dist.size() < nodes_.size()) dist.resize(nodes_.size(), kInfinity);
+  const auto reset = [&] {
+    for (int n : touched) dist[n] = kInfinity;
+    touched.clear();
+    open.clear();
+  };
+  const auto greater = [](const std::pair<double, int>& x, const std::pair<double, int>& y) {
+    return x.first > y.first;
+  };
+  dist[from] = 0;
+  touched.push_back(from);
+  open.push_back({0.0, from});
   while (!open.empty()) {
-    const auto [d, n] = open.top();
-    open.pop();
-    if (n == to) return d;
+    std::pop_heap(open.begin(), open.end(), greater);
+    const auto [d, n] = open.back();
+    open.pop_back();
+    if (n == to) {
+      reset();
+      return d;
+    }
     if (d > dist[n]) continue;
     for (const auto& [v, e] : adj_[n]) {
       const double nd = d + edges_[e].length;
-      if (nd > bound) continue;
-      auto it = dist.find(v);
-      if (it != dist.end() && it->second <= nd) continue;
+      if (nd > bound || nd >= dist[v]) continue;
+      if (dist[v] == kInfinity) touched.push_back(v);
       dist[v] = nd;
-      open.push({nd, v});
+      open.push_back({nd, v});
+      std::push_heap(open.begin(), open.end(), greater);
     }
   }
-  return std::numeric_limits<double>::infinity();
+  reset();
+  return kInfinity;
 }
 
 int Roadmap::add_node(const Config& q, ExtendStats* s) {
