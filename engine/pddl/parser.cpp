@@ -418,6 +418,7 @@ class Reader {
   std::vector<TypedName> read_typed_list(const SNode& list, std::size_t start, bool variables,
                                          const char* what, bool allow_duplicates = false) {
     std::vector<TypedName> out;
+    std::unordered_set<std::string_view> seen;
     std::size_t pending_from = 0;
     for (std::size_t k = start; k < list.kids.size(); ++k) {
       const SNode& item = list.kids[k];
@@ -450,12 +451,11 @@ class Reader {
                  " name; expected a name starting "
                  "with a letter");
       }
-      for (const auto& prev : out) {
-        if (prev.name == item.atom && !allow_duplicates) {
-          fail(file_, item.loc,
-               std::string("duplicate ") + (variables ? "parameter '" : std::string(what) + " '") +
-                   item.atom + "'; expected distinct names");
-        }
+      // A set, not a scan of `out`: a problem may list a million objects.
+      if (!allow_duplicates && !seen.insert(item.atom).second) {
+        fail(file_, item.loc,
+             std::string("duplicate ") + (variables ? "parameter '" : std::string(what) + " '") +
+                 item.atom + "'; expected distinct names");
       }
       out.push_back({item.atom, {"object"}, item.loc});
     }

@@ -143,6 +143,7 @@ class Grounder {
   std::vector<std::vector<std::pair<int, int>>> rules_by_pred_;
   int fresh_ = 0;
   std::size_t nnf_nodes_ = 0;
+  std::size_t ground_size_ = 0;  // effects and conditions instantiated, for max_ground_size
 
   // Atoms and reachability.
   std::unordered_map<std::string, int> atom_id_;
@@ -282,8 +283,10 @@ class Grounder {
 
   Condition make(CKind k, Loc loc) {
     ++nnf_nodes_;
-    if (nnf_nodes_ > 20'000'000) {
-      fail(loc, "quantifier expansion exceeds 20 million nodes; expected a smaller formula",
+    if (nnf_nodes_ > opt_.max_formula_nodes) {
+      fail(loc,
+           "quantifier expansion exceeds " + std::to_string(opt_.max_formula_nodes) +
+               " formula nodes (the limit); expected a smaller formula",
            Diagnostic::Kind::Limit, dom_.file);
     }
     Condition c;
@@ -846,6 +849,7 @@ class Grounder {
       std::vector<int> args;
       for (int t : le.atom.args) args.push_back(value(t, b));
       intern_atom(le.atom.pred, args);
+      check_facts(la);
       return;
     }
     std::string key(reinterpret_cast<const char*>(&r.action), sizeof(int));
@@ -864,6 +868,16 @@ class Grounder {
       std::vector<int> args;
       for (int t : le.atom.args) args.push_back(value(t, b));
       intern_atom(le.atom.pred, args);
+    }
+    check_facts(la);
+  }
+
+  void check_facts(const LAction& la) {
+    if (atom_pred_.size() > opt_.max_facts) {
+      fail(la.loc,
+           "more than " + std::to_string(opt_.max_facts) +
+               " reachable ground facts (the limit); expected a smaller task",
+           Diagnostic::Kind::Limit, dom_.file);
     }
   }
 
@@ -1180,6 +1194,7 @@ class Grounder {
       op.is_goal_op = is_goal;
       std::vector<int> neg;
       if (!ground_lits(lc.lits, inst.binding, op.pre, neg, op.num_pre)) continue;
+      ground_size_ += op.pre.size() + neg.size();
       for (int f : neg) op.pre.push_back(neg_mark(f));
       op.name = "(" + la.name;
       for (int i = 0; i < la.params; ++i) op.name += " " + obj_names_[inst.binding[i]];
@@ -1197,6 +1212,12 @@ class Grounder {
         std::vector<std::string> names = lc.var_names;
         names.insert(names.end(), le.extra_names.begin(), le.extra_names.end());
         auto emit = [&](const std::vector<int>& bb) {
+          if (++ground_size_ > opt_.max_ground_size) {
+            fail(la.loc,
+                 "the ground operators have more than " + std::to_string(opt_.max_ground_size) +
+                     " effects and conditions in all (the limit); expected a smaller task",
+                 Diagnostic::Kind::Limit, cur_file_);
+          }
           cur_names_ = names;
           cur_binding_ = &bb;
           CondEffect ce;

@@ -28,6 +28,14 @@ struct GroundOptions {
   std::size_t max_dnf = 4096;
   /// Most ground operators accepted; more is an InputTooLarge error.
   std::size_t max_operators = 5'000'000;
+  /// Most reachable ground facts (atoms) accepted; more is an InputTooLarge error.
+  std::size_t max_facts = 5'000'000;
+  /// Most formula nodes made by normalisation (quantifiers expanded over the objects); more is
+  /// an InputTooLarge error (~150 bytes each: the default bounds this stage near 1 GB).
+  std::size_t max_formula_nodes = 5'000'000;
+  /// Most ground effects and conditions over all operators (a `forall` effect over a million
+  /// objects in each of a million operators); more is an InputTooLarge error.
+  std::size_t max_ground_size = 50'000'000;
 };
 
 struct GroundResult {
