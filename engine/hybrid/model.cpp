@@ -9,6 +9,7 @@
 #include <set>
 #include <sstream>
 
+#include "common/text_limits.hpp"
 #include "world/kinematics.hpp"
 
 namespace asymov::hybrid {
@@ -78,6 +79,7 @@ std::variant<Links, Diagnostics> parse_links(const std::string& text, const std:
   L.file = file;
   Diagnostics errs;
   YAML::Node root;
+  if (auto d = yaml_over_limits(text, file)) return Diagnostics{*d};
   try {
     root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
@@ -260,13 +262,14 @@ std::variant<Links, Diagnostics> parse_links(const std::string& text, const std:
 }
 
 std::variant<Links, Diagnostics> load_links(const std::string& path, const world::World& w) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
-    return Diagnostics{Diagnostic::at(Diagnostic::Kind::Io, path, 0, 0,
-                                      "cannot open the links file; expected a readable YAML file")};
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return parse_links(ss.str(), path, w);
+  Diagnostic d;
+  auto text = read_text_limited(path, kMaxYamlBytes, d);  // README "Limits"
+  if (!text) {
+    if (d.kind == Diagnostic::Kind::Io)
+      d.message = "cannot open the links file; expected a readable YAML file";
+    return Diagnostics{d};
+  }
+  return parse_links(*text, path, w);
 }
 
 int Model::entity_of_robot(int robot) const {

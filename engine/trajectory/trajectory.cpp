@@ -1,5 +1,7 @@
 #include "trajectory/trajectory.hpp"
 
+#include "common/text_limits.hpp"
+
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -56,6 +58,9 @@ double number(const YAML::Node& n, const char* what) {
     fail(n, std::string("expected a number for ") + what + ", got '" + n.Scalar() + "'");
   }
   if (!std::isfinite(v)) fail(n, std::string("expected a finite number for ") + what);
+  if (std::abs(v) > 1e6)  // README "Limits": numbers of a plan file
+    fail(n, std::string("expected a number within +-1e6 (the limit) for ") + what + ", got " +
+                n.Scalar());
   return v;
 }
 
@@ -310,6 +315,7 @@ std::string trajectories_json(const world::World& w, const Trajectory& tr) {
 
 std::variant<PlanFile, Diagnostic> parse_plan(const std::string& text, const std::string& file,
                                               const world::World& w) {
+  if (auto d = yaml_over_limits(text, file)) return *d;
   try {
     const YAML::Node root = YAML::Load(text);
     return parse_root(root, w);
@@ -323,13 +329,14 @@ std::variant<PlanFile, Diagnostic> parse_plan(const std::string& text, const std
 }
 
 std::variant<PlanFile, Diagnostic> read_plan(const std::string& path, const world::World& w) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
-    return Diagnostic::at(Diagnostic::Kind::Io, path, 0, 0,
-                          "cannot open the plan file; expected a readable JSON file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return parse_plan(ss.str(), path, w);
+  Diagnostic d;
+  auto text = read_text_limited(path, kMaxYamlBytes, d);  // README "Limits"
+  if (!text) {
+    if (d.kind == Diagnostic::Kind::Io)
+      d.message = "cannot open the plan file; expected a readable JSON file";
+    return d;
+  }
+  return parse_plan(*text, path, w);
 }
 
 }  // namespace asymov::trajectory

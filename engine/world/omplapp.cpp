@@ -1,5 +1,7 @@
 #include "world/omplapp.hpp"
 
+#include "common/text_limits.hpp"
+
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -30,7 +32,8 @@ bool parse_double(const std::string& s, double& out) {
   if (s.empty()) return false;
   char* end = nullptr;
   out = std::strtod(s.c_str(), &end);
-  return end == s.c_str() + s.size() && std::isfinite(out);
+  // Finite and within +-1e6 (the world loaders' documented limit on numbers).
+  return end == s.c_str() + s.size() && std::isfinite(out) && std::abs(out) <= 1e6;
 }
 
 struct Entry {
@@ -54,18 +57,14 @@ const std::set<std::string>& problem_keys() {
 }  // namespace
 
 std::variant<Scenario, Diagnostics> load_omplapp(const std::string& cfg, MeshCache& meshes) {
-  std::error_code ec;
-  if (fs::is_directory(cfg, ec))
-    return Diagnostics{
-        diag(cfg, 0, 0, "is a directory, expected a .cfg file", Diagnostic::Kind::Io)};
-  std::ifstream in(cfg, std::ios::binary);
-  if (!in) return Diagnostics{diag(cfg, 0, 0, "cannot open file", Diagnostic::Kind::Io)};
-  if (const auto size = fs::file_size(cfg, ec); !ec && size > kMaxCfgBytes)
-    return Diagnostics{
-        diag(cfg, 0, 0, "file is over the limit of 16 MiB", Diagnostic::Kind::Limit)};
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return parse_omplapp(ss.str(), cfg, meshes);
+  Diagnostic d;
+  auto text = read_text_limited(cfg, kMaxCfgBytes, d);
+  if (!text) {
+    if (d.message == "is a directory, expected a file")
+      d.message = "is a directory, expected a .cfg file";
+    return Diagnostics{d};
+  }
+  return parse_omplapp(*text, cfg, meshes);
 }
 
 std::variant<Scenario, Diagnostics> parse_omplapp(const std::string& text, const std::string& cfg,
@@ -138,8 +137,9 @@ std::variant<Scenario, Diagnostics> parse_omplapp(const std::string& text, const
   auto number = [&](const std::string& key) {
     double v = 0;
     if (const Entry* e = need(key); e && !parse_double(e->value, v))
-      errs.push_back(
-          diag(cfg, e->line, e->col, "'" + key + "' = '" + e->value + "' is not a finite number"));
+      errs.push_back(diag(
+          cfg, e->line, e->col,
+          "'" + key + "' = '" + e->value + "' is not a finite number within +-1e6 (the limit)"));
     return v;
   };
   auto state = [&](const std::string& p) {
@@ -222,8 +222,10 @@ std::variant<std::vector<std::vector<double>>, Diagnostics> load_omplapp_path(
   if (fs::is_directory(path, ec))
     return Diagnostics{
         diag(path, 0, 0, "is a directory, expected a path file", Diagnostic::Kind::Io)};
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Diagnostics{diag(path, 0, 0, "cannot open file", Diagnostic::Kind::Io)};
+  Diagnostic rd;
+  auto text = read_text_limited(path, kMaxCfgBytes, rd);
+  if (!text) return Diagnostics{rd};
+  std::istringstream in(*text);
   std::vector<std::vector<double>> states;
   Diagnostics errs;
   std::string line;
@@ -244,8 +246,8 @@ std::variant<std::vector<std::vector<double>>, Diagnostics> load_omplapp_path(
           line.substr(pos, end == std::string::npos ? std::string::npos : end - pos);
       double v;
       if (!parse_double(tok, v)) {
-        errs.push_back(
-            diag(path, ln, static_cast<int>(pos) + 1, "'" + tok + "' is not a finite number"));
+        errs.push_back(diag(path, ln, static_cast<int>(pos) + 1,
+                            "'" + tok + "' is not a finite number within +-1e6 (the limit)"));
         bad = true;
         break;
       }

@@ -3,10 +3,12 @@
 // Errors inside one item (a body, a robot, an object, ...) are thrown as LoadError, caught at
 // the item boundary and collected, so one run reports every broken item. Nothing escapes:
 // the public functions return a whole value or the list of diagnostics.
+#include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cctype>
+#include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -17,6 +19,7 @@
 #include <sstream>
 #include <tuple>
 
+#include "common/text_limits.hpp"
 #include "world/kinematics.hpp"
 #include "world/omplapp.hpp"
 #include "world/scenario.hpp"
@@ -28,7 +31,13 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr std::uintmax_t kMaxYamlBytes = 16ull << 20;
+/// Numbers in a world or scenario (positions, sizes, bounds, angles, ...) lie within this
+/// (documented): 1000 km, far beyond any scene, and far from overflowing what is computed from
+/// them.
+constexpr double kMaxMagnitude = 1e6;
+/// Errors collected from one file before the rest is skipped (a file of a million broken items
+/// must not print a million lines).
+constexpr std::size_t kMaxErrors = 100;
 
 struct LoadError {
   YAML::Mark mark;
@@ -58,6 +67,14 @@ class Reader {
   const std::string& file() const { return file_; }
 
   void report(const YAML::Mark& m, std::string msg, Diagnostic::Kind k) {
+    if (errors.size() > kMaxErrors) return;
+    if (errors.size() == kMaxErrors) {
+      errors.push_back(Diagnostic::at(k, file_, m.is_null() ? 0 : m.line + 1,
+                                      m.is_null() ? 0 : m.column + 1,
+                                      "too many errors (" + std::to_string(kMaxErrors) +
+                                          "); the rest of the file is not checked"));
+      return;
+    }
     errors.push_back(Diagnostic::at(k, file_, m.is_null() ? 0 : m.line + 1,
                                     m.is_null() ? 0 : m.column + 1, std::move(msg)));
   }
@@ -66,6 +83,7 @@ class Reader {
   /// Runs one item's parse, collecting its error instead of stopping the whole load.
   template <class F>
   bool item(F&& f) {
+    if (errors.size() > kMaxErrors) return false;
     try {
       f();
       return true;
@@ -104,7 +122,7 @@ class Reader {
     return v;
   }
 
-  static double num(const YAML::Node& n, const char* what) {
+  static double num(const YAML::Node& n, const char* what, double max_magnitude = kMaxMagnitude) {
     if (!n.IsScalar())
       fail(n, std::string("expected a number for ") + what + ", got " + describe(n));
     const std::string& s = n.Scalar();
@@ -119,6 +137,13 @@ class Reader {
       fail(n, std::string(what) + " is " + s + "; expected a finite number");
     if (s.empty() || end != s.c_str() + s.size())
       fail(n, std::string("expected a number for ") + what + ", got '" + s + "'");
+    if (std::abs(v) > max_magnitude)
+      fail(n,
+           std::string(what) + " is " + s + "; expected a number within +-" +
+               (max_magnitude == kMaxMagnitude ? std::string("1e6")
+                                               : std::to_string(max_magnitude)) +
+               " (the limit)",
+           Diagnostic::Kind::Limit);
     return v;
   }
   static double positive(const YAML::Node& n, const char* what) {
@@ -702,27 +727,15 @@ World world_from(Reader& rd, const YAML::Node& root) {
 
 std::variant<std::string, Diagnostic> read_text(const std::string& path) {
   Diagnostic d;
+  // Capped while reading too: /dev/zero or a pipe has no size to check up front.
+  auto read = read_text_limited(path, kMaxYamlBytes, d);
+  if (!read) {
+    if (d.message == "is a directory, expected a file")
+      d.message = "is a directory, expected a YAML file";
+    return d;
+  }
   d.file = path;
-  d.kind = Diagnostic::Kind::Io;
-  std::error_code ec;
-  if (fs::is_directory(path, ec)) {
-    d.message = "is a directory, expected a YAML file";
-    return d;
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    d.message = "cannot open file";
-    return d;
-  }
-  const auto size = fs::file_size(path, ec);
-  if (!ec && size > kMaxYamlBytes) {
-    d.kind = Diagnostic::Kind::Limit;
-    d.message = "file is over the limit of 16 MiB";
-    return d;
-  }
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  std::string text = ss.str();
+  std::string text = std::move(*read);
   if (const auto nul = text.find('\0'); nul != std::string::npos) {
     d.kind = Diagnostic::Kind::Syntax;
     const auto nl = text.rfind('\n', nul);
@@ -735,6 +748,10 @@ std::variant<std::string, Diagnostic> read_text(const std::string& path) {
 }
 
 std::optional<YAML::Node> parse_yaml(Reader& rd, const std::string& text) {
+  if (auto d = yaml_over_limits(text, rd.file())) {
+    rd.errors.push_back(*d);
+    return std::nullopt;
+  }
   try {
     YAML::Node root = YAML::Load(text);
     if (!root.IsMap()) {
@@ -745,6 +762,12 @@ std::optional<YAML::Node> parse_yaml(Reader& rd, const std::string& text) {
       return std::nullopt;
     }
     return root;
+  } catch (const YAML::DeepRecursion& e) {
+    rd.report(e.mark,
+              "YAML nested deeper than " + std::to_string(e.depth() - 1) +
+                  " levels (yaml-cpp's limit); expected flatter YAML",
+              Diagnostic::Kind::Limit);
+    return std::nullopt;
   } catch (const YAML::Exception& e) {
     rd.report(e.mark, "malformed YAML: " + e.msg, Diagnostic::Kind::Syntax);
     return std::nullopt;
@@ -818,10 +841,15 @@ std::variant<Scenario, Diagnostics> load_scenario(const std::string& path, MeshC
     rd.item([&] {
       Reader::keys(p, {"seed", "heuristic", "strategy"}, "planner defaults");
       if (p["seed"]) {
-        const double s = Reader::num(p["seed"], "seed");
-        if (s < 0 || s != std::floor(s) || s > 1e18)
-          fail(p["seed"], "seed must be a non-negative integer");
-        sc.planner.seed = static_cast<std::uint64_t>(s);
+        // An integer read as one (a double would round seeds past 2^53).
+        const YAML::Node sn = p["seed"];
+        const std::string s = sn.IsScalar() ? sn.Scalar() : std::string();
+        std::uint64_t v = 0;
+        const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+        if (s.empty() || ec != std::errc() || end != s.data() + s.size())
+          fail(sn, "seed is " + describe(sn) +
+                       "; expected a whole number from 0 to 18446744073709551615");
+        sc.planner.seed = v;
       }
       if (p["heuristic"]) {
         sc.planner.heuristic = Reader::str(p["heuristic"], "heuristic");
