@@ -366,8 +366,15 @@ std::variant<ExportResult, RenderFailure> export_video(const FrameParts& parts, 
                                                        const std::string& path, bool progress) {
   const auto t0 = Clock::now();
   const double duration = parts.trajectory ? parts.trajectory->duration() : 0;
-  // Frames at t = i * speed / fps up to the end, the final pose included.
-  const int frames = 1 + static_cast<int>(std::floor(duration / speed * vo.fps + 1e-9));
+  // Frames at t = i * speed / fps up to the end, the final pose included; at most 1 000 000
+  // (README "Limits": over 9 hours at 30 fps), checked before the count is cast to int.
+  const double frame_count = std::floor(duration / speed * vo.fps + 1e-9);
+  if (!(frame_count < 1e6))
+    return RenderFailure{
+        "the video would have more than 1000000 frames (the limit); expected a "
+        "larger --speed or a lower --fps",
+        ExitCode::InputTooLarge};
+  const int frames = 1 + static_cast<int>(frame_count);
   ui::VideoWriter writer;
   std::string error;
   if (!writer.open(path, vo, error)) return RenderFailure{error, ExitCode::Usage};

@@ -1,9 +1,12 @@
 // `asymov`: the one executable of aSyMov Studio. Subcommands are the contract (DESIGN.md
 // "Faces"); exit codes follow common/diagnostic.hpp.
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <map>
+#include <sstream>
 #include <string>
 
 #include "commands.hpp"
@@ -13,6 +16,32 @@
 #ifndef ASYMOV_VERSION
 #define ASYMOV_VERSION "0.0.0"
 #endif
+
+namespace asymov::app {
+
+/// Every floating-point option of every subcommand takes finite numbers of a sane size only:
+/// CLI11 reads "nan" and "inf" as numbers, and `x <= 0` checks let NaN through. Checked before
+/// the option's own validators (a transform runs first), so the message is this one.
+void check_numbers(CLI::App& app) {
+  const CLI::Validator finite(
+      [](std::string& s) -> std::string {
+        std::istringstream words(s);  // a vector option's value may list several
+        for (std::string w; words >> w;) {
+          char* end = nullptr;
+          const double v = std::strtod(w.c_str(), &end);
+          if (end != w.c_str() + w.size()) continue;  // not a number: CLI11 says so itself
+          if (!std::isfinite(v)) return "'" + w + "' is not a finite number";
+          if (std::abs(v) > 1e15) return "'" + w + "' is beyond +-1e15 (the limit)";
+        }
+        return {};
+      },
+      "", "finite");
+  for (CLI::Option* o : app.get_options())
+    if (o->get_type_name().rfind("FLOAT", 0) == 0) o->transform(finite);  // "FLOAT:POSITIVE"
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) check_numbers(*sub);
+}
+
+}  // namespace asymov::app
 
 int main(int argc, char** argv) {
   using asymov::ExitCode;
@@ -76,6 +105,7 @@ int main(int argc, char** argv) {
         "gen-pddl", "Generate the PDDL of a basic problem from a scenario's world + links goals");
     runners[sub] = asymov::app::add_gen_pddl(*sub);
   }
+  asymov::app::check_numbers(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,5 +1,8 @@
 #include "editor/script.hpp"
 
+#include <cerrno>
+#include <climits>
+#include <cmath>
 #include <cstdlib>
 #include <sstream>
 
@@ -44,17 +47,22 @@ const std::vector<Spec>& specs() {
   return s;
 }
 
+// README "Limits": integers fit an int, numbers are finite and within +-1e6 (poses, times),
+// and `frames` / `measure-frames` draw at most kMaxFrames.
+constexpr long kMaxFrames = 100000;
+
 bool is_int(const std::string& s) {
   if (s.empty()) return false;
   char* end = nullptr;
-  std::strtol(s.c_str(), &end, 10);
-  return end && *end == '\0';
+  errno = 0;
+  const long v = std::strtol(s.c_str(), &end, 10);
+  return end && *end == '\0' && errno == 0 && v >= INT_MIN && v <= INT_MAX;
 }
 bool is_number(const std::string& s) {
   if (s.empty()) return false;
   char* end = nullptr;
-  std::strtod(s.c_str(), &end);
-  return end && *end == '\0';
+  const double v = std::strtod(s.c_str(), &end);
+  return end && *end == '\0' && std::isfinite(v) && std::abs(v) <= 1e6;
 }
 
 std::string names() {
@@ -103,8 +111,13 @@ std::variant<std::vector<ScriptCommand>, std::string> parse_script(const std::st
         return where + "argument " + std::to_string(i + 1) + " '" + c.args[i] +
                "' is not an integer";
       if (spec->args[i] == Arg::Number && !is_number(c.args[i]))
-        return where + "argument " + std::to_string(i + 1) + " '" + c.args[i] + "' is not a number";
+        return where + "argument " + std::to_string(i + 1) + " '" + c.args[i] +
+               "' is not a finite number within +-1e6";
     }
+    if ((c.name == "frames" || c.name == "measure-frames") &&
+        (std::strtol(c.args[0].c_str(), nullptr, 10) < 0 ||
+         std::strtol(c.args[0].c_str(), nullptr, 10) > kMaxFrames))
+      return where + "expected from 0 to " + std::to_string(kMaxFrames) + " frames (the limit)";
     out.push_back(std::move(c));
   }
   return out;
