@@ -304,6 +304,9 @@ class Editor {
   bool vp_dragged_ = false;
 
   WorldEdits edits_;
+  RecoveryKeeper recovery_;  ///< crash recovery of unsaved work (world_edit.hpp)
+  void keep_recovery();
+  void recover(const world::World& w);
   std::vector<std::string> edit_warnings_;
   int warnings_version_ = -1;
 
@@ -347,6 +350,9 @@ Editor::Editor(const EditorOptions& o, GlContext& ctx)
     std::string err;
     settings_ = load_settings(settings_file_, err);
     if (!err.empty()) std::fprintf(stderr, "asymov edit: %s\n", err.c_str());
+    if (!settings_file_.empty())
+      recovery_ = RecoveryKeeper(
+          (std::filesystem::path(settings_file_).parent_path() / "recovery").string());
   }
   sel_.roadmaps_shown = settings_.roadmaps_shown;
   if (glfw_) {
@@ -387,6 +393,7 @@ Editor::Editor(const EditorOptions& o, GlContext& ctx)
 }
 
 Editor::~Editor() {
+  recovery_.remove();  // a normal quit: unsaved work was saved or discarded
   if (persist_) {
     settings_.roadmaps_shown = sel_.roadmaps_shown;
     if (camera_ready_ && !loaded_source_.empty()) {
@@ -484,6 +491,7 @@ void Editor::on_snapshot() {
       ++edits_.version;
     }
     if (w) loaded_source_ = src;
+    if (w && edits_.empty()) recover(*w);
     warnings_version_ = -1;
   }
   if (options_generation_ != s.generation && s.phase != Phase::Loading) {
@@ -576,6 +584,33 @@ void Editor::poll_files() {
         }
     reload();
   }
+}
+
+void Editor::keep_recovery() {
+  const double now =
+      std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  if (!recovery_.due(now)) return;
+  std::vector<std::pair<std::string, std::string>> dirty;
+  for (const auto& d : docs_)
+    if (d.text != d.saved) dirty.emplace_back(d.path, d.text);
+  const world::World* w = world();
+  recovery_.update(w, w ? snap_->problem->scenario.world_file : std::string(), edits_, dirty, now);
+}
+
+void Editor::recover(const world::World& w) {
+  std::string err;
+  const auto r = recovery_.take(snap_->problem->scenario.world_file, err);
+  if (!err.empty()) note(err);
+  if (!r) return;
+  const int n = apply_recovery(*r, w, edits_);
+  for (const auto& [path, text] : r->docs) {
+    open_doc(path);
+    for (auto& d : docs_)
+      if (d.path == path) d.text = text;
+  }
+  note("recovered the unsaved work of a session that did not quit normally (" + std::to_string(n) +
+       " edited bodies, " + std::to_string(r->docs.size()) +
+       " files); Save keeps it, Revert edits discards it");
 }
 
 bool Editor::unsaved() const {
@@ -863,6 +898,7 @@ void Editor::bind_target(int w, int h) {
 void Editor::frame(float dt, bool draw) {
   snap_ = current();
   on_snapshot();
+  keep_recovery();
   if (glfw_) poll_files();
   if (playing_ && snap_->plan) {
     const double dur = snap_->plan->result.coordinated.trajectory.duration();

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -13,6 +14,7 @@
 #include <sstream>
 
 #include "common/atomic_write.hpp"
+#include "common/text_limits.hpp"
 
 namespace asymov::ui {
 
@@ -39,11 +41,16 @@ void get(const nlohmann::json& j, const char* key, T& v) {
 Settings load_settings(const std::string& path, std::string& error) {
   Settings s;
   if (path.empty()) return s;
-  std::ifstream in(path);
-  if (!in) return s;
-  std::stringstream buf;
-  buf << in.rdbuf();
-  nlohmann::json j = nlohmann::json::parse(buf.str(), nullptr, false);
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) return s;
+  // At most 1 MiB (README "Limits"): the file is ours, a few hundred bytes.
+  Diagnostic d;
+  const auto text = read_text_limited(path, 1u << 20, d);
+  if (!text) {
+    error = d.str() + "; using the default settings";
+    return s;
+  }
+  nlohmann::json j = nlohmann::json::parse(*text, nullptr, false);
   if (j.is_discarded() || !j.is_object()) {
     error = path + ": not a JSON object; using the default settings";
     return s;
@@ -68,7 +75,12 @@ Settings load_settings(const std::string& path, std::string& error) {
     get(*c, "eye", eye);
     get(*c, "target", target);
     get(*c, "fov", s.camera_fov);
-    if (eye.size() == 3 && target.size() == 3) {
+    const auto sane = [](const std::vector<float>& v) {
+      return v.size() == 3 && std::all_of(v.begin(), v.end(), [](float x) {
+               return std::isfinite(x) && std::abs(x) <= 1e6f;
+             });
+    };
+    if (sane(eye) && sane(target) && eye != target) {
       std::copy(eye.begin(), eye.end(), s.camera_eye);
       std::copy(target.begin(), target.end(), s.camera_target);
       s.camera_saved = true;
@@ -81,6 +93,10 @@ Settings load_settings(const std::string& path, std::string& error) {
   s.tree_fraction = std::clamp(s.tree_fraction, 0.1f, 0.9f);
   s.step_n = std::clamp(s.step_n, 1, 100000);
   s.timeline_speed = std::clamp(s.timeline_speed, 0.25f, 8.0f);
+  s.camera_fov = std::isfinite(s.camera_fov) ? std::clamp(s.camera_fov, 1.0f, 179.0f) : 45.0f;
+  s.recent.erase(std::remove_if(s.recent.begin(), s.recent.end(),
+                                [](const std::string& r) { return r.empty() || r.size() > 4096; }),
+                 s.recent.end());
   if (s.recent.size() > 10) s.recent.resize(10);
   return s;
 }

@@ -4,7 +4,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "common/atomic_write.hpp"
+#include "common/text_limits.hpp"
 
 namespace asymov::ui {
 
@@ -245,6 +251,157 @@ bool patch_world_yaml(const std::string& text, const std::string& file, const wo
   out = text;
   for (const Replacement& r : reps) out.replace(r.from, r.to - r.from, r.text);
   return true;
+}
+
+// ------------------------------------------------------------------ crash recovery
+
+namespace {
+
+std::string absolute_path(const std::string& f) {
+  std::error_code ec;
+  const std::filesystem::path p = std::filesystem::absolute(f, ec);
+  return ec ? f : p.lexically_normal().string();
+}
+
+bool finite_within(const nlohmann::json& a, std::size_t n) {
+  if (!a.is_array() || (n && a.size() != n) || a.size() > 4096) return false;
+  for (const auto& x : a)
+    if (!x.is_number() || !std::isfinite(x.get<double>()) || std::abs(x.get<double>()) > 1e6)
+      return false;
+  return true;
+}
+
+}  // namespace
+
+std::string recovery_file(const std::string& dir, const std::string& world_file) {
+  // FNV-1a of the absolute path: one file per world, a name any file system takes.
+  std::uint64_t h = 1469598103934665603ull;
+  for (const unsigned char c : absolute_path(world_file)) h = (h ^ c) * 1099511628211ull;
+  char name[32];
+  std::snprintf(name, sizeof name, "%016llx.json", static_cast<unsigned long long>(h));
+  return (std::filesystem::path(dir) / name).string();
+}
+
+std::string recovery_json(const world::World& w, const std::string& world_file, const WorldEdits& e,
+                          const std::vector<std::pair<std::string, std::string>>& docs) {
+  nlohmann::json j;
+  j["schema"] = "asymov-recovery/1";
+  j["world_file"] = absolute_path(world_file);
+  nlohmann::json objects = nlohmann::json::object(), robots = nlohmann::json::object();
+  for (const auto& [i, p] : e.objects) {
+    if (i < 0 || i >= static_cast<int>(w.objects.size())) continue;
+    const Eigen::Quaterniond q(p.linear());
+    objects[w.objects[static_cast<std::size_t>(i)].name] = {
+        p.translation().x(), p.translation().y(), p.translation().z(), q.x(), q.y(), q.z(), q.w()};
+  }
+  for (const auto& [i, q] : e.robots)
+    if (i >= 0 && i < static_cast<int>(w.robots.size()))
+      robots[w.robots[static_cast<std::size_t>(i)].name] = q;
+  j["objects"] = objects;
+  j["robots"] = robots;
+  nlohmann::json d = nlohmann::json::array();
+  for (const auto& [path, text] : docs) d.push_back({{"path", path}, {"text", text}});
+  j["docs"] = d;
+  return j.dump(1) + "\n";
+}
+
+std::optional<Recovery> read_recovery(const std::string& path, std::string& error) {
+  Diagnostic d;
+  const auto text = read_text_limited(path, 64u << 20, d);
+  if (!text) {
+    error = d.str();
+    return std::nullopt;
+  }
+  const nlohmann::json j = nlohmann::json::parse(*text, nullptr, false);
+  if (j.is_discarded() || !j.is_object() || j.value("schema", "") != "asymov-recovery/1" ||
+      !j.contains("world_file") || !j["world_file"].is_string()) {
+    error = path + ": not a recovery file (asymov-recovery/1)";
+    return std::nullopt;
+  }
+  Recovery r;
+  r.world_file = j["world_file"].get<std::string>();
+  if (const auto o = j.find("objects"); o != j.end() && o->is_object())
+    for (const auto& [name, v] : o->items()) {
+      if (!finite_within(v, 7)) continue;
+      const Eigen::Quaterniond q(v[6].get<double>(), v[3].get<double>(), v[4].get<double>(),
+                                 v[5].get<double>());
+      if (q.norm() < 1e-6) continue;
+      world::Pose p = world::Pose::Identity();
+      p.translation() = Eigen::Vector3d(v[0].get<double>(), v[1].get<double>(), v[2].get<double>());
+      p.linear() = q.normalized().toRotationMatrix();
+      r.objects[name] = p;
+    }
+  if (const auto o = j.find("robots"); o != j.end() && o->is_object())
+    for (const auto& [name, v] : o->items())
+      if (finite_within(v, 0)) r.robots[name] = v.get<world::Config>();
+  if (const auto o = j.find("docs"); o != j.end() && o->is_array())
+    for (const auto& doc : *o)
+      if (doc.is_object() && doc.contains("path") && doc["path"].is_string() &&
+          doc.contains("text") && doc["text"].is_string())
+        r.docs.emplace_back(doc["path"].get<std::string>(), doc["text"].get<std::string>());
+  return r;
+}
+
+int apply_recovery(const Recovery& r, const world::World& w, WorldEdits& e) {
+  int n = 0;
+  for (const auto& [name, p] : r.objects)
+    if (const int i = w.object_index(name); i >= 0) {
+      e.objects[i] = p;
+      ++n;
+    }
+  for (const auto& [name, q] : r.robots)
+    if (const int i = w.robot_index(name);
+        i >= 0 && static_cast<int>(q.size()) == w.robots[static_cast<std::size_t>(i)].dof()) {
+      e.robots[i] = q;
+      ++n;
+    }
+  if (n) ++e.version;
+  return n;
+}
+
+void RecoveryKeeper::update(const world::World* w, const std::string& world_file,
+                            const WorldEdits& e,
+                            const std::vector<std::pair<std::string, std::string>>& docs,
+                            double now) {
+  if (!due(now)) return;
+  last_ = now;
+  const std::string file = w ? recovery_file(dir_, world_file) : std::string();
+  if (file != file_) remove();  // another world: the old file is not needed any more
+  if (!w || (e.empty() && docs.empty())) {
+    remove();
+    return;
+  }
+  const std::string text = recovery_json(*w, world_file, e, docs);
+  if (file == file_ && text == written_) return;
+  std::error_code ec;
+  std::filesystem::create_directories(dir_, ec);
+  std::string error;
+  if (!write_file_atomic(file, text, error)) {
+    std::fprintf(stderr, "asymov edit: recovery file not written: %s\n", error.c_str());
+    return;
+  }
+  file_ = file;
+  written_ = text;
+}
+
+std::optional<Recovery> RecoveryKeeper::take(const std::string& world_file, std::string& error) {
+  if (!enabled()) return std::nullopt;
+  const std::string file = recovery_file(dir_, world_file);
+  if (std::find(taken_.begin(), taken_.end(), file) != taken_.end()) return std::nullopt;
+  taken_.push_back(file);
+  std::error_code ec;
+  if (file == file_ || !std::filesystem::exists(file, ec)) return std::nullopt;
+  auto r = read_recovery(file, error);
+  if (r && r->world_file != absolute_path(world_file)) return std::nullopt;  // a hash collision
+  return r;
+}
+
+void RecoveryKeeper::remove() {
+  if (file_.empty()) return;
+  std::error_code ec;
+  std::filesystem::remove(file_, ec);
+  file_.clear();
+  written_.clear();
 }
 
 }  // namespace asymov::ui
