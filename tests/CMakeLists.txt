@@ -34,7 +34,8 @@ add_executable(asymov_geometry_tests
   unit/test_collision.cpp
   unit/test_omplapp.cpp
   unit/test_urdf.cpp
-  unit/test_assets.cpp)
+  unit/test_assets.cpp
+  unit/test_limits.cpp)
 target_link_libraries(asymov_geometry_tests PRIVATE asymov::engine GTest::gtest_main
                       asymov::warnings)
 target_compile_definitions(asymov_geometry_tests PRIVATE
@@ -764,6 +765,16 @@ endif()
 # `asymov edit` command lines (label "cli"): scripts, their errors, a broken PDDL file shown in
 # the UI, no display.
 if(ASYMOV_BUILD_UI)
+  # The editor's crash recovery and the limits of its own files (no GL), label "unit".
+  add_executable(asymov_editor_unit_tests unit/test_recovery.cpp)
+  target_link_libraries(asymov_editor_unit_tests PRIVATE asymov_editor GTest::gtest_main
+                        asymov::warnings)
+  gtest_discover_tests(asymov_editor_unit_tests
+    TEST_PREFIX "unit."
+    DISCOVERY_TIMEOUT 60
+    NO_PRETTY_VALUES
+    PROPERTIES LABELS unit TIMEOUT 60)
+
   add_executable(asymov_editor_golden_tests golden/test_editor.cpp)
   target_link_libraries(asymov_editor_golden_tests PRIVATE asymov_editor asymov_render
                         GTest::gtest asymov::warnings)
@@ -908,3 +919,21 @@ asymov_cli_test(fuzz.scenario_nul_byte 30
 asymov_cli_test(fuzz.links_composition_without_robot 30
                 [=[composition-without-robot\.yaml:2:5: missing 'robot'. expected the composition's world robot$]=]
                 -- plan fuzz/cli/links-composition-without-robot.yaml)
+
+# --- limits (README "Limits"): adversarial inputs generated at test time (tests/cli/
+# limits_test.sh), each run under `ulimit -v`, each ending with its located limit error.
+set(ASYMOV_LIMITS_CASES
+  pddl_million_objects pddl_duplicate_object_among_million yaml_million_commas
+  yaml_deep_nesting yaml_dev_zero yaml_many_errors world_huge_number world_huge_pose
+  world_nan_scale scenario_huge_seed mesh_ten_million_triangles mesh_triangle_flag
+  mesh_file_size mesh_importer_crash mesh_wrong_content cfg_huge_number plan_json_commas
+  plan_json_huge_time cli_nan)
+if(ASYMOV_BUILD_UI)
+  list(APPEND ASYMOV_LIMITS_CASES script_frames)
+endif()
+foreach(case IN LISTS ASYMOV_LIMITS_CASES)
+  add_test(NAME cli.limits.${case}
+           COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/limits_test.sh" "$<TARGET_FILE:asymov>"
+                   ${case})
+  set_tests_properties(cli.limits.${case} PROPERTIES LABELS cli TIMEOUT 60)
+endforeach()
