@@ -1063,7 +1063,7 @@ struct Planner::Impl {
     const SymInfo& info = sym_info(sym);
     if (info.length == kInf) return kInf;
     double h = info.length;
-    if (opt.heuristic == Heuristic::Hybrid) h += geo_penalty(info.plan, sym, g);
+    if (opt.heuristic == Heuristic::Hybrid) h += opt.geo_weight * geo_penalty(info.plan, sym, g);
     return h;
   }
 

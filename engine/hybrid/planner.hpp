@@ -67,6 +67,12 @@ struct PlannerOptions {
   int static_nodes = 800;     ///< per transit and transfer roadmap
   int static_grasps = 60;     ///< per grasp∩placement position
   int static_zone_nodes = 8;  ///< per zone position and robot
+  /// Hybrid heuristic: weight of its geometric part (the plan's motions the roadmaps cannot
+  /// provide yet) beside the symbolic plan length. Small, it breaks the ties among states of
+  /// equal symbolic length: measured over seeds 1-20 with learning, 356 mean steps on problem 1
+  /// (symbolic alone: 424) and 302 on problem 2 (305); at weight 1 the geometric part
+  /// outweighed the symbolic one while the roadmaps were young (506 and 329 on seeds 1-10).
+  double geo_weight = 0.001;
   /// Roadmaps' useful-cycle factor (roadmap::Params::cycle_factor): alternative routes round
   /// movable bodies. 0: a forest, one edge per component.
   double cycle_factor = 2.5;
