@@ -847,7 +847,7 @@ std::variant<Scenario, Diagnostics> load_scenario(const std::string& path, MeshC
         std::uint64_t v = 0;
         const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
         if (s.empty() || ec != std::errc() || end != s.data() + s.size())
-          fail(sn, "seed is " + describe(sn) +
+          fail(sn, "seed must be a non-negative integer, got " + describe(sn) +
                        "; expected a whole number from 0 to 18446744073709551615");
         sc.planner.seed = v;
       }

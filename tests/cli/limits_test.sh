@@ -91,7 +91,7 @@ case $CASE in
   scenario_huge_seed)
     world '{box: [1, 1, 1]}'
     printf 'name: s\nworld: w.yaml\nplanner: {seed: 1e30}\n' >s.yaml
-    expect 30 "^s\.yaml:3:17: seed is '1e30'. expected a whole number" -- check s.yaml
+    expect 30 "^s\.yaml:3:17: seed must be a non-negative integer, got '1e30'. expected a whole number" -- check s.yaml
     ;;
   mesh_ten_million_triangles)
     # A binary PLY declaring 10^7 faces (130 MB, sparse): assimp reads it in the importer
