@@ -12,6 +12,7 @@
 
 #include "pddl/parser.hpp"
 #include "task/grounder.hpp"
+#include "temp_dir.hpp"
 #include "world/mesh_loader.hpp"
 #include "world/omplapp.hpp"
 #include "world/scenario.hpp"
@@ -22,27 +23,7 @@ using namespace asymov::world;
 
 namespace {
 
-class TempDir {
- public:
-  TempDir() {
-    std::string tmpl = (fs::temp_directory_path() / "asymov-limits.XXXXXX").string();
-    if (!::mkdtemp(tmpl.data())) throw std::runtime_error("mkdtemp failed");
-    path_ = tmpl;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  std::string file(const std::string& name, const std::string& text) const {
-    const std::string p = (path_ / name).string();
-    std::ofstream(p, std::ios::binary) << text;
-    return p;
-  }
-  std::string path(const std::string& name) const { return (path_ / name).string(); }
-
- private:
-  fs::path path_;
-};
+using test::TempDir;
 
 /// An OBJ strip of `n` triangles (n + 2 vertices), optionally with one vertex at `far`.
 std::string obj_strip(std::size_t n, double far = 0) {
@@ -78,7 +59,7 @@ class ScopedEnv {
 // ------------------------------------------------------------------------------- meshes
 
 TEST(MeshLimits, ImportsInAChildProcessAndInProcessAlike) {
-  TempDir t;
+  TempDir t("asymov-limits");
   const std::string f = t.file("tetra.obj", kTetra);
   MeshLimits child, here;
   here.isolate = false;
@@ -96,7 +77,7 @@ TEST(MeshLimits, ImportsInAChildProcessAndInProcessAlike) {
 }
 
 TEST(MeshLimits, TriangleLimitIsCheckedBeforeTheMeshIsBuilt) {
-  TempDir t;
+  TempDir t("asymov-limits");
   const std::string f = t.file("strip.obj", obj_strip(5000));
   for (bool isolate : {true, false}) {
     MeshLimits lim;
@@ -113,7 +94,7 @@ TEST(MeshLimits, TriangleLimitIsCheckedBeforeTheMeshIsBuilt) {
 }
 
 TEST(MeshLimits, HugeAndNonFiniteVerticesAreRefused) {
-  TempDir t;
+  TempDir t("asymov-limits");
   const Diagnostic far = diag_of(load_mesh(t.file("far.obj", obj_strip(4, 5e7))));
   EXPECT_EQ(far.kind, Diagnostic::Kind::Limit) << far.str();
   EXPECT_NE(far.message.find("beyond +-1e6"), std::string::npos) << far.str();
@@ -125,7 +106,7 @@ TEST(MeshLimits, HugeAndNonFiniteVerticesAreRefused) {
 
 TEST(MeshLimits, OnlyTheExtensionsImporterReadsTheFile) {
   // A PLY file named .stl: assimp alone would try its other importers and read it as PLY.
-  TempDir t;
+  TempDir t("asymov-limits");
   const std::string ply =
       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
       "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
@@ -138,7 +119,7 @@ TEST(MeshLimits, OnlyTheExtensionsImporterReadsTheFile) {
 }
 
 TEST(MeshLimits, ACrashInTheImporterIsAnErrorNotACrash) {
-  TempDir t;
+  TempDir t("asymov-limits");
   const std::string f = t.file("crash-me.obj", kTetra);
   const std::string ok = t.file("fine.obj", kTetra);
   ScopedEnv env("ASYMOV_TEST_MESH_IMPORTER_CRASH", "crash-me");
@@ -161,7 +142,7 @@ TEST(MeshLimits, ACrashInTheImporterIsAnErrorNotACrash) {
 }
 
 TEST(MeshLimits, AHangingImporterIsStoppedAtItsTimeLimit) {
-  TempDir t;
+  TempDir t("asymov-limits");
   const std::string f = t.file("hang-me.obj", kTetra);
   ScopedEnv env("ASYMOV_TEST_MESH_IMPORTER_HANG", "hang-me");
   MeshLimits lim;
@@ -173,7 +154,7 @@ TEST(MeshLimits, AHangingImporterIsStoppedAtItsTimeLimit) {
 
 #if !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
 TEST(MeshLimits, TheImporterMemoryIsBounded) {
-  TempDir t;
+  TempDir t("asymov-limits");
   const std::string f = t.file("big.obj", obj_strip(300000));
   MeshLimits lim;
   lim.importer_memory_mb = 16;

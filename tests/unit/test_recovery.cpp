@@ -10,6 +10,7 @@
 #include "editor/script.hpp"
 #include "editor/settings.hpp"
 #include "editor/world_edit.hpp"
+#include "temp_dir.hpp"
 #include "world/scenario.hpp"
 
 namespace fs = std::filesystem;
@@ -18,27 +19,7 @@ using namespace asymov::ui;
 
 namespace {
 
-class TempDir {
- public:
-  TempDir() {
-    std::string tmpl = (fs::temp_directory_path() / "asymov-recovery.XXXXXX").string();
-    if (!::mkdtemp(tmpl.data())) throw std::runtime_error("mkdtemp failed");
-    path_ = tmpl;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  std::string file(const std::string& name, const std::string& text) const {
-    const std::string p = (path_ / name).string();
-    std::ofstream(p, std::ios::binary) << text;
-    return p;
-  }
-  std::string path(const std::string& name) const { return (path_ / name).string(); }
-
- private:
-  fs::path path_;
-};
+using test::TempDir;
 
 const char* kWorld = R"(name: tiny
 robots:
@@ -64,7 +45,7 @@ world::World tiny_world(const TempDir& t) {
 }  // namespace
 
 TEST(Recovery, UnsavedEditsSurviveASessionThatDied) {
-  TempDir t;
+  TempDir t("asymov-recovery");
   const world::World w = tiny_world(t);
   const std::string wf = t.file("world.yaml", kWorld);
   const std::string dir = t.path("recovery");
@@ -97,7 +78,7 @@ TEST(Recovery, UnsavedEditsSurviveASessionThatDied) {
 }
 
 TEST(Recovery, TheFileIsRemovedWhenNothingIsUnsavedOrOnANormalQuit) {
-  TempDir t;
+  TempDir t("asymov-recovery");
   const world::World w = tiny_world(t);
   const std::string wf = t.file("world.yaml", kWorld);
   const std::string dir = t.path("recovery");
@@ -120,7 +101,7 @@ TEST(Recovery, TheFileIsRemovedWhenNothingIsUnsavedOrOnANormalQuit) {
 }
 
 TEST(Recovery, BrokenOrHostileRecoveryFilesAreIgnored) {
-  TempDir t;
+  TempDir t("asymov-recovery");
   const world::World w = tiny_world(t);
   const std::string wf = t.file("world.yaml", kWorld);
   std::string err;
@@ -141,7 +122,7 @@ TEST(Recovery, BrokenOrHostileRecoveryFilesAreIgnored) {
 }
 
 TEST(EditorLimits, SettingsAreClampedAndBounded) {
-  TempDir t;
+  TempDir t("asymov-recovery");
   std::string err;
   Settings s =
       load_settings(t.file("s.json", R"({"left_width": 1e300, "step_n": -5, "timeline_speed": 1e9,

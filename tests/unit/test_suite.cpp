@@ -256,10 +256,9 @@ TEST_P(SuiteInstance, SolvedAndValid) {
               str(inst.reference).c_str(), str(inst.optimal).c_str());
 }
 
-class SuiteOptimal : public ::testing::TestWithParam<Instance> {};
-
-TEST_P(SuiteOptimal, AstarMaxFindsTheOptimum) {
-  const Instance& inst = GetParam();
+/// A* with heuristic `h` reaches the instance's listed optimum and the plan validates at
+/// that cost; an admissible heuristic's initial estimate stays at or under it.
+void expect_optimum(const Instance& inst, symbolic::HeuristicKind h) {
   SCOPED_TRACE(describe(inst));
   auto s = load(inst);
   ASSERT_TRUE(s);
@@ -267,38 +266,30 @@ TEST_P(SuiteOptimal, AstarMaxFindsTheOptimum) {
   symbolic::Searcher searcher(tr);
   symbolic::SearchOptions opt;
   opt.algorithm = symbolic::Algorithm::Astar;
-  opt.heuristic = symbolic::HeuristicKind::Max;
+  opt.heuristic = h;
   Budget budget;
   budget.set_timeout(60);
   const symbolic::SearchResult res = searcher.solve(opt, budget);
   ASSERT_EQ(res.status, symbolic::SearchStatus::Solved) << symbolic::to_string(res.status);
   EXPECT_DOUBLE_EQ(res.cost, *inst.optimal);
+  if (h == symbolic::HeuristicKind::LmCut) {
+    EXPECT_LE(res.stats.initial_h, *inst.optimal + 1e-9) << "LM-cut above the optimum";
+  }
   const std::optional<double> cost = validate(*s, res.plan);
   ASSERT_TRUE(cost.has_value());
   EXPECT_DOUBLE_EQ(*cost, *inst.optimal);
 }
 
+class SuiteOptimal : public ::testing::TestWithParam<Instance> {};
+
+TEST_P(SuiteOptimal, AstarMaxFindsTheOptimum) {
+  expect_optimum(GetParam(), symbolic::HeuristicKind::Max);
+}
+
 class SuiteOptimalLmCut : public ::testing::TestWithParam<Instance> {};
 
 TEST_P(SuiteOptimalLmCut, AstarLmCutFindsTheOptimum) {
-  const Instance& inst = GetParam();
-  SCOPED_TRACE(describe(inst));
-  auto s = load(inst);
-  ASSERT_TRUE(s);
-  symbolic::Transitions tr(s->task);
-  symbolic::Searcher searcher(tr);
-  symbolic::SearchOptions opt;
-  opt.algorithm = symbolic::Algorithm::Astar;
-  opt.heuristic = symbolic::HeuristicKind::LmCut;
-  Budget budget;
-  budget.set_timeout(60);
-  const symbolic::SearchResult res = searcher.solve(opt, budget);
-  ASSERT_EQ(res.status, symbolic::SearchStatus::Solved) << symbolic::to_string(res.status);
-  EXPECT_DOUBLE_EQ(res.cost, *inst.optimal);
-  EXPECT_LE(res.stats.initial_h, *inst.optimal + 1e-9) << "LM-cut above the optimum";
-  const std::optional<double> cost = validate(*s, res.plan);
-  ASSERT_TRUE(cost.has_value());
-  EXPECT_DOUBLE_EQ(*cost, *inst.optimal);
+  expect_optimum(GetParam(), symbolic::HeuristicKind::LmCut);
 }
 
 std::string instance_name(const ::testing::TestParamInfo<Instance>& p) {
