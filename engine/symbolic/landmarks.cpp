@@ -177,18 +177,48 @@ LmCut::LmCut(const Transitions& tr) {
   }
   pre_begin_.push_back(static_cast<std::uint32_t>(pre_.size()));
   add_begin_.push_back(static_cast<std::uint32_t>(add_.size()));
+  std::vector<char> relevant_op(n, 1);
   auto csr = [&](const std::vector<std::uint32_t>& begin, const std::vector<int>& items,
                  std::vector<std::uint32_t>& out_begin, std::vector<int>& out) {
     out_begin.assign(static_cast<std::size_t>(num_facts_) + 1, 0);
-    for (int f : items) ++out_begin[static_cast<std::size_t>(f) + 1];
+    for (std::size_t o = 0; o < n; ++o) {
+      if (!relevant_op[o]) continue;
+      for (std::uint32_t i = begin[o]; i < begin[o + 1]; ++i)
+        ++out_begin[static_cast<std::size_t>(items[i]) + 1];
+    }
     for (int f = 0; f < num_facts_; ++f) out_begin[f + 1] += out_begin[f];
-    out.assign(items.size(), 0);
+    out.assign(out_begin.back(), 0);
     std::vector<std::uint32_t> fill(out_begin.begin(), out_begin.end() - 1);
     for (std::size_t o = 0; o < n; ++o) {
+      if (!relevant_op[o]) continue;
       for (std::uint32_t i = begin[o]; i < begin[o + 1]; ++i)
         out[fill[items[i]]++] = static_cast<int>(o);
     }
   };
+  // Only operators that can contribute to the goal (they add a goal fact or a precondition of
+  // such an operator, transitively) matter: the others change neither h_max of those facts
+  // nor any cut, whose operators all add facts of the goal zone. They are left out.
+  csr(add_begin_, add_, adder_begin_, adder_);
+  std::fill(relevant_op.begin(), relevant_op.end(), 0);
+  std::vector<char> relevant_fact(static_cast<std::size_t>(num_facts_), 0);
+  relevant_fact[static_cast<std::size_t>(goal_fact_)] = 1;
+  std::vector<int> work{goal_fact_};
+  while (!work.empty()) {
+    const int f = work.back();
+    work.pop_back();
+    for (std::uint32_t i = adder_begin_[f]; i < adder_begin_[f + 1]; ++i) {
+      const int o = adder_[i];
+      if (relevant_op[static_cast<std::size_t>(o)]) continue;
+      relevant_op[static_cast<std::size_t>(o)] = 1;
+      for (std::uint32_t k = pre_begin_[o]; k < pre_begin_[o + 1]; ++k) {
+        const int q = pre_[k];
+        if (!relevant_fact[static_cast<std::size_t>(q)]) {
+          relevant_fact[static_cast<std::size_t>(q)] = 1;
+          work.push_back(q);
+        }
+      }
+    }
+  }
   csr(pre_begin_, pre_, pre_of_begin_, pre_of_);
   csr(add_begin_, add_, adder_begin_, adder_);
   cost_.assign(n, 0);
@@ -306,9 +336,60 @@ double LmCut::evaluate(const std::uint64_t* s) {
       cost_[o] -= m;
       in_cut_[o] = 0;
     }
-    hmax(s);
+    hmax_decrease();
   }
   return h;
+}
+
+// Only the cut's operators became cheaper, so h_max can only fall, and only downstream of
+// them: a Dijkstra from their effects at their new costs, where an operator is re-examined
+// when a precondition that was its supporter falls (its h_max is then the new maximum over
+// its preconditions, the supporter the first of highest value). Costs never rise, so nothing
+// else changes, and the result is the h_max of the reduced costs, as a full exploration
+// would give (supporters may break ties differently, which any LM-cut may do).
+void LmCut::hmax_decrease() {
+  heap_.clear();
+  auto push = [&](double c, int f) {
+    heap_.emplace_back(c, f);
+    std::push_heap(heap_.begin(), heap_.end(), std::greater<>());
+  };
+  auto relax = [&](int o) {
+    const double c2 = op_hmax_[o] + cost_[o];
+    for (std::uint32_t k = add_begin_[o]; k < add_begin_[o + 1]; ++k) {
+      const int a = add_[k];
+      if (c2 < hmax_[a]) {
+        hmax_[a] = c2;
+        push(c2, a);
+      }
+    }
+  };
+  for (int o : cut_) relax(o);
+  while (!heap_.empty()) {
+    std::pop_heap(heap_.begin(), heap_.end(), std::greater<>());
+    const auto [c, f] = heap_.back();
+    heap_.pop_back();
+    if (c > hmax_[f]) continue;
+    for (std::uint32_t i = pre_of_begin_[f]; i < pre_of_begin_[f + 1]; ++i) {
+      const int o = pre_of_[i];
+      if (pcf_[o] != f) continue;
+      int best = -1;
+      double v = -1;
+      for (std::uint32_t k = pre_begin_[o]; k < pre_begin_[o + 1]; ++k) {
+        const int p = pre_[k];
+        if (hmax_[p] > v) {
+          v = hmax_[p];
+          best = p;
+        }
+      }
+      if (v >= op_hmax_[o]) {
+        pcf_[o] = best;  // another precondition as high as before: same h_max
+        continue;
+      }
+      pcf_[o] = best;
+      op_hmax_[o] = v;
+      relax(o);
+    }
+  }
 }
 
 }  // namespace asymov::symbolic

@@ -67,6 +67,7 @@ class LmCut {
 
  private:
   void hmax(const std::uint64_t* s);
+  void hmax_decrease();  // after a cut: h_max under the reduced costs, from the cut's operators
 
   bool supported_ = true;
   int num_facts_ = 0;  // facts, then the artificial goal fact G and start fact I
