@@ -10,7 +10,8 @@ add_library(asymov_task STATIC task/ground_task.cpp task/grounder.cpp)
 target_link_libraries(asymov_task PUBLIC asymov_pddl)
 
 add_library(asymov_symbolic STATIC symbolic/state.cpp symbolic/relaxed.cpp symbolic/search.cpp
-                                   symbolic/validate.cpp symbolic/landmarks.cpp)
+                                   symbolic/validate.cpp symbolic/landmarks.cpp
+                                   symbolic/symmetry.cpp)
 target_link_libraries(asymov_symbolic PUBLIC asymov_task asymov_pddl)
 
 # World model and its loaders (Eigen, yaml-cpp, assimp, urdfdom). No FCL here.

@@ -1,6 +1,7 @@
 #include "symbolic/search.hpp"
 
 #include "symbolic/landmarks.hpp"
+#include "symbolic/symmetry.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -216,6 +217,7 @@ struct Searcher::Impl {
   std::vector<int> ops, pref;
   std::unique_ptr<RelaxedHeuristic> hff, hff1, hadd, hmax;
   std::unique_ptr<LmCut> lmcut;
+  std::unique_ptr<Symmetry> symmetry;
   LmCut* lc = nullptr;  // evaluates instead of the relaxed heuristic, when the search's is LM-cut
   SearchStats stats;
   std::uint64_t peak = 0;
@@ -448,17 +450,32 @@ struct Searcher::Impl {
 
   // ------------------------------------------------------------------- eager A* / wA*
   /// f = g + w * h. States with g + (admissible ? h : 0) >= bound are pruned.
+  /// With `orbit` (and object symmetries in the task, symbolic/symmetry.hpp) the registry
+  /// holds one representative per orbit and the plan is mapped back to real operators.
   SearchResult eager(const std::uint64_t* start, HeuristicKind hk, bool plus_one, double w,
-                     double bound, std::uint64_t max_evaluations, Budget& budget) {
+                     double bound, std::uint64_t max_evaluations, Budget& budget,
+                     bool orbit = false) {
     SearchResult res;
     reset();
     RelaxedHeuristic* rh = heuristic(hk, plus_one);
     const bool admissible =
         hk == HeuristicKind::Max || hk == HeuristicKind::Blind || hk == HeuristicKind::LmCut;
+    Symmetry* sym = nullptr;
+    if (orbit) {
+      if (!symmetry) symmetry = std::make_unique<Symmetry>(tr);
+      if (symmetry->active()) sym = symmetry.get();
+    }
+    std::vector<std::uint64_t> rep(sym ? W : 0);
+    auto canonical = [&](const std::uint64_t* s) -> const std::uint64_t* {
+      if (!sym) return s;
+      sym->canonicalize(s, rep.data());
+      return rep.data();
+    };
     bool fresh;
-    const StateId s0 = add_state(start, fresh);
+    const std::uint64_t* start_rep = canonical(start);
+    const StateId s0 = add_state(start_rep, fresh);
     g[s0] = 0;
-    h[s0] = evaluate(rh, start);
+    h[s0] = evaluate(rh, start_rep);
     stats.initial_h = h[s0];
     if (h[s0] == kInfinity) {
       res.status = SearchStatus::Unsolvable;
@@ -487,6 +504,7 @@ struct Searcher::Impl {
         res.status = SearchStatus::Solved;
         res.plan = extract(id);
         res.cost = g[id];
+        if (sym) res.plan = sym->real_plan(start, res.plan);
         return res;
       }
       status[id] = kClosed;
@@ -499,9 +517,10 @@ struct Searcher::Impl {
         const double ng = g[id] + tr.cost(s, o);
         ++stats.generated;
         if (ng >= bound) continue;
-        const StateId sid = add_state(buf.data(), fresh);
+        const std::uint64_t* succ = canonical(buf.data());
+        const StateId sid = add_state(succ, fresh);
         if (fresh) {
-          h[sid] = evaluate(rh, buf.data());
+          h[sid] = evaluate(rh, succ);
           if (h[sid] == kInfinity) {
             status[sid] = kDead;
             continue;
@@ -704,7 +723,8 @@ struct Searcher::Impl {
                                                  : lazy_gbfs(start, opt, budget);
         break;
       case Algorithm::Astar:
-        res = eager(start, opt.heuristic, false, 1.0, kInfinity, ~std::uint64_t{0}, budget);
+        res = eager(start, opt.heuristic, false, 1.0, kInfinity, ~std::uint64_t{0}, budget,
+                    opt.symmetry);
         break;
       case Algorithm::Wastar:
         res = eager(start, opt.heuristic, false, opt.weight, kInfinity, ~std::uint64_t{0}, budget);

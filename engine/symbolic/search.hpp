@@ -55,6 +55,9 @@ struct SearchOptions {
   std::uint64_t improve_min = 3'000;
   double improve_factor = 1;
   std::uint64_t improve_max = 4'000;
+  /// A*: orbit search over the task's object symmetries (symbolic/symmetry.hpp): one state
+  /// per orbit, plans mapped back; the optimal cost is unchanged.
+  bool symmetry = true;
   /// Memory limit for the search's own structures (bytes; 0 = none).
   std::uint64_t memory_limit = 0;
 };

@@ -1,6 +1,6 @@
 // Delete-relaxation heuristics: values computed by hand on tiny tasks, h_max <= h_add (and
 // h_max <= h*), dead ends, goal states, preferred operators, costs, numeric relaxation; LM-cut
-// between h_max and h*.
+// between h_max and h*; object symmetries (orbit search's representatives).
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -12,6 +12,7 @@
 #include "symbolic/relaxed.hpp"
 #include "symbolic/search.hpp"
 #include "symbolic/state.hpp"
+#include "symbolic/symmetry.hpp"
 #include "test_util.hpp"
 
 namespace asymov::test {
@@ -356,6 +357,63 @@ TEST(Heuristics, EvaluationsAreCountedAndRepeatable) {
   }
   EXPECT_EQ(ff.evaluations(), 2 * states.size());
   EXPECT_EQ(ff.kind(), HK::FF);
+}
+
+// ------------------------------------------------------------------------- symmetries
+
+TEST(Symmetry, GripperBallsAndGrippersAreClasses) {
+  // p02: b1 and b2 go from ra to rc, b3 from rc to ra; left and right are alike.
+  auto t = make("gripper", "p02.pddl");
+  ASSERT_TRUE(t.l);
+  symbolic::Symmetry sym(*t.tr);
+  EXPECT_TRUE(sym.active());
+  EXPECT_EQ(sym.num_classes(), 2u);            // {b1, b2}, {left, right}
+  EXPECT_EQ(sym.num_symmetric_objects(), 4u);  // not b3, not the rooms
+}
+
+TEST(Symmetry, InactiveWithConditionalEffects) {
+  auto b = make("briefcase");
+  ASSERT_TRUE(b.l);
+  EXPECT_FALSE(symbolic::Symmetry(*b.tr).active());
+}
+
+TEST(Symmetry, SymmetricStatesShareARepresentativeOfTheSameCost) {
+  auto t = make("gripper", "p02.pddl");
+  ASSERT_TRUE(t.l);
+  symbolic::Symmetry sym(*t.tr);
+  const std::size_t W = t.tr->layout().words();
+  const std::vector<std::vector<std::string>> twins = {
+      {"(pick b1 ra left)", "(pick b2 ra right)"},
+      {"(pick b1 ra right)", "(pick b2 ra left)"},
+      {"(pick b1 ra left)", "(pick b2 ra left)"},
+  };
+  std::vector<std::vector<std::uint64_t>> reps;
+  symbolic::Searcher searcher(*t.tr);
+  symbolic::SearchOptions opt;
+  opt.algorithm = symbolic::Algorithm::Astar;
+  opt.heuristic = symbolic::HeuristicKind::Blind;
+  opt.symmetry = false;
+  for (const auto& plan : twins) {
+    for (const auto& step : plan) {
+      const auto s = state_after(*t.tr, ops_by_name(t.l->task, {step}));
+      std::vector<std::uint64_t> rep(W);
+      sym.canonicalize(s.data(), rep.data());
+      reps.push_back(rep);
+      Budget b1, b2;
+      const auto from_s = searcher.solve_from(s.data(), opt, b1);
+      const auto from_rep = searcher.solve_from(rep.data(), opt, b2);
+      ASSERT_EQ(from_s.status, symbolic::SearchStatus::Solved);
+      ASSERT_EQ(from_rep.status, symbolic::SearchStatus::Solved);
+      EXPECT_DOUBLE_EQ(from_s.cost, from_rep.cost) << step;
+    }
+  }
+  // one pick of b1 or b2 with either gripper: four states, one orbit, one representative
+  for (const auto& r : reps) EXPECT_EQ(r, reps[0]);
+  // picking b3 (in rc: not reachable first, but a state all the same) is another orbit
+  const auto s3 = state_after(*t.tr, ops_by_name(t.l->task, {"(move ra rb)"}));
+  std::vector<std::uint64_t> rep3(W);
+  sym.canonicalize(s3.data(), rep3.data());
+  EXPECT_NE(rep3, reps[0]);
 }
 
 // ------------------------------------------------------------------------------ LM-cut

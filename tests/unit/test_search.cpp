@@ -165,6 +165,7 @@ TEST_P(NoPlan, RelaxedReachableButUnreachable) {
   ASSERT_TRUE(t.l);
   SearchOptions opt = options(cfg.algorithm, cfg.heuristic);
   opt.preferred = cfg.preferred;
+  opt.symmetry = false;  // the switches are interchangeable: orbit search visits 4 states
   Budget budget;
   const SearchResult res = t.searcher->solve(opt, budget);
   EXPECT_EQ(res.status, SearchStatus::Exhausted) << symbolic::to_string(res.status);
@@ -406,6 +407,8 @@ class Budgets : public ::testing::TestWithParam<Config> {
     SearchOptions opt = options(GetParam().algorithm, GetParam().heuristic);
     opt.preferred = GetParam().preferred;
     opt.memory_limit = memory_limit;
+    opt.symmetry = false;  // A* over orbits of the 22 interchangeable switches ends at once
+    // (Search.OrbitSearchCollapsesInterchangeableSwitches)
     return t_.searcher->solve(opt, budget);
   }
   Task t_;
@@ -550,6 +553,64 @@ TEST(Search, SolveFromEveryStateOfAnOptimalPlan) {
     EXPECT_DOUBLE_EQ(r.cost, static_cast<double>(opt.plan.size() - i)) << "from step " << i;
     if (i < opt.plan.size()) prefix.push_back(opt.plan[i]);
   }
+}
+
+// Orbit search (symbolic/symmetry.hpp): A* with and without it proves the same optimum on
+// every test task, and the plans mapped back from representatives are real plans of that
+// cost (validated against the PDDL).
+TEST(Search, OrbitSearchKeepsTheOptimum) {
+  for (const Instance& inst : kInstances) {
+    for (HeuristicKind hk : {HeuristicKind::LmCut, HeuristicKind::Max, HeuristicKind::Blind}) {
+      SCOPED_TRACE(std::string(inst.name) + " " + symbolic::to_string(hk));
+      auto t = make(inst.dir, inst.problem);
+      ASSERT_TRUE(t.l);
+      SearchOptions on = options(Algorithm::Astar, hk), off = on;
+      off.symmetry = false;
+      Budget b1, b2;
+      const SearchResult r_on = t.searcher->solve(on, b1);
+      const SearchResult r_off = t.searcher->solve(off, b2);
+      ASSERT_EQ(r_on.status, r_off.status);
+      if (r_on.status != SearchStatus::Solved) continue;
+      EXPECT_DOUBLE_EQ(r_on.cost, r_off.cost);
+      EXPECT_DOUBLE_EQ(r_on.cost, inst.optimal);
+      EXPECT_DOUBLE_EQ(validated_cost(t, r_on), inst.optimal);
+    }
+  }
+}
+
+TEST(Search, OrbitSearchCollapsesInterchangeableSwitches) {
+  // trap p22: 22 switches that play the same part, 4 million states; the orbits of a switch
+  // setting are the numbers of switches on
+  auto t = make("trap", "p22.pddl");
+  ASSERT_TRUE(t.l);
+  Budget budget;
+  budget.set_work_limit(100'000);
+  const SearchResult r = t.searcher->solve(options(Algorithm::Astar, HeuristicKind::Blind), budget);
+  EXPECT_EQ(r.status, SearchStatus::Exhausted) << symbolic::to_string(r.status);
+  EXPECT_LT(r.stats.states, 1000u);
+}
+
+TEST(Search, OrbitSearchPrunesSymmetricStates) {
+  // gripper p02: b1 and b2 are twins, and so are the grippers
+  auto t = make("gripper", "p02.pddl");
+  ASSERT_TRUE(t.l);
+  SearchOptions on = options(Algorithm::Astar, HeuristicKind::Blind), off = on;
+  off.symmetry = false;
+  Budget b1, b2;
+  const SearchResult r_on = t.searcher->solve(on, b1);
+  const SearchResult r_off = t.searcher->solve(off, b2);
+  ASSERT_EQ(r_on.status, SearchStatus::Solved);
+  ASSERT_EQ(r_off.status, SearchStatus::Solved);
+  EXPECT_EQ(r_on.cost, 10);
+  EXPECT_LT(r_on.stats.states * 2, r_off.stats.states);
+  // from a state that is not the initial one, the plan is mapped back from there
+  const auto s = state_after(*t.tr, ops_by_name(t.l->task, {"(pick b2 ra right)"}));
+  Budget b3;
+  const SearchResult r = t.searcher->solve_from(s.data(), on, b3);
+  ASSERT_EQ(r.status, SearchStatus::Solved);
+  EXPECT_EQ(r.cost, 9);
+  EXPECT_TRUE(t.searcher->reaches_goal(s.data(), r.plan));
+  EXPECT_DOUBLE_EQ(t.searcher->plan_cost(s.data(), r.plan), 9);
 }
 
 TEST(Search, SolveFromADeadState) {
