@@ -74,6 +74,7 @@ struct PlanArgs {
   double timeout = 0, weight = 3;
   std::uint64_t memory_mb = 8192;
   bool stats = false, no_improve = false, no_preferred = false;
+  bool no_symmetry = false;
   int max_nesting = 256;
 };
 
@@ -106,6 +107,7 @@ int run_pddl_plan(const PlanArgs& a) {
   opt.weight = a.weight;
   opt.improve = !a.no_improve;
   opt.preferred = !a.no_preferred;
+  opt.symmetry = !a.no_symmetry;
   Budget budget;
   budget.set_timeout(a.timeout > 0 ? std::max(0.0, a.timeout - since(t0)) + 1e-9 : 0);
   if (a.memory_mb && a.memory_mb < (std::uint64_t{1} << 40))
@@ -238,6 +240,8 @@ Runner add_pddl_plan(CLI::App& app) {
   app.add_flag("--stats", a->stats, "print sizes, times, expansions and memory as ';' comments");
   app.add_flag("--no-improve", a->no_improve, "stop at the first plan (no anytime improvement)");
   app.add_flag("--no-preferred", a->no_preferred, "do not use helpful actions");
+  app.add_flag("--no-symmetry", a->no_symmetry,
+               "astar: do not prune object symmetries (orbit search)");
   return [a] { return run_pddl_plan(*a); };
 }
 

@@ -295,8 +295,11 @@ foreach(search ehc astar wastar)
 endforeach()
 asymov_cli_test(limits.timeout 20 [=[time limit of 0.3 s reached]=]
                 -- pddl-plan trap/domain.pddl trap/p22.pddl --timeout 0.3)
+# without orbit search: trap's 21 interchangeable switches make a few dozen orbits
 asymov_cli_test(limits.timeout_astar 20 [=[time limit]=]
-                -- pddl-plan trap/domain.pddl trap/p22.pddl --timeout 0.3 --search astar)
+                -- pddl-plan trap/domain.pddl trap/p22.pddl --timeout 0.3 --search astar --no-symmetry)
+asymov_cli_test(no_plan.exhausted_astar_orbits 11 [=[search space exhausted]=]
+                -- pddl-plan trap/domain.pddl trap/p22.pddl --timeout 60 --search astar)
 asymov_cli_test(limits.memory 21 [=[memory limit of 1 MB reached]=]
                 -- pddl-plan trap/domain.pddl trap/p22.pddl --memory-limit 1)
 # Regression (fixed bug): Budget::set_timeout overflows for timeouts past ~9.2e9 s (int64 nanoseconds): the
