@@ -1,5 +1,5 @@
 add_executable(asymov main.cpp cmd_pddl.cpp cmd_check.cpp cmd_plan.cpp cmd_bench.cpp cmd_hybrid.cpp
-                      cmd_bench_paper.cpp)
+                      cmd_bench_paper.cpp limit_flags.cpp)
 target_compile_definitions(asymov PRIVATE ASYMOV_VERSION="${PROJECT_VERSION}")
 # `asymov --version`'s second line: the commit, refreshed at every build (cmake/git_version.cmake
 # rewrites git_version.hpp only when it changes).

@@ -10,6 +10,7 @@
 #include "collision/collision.hpp"
 #include "commands.hpp"
 #include "common/diagnostic.hpp"
+#include "limit_flags.hpp"
 #include "pddl/parser.hpp"
 #include "world/omplapp.hpp"
 #include "world/scenario.hpp"
@@ -27,7 +28,7 @@ struct CheckArgs {
   std::string scenario, path;
   double resolution = 0;  // metres; 0 = the convention of the input (OMPL.app: 1 % of extent)
   bool continuous = false;
-  std::uint64_t max_triangles = 0;  // 0: the default (README "Limits")
+  LimitFlags limits;  // 0: the default (README "Limits")
 };
 
 int worst(const world::Diagnostics& ds) {
@@ -200,9 +201,7 @@ int check_path(const Scenario& sc, const Checker& checker, const CheckArgs& a) {
 }
 
 int run_check(const CheckArgs& a) {
-  world::MeshLimits limits = world::default_mesh_limits();
-  if (a.max_triangles > 0) limits.max_triangles = a.max_triangles;
-  world::MeshCache meshes(limits);
+  world::MeshCache meshes(mesh_limits(a.limits));
   auto loaded = world::load_scenario(a.scenario, meshes);
   if (auto* ds = std::get_if<world::Diagnostics>(&loaded)) return worst(*ds);
   const Scenario& sc = std::get<Scenario>(loaded);
@@ -227,10 +226,7 @@ Runner add_check(CLI::App& app) {
                  "Motion-check resolution in metres of swept distance (default: OMPL.app's 1 % "
                  "of the space's extent)")
       ->check(CLI::PositiveNumber);
-  app.add_option("--max-triangles", a->max_triangles,
-                 "Most triangles in one mesh file (default 2000000, or "
-                 "$ASYMOV_MESH_MAX_TRIANGLES; README \"Limits\")")
-      ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1} << 30));
+  add_mesh_limit_flags(app, a->limits);
   app.add_flag("--continuous", a->continuous,
                "Check motions continuously (conservative advancement on distances: nothing "
                "thinner than the resolution is missed) instead of at samples");

@@ -15,6 +15,7 @@
 #include "common/atomic_write.hpp"
 #include "common/budget.hpp"
 #include "common/diagnostic.hpp"
+#include "limit_flags.hpp"
 #include "pddl/parser.hpp"
 #include "symbolic/search.hpp"
 #include "symbolic/validate.hpp"
@@ -76,6 +77,7 @@ struct PlanArgs {
   bool stats = false, no_improve = false, no_preferred = false;
   bool no_symmetry = false;
   int max_nesting = 256;
+  LimitFlags limits;
 };
 
 int run_pddl_plan(const PlanArgs& a) {
@@ -86,9 +88,30 @@ int run_pddl_plan(const PlanArgs& a) {
   if (int rc = load(a.domain, a.problem, lim, in)) return rc;
   const double t_parse = since(t0);
 
+  // One budget for grounding and search: --timeout from the start, --memory-limit against
+  // each one's own count of what it builds.
+  Budget budget;
+  budget.set_timeout(a.timeout > 0 ? std::max(0.0, a.timeout - since(t0)) + 1e-9 : 0);
+  if (a.memory_mb && a.memory_mb < (std::uint64_t{1} << 40))
+    budget.set_memory_limit_bytes(a.memory_mb << 20);
+
   const auto t1 = Clock::now();
-  auto g = task::ground(*in.domain, *in.problem);
-  if (!g.ok()) return report(g.error);
+  task::GroundOptions gopt = ground_options(a.limits);
+  gopt.budget = &budget;
+  auto g = task::ground(*in.domain, *in.problem, gopt);
+  if (!g.ok()) {
+    std::fprintf(stderr, "%s\n", g.error.str().c_str());
+    switch (g.stop) {
+      case Budget::Stop::Time:
+        return static_cast<int>(ExitCode::TimeLimit);
+      case Budget::Stop::Memory:
+        return static_cast<int>(ExitCode::MemoryLimit);
+      case Budget::Stop::Cancelled:
+        return static_cast<int>(ExitCode::Cancelled);
+      default:
+        return static_cast<int>(g.error.exit_code());
+    }
+  }
   const task::GroundTask& task = *g.task;
   const double t_ground = since(t1);
 
@@ -108,10 +131,6 @@ int run_pddl_plan(const PlanArgs& a) {
   opt.improve = !a.no_improve;
   opt.preferred = !a.no_preferred;
   opt.symmetry = !a.no_symmetry;
-  Budget budget;
-  budget.set_timeout(a.timeout > 0 ? std::max(0.0, a.timeout - since(t0)) + 1e-9 : 0);
-  if (a.memory_mb && a.memory_mb < (std::uint64_t{1} << 40))
-    budget.set_memory_limit_bytes(a.memory_mb << 20);
 
   symbolic::Transitions tr(task);
   symbolic::Searcher searcher(tr);
@@ -232,8 +251,11 @@ Runner add_pddl_plan(CLI::App& app) {
   app.add_option("--timeout", a->timeout, "wall-clock limit in seconds (0 = none)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  app.add_option("--memory-limit", a->memory_mb, "limit for the search's memory, in MB (0 = none)")
+  app.add_option("--memory-limit", a->memory_mb,
+                 "limit for the memory of grounding and of the search (each counts what it "
+                 "builds), in MB (0 = none)")
       ->capture_default_str();
+  add_ground_limit_flags(app, a->limits);
   app.add_option("--max-nesting", a->max_nesting, "deepest parenthesis nesting accepted in PDDL")
       ->check(CLI::Range(8, 1000))
       ->capture_default_str();

@@ -1,9 +1,11 @@
 // `asymov plan`: hybrid planning of a whole scenario (cmd_hybrid.cpp), or single-robot motion
 // planning with our roadmap (an OMPL.app `.cfg`, or one robot of a scenario between its initial
 // configuration and --goal).
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -15,6 +17,7 @@
 #include "common/budget.hpp"
 #include "common/diagnostic.hpp"
 #include "hybrid_cli.hpp"
+#include "limit_flags.hpp"
 #include "roadmap/roadmap.hpp"
 #include "world/scenario.hpp"
 
@@ -29,6 +32,7 @@ struct PlanArgs {
   double timeout = 60, resolution = 0, bridge = 0;
   int max_nodes = 200000, shortcut = 200;
   std::uint64_t max_work = 0;  ///< samples drawn (counted work; 0: no limit)
+  LimitFlags limits;
 };
 
 int fail(const std::string& msg, ExitCode code) {
@@ -38,7 +42,7 @@ int fail(const std::string& msg, ExitCode code) {
 
 int run_plan(const PlanArgs& a) {
   const auto t0 = std::chrono::steady_clock::now();
-  world::MeshCache meshes;
+  world::MeshCache meshes(mesh_limits(a.limits));
   auto loaded = world::load_scenario(a.scenario, meshes);
   if (auto* ds = std::get_if<world::Diagnostics>(&loaded)) {
     int rc = 0;
@@ -64,12 +68,27 @@ int run_plan(const PlanArgs& a) {
     robot = w.robot_index(a.robot);
     if (robot < 0) return fail("unknown robot '" + a.robot + "' in " + a.scenario, ExitCode::Usage);
     start = w.robots[robot].initial;
+    const std::string need = "expected " + std::to_string(w.robots[robot].dof()) +
+                             " numbers for robot '" + a.robot + "'";
     std::istringstream in(a.goal);
-    double v;
-    while (in >> v) goal.push_back(v);
-    if (!in.eof() || static_cast<int>(goal.size()) != w.robots[robot].dof())
-      return fail("--goal needs " + std::to_string(w.robots[robot].dof()) + " numbers for robot '" +
-                      a.robot + "'",
+    for (std::string word; in >> word;) {
+      // Each word a whole finite number within +-1e6, as a configuration in a world file.
+      char* end = nullptr;
+      errno = 0;
+      const double v = std::strtod(word.c_str(), &end);
+      const std::string at = "--goal: number " + std::to_string(goal.size() + 1) + " '" + word;
+      if (end != word.c_str() + word.size())
+        return fail(at + "' is not a number; " + need, ExitCode::Usage);
+      const bool overflow = errno == ERANGE && std::abs(v) > 1;  // 1e400 (not 1e-400)
+      if (!overflow && !std::isfinite(v))
+        return fail(at + "' is not a finite number; " + need, ExitCode::Usage);
+      if (overflow || std::abs(v) > 1e6)
+        return fail(at + "' is beyond +-1e6 (the limit); " + need, ExitCode::Usage);
+      goal.push_back(v);
+    }
+    if (static_cast<int>(goal.size()) != w.robots[robot].dof())
+      return fail("--goal: got " + std::to_string(goal.size()) + " number" +
+                      (goal.size() == 1 ? "" : "s") + "; " + need,
                   ExitCode::Usage);
     world::normalize(w.robots[robot], goal);
   }
@@ -215,8 +234,11 @@ Runner add_plan(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   app.add_option("--trace", a->hybrid.trace,
                  "Write every step's events as JSON lines (schema asymov-trace/1)");
+  add_ground_limit_flags(app, a->limits);
+  add_mesh_limit_flags(app, a->limits);
   auto* seed = app.get_option("--seed");
   return [a, seed] {
+    export_limits(a->limits);  // the hybrid planner's loader reads them from there
     const bool cfg =
         a->scenario.size() > 4 && a->scenario.compare(a->scenario.size() - 4, 4, ".cfg") == 0;
     if (!cfg && a->robot.empty() && a->goal.empty()) {

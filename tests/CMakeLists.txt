@@ -586,7 +586,7 @@ asymov_cli_test(plan.scenario_blocked_work_limit --repeat-same 22 [=[: work-limi
                 -- plan ${FB} --robot forklift-1 --goal "3 -2.35 0 0" --max-work 2000)
 asymov_cli_test(plan.goal_in_collision 30 [=[goal configuration is invalid: link 'forklift-1/.*' collides with static body 'wall']=]
                 -- plan ${FB} --robot forklift-1 --goal "0 0 0 0")
-asymov_cli_test(plan.goal_wrong_size 35 [=[--goal needs 4 numbers]=]
+asymov_cli_test(plan.goal_wrong_size 35 [=[^--goal: got 2 numbers. expected 4 numbers for robot 'forklift-1'$]=]
                 -- plan ${FB} --robot forklift-1 --goal "1 2")
 asymov_cli_test(plan.unknown_robot 35 [=[unknown robot 'forklift-9']=]
                 -- plan ${FB} --robot forklift-9 --goal "1 2 0 0")
@@ -927,7 +927,9 @@ asymov_cli_test(fuzz.links_composition_without_robot 30
 # --- limits (README "Limits"): adversarial inputs generated at test time (tests/cli/
 # limits_test.sh), each run under `ulimit -v`, each ending with its located limit error.
 set(ASYMOV_LIMITS_CASES
-  pddl_million_objects pddl_duplicate_object_among_million yaml_million_commas
+  pddl_million_objects pddl_duplicate_object_among_million pddl_forall_precondition
+  pddl_forall_effect pddl_two_free_parameters pddl_ground_flags pddl_ground_memory
+  plan_ground_flag world_triangles urdf_huge_number yaml_million_commas
   yaml_deep_nesting yaml_dev_zero yaml_many_errors world_huge_number world_huge_pose
   world_nan_scale scenario_huge_seed mesh_ten_million_triangles mesh_triangle_flag
   mesh_file_size mesh_importer_crash mesh_wrong_content cfg_huge_number plan_json_commas

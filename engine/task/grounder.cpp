@@ -1,7 +1,9 @@
 #include "task/grounder.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstdlib>
 #include <deque>
 #include <functional>
 #include <limits>
@@ -27,6 +29,7 @@ constexpr int kUnreachable = std::numeric_limits<int>::min();
 
 struct Fail {
   Diagnostic diag;
+  Budget::Stop stop = Budget::Stop::None;
 };
 
 /// Terms in rules: >= 0 a variable index, < 0 the object -(t + 1).
@@ -85,6 +88,10 @@ struct Rule {
   std::vector<std::pair<int, int>> eq, neq;
   int action = -1, disjunct = -1;
   int effect = -1;  // >= 0: an add-effect rule whose head is effects[disjunct][effect].atom
+  /// Per variable: it appears in eq, neq or neg_static (then its value can filter bindings).
+  std::vector<std::uint8_t> filtered;
+  /// Per variable of an effect rule: it appears in the head atom.
+  std::vector<std::uint8_t> in_head;
 };
 
 struct Instance {
@@ -144,6 +151,13 @@ class Grounder {
   int fresh_ = 0;
   std::size_t nnf_nodes_ = 0;
   std::size_t ground_size_ = 0;  // effects and conditions instantiated, for max_ground_size
+  // What is being grounded, for the located budget stop.
+  Loc where_loc_;
+  const std::string* where_name_ = nullptr;
+  const std::string* where_file_ = nullptr;
+  std::uint64_t bytes_ = 0;  // an estimate of what has been built, against the budget
+  std::uint32_t charges_ = 0;
+  bool instantiating_ = false;  // enumerate_free's bound: operators/facts, or ground size
 
   // Atoms and reachability.
   std::unordered_map<std::string, int> atom_id_;
@@ -158,10 +172,45 @@ class Grounder {
   std::unordered_set<std::string> instance_keys_;
   std::vector<Instance> instances_;
   bool goal_is_action_ = false;
+  const std::string goal_name_ = kGoalAction;
+  const std::string init_name_ = "(:init)";
 
   [[noreturn]] void fail(Loc loc, const std::string& msg, Diagnostic::Kind k,
                          const std::string& file) {
     throw Fail{Diagnostic{k, file, loc.line, loc.col, msg}};
+  }
+
+  void at(Loc loc, const std::string& name, const std::string& file) {
+    where_loc_ = loc;
+    where_name_ = &name;
+    where_file_ = &file;
+  }
+
+  /// Counts `bytes` more of what was built; every 256 charges asks the budget (its clock is
+  /// read every 256 of those).
+  void charge(std::size_t bytes) {
+    bytes_ += bytes;
+    if (!opt_.budget || (++charges_ & 255u) != 0) return;
+    const Budget::Stop stop = opt_.budget->check(0, bytes_);
+    if (stop == Budget::Stop::None || stop == Budget::Stop::Work) return;
+    std::string msg;
+    const std::string what =
+        !where_name_                  ? std::string(" while grounding")
+        : *where_name_ == kGoalAction ? std::string(" while grounding the goal")
+        : where_name_ == &init_name_  ? std::string(" while reading the initial state")
+                                      : " while grounding action '" + *where_name_ + "'";
+    if (stop == Budget::Stop::Memory)
+      msg = "memory limit of " + std::to_string(opt_.budget->memory_limit() >> 20) + " MB reached" +
+            what + " (about " + std::to_string(bytes_ >> 20) +
+            " MB of ground facts, operators and formulas; --memory-limit); expected a smaller "
+            "task";
+    else if (stop == Budget::Stop::Time)
+      msg = "time limit reached" + what;
+    else
+      msg = "cancelled" + what;
+    throw Fail{Diagnostic{Diagnostic::Kind::Limit, where_file_ ? *where_file_ : dom_.file,
+                          where_loc_.line, where_loc_.col, msg},
+               stop};
   }
 
   // ------------------------------------------------------------------------------ symbols
@@ -188,10 +237,20 @@ class Grounder {
     return id;
   }
 
-  std::vector<std::vector<std::string>> obj_declared_;
+  std::vector<const std::vector<std::string>*> obj_declared_;  // the objects' declared types
   bool obj_has_type(int o, const std::string& t) {
     if (t == "object") return true;
-    std::vector<std::string> todo = obj_declared_[o];
+    // The common cases without allocating (a million objects of one type): a declared type is
+    // t, or no declared type has a parent but `object`.
+    bool parents = false;
+    for (const auto& d : *obj_declared_[o]) {
+      if (d == t) return true;
+      auto it = type_parents_.find(d);
+      if (it != type_parents_.end())
+        for (const auto& p : it->second) parents = parents || p != "object";
+    }
+    if (!parents) return false;
+    std::vector<std::string> todo = *obj_declared_[o];
     std::set<std::string> seen;
     while (!todo.empty()) {
       std::string x = todo.back();
@@ -210,7 +269,7 @@ class Grounder {
     if (obj_id_.count(o.name)) return;
     obj_id_[o.name] = static_cast<int>(obj_names_.size());
     obj_names_.push_back(o.name);
-    obj_declared_.push_back(o.types);
+    obj_declared_.push_back(&o.types);
   }
 
   static void collect_effect_preds(const Effect& e, std::set<std::string>& preds,
@@ -281,14 +340,17 @@ class Grounder {
     return r;
   }
 
+  [[noreturn]] void formula_fail(Loc loc) {
+    fail(loc,
+         "quantifier expansion exceeds " + std::to_string(opt_.max_formula_nodes) +
+             " formula nodes (the limit; --max-formula-nodes); expected a smaller formula",
+         Diagnostic::Kind::Limit, where_file_ ? *where_file_ : dom_.file);
+  }
+
   Condition make(CKind k, Loc loc) {
     ++nnf_nodes_;
-    if (nnf_nodes_ > opt_.max_formula_nodes) {
-      fail(loc,
-           "quantifier expansion exceeds " + std::to_string(opt_.max_formula_nodes) +
-               " formula nodes (the limit); expected a smaller formula",
-           Diagnostic::Kind::Limit, dom_.file);
-    }
+    if (nnf_nodes_ > opt_.max_formula_nodes) formula_fail(loc);
+    charge(sizeof(Condition));
     Condition c;
     c.kind = k;
     c.loc = loc;
@@ -307,6 +369,35 @@ class Grounder {
       s.emplace_back(vars[i].name, obj_names_[o]);
       for_tuples(vars, s, i + 1, f);
       s.pop_back();
+    }
+  }
+
+  /// The number of object tuples of `vars`' types (a double: it may be astronomical).
+  double tuples(const std::vector<TypedName>& vars) {
+    double n = 1;
+    for (const auto& v : vars) n *= static_cast<double>(type_objs_[type_index(v.types)].size());
+    return n;
+  }
+
+  /// The fewest formula nodes nnf(c, neg) makes: one per node but `not`, each universal
+  /// quantifier's body once per tuple (nnf visits every part of a formula).
+  double min_nodes(const Condition& c, bool neg) {
+    switch (c.kind) {
+      case CKind::Not:
+        return min_nodes(c.kids[0], !neg);
+      case CKind::Exists:
+      case CKind::Forall: {
+        const bool universal = (c.kind == CKind::Forall) != neg;
+        const double body = min_nodes(c.kids[0], neg);
+        return 1 + (universal ? tuples(c.vars) * body : body);
+      }
+      case CKind::Imply:
+        return 1 + min_nodes(c.kids[0], !neg) + min_nodes(c.kids[1], neg);
+      default: {
+        double n = 1;
+        for (const auto& k : c.kids) n += min_nodes(k, neg);
+        return n;
+      }
     }
   }
 
@@ -436,6 +527,10 @@ class Grounder {
       case CKind::Forall: {
         const bool universal = (c.kind == CKind::Forall) != neg;
         if (universal) {
+          // Counted before anything is expanded: every tuple makes at least the body's nodes.
+          const double need = tuples(c.vars) * min_nodes(c.kids[0], neg);
+          if (need + static_cast<double>(nnf_nodes_) > static_cast<double>(opt_.max_formula_nodes))
+            formula_fail(c.loc);
           Condition r = make(CKind::And, c.loc);
           for_tuples(c.vars, s, 0, [&] { r.kids.push_back(nnf(c.kids[0], neg, s)); });
           return simplify_junction(std::move(r));
@@ -582,6 +677,7 @@ class Grounder {
     }
     // The goal as an artificial action when it is not a plain conjunction of literals.
     {
+      at(prob_.goal.loc, goal_name_, prob_.file);
       Subst s;
       Condition g = nnf(prob_.goal, false, s);
       auto d = dnf(g, prob_.file);
@@ -606,6 +702,7 @@ class Grounder {
       const pddl::Action& a = *action_src_[ai];
       const std::string& file =
           goal_is_action_ && ai + 1 == action_src_.size() ? prob_.file : dom_.file;
+      at(a.loc, a.name, file);
       LAction la;
       la.name = a.name;
       la.params = static_cast<int>(a.params.size());
@@ -693,6 +790,8 @@ class Grounder {
           er.action = static_cast<int>(ai);
           er.disjunct = static_cast<int>(j);
           er.effect = static_cast<int>(e);
+          for (int t : le.atom.args)
+            if (is_var_term(t)) er.in_head[t] = 1;
           add_rule(std::move(er));
         }
       }
@@ -703,15 +802,23 @@ class Grounder {
     Rule r;
     r.num_vars = static_cast<int>(types.size());
     r.var_types = types;
+    r.filtered.assign(types.size(), 0);
+    r.in_head.assign(types.size(), 0);
+    const auto filter = [&r](int t) {
+      if (is_var_term(t)) r.filtered[t] = 1;
+    };
     for (const LLit& l : lits) {
       if (l.kind == LLit::Kind::Atom) {
         if (!l.neg) {
           r.atoms.push_back(l.atom);
         } else if (pred_static_[l.atom.pred]) {
           r.neg_static.push_back(l.atom);
+          for (int t : l.atom.args) filter(t);
         }
       } else if (l.kind == LLit::Kind::Eq) {
         (l.neg ? r.neq : r.eq).emplace_back(l.t1, l.t2);
+        filter(l.t1);
+        filter(l.t2);
       }
     }
     return r;
@@ -741,6 +848,7 @@ class Grounder {
       atom_processed_.push_back(0);
       atom_init_.push_back(0);
       queue_.push_back(it->second);
+      charge(128 + 16 * args.size());  // key, hash node, arguments, flags, queue, indexes
     }
     return it->second;
   }
@@ -815,10 +923,13 @@ class Grounder {
     done[best] = 0;
   }
 
+  /// The bindings of the variables `b` leaves free: first those a filter (eq, neq, a negated
+  /// static atom) reads, then — once the filters pass — the others, whose number is known
+  /// before they are enumerated and checked against the limit they feed (free_bound).
   template <class Emit>
   void enumerate_free(const Rule& r, std::vector<int>& b, int from, Emit& emit) {
     for (int v = from; v < r.num_vars; ++v) {
-      if (b[v] >= 0) continue;
+      if (b[v] >= 0 || !r.filtered[v]) continue;
       for (int o : type_objs_[r.var_types[v]]) {
         b[v] = o;
         enumerate_free(r, b, v + 1, emit);
@@ -839,11 +950,79 @@ class Grounder {
       const int id = find_atom(a.pred, args);
       if (id >= 0 && atom_init_[id]) return;
     }
+    free_bound(r, b);
+    enumerate_plain(r, b, 0, emit);
+  }
+
+  /// The free variables no filter reads: every combination is emitted (an effect rule's
+  /// variables that are not in its head take one value: the others give the same atom).
+  template <class Emit>
+  void enumerate_plain(const Rule& r, std::vector<int>& b, int from, Emit& emit) {
+    for (int v = from; v < r.num_vars; ++v) {
+      if (b[v] >= 0) continue;
+      const std::vector<int>& dom = type_objs_[r.var_types[v]];
+      const std::size_t n =
+          r.effect >= 0 && !r.in_head[v] ? std::min<std::size_t>(1, dom.size()) : dom.size();
+      for (std::size_t i = 0; i < n; ++i) {
+        b[v] = dom[i];
+        enumerate_plain(r, b, v + 1, emit);
+      }
+      b[v] = -1;
+      return;
+    }
     emit(b);
+  }
+
+  /// Before the free variables no filter reads are enumerated: how many bindings (or, for an
+  /// effect rule, distinct head atoms) they will give, against the limit those feed. Exact
+  /// for an action rule with at most one atom (each of its bindings is found once); a lower
+  /// bound otherwise (the bindings of one call are distinct).
+  void free_bound(const Rule& r, const std::vector<int>& b) {
+    double n = 1, head = 1;
+    for (int v = 0; v < r.num_vars; ++v) {
+      if (b[v] >= 0) continue;
+      const auto size = static_cast<double>(type_objs_[r.var_types[v]].size());
+      n *= size;
+      if (r.in_head[v]) head *= size;
+    }
+    if (n <= 1) return;
+    if (instantiating_) {
+      if (static_cast<double>(ground_size_) + n > static_cast<double>(opt_.max_ground_size))
+        ground_size_fail();
+    } else if (r.effect >= 0) {
+      if (head > static_cast<double>(opt_.max_facts)) facts_fail(actions_[r.action]);
+    } else if (r.action >= 0) {
+      const double before = r.atoms.size() <= 1 ? static_cast<double>(instances_.size()) : 0.0;
+      if (before + n > static_cast<double>(opt_.max_operators)) operators_fail(actions_[r.action]);
+    }
+  }
+
+  [[noreturn]] void operators_fail(const LAction& la) {
+    fail(la.loc,
+         "more than " + std::to_string(opt_.max_operators) +
+             " reachable ground operators (the limit; --max-ground-operators); expected a "
+             "smaller task",
+         Diagnostic::Kind::Limit, la.name == kGoalAction ? prob_.file : dom_.file);
+  }
+
+  [[noreturn]] void facts_fail(const LAction& la) {
+    fail(la.loc,
+         "more than " + std::to_string(opt_.max_facts) +
+             " reachable ground facts (the limit; --max-ground-facts); expected a smaller task",
+         Diagnostic::Kind::Limit, la.name == kGoalAction ? prob_.file : dom_.file);
+  }
+
+  [[noreturn]] void ground_size_fail() {
+    fail(where_loc_,
+         "the ground operators have more than " + std::to_string(opt_.max_ground_size) +
+             " effects and conditions in all (the limit; --max-ground-size); expected a "
+             "smaller task",
+         Diagnostic::Kind::Limit, where_file_ ? *where_file_ : dom_.file);
   }
 
   void fire(const Rule& r, const std::vector<int>& b) {
     const LAction& la = actions_[r.action];
+    at(la.loc, la.name, la.name == kGoalAction ? prob_.file : dom_.file);
     if (r.effect >= 0) {
       const LEffect& le = la.effects[r.disjunct][r.effect];
       std::vector<int> args;
@@ -857,12 +1036,8 @@ class Grounder {
     key.append(reinterpret_cast<const char*>(b.data()), b.size() * sizeof(int));
     if (!instance_keys_.insert(std::move(key)).second) return;
     instances_.push_back({r.action, r.disjunct, b});
-    if (instances_.size() > opt_.max_operators) {
-      fail(la.loc,
-           "more than " + std::to_string(opt_.max_operators) +
-               " reachable ground operators (the limit); expected a smaller task",
-           Diagnostic::Kind::Limit, dom_.file);
-    }
+    if (instances_.size() > opt_.max_operators) operators_fail(la);
+    charge(160 + 8 * b.size());  // key, set node, the instance
     for (const LEffect& le : la.effects[r.disjunct]) {
       if (le.kind != Effect::Kind::Add || !le.cond.empty() || !le.extra_names.empty()) continue;
       std::vector<int> args;
@@ -873,21 +1048,81 @@ class Grounder {
   }
 
   void check_facts(const LAction& la) {
-    if (atom_pred_.size() > opt_.max_facts) {
-      fail(la.loc,
-           "more than " + std::to_string(opt_.max_facts) +
-               " reachable ground facts (the limit); expected a smaller task",
-           Diagnostic::Kind::Limit, dom_.file);
+    if (atom_pred_.size() > opt_.max_facts) facts_fail(la);
+  }
+
+  /// Before the fixpoint, counted on the initial facts: a rule whose atoms are all static (so
+  /// their facts are initial ones) and share no variable, without filters, has exactly the
+  /// product of its atoms' matches and its free variables' domains as bindings — ground
+  /// operators, or for an effect rule whose head names every variable, distinct facts. Over
+  /// the limit they feed, grounding stops here, before any is built.
+  void static_bounds() {
+    std::vector<std::vector<int>> by_pred(pred_names_.size());
+    for (std::size_t a = 0; a < atom_pred_.size(); ++a)
+      if (pred_static_[atom_pred_[a]]) by_pred[atom_pred_[a]].push_back(static_cast<int>(a));
+    double operators = 0;
+    for (const Rule& r : rules_) {
+      if (r.atoms.empty() || !r.eq.empty() || !r.neq.empty() || !r.neg_static.empty()) continue;
+      std::vector<std::size_t> owner(r.num_vars, 0);  // 1 + the atom that names the variable
+      bool independent = true;
+      double n = 1;
+      for (std::size_t i = 0; i < r.atoms.size() && independent; ++i) {
+        const RAtom& a = r.atoms[i];
+        independent = pred_static_[a.pred];
+        for (int t : a.args) {
+          if (!is_var_term(t)) continue;
+          if (owner[t] != 0 && owner[t] != i + 1) independent = false;
+          owner[t] = i + 1;
+        }
+        if (independent) n *= static_cast<double>(count_matches(r, a, by_pred[a.pred]));
+      }
+      if (!independent) continue;
+      bool all_in_head = true;
+      for (int v = 0; v < r.num_vars; ++v) {
+        if (!owner[v]) n *= static_cast<double>(type_objs_[r.var_types[v]].size());
+        all_in_head = all_in_head && r.in_head[v];
+      }
+      if (r.effect >= 0) {
+        if (all_in_head && n > static_cast<double>(opt_.max_facts)) facts_fail(actions_[r.action]);
+      } else if (r.action >= 0) {
+        operators += n;  // one rule per action and disjunct: their instances are distinct
+        if (operators > static_cast<double>(opt_.max_operators)) operators_fail(actions_[r.action]);
+      }
     }
   }
 
+  /// The facts of `atoms` that `a` matches (constants, types, a variable named twice).
+  std::size_t count_matches(const Rule& r, const RAtom& a, const std::vector<int>& atoms) const {
+    std::size_t n = 0;
+    for (int id : atoms) {
+      const std::vector<int>& args = atom_args_[id];
+      bool ok = args.size() == a.args.size();
+      for (std::size_t i = 0; ok && i < a.args.size(); ++i) {
+        const int t = a.args[i];
+        if (!is_var_term(t)) {
+          ok = term_obj(t) == args[i];
+        } else {
+          ok = is_type_[r.var_types[t]][args[i]] != 0;
+          for (std::size_t j = 0; ok && j < i; ++j)
+            if (a.args[j] == t) ok = args[j] == args[i];
+        }
+      }
+      n += ok ? 1 : 0;
+    }
+    return n;
+  }
+
   void explore() {
+    where_name_ = &init_name_;
+    where_file_ = &prob_.file;
     for (const auto& a : prob_.init) {
+      where_loc_ = a.loc;
       std::vector<int> args;
       for (const auto& o : a.args) args.push_back(obj_id_.at(o));
       const int id = intern_atom(pred_id_.at(a.predicate), args);
       atom_init_[id] = 1;
     }
+    static_bounds();
     std::vector<int> b;
     std::vector<std::uint8_t> done;
     for (const Rule& r : rules_) {
@@ -942,6 +1177,7 @@ class Grounder {
     std::string name = "(" + pred_names_[atom_pred_[atom]];
     for (int o : atom_args_[atom]) name += " " + obj_names_[o];
     name += ")";
+    charge(64 + name.size());
     task_.facts.push_back(std::move(name));
     fact_of_atom_[atom] = id;
     return id;
@@ -1182,11 +1418,13 @@ class Grounder {
     bool metric_ok = metric_linear_;
     std::vector<std::pair<int, std::vector<NumEffect>>> metric_deltas;  // per op
 
+    instantiating_ = true;
     for (const Instance& inst : instances_) {
       const LAction& la = actions_[inst.action];
       const LConj& lc = la.pre[inst.disjunct];
       const bool is_goal = la.name == kGoalAction;
       cur_file_ = is_goal ? prob_.file : dom_.file;
+      at(la.loc, la.name, is_goal ? prob_.file : dom_.file);
       cur_names_ = lc.var_names;
       cur_binding_ = &inst.binding;
       Operator op;
@@ -1195,6 +1433,7 @@ class Grounder {
       std::vector<int> neg;
       if (!ground_lits(lc.lits, inst.binding, op.pre, neg, op.num_pre)) continue;
       ground_size_ += op.pre.size() + neg.size();
+      charge(sizeof(Operator) + 8 * (op.pre.size() + neg.size()));
       for (int f : neg) op.pre.push_back(neg_mark(f));
       op.name = "(" + la.name;
       for (int i = 0; i < la.params; ++i) op.name += " " + obj_names_[inst.binding[i]];
@@ -1212,12 +1451,8 @@ class Grounder {
         std::vector<std::string> names = lc.var_names;
         names.insert(names.end(), le.extra_names.begin(), le.extra_names.end());
         auto emit = [&](const std::vector<int>& bb) {
-          if (++ground_size_ > opt_.max_ground_size) {
-            fail(la.loc,
-                 "the ground operators have more than " + std::to_string(opt_.max_ground_size) +
-                     " effects and conditions in all (the limit); expected a smaller task",
-                 Diagnostic::Kind::Limit, cur_file_);
-          }
+          if (++ground_size_ > opt_.max_ground_size) ground_size_fail();
+          charge(16);
           cur_names_ = names;
           cur_binding_ = &bb;
           CondEffect ce;
@@ -1530,8 +1765,32 @@ GroundResult ground(const pddl::Domain& domain, const pddl::Problem& problem,
   } catch (const Fail& f) {
     r.task.reset();
     r.error = f.diag;
+    r.stop = f.stop;
   }
   return r;
+}
+
+namespace {
+
+void env_count(const char* name, std::size_t& out) {
+  const char* s = std::getenv(name);
+  if (!s || !*s) return;
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(s, &end);
+  if (errno != 0 || *end != '\0' || !std::isfinite(v) || v < 1 || v > 1e15) return;
+  out = static_cast<std::size_t>(v);
+}
+
+}  // namespace
+
+GroundOptions default_ground_options() {
+  GroundOptions o;
+  env_count("ASYMOV_GROUND_MAX_FACTS", o.max_facts);
+  env_count("ASYMOV_GROUND_MAX_OPERATORS", o.max_operators);
+  env_count("ASYMOV_GROUND_MAX_FORMULA_NODES", o.max_formula_nodes);
+  env_count("ASYMOV_GROUND_MAX_SIZE", o.max_ground_size);
+  return o;
 }
 
 }  // namespace asymov::task

@@ -13,10 +13,17 @@
 // 3. Instantiation of the reachable operators, folding static facts and static numeric
 //    fluents, compiling negative conditions into complement facts and action costs from the
 //    metric.
+//
+// Limits (README "Limits"): each count is checked as it grows, and where a count is known before
+// it is built it is checked first — a universal quantifier's expansion (the product of its
+// variables' domains times the nodes of its body), the free parameters of an action (their
+// domains' product) and the free variables of a `forall` effect — so an input far over a limit
+// trips at once, at the action, instead of after it has filled the memory up to the limit.
 #pragma once
 
 #include <optional>
 
+#include "common/budget.hpp"
 #include "common/diagnostic.hpp"
 #include "pddl/ast.hpp"
 #include "task/ground_task.hpp"
@@ -36,15 +43,28 @@ struct GroundOptions {
   /// Most ground effects and conditions over all operators (a `forall` effect over a million
   /// objects in each of a million operators); more is an InputTooLarge error.
   std::size_t max_ground_size = 50'000'000;
+  /// Time, memory and cancellation (optional, not owned): the grounder counts the bytes of what
+  /// it builds (atoms, operators, formula nodes, ground effects; a deterministic estimate, not
+  /// the resident size) against the budget's memory limit and polls its deadline and cancel
+  /// flag; a stop is a located error with GroundResult::stop set.
+  Budget* budget = nullptr;
 };
+
+/// The defaults with the environment's overrides (a malformed value is ignored):
+/// ASYMOV_GROUND_MAX_FACTS, ASYMOV_GROUND_MAX_OPERATORS, ASYMOV_GROUND_MAX_FORMULA_NODES,
+/// ASYMOV_GROUND_MAX_SIZE.
+GroundOptions default_ground_options();
 
 struct GroundResult {
   std::optional<GroundTask> task;
   Diagnostic error;
+  /// Time, Memory or Cancelled when grounding stopped on GroundOptions::budget (the error says
+  /// where); None otherwise.
+  Budget::Stop stop = Budget::Stop::None;
   bool ok() const { return task.has_value(); }
 };
 
 GroundResult ground(const pddl::Domain& domain, const pddl::Problem& problem,
-                    const GroundOptions& options = {});
+                    const GroundOptions& options = default_ground_options());
 
 }  // namespace asymov::task

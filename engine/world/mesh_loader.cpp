@@ -160,6 +160,7 @@ Result import_here(const std::string& path, const MeshLimits& lim) {
   });
   if (auto d = over(verts, tris)) return *d;
   auto out = std::make_shared<TriMesh>();
+  bool bad_index = false;
   out->source = path;
   out->vertices.reserve(verts);
   out->triangles.reserve(tris);
@@ -174,12 +175,20 @@ Result import_here(const std::string& path, const MeshLimits& lim) {
       for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
         const aiFace& face = mesh->mFaces[f];
         if (face.mNumIndices != 3) continue;  // points and lines left by Triangulate
+        // ValidateDataStructure checks this; so do we, in process as in the parent.
+        if (face.mIndices[0] >= mesh->mNumVertices || face.mIndices[1] >= mesh->mNumVertices ||
+            face.mIndices[2] >= mesh->mNumVertices) {
+          bad_index = true;
+          return false;
+        }
         out->triangles.push_back(
             {base + face.mIndices[0], base + face.mIndices[1], base + face.mIndices[2]});
       }
     }
     return true;
   });
+  if (bad_index)
+    return io_error(path, "mesh has a face with a vertex out of range", Diagnostic::Kind::Syntax);
   if (out->triangles.empty())
     return io_error(path, "mesh has no triangles", Diagnostic::Kind::Syntax);
   for (const auto& v : out->vertices) {
@@ -334,6 +343,56 @@ std::string signal_name(int sig) {
   return "signal " + std::to_string(sig) + (abbrev ? std::string(", SIG") + abbrev : "");
 }
 
+/// The parent's side of the pipe: reads the child's reply from `fd` (until `deadline`). A
+/// result that arrived is in `result`; `broken` says what was wrong with one that did not.
+void read_reply(int fd, const std::string& path, const MeshLimits& lim,
+                const std::optional<std::chrono::steady_clock::time_point>& deadline,
+                bool& timed_out, std::optional<Result>& result, std::string& broken) {
+  Header h;
+  if (read_all(fd, &h, sizeof h, deadline, timed_out)) {
+    if (h.magic != kMagic) {
+      broken = "the mesh importer sent something unexpected";
+    } else if (h.status == Status::OutOfMemory) {
+      result =
+          io_error(path,
+                   "the mesh importer needed more than " + std::to_string(lim.importer_memory_mb) +
+                       " MiB (the limit; ASYMOV_MESH_IMPORT_MEMORY_MB); expected a smaller "
+                       "mesh",
+                   Diagnostic::Kind::Limit);
+    } else if (h.status == Status::Error) {
+      std::string msg(std::min<std::uint64_t>(h.message_bytes, 1 << 16), '\0');
+      if (h.message_bytes > msg.size() ||
+          !read_all(fd, msg.data(), msg.size(), deadline, timed_out))
+        broken = "the mesh importer's message was cut off";
+      else
+        result =
+            io_error(path, msg, static_cast<Diagnostic::Kind>(std::min<std::uint32_t>(h.kind, 3)));
+    } else if (h.vertices > lim.max_vertices() || h.triangles > lim.max_triangles) {
+      broken = "the mesh importer sent more than the limits allow";
+    } else {
+      auto mesh = std::make_shared<TriMesh>();
+      mesh->source = path;
+      mesh->vertices.resize(h.vertices);
+      mesh->triangles.resize(h.triangles);
+      if (!read_all(fd, mesh->vertices.data(), h.vertices * sizeof(Eigen::Vector3d), deadline,
+                    timed_out) ||
+          !read_all(fd, mesh->triangles.data(), h.triangles * sizeof(std::array<std::uint32_t, 3>),
+                    deadline, timed_out)) {
+        broken = "the mesh importer's triangles were cut off";
+      } else {
+        for (const auto& t : mesh->triangles)
+          if (t[0] >= h.vertices || t[1] >= h.vertices || t[2] >= h.vertices)
+            broken = "the mesh importer sent a triangle with a vertex out of range";
+        for (const auto& v : mesh->vertices)
+          if (!v.allFinite() || v.cwiseAbs().maxCoeff() > kMaxMeshCoordinate)
+            broken = "the mesh importer sent a vertex that is not finite or beyond +-1e6";
+        if (mesh->triangles.empty()) broken = "the mesh importer sent no triangles";
+        if (broken.empty()) result = std::shared_ptr<const TriMesh>(std::move(mesh));
+      }
+    }
+  }
+}
+
 Result import_isolated(const std::string& path, const MeshLimits& lim) {
   int fds[2];
   if (::pipe2(fds, O_CLOEXEC) != 0)
@@ -358,47 +417,7 @@ Result import_isolated(const std::string& path, const MeshLimits& lim) {
   bool timed_out = false;
   std::optional<Result> result;
   std::string broken;  // what was wrong with a result that arrived
-  Header h;
-  if (read_all(fds[0], &h, sizeof h, deadline, timed_out)) {
-    if (h.magic != kMagic) {
-      broken = "the mesh importer sent something unexpected";
-    } else if (h.status == Status::OutOfMemory) {
-      result =
-          io_error(path,
-                   "the mesh importer needed more than " + std::to_string(lim.importer_memory_mb) +
-                       " MiB (the limit; ASYMOV_MESH_IMPORT_MEMORY_MB); expected a smaller "
-                       "mesh",
-                   Diagnostic::Kind::Limit);
-    } else if (h.status == Status::Error) {
-      std::string msg(std::min<std::uint64_t>(h.message_bytes, 1 << 16), '\0');
-      if (h.message_bytes > msg.size() ||
-          !read_all(fds[0], msg.data(), msg.size(), deadline, timed_out))
-        broken = "the mesh importer's message was cut off";
-      else
-        result =
-            io_error(path, msg, static_cast<Diagnostic::Kind>(std::min<std::uint32_t>(h.kind, 3)));
-    } else if (h.vertices > lim.max_vertices() || h.triangles > lim.max_triangles) {
-      broken = "the mesh importer sent more than the limits allow";
-    } else {
-      auto mesh = std::make_shared<TriMesh>();
-      mesh->source = path;
-      mesh->vertices.resize(h.vertices);
-      mesh->triangles.resize(h.triangles);
-      if (!read_all(fds[0], mesh->vertices.data(), h.vertices * sizeof(Eigen::Vector3d), deadline,
-                    timed_out) ||
-          !read_all(fds[0], mesh->triangles.data(),
-                    h.triangles * sizeof(std::array<std::uint32_t, 3>), deadline, timed_out)) {
-        broken = "the mesh importer's triangles were cut off";
-      } else {
-        for (const auto& t : mesh->triangles)
-          if (t[0] >= h.vertices || t[1] >= h.vertices || t[2] >= h.vertices)
-            broken = "the mesh importer sent a triangle with a vertex out of range";
-        for (const auto& v : mesh->vertices)
-          if (!v.allFinite()) broken = "the mesh importer sent a vertex that is not finite";
-        if (broken.empty()) result = std::shared_ptr<const TriMesh>(std::move(mesh));
-      }
-    }
-  }
+  read_reply(fds[0], path, lim, deadline, timed_out, result, broken);
   ::close(fds[0]);
   if (timed_out) ::kill(pid, SIGKILL);
   int status = 0;
@@ -439,16 +458,34 @@ void env_number(const char* name, T& out) {
 
 }  // namespace
 
+Result detail::read_importer_reply(int fd, const std::string& path, const MeshLimits& limits) {
+  bool timed_out = false;
+  std::optional<Result> result;
+  std::string broken;
+  read_reply(fd, path, limits, std::nullopt, timed_out, result, broken);
+  if (result) return *result;
+  return io_error(path, broken.empty() ? "the mesh importer stopped without a result" : broken,
+                  Diagnostic::Kind::Syntax);
+}
+
 MeshLimits default_mesh_limits() {
   MeshLimits l;
   env_number("ASYMOV_MESH_MAX_TRIANGLES", l.max_triangles);
   // Vertex indices are 32-bit: 3 x 2^30 vertices still fit.
   l.max_triangles = std::min<std::uint64_t>(l.max_triangles, 1ull << 30);
+  env_number("ASYMOV_MESH_MAX_WORLD_TRIANGLES", l.max_world_triangles);
   env_number("ASYMOV_MESH_IMPORT_MEMORY_MB", l.importer_memory_mb);
   env_number("ASYMOV_MESH_IMPORT_TIMEOUT_S", l.importer_timeout_s);
   if (const char* s = std::getenv("ASYMOV_MESH_IMPORT_INPROCESS"); s && std::strcmp(s, "1") == 0)
     l.isolate = false;
   return l;
+}
+
+std::optional<std::string> world_triangles_over(std::uint64_t total, const MeshLimits& limits) {
+  if (total <= limits.max_world_triangles) return std::nullopt;
+  return "the world's meshes have more than " + count_str(limits.max_world_triangles) +
+         " triangles in all by here (the limit; --max-world-triangles, "
+         "ASYMOV_MESH_MAX_WORLD_TRIANGLES); expected fewer or simplified meshes";
 }
 
 bool is_supported_mesh(const std::string& path) {

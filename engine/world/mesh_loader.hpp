@@ -29,6 +29,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <variant>
 
@@ -44,11 +45,16 @@ inline constexpr double kMaxMeshCoordinate = 1e6;
 
 /// The documented limits of a mesh import (README "Limits"). Defaults, overridden by the
 /// environment in default_mesh_limits(): ASYMOV_MESH_MAX_TRIANGLES,
-/// ASYMOV_MESH_IMPORT_MEMORY_MB, ASYMOV_MESH_IMPORT_TIMEOUT_S, ASYMOV_MESH_IMPORT_INPROCESS=1.
+/// ASYMOV_MESH_MAX_WORLD_TRIANGLES, ASYMOV_MESH_IMPORT_MEMORY_MB, ASYMOV_MESH_IMPORT_TIMEOUT_S,
+/// ASYMOV_MESH_IMPORT_INPROCESS=1.
 struct MeshLimits {
   /// Triangles in one mesh file; vertices may be 3x as many. ~400 bytes per triangle once the
   /// collision model is built: the default keeps one mesh under ~1 GB.
   std::uint64_t max_triangles = 2'000'000;
+  /// Triangles of all the meshes one world places together (each shape that names a mesh,
+  /// collision or visual, URDF links and OMPL.app meshes included), checked by the world
+  /// loaders at the shape that passes it.
+  std::uint64_t max_world_triangles = 5'000'000;
   /// Address space the importer process may add to what it inherits, in MiB (0: no limit).
   /// Not applied under ASan or TSan, whose shadow memory needs more.
   std::uint64_t importer_memory_mb = 4096;
@@ -71,8 +77,21 @@ MeshLimits default_mesh_limits();
 std::variant<std::shared_ptr<const TriMesh>, Diagnostic> load_mesh(
     const std::string& path, const MeshLimits& limits = default_mesh_limits());
 
+/// The message when `total` triangles placed in one world are over the world limit; nothing
+/// when they are not. The world loaders add it at the shape that passed the limit.
+std::optional<std::string> world_triangles_over(std::uint64_t total, const MeshLimits& limits);
+
 /// True when the extension is one we read.
 bool is_supported_mesh(const std::string& path);
+
+namespace detail {
+/// The parent's side of the importer process's pipe: decodes a reply read from `fd` to its end
+/// (a header, then a message or the vertices and triangles) into a mesh checked against
+/// `limits` (counts, vertex indices, finite vertices), or a diagnostic. For the fuzz target
+/// (tests/fuzz/fuzz_mesh_file.cpp); load_mesh uses it with the child's pipe.
+std::variant<std::shared_ptr<const TriMesh>, Diagnostic> read_importer_reply(
+    int fd, const std::string& path, const MeshLimits& limits);
+}  // namespace detail
 
 /// Loads each file once per cache (keyed by canonical path), failures included. Thread-safe:
 /// a thread asking for a file another thread is loading waits for that load and gets the

@@ -187,6 +187,12 @@ std::variant<Scenario, Diagnostics> parse_omplapp(const std::string& text, const
   };
   auto robot_mesh = mesh("robot");
   auto env_mesh = mesh("world");
+  if (robot_mesh && env_mesh)
+    if (auto over = world_triangles_over(robot_mesh->triangles.size() + env_mesh->triangles.size(),
+                                         meshes.limits())) {
+      const Entry* e = need("world");
+      errs.push_back(diag(cfg, e->line, e->col, *over, Diagnostic::Kind::Limit));
+    }
   if (!errs.empty()) return errs;
 
   // The OMPL.app convention: the robot is re-centred on the mean of its vertices.

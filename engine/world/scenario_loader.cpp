@@ -271,6 +271,7 @@ class Reader {
       if (auto* d = std::get_if<Diagnostic>(&r))
         fail(m, "cannot load mesh '" + m.Scalar() + "': " + d->str(), d->kind);
       mesh.mesh = std::get<std::shared_ptr<const TriMesh>>(r);
+      place_triangles(m, mesh.mesh->triangles.size());
       if (const auto s = n["scale"]) {
         if (s.IsScalar()) {
           mesh.scale = Eigen::Vector3d::Constant(positive(s, "scale"));
@@ -312,10 +313,18 @@ class Reader {
   MeshCache& meshes() { return meshes_; }
   const fs::path& dir() const { return dir_; }
 
+  /// Counts the triangles of a mesh the world places at `n` against the world's limit.
+  void place_triangles(const YAML::Node& n, std::uint64_t triangles) {
+    world_triangles_ += triangles;
+    if (auto over = world_triangles_over(world_triangles_, meshes_.limits()))
+      fail(n, *over, Diagnostic::Kind::Limit);
+  }
+
  private:
   std::string file_;
   fs::path dir_;
   MeshCache& meshes_;
+  std::uint64_t world_triangles_ = 0;
 };
 
 // ------------------------------------------------------------------------------ robots
@@ -450,6 +459,12 @@ Robot robot(Reader& rd, const YAML::Node& n) {
     }
     r = std::move(std::get<Robot>(res));
     r.name = name;
+    std::uint64_t triangles = 0;
+    for (const Link& l : r.links)
+      for (const auto* gs : {&l.collision, &l.visual})
+        for (const Geom& g : *gs)
+          if (const auto* m = std::get_if<Mesh>(&g.shape)) triangles += m->mesh->triangles.size();
+    rd.place_triangles(u, triangles);
   } else {
     r = inline_robot(rd, n, name, base);
   }

@@ -30,6 +30,8 @@ using Kind = Diagnostic::Kind;
 
 constexpr std::uintmax_t kMaxUrdfBytes = 64ull << 20;  // documented in the header
 constexpr std::size_t kMaxXmlDepth = 256;  // TinyXML recurses per level: keep its stack safe
+/// Numbers (positions, angles, sizes, limits, scales) lie within +-1e6, as in the world YAML.
+constexpr double kMaxUrdfNumber = 1e6;
 constexpr double kPi = 3.14159265358979323846;
 
 // ------------------------------------------------------------------------------- reading
@@ -728,7 +730,15 @@ class DocChecker {
         const char* why = st == NumStatus::NotFinite    ? " is not a finite number; "
                           : st == NumStatus::OutOfRange ? " is out of range; "
                                                         : " is not a number; ";
-        rep_.at(value_pos(*a, t.pos), Kind::Syntax, what + ": " + squote(t.text) + why + expected);
+        rep_.at(value_pos(*a, t.pos), st == NumStatus::OutOfRange ? Kind::Limit : Kind::Syntax,
+                what + ": " + squote(t.text) + why + expected +
+                    (st == NumStatus::OutOfRange ? " within +-1e6 (the limit)" : ""));
+        return false;
+      }
+      if (std::abs(x) > kMaxUrdfNumber) {  // the world loaders' limit (README "Limits")
+        rep_.at(value_pos(*a, t.pos), Kind::Limit,
+                what + ": " + squote(t.text) + " is beyond +-1e6 (the limit); " + expected +
+                    " within +-1e6");
         return false;
       }
       vals.push_back(x);

@@ -17,6 +17,20 @@ cd "$TMP" || exit 2
 # A world with one static body whose shape is $1 (YAML flow text).
 world() { printf 'name: w\nstatic:\n  - name: a\n    shapes:\n      - %s\n' "$1" >w.yaml; }
 
+# A domain with one action $1 (PDDL text) over objects of type o, and a problem p.pddl with $2
+# objects o0 o1 ... and (p o_i) for each.
+ground() {
+  printf '(define (domain big) (:requirements :adl :typing) (:types o)\n' >d.pddl
+  printf '  (:predicates (p ?x - o) (q ?x ?y - o) (g))\n  %s)\n' "$1" >>d.pddl
+  {
+    printf '(define (problem big) (:domain big) (:objects\n'
+    awk -v n="$2" 'BEGIN { for (i = 0; i < n; i++) printf "o%d\n", i }'
+    printf ' - o) (:init\n'
+    awk -v n="$2" 'BEGIN { for (i = 0; i < n; i++) printf "(p o%d)\n", i }'
+    printf ') (:goal (g)))\n'
+  } >p.pddl
+}
+
 # expect RC REGEX -- ARGS...: runs asymov with ARGS under a 3 GiB address-space limit.
 expect() {
   local rc=$1 re=$2
@@ -55,6 +69,63 @@ case $CASE in
       printf ' - o) (:init) (:goal (g)))\n'
     } >p.pddl
     expect 30 "p\.pddl:1000002:1: duplicate object 'o17'" -- pddl-plan d.pddl p.pddl
+    ;;
+  pddl_forall_precondition)
+    # (forall (?x ?y)) over 10^5 objects is 10^10 formula nodes: refused from the count,
+    # before one is made (it used to make 5 million first: 25 s and 1.2 GB at 10^6 objects).
+    ground '(:action a :parameters () :precondition (forall (?x ?y - o) (q ?x ?y)) :effect (g))' 100000
+    expect 34 '^d\.pddl:3:[0-9]+: quantifier expansion exceeds 5000000 formula nodes \(the limit; --max-formula-nodes\)' -- pddl-plan d.pddl p.pddl
+    ;;
+  pddl_forall_effect)
+    # A forall effect over 10^5 objects in each of 10^5 operators: 10^10 facts, counted on the
+    # initial facts before the fixpoint.
+    ground '(:action a :parameters (?x - o) :precondition (p ?x) :effect (and (g) (forall (?y - o) (q ?x ?y))))' 100000
+    expect 34 '^d\.pddl:3:3: more than 5000000 reachable ground facts \(the limit; --max-ground-facts\)' -- pddl-plan d.pddl p.pddl
+    ;;
+  pddl_two_free_parameters)
+    ground '(:action a :parameters (?x ?y - o) :precondition (p ?x) :effect (q ?x ?y))' 100000
+    expect 34 '^d\.pddl:3:3: more than 5000000 reachable ground operators \(the limit; --max-ground-operators\)' -- pddl-plan d.pddl p.pddl
+    ;;
+  pddl_ground_flags)
+    # Each grounding limit has a flag (and an environment variable); the defaults otherwise.
+    ground '(:action a :parameters (?x - o) :precondition (p ?x) :effect (and (g) (forall (?y - o) (when (p ?y) (q ?x ?y)))))' 100
+    expect 34 'more than 50 reachable ground operators \(the limit; --max-ground-operators\)' -- pddl-plan d.pddl p.pddl --max-ground-operators 50 &&
+      expect 34 'more than 500 reachable ground facts \(the limit; --max-ground-facts\)' -- pddl-plan d.pddl p.pddl --max-ground-facts 500 &&
+      ASYMOV_GROUND_MAX_FACTS=500 expect 34 'more than 500 reachable ground facts' -- pddl-plan d.pddl p.pddl &&
+      expect 34 'more than 5000 effects and conditions in all \(the limit; --max-ground-size\)' -- pddl-plan d.pddl p.pddl --max-ground-size 5000 &&
+      expect 35 'max-ground-facts' -- pddl-plan d.pddl p.pddl --max-ground-facts 0 &&
+      expect 0 '^\(a o[0-9]+\)$' -- pddl-plan d.pddl p.pddl &&
+      ground '(:action a :parameters () :precondition (forall (?x - o) (p ?x)) :effect (g))' 100 &&
+      expect 34 '^d\.pddl:3:[0-9]+: quantifier expansion exceeds 10 formula nodes \(the limit; --max-formula-nodes\)' -- pddl-plan d.pddl p.pddl --max-formula-nodes 10 &&
+      expect 0 '^\(a\)$' -- pddl-plan d.pddl p.pddl
+    ;;
+  pddl_ground_memory)
+    # --memory-limit bounds grounding too (what it builds, counted): exit 21, located.
+    ground '(:action a :parameters (?x - o) :precondition (p ?x) :effect (and (g) (q ?x ?x)))' 5000
+    expect 21 "^d\.pddl:3:3: memory limit of 1 MB reached while grounding action 'a' \(about 1 MB" -- pddl-plan d.pddl p.pddl --memory-limit 1 &&
+      ground '(:action a :parameters (?x - o) :precondition (p ?x) :effect (and (g) (q ?x ?x)))' 100000 &&
+      expect 21 '^p\.pddl:[0-9]+:[0-9]+: memory limit of 1 MB reached while reading the initial state' -- pddl-plan d.pddl p.pddl --memory-limit 1 &&
+      expect 0 '^\(a o[0-9]+\)$' -- pddl-plan d.pddl p.pddl --memory-limit 100
+    ;;
+  plan_ground_flag)
+    # `plan SCENARIO` (the hybrid planner) takes the same flags.
+    expect 34 'more than 3 reachable ground operators \(the limit; --max-ground-operators\)' -- plan "$FB" --max-ground-operators 3
+    ;;
+  world_triangles)
+    # All the meshes of one world together; the error at the shape that passes the limit.
+    awk 'BEGIN { for (i = 0; i < 3002; i++) printf "v %d %d 0\n", i / 2, i % 2;
+                 for (i = 1; i <= 3000; i++) printf "f %d %d %d\n", i, i + 1, i + 2 }' >strip.obj
+    printf 'name: w\nstatic:\n  - name: a\n    shapes:\n      - mesh: strip.obj\n' >w.yaml
+    printf '  - name: b\n    pose: {xyz: [0, 5, 0]}\n    shapes:\n      - mesh: strip.obj\n' >>w.yaml
+    expect 34 "^w\.yaml:9:15: the world's meshes have more than 5 000 triangles in all by here \(the limit; --max-world-triangles" -- check w.yaml --max-world-triangles 5000 &&
+      ASYMOV_MESH_MAX_WORLD_TRIANGLES=5000 expect 34 '^w\.yaml:9:15: .*more than 5 000 triangles in all' -- check w.yaml &&
+      expect 0 'triangles: 6000' -- check w.yaml
+    ;;
+  urdf_huge_number)
+    printf '<robot name="r">\n  <link name="a">\n    <collision>\n      <origin xyz="0 0 2e6"/>\n' >r.urdf
+    printf '      <geometry><box size="1 1 1"/></geometry>\n    </collision>\n  </link>\n</robot>\n' >>r.urdf
+    printf 'name: w\nrobots:\n  - name: r\n    base: fixed\n    urdf: r.urdf\n' >w.yaml
+    expect 34 "r\.urdf:4:24: link 'a': <origin> xyz: '2e6' is beyond \+-1e6 \(the limit\)" -- check w.yaml
     ;;
   yaml_million_commas)
     # 8 MiB of commas: 8 million null nodes for yaml-cpp (gigabytes, minutes) — refused by
@@ -156,7 +227,11 @@ case $CASE in
   cli_nan)
     expect 35 "^--resolution: 'nan' is not a finite number" -- check "$FB" --resolution nan &&
       expect 35 "^--timeout: 'inf' is not a finite number" -- pddl-plan "$DATA/gripper/domain.pddl" "$DATA/gripper/p01.pddl" --timeout inf &&
-      expect 35 "^--resolution: '1e300' is beyond \+-1e15" -- validate "$FB" plan.json --resolution 1e300
+      expect 35 "^--resolution: '1e300' is beyond \+-1e15" -- validate "$FB" plan.json --resolution 1e300 &&
+      expect 35 "^--goal: number 1 'nan' is not a finite number; expected 4 numbers for robot 'forklift-1'$" -- plan "$FB" --robot forklift-1 --goal "nan 0 0 0" &&
+      expect 35 "^--goal: number 2 '1e300' is beyond \+-1e6 \(the limit\); expected 4 numbers" -- plan "$FB" --robot forklift-1 --goal "0 1e300 0 0" &&
+      expect 35 "^--goal: number 4 '1e400' is beyond \+-1e6" -- plan "$FB" --robot forklift-1 --goal "0 0 0 1e400" &&
+      expect 35 "^--goal: number 3 'x' is not a number; expected 4 numbers" -- plan "$FB" --robot forklift-1 --goal "0 0 x 0"
     ;;
   script_frames)
     expect 35 "^asymov edit: --do: command 1 'frames 100000000': expected from 0 to 100000 frames \(the limit\)" -- edit "$FB" --headless --do 'frames 100000000' &&

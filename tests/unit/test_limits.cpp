@@ -4,18 +4,21 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <array>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
 
+#include "common/budget.hpp"
 #include "pddl/parser.hpp"
 #include "task/grounder.hpp"
 #include "temp_dir.hpp"
 #include "world/mesh_loader.hpp"
 #include "world/omplapp.hpp"
 #include "world/scenario.hpp"
+#include "world/urdf_loader.hpp"
 
 namespace fs = std::filesystem;
 using namespace asymov;
@@ -180,6 +183,126 @@ TEST(MeshLimits, EnvironmentOverridesTheDefaults) {
   }
   ScopedEnv bad("ASYMOV_MESH_MAX_TRIANGLES", "nan");
   EXPECT_EQ(default_mesh_limits().max_triangles, MeshLimits{}.max_triangles);
+  ScopedEnv world("ASYMOV_MESH_MAX_WORLD_TRIANGLES", "77");
+  EXPECT_EQ(default_mesh_limits().max_world_triangles, 77u);
+}
+
+namespace {
+
+/// The importer process's reply (mesh_loader.cpp's Header, then vertices and triangles), as
+/// bytes in a pipe, decoded by the parent's side.
+Diagnostic reply_error(const std::vector<Eigen::Vector3d>& v,
+                       const std::vector<std::array<std::uint32_t, 3>>& t,
+                       std::size_t cut = std::string::npos) {
+  struct {
+    std::uint32_t magic = 0x4d534831, status = 0, kind = 0, pad = 0;
+    std::uint64_t vertices, triangles, message_bytes = 0;
+  } h;
+  h.vertices = v.size();
+  h.triangles = t.size();
+  std::string bytes(reinterpret_cast<const char*>(&h), sizeof h);
+  bytes.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof v[0]);
+  bytes.append(reinterpret_cast<const char*>(t.data()), t.size() * sizeof t[0]);
+  bytes = bytes.substr(0, cut);
+  int fds[2];
+  EXPECT_EQ(::pipe(fds), 0);
+  EXPECT_EQ(::write(fds[1], bytes.data(), bytes.size()), static_cast<ssize_t>(bytes.size()));
+  ::close(fds[1]);
+  auto r = detail::read_importer_reply(fds[0], "m.obj", MeshLimits{});
+  ::close(fds[0]);
+  return diag_of(r);
+}
+
+}  // namespace
+
+// What the parent accepts from the importer process holds the same promises as an import in
+// process (found while writing fuzz_mesh_file: a reply with no triangles, or a vertex at 1e300,
+// was accepted, and an OMPL.app robot of no vertices is centred on 0 / 0).
+TEST(MeshLimits, TheImportersReplyIsChecked) {
+  const std::vector<Eigen::Vector3d> v{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  EXPECT_EQ(reply_error(v, {{0, 1, 2}}).message, "loaded");
+  EXPECT_EQ(reply_error({}, {}).message, "the mesh importer sent no triangles");
+  EXPECT_EQ(reply_error({{0, 0, 0}, {1e300, 0, 0}, {0, 1, 0}}, {{0, 1, 2}}).message,
+            "the mesh importer sent a vertex that is not finite or beyond +-1e6");
+  EXPECT_EQ(reply_error(v, {{0, 1, 3}}).message,
+            "the mesh importer sent a triangle with a vertex out of range");
+  EXPECT_EQ(reply_error(v, {{0, 1, 2}}, 50).message, "the mesh importer's triangles were cut off");
+  EXPECT_EQ(reply_error(v, {{0, 1, 2}}, 10).message, "the mesh importer stopped without a result");
+}
+
+// All the meshes of one world together: the error is at the shape that passes the limit,
+// whether the meshes are bodies' shapes, the same file placed twice, or a URDF robot's links.
+TEST(MeshLimits, TrianglesOfAWorldTogetherAreBounded) {
+  TempDir t("asymov-limits");
+  t.file("strip.obj", obj_strip(3000));
+  t.file("tetra.obj", kTetra);
+  const std::string text =
+      "name: w\nstatic:\n  - name: a\n    shapes:\n      - mesh: strip.obj\n"
+      "  - name: b\n    shapes:\n      - {box: [1, 1, 1]}\n      - mesh: strip.obj\n";
+  MeshLimits lim = default_mesh_limits();
+  lim.max_world_triangles = 5000;
+  {
+    MeshCache cache(lim);
+    auto w = parse_world(text, t.path("w.yaml"), cache);
+    ASSERT_TRUE(std::holds_alternative<Diagnostics>(w));
+    const Diagnostic& d = std::get<Diagnostics>(w).front();
+    EXPECT_EQ(d.kind, Diagnostic::Kind::Limit) << d.str();
+    EXPECT_EQ(d.line, 9) << d.str();
+    EXPECT_EQ(d.col, 15) << d.str();
+    EXPECT_NE(d.message.find("the world's meshes have more than 5 000 triangles in all by here "
+                             "(the limit; --max-world-triangles"),
+              std::string::npos)
+        << d.str();
+  }
+  {
+    lim.max_world_triangles = 6000;
+    MeshCache cache(lim);
+    auto w = parse_world(text, t.path("w.yaml"), cache);
+    EXPECT_TRUE(std::holds_alternative<World>(w));
+  }
+  // A URDF robot's link meshes count at its `urdf:` key.
+  t.file("r.urdf",
+         "<robot name=\"r\"><link name=\"l\"><collision><geometry><mesh "
+         "filename=\"tetra.obj\"/></geometry></collision><visual><geometry><mesh "
+         "filename=\"tetra.obj\"/></geometry></visual></link></robot>\n");
+  const std::string robot = "name: w\nrobots:\n  - name: r\n    base: fixed\n    urdf: r.urdf\n";
+  lim.max_world_triangles = 7;
+  MeshCache cache(lim);
+  auto w = parse_world(robot, t.path("w.yaml"), cache);
+  ASSERT_TRUE(std::holds_alternative<Diagnostics>(w));
+  const Diagnostic& d = std::get<Diagnostics>(w).front();
+  EXPECT_EQ(d.kind, Diagnostic::Kind::Limit) << d.str();
+  EXPECT_EQ(d.line, 5) << d.str();
+  EXPECT_NE(d.message.find("more than 7 triangles in all"), std::string::npos) << d.str();
+}
+
+// URDF numbers: finite and within +-1e6, as in the world YAML (a limit: exit 34).
+TEST(UrdfLimits, NumbersBeyondAMillionAreRefusedWhereTheyAre) {
+  TempDir t("asymov-limits");
+  const std::string f = t.file(
+      "r.urdf",
+      "<robot name=\"r\">\n  <link name=\"a\">\n    <collision>\n"
+      "      <origin xyz=\"0 0 2e6\"/>\n      <geometry><box size=\"1 1e300 1\"/></geometry>\n"
+      "    </collision>\n  </link>\n  <link name=\"b\"/>\n"
+      "  <joint name=\"j\" type=\"revolute\">\n    <parent link=\"a\"/><child link=\"b\"/>\n"
+      "    <limit lower=\"-1e400\" upper=\"1\" effort=\"1\" velocity=\"1\"/>\n"
+      "  </joint>\n</robot>\n");
+  MeshCache cache;
+  auto r = load_urdf(f, {}, cache);
+  ASSERT_TRUE(std::holds_alternative<std::vector<Diagnostic>>(r));
+  const auto& e = std::get<std::vector<Diagnostic>>(r);
+  ASSERT_EQ(e.size(), 3u);
+  EXPECT_EQ(e[0].str(), f + ":4:24: link 'a': <origin> xyz: '2e6' is beyond +-1e6 (the limit); "
+                            "expected 3 numbers within +-1e6");
+  EXPECT_EQ(e[0].kind, Diagnostic::Kind::Limit);
+  EXPECT_EQ(e[1].line, 5);
+  EXPECT_NE(e[1].message.find("'1e300' is beyond +-1e6 (the limit)"), std::string::npos)
+      << e[1].str();
+  EXPECT_EQ(e[2].line, 11);
+  EXPECT_EQ(e[2].kind, Diagnostic::Kind::Limit);
+  EXPECT_NE(e[2].message.find("'-1e400' is out of range; expected a finite number within +-1e6"),
+            std::string::npos)
+      << e[2].str();
 }
 
 // --------------------------------------------------------------------------------- PDDL
@@ -196,12 +319,13 @@ std::string many_objects(std::size_t n) {
 }
 
 Diagnostic ground_error(const std::string& domain, std::size_t objects,
-                        const task::GroundOptions& opt) {
+                        const task::GroundOptions& opt, Budget::Stop* stop = nullptr) {
   auto d = pddl::parse_domain_text(domain, "d.pddl");
   if (!d.ok()) return d.error;
   auto p = pddl::parse_problem_text(many_objects(objects), "p.pddl", *d.value);
   if (!p.ok()) return p.error;
   auto g = task::ground(*d.value, *p.value, opt);
+  if (stop) *stop = g.stop;
   return g.ok() ? Diagnostic::at(Diagnostic::Kind::Syntax, "", 0, 0, "grounded") : g.error;
 }
 
@@ -219,8 +343,8 @@ TEST(GroundLimits, EachLimitTripsAtTheActionBeforeTheMemoryIsSpent) {
           " (:action a :parameters (?x ?y - o) :precondition (p ?x) :effect (q ?x ?y)))",
       2000, opt);
   EXPECT_EQ(d.str(),
-            "d.pddl:2:2: more than 1000 reachable ground operators (the limit); "
-            "expected a smaller task");
+            "d.pddl:2:2: more than 1000 reachable ground operators (the limit; "
+            "--max-ground-operators); expected a smaller task");
   opt = {};
   opt.max_facts = 1000;
   d = ground_error(std::string(kHead) +
@@ -228,7 +352,8 @@ TEST(GroundLimits, EachLimitTripsAtTheActionBeforeTheMemoryIsSpent) {
                        " :effect (forall (?y - o) (q ?x ?y))))",
                    2000, opt);
   EXPECT_EQ(d.kind, Diagnostic::Kind::Limit) << d.str();
-  EXPECT_NE(d.message.find("more than 1000 reachable ground facts (the limit)"), std::string::npos)
+  EXPECT_NE(d.message.find("more than 1000 reachable ground facts (the limit; --max-ground-facts)"),
+            std::string::npos)
       << d.str();
   opt = {};
   opt.max_formula_nodes = 10000;
@@ -237,7 +362,8 @@ TEST(GroundLimits, EachLimitTripsAtTheActionBeforeTheMemoryIsSpent) {
                        " :effect (g)))",
                    2000, opt);
   EXPECT_EQ(d.kind, Diagnostic::Kind::Limit) << d.str();
-  EXPECT_NE(d.message.find("exceeds 10000 formula nodes (the limit)"), std::string::npos)
+  EXPECT_NE(d.message.find("exceeds 10000 formula nodes (the limit; --max-formula-nodes)"),
+            std::string::npos)
       << d.str();
   opt = {};
   opt.max_ground_size = 5000;
@@ -246,9 +372,148 @@ TEST(GroundLimits, EachLimitTripsAtTheActionBeforeTheMemoryIsSpent) {
                        " :effect (and (g) (forall (?y - o) (when (p ?y) (q ?x ?y))))))",
                    200, opt);
   EXPECT_EQ(d.kind, Diagnostic::Kind::Limit) << d.str();
-  EXPECT_NE(d.message.find("more than 5000 effects and conditions in all (the limit)"),
-            std::string::npos)
+  EXPECT_NE(
+      d.message.find("more than 5000 effects and conditions in all (the limit; --max-ground-size)"),
+      std::string::npos)
       << d.str();
+}
+
+// With the default limits, inputs far over one are refused from counts taken before anything
+// is built: under a 16 MB budget the error is the count's, never the memory limit's (which
+// would come first if the facts, operators or formula nodes were built up to the limit).
+TEST(GroundLimits, FarOverALimitTripsBeforeAnythingIsBuilt) {
+  Budget budget;
+  budget.set_memory_limit_bytes(16u << 20);
+  task::GroundOptions opt;
+  opt.budget = &budget;
+  struct Case {
+    const char* action;
+    const char* message;
+  };
+  const Case cases[] = {
+      // 4e8 formula nodes: the product of the domains times the body, before expanding
+      {" (:action a :parameters () :precondition (forall (?x ?y - o) (q ?x ?y)) :effect (g)))",
+       "exceeds 5000000 formula nodes (the limit"},
+      // the same under a negated existential
+      {" (:action a :parameters () :precondition (not (exists (?x - o) (not (forall (?y - o)"
+       " (q ?x ?y))))) :effect (g)))",
+       "exceeds 5000000 formula nodes (the limit"},
+      // 4e8 operators: the static (p ?x)'s 20 000 facts times the free ?y's 20 000 objects
+      {" (:action a :parameters (?x ?y - o) :precondition (p ?x) :effect (q ?x ?y)))",
+       "more than 5000000 reachable ground operators (the limit"},
+      // ... and with no precondition at all
+      {" (:action a :parameters (?x ?y - o) :precondition (and) :effect (q ?x ?y)))",
+       "more than 5000000 reachable ground operators (the limit"},
+      // 4e8 facts from a forall effect in each of 20 000 operators
+      {" (:action a :parameters (?x - o) :precondition (p ?x)"
+       " :effect (and (g) (forall (?y - o) (q ?x ?y)))))",
+       "more than 5000000 reachable ground facts (the limit"},
+      // ... under a condition
+      {" (:action a :parameters (?x - o) :precondition (p ?x)"
+       " :effect (and (g) (forall (?y - o) (when (p ?y) (q ?x ?y))))))",
+       "more than 5000000 reachable ground facts (the limit"},
+  };
+  for (const Case& c : cases) {
+    Budget::Stop stop = Budget::Stop::Time;
+    const Diagnostic d = ground_error(std::string(kHead) + c.action, 20000, opt, &stop);
+    EXPECT_EQ(stop, Budget::Stop::None) << d.str();
+    EXPECT_EQ(d.kind, Diagnostic::Kind::Limit) << d.str();
+    EXPECT_EQ(d.file, "d.pddl") << d.str();
+    EXPECT_EQ(d.line, 2) << d.str();
+    EXPECT_NE(d.message.find(c.message), std::string::npos) << c.action << "\n" << d.str();
+  }
+}
+
+// The early counts are exact or lower bounds: a task just under each limit still grounds.
+TEST(GroundLimits, TasksUnderTheLimitsStillGround) {
+  task::GroundOptions opt;
+  opt.max_operators = 40000;
+  opt.max_facts = 40000 + 2 * 200 + 1;
+  Diagnostic d = ground_error(
+      std::string(kHead) +
+          " (:action a :parameters (?x ?y - o) :precondition (p ?x) :effect (q ?x ?y)))",
+      200, opt);
+  EXPECT_EQ(d.message, "grounded") << d.str();
+  opt.max_operators = 39999;
+  d = ground_error(
+      std::string(kHead) +
+          " (:action a :parameters (?x ?y - o) :precondition (p ?x) :effect (q ?x ?y)))",
+      200, opt);
+  EXPECT_NE(d.message.find("more than 39999 reachable ground operators"), std::string::npos)
+      << d.str();
+  // neq filters the free pairs: 200 * 199 operators, under a limit of 39 800
+  opt.max_operators = 39800;
+  d = ground_error(std::string(kHead) +
+                       " (:action a :parameters (?x ?y - o) :precondition (and (p ?x) (not (= ?x "
+                       "?y))) :effect (q ?x ?y)))",
+                   200, opt);
+  EXPECT_EQ(d.message, "grounded") << d.str();
+  // a forall whose variable the effect does not use is one fact per operator
+  opt = {};
+  opt.max_facts = 200 + 200 + 1;
+  d = ground_error(std::string(kHead) +
+                       " (:action a :parameters (?x - o) :precondition (p ?x)"
+                       " :effect (forall (?y - o) (q ?x ?x))))",
+                   200, opt);
+  EXPECT_EQ(d.message, "grounded") << d.str();
+}
+
+// --memory-limit and --timeout reach grounding through the budget: a located error, and the
+// stop says which (the CLI's exit 21 or 20).
+TEST(GroundLimits, TheBudgetStopsGrounding) {
+  const std::string domain =
+      std::string(kHead) +
+      " (:action a :parameters (?x - o) :precondition (p ?x) :effect (q ?x ?x)))";
+  {
+    Budget budget;
+    budget.set_memory_limit_bytes(1u << 20);
+    task::GroundOptions opt;
+    opt.budget = &budget;
+    Budget::Stop stop = Budget::Stop::None;
+    const Diagnostic d = ground_error(domain, 100000, opt, &stop);
+    EXPECT_EQ(stop, Budget::Stop::Memory) << d.str();
+    EXPECT_EQ(d.kind, Diagnostic::Kind::Limit) << d.str();
+    EXPECT_EQ(d.file, "p.pddl") << d.str();
+    EXPECT_GE(d.line, 1) << d.str();
+    EXPECT_NE(d.message.find("memory limit of 1 MB reached while reading the initial state"),
+              std::string::npos)
+        << d.str();
+  }
+  {
+    Budget budget;
+    budget.set_timeout(1e-9);
+    task::GroundOptions opt;
+    opt.budget = &budget;
+    Budget::Stop stop = Budget::Stop::None;
+    const Diagnostic d = ground_error(domain, 100000, opt, &stop);
+    EXPECT_EQ(stop, Budget::Stop::Time) << d.str();
+    EXPECT_NE(d.message.find("time limit reached while"), std::string::npos) << d.str();
+  }
+  {
+    Budget budget;
+    budget.set_memory_limit_bytes(1u << 30);
+    task::GroundOptions opt;
+    opt.budget = &budget;
+    EXPECT_EQ(ground_error(domain, 1000, opt).message, "grounded");
+  }
+}
+
+TEST(GroundLimits, EnvironmentOverridesTheDefaults) {
+  {
+    ScopedEnv a("ASYMOV_GROUND_MAX_FACTS", "1234");
+    ScopedEnv b("ASYMOV_GROUND_MAX_OPERATORS", "99");
+    ScopedEnv c("ASYMOV_GROUND_MAX_FORMULA_NODES", "1e3");
+    ScopedEnv d("ASYMOV_GROUND_MAX_SIZE", "7");
+    const task::GroundOptions o = task::default_ground_options();
+    EXPECT_EQ(o.max_facts, 1234u);
+    EXPECT_EQ(o.max_operators, 99u);
+    EXPECT_EQ(o.max_formula_nodes, 1000u);
+    EXPECT_EQ(o.max_ground_size, 7u);
+  }
+  ScopedEnv bad("ASYMOV_GROUND_MAX_FACTS", "nan");
+  ScopedEnv zero("ASYMOV_GROUND_MAX_OPERATORS", "0");
+  EXPECT_EQ(task::default_ground_options().max_facts, task::GroundOptions{}.max_facts);
+  EXPECT_EQ(task::default_ground_options().max_operators, task::GroundOptions{}.max_operators);
 }
 
 TEST(ParseLimits, AHundredThousandObjectsParseInLinearTime) {
