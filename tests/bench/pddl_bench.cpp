@@ -3,12 +3,18 @@
 // expansions, h_FF evaluations per second, plan cost next to the manifest's costs, RSS, and
 // the process's CPU time (user + system: on a shared machine, steadier than wall time).
 //
-//   asymov_bench_pddl [--suite DIR] [--filter SUBSTRING] [--timeout S]
+//   asymov_bench_pddl [--suite DIR] [--filter SUBSTRING] [--timeout S] [--optimal]
+//                     [--no-symmetry]
+//
+// --optimal runs A* with LM-cut (orbit search over object symmetries unless --no-symmetry)
+// on the instances with a listed optimum instead of the default configuration; the cost
+// column is then marked '!' where it differs from the optimum.
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -49,7 +55,13 @@ struct Totals {
   int compared = 0;
 };
 
-int run_one(const std::string& suite, const Entry& e, double timeout, int report_fd) {
+struct Config {
+  bool optimal = false;
+  bool symmetry = true;
+};
+
+int run_one(const std::string& suite, const Entry& e, double timeout, const Config& cfg,
+            int report_fd) {
   using namespace asymov;
   const auto t0 = Clock::now();
   auto d = pddl::parse_domain_file(suite + "/" + e.dir + "/" + e.domain);
@@ -78,13 +90,22 @@ int run_one(const std::string& suite, const Entry& e, double timeout, int report
   Budget budget;
   budget.set_timeout(timeout);
   const auto t2 = Clock::now();
-  auto r = s.solve(symbolic::SearchOptions{}, budget);
+  symbolic::SearchOptions opt;
+  if (cfg.optimal) {
+    opt.algorithm = symbolic::Algorithm::Astar;
+    opt.heuristic = symbolic::HeuristicKind::LmCut;
+    opt.symmetry = cfg.symmetry;
+  }
+  auto r = s.solve(opt, budget);
   const double ts = since(t2);
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
   std::string cost = r.status == symbolic::SearchStatus::Solved
                          ? std::to_string(static_cast<long>(r.cost + 0.5))
                          : symbolic::to_string(r.status);
+  if (cfg.optimal && r.status == symbolic::SearchStatus::Solved &&
+      std::abs(r.cost - std::atof(e.optimal.c_str())) > 1e-6)
+    cost += "!";
   const double cpu = static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
                      1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
   std::printf("%-24s %-24s %8.4f %8.4f %8.4f %8.4f %9llu %10.0f %8s %6s %6s %8ld %8.3f\n",
@@ -112,6 +133,7 @@ int main(int argc, char** argv) {
   std::string suite = std::string(ASYMOV_SOURCE_DIR) + "/../shared/benchmarks/pddl";
   std::string filter;
   double timeout = 60;
+  Config cfg;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--suite" && i + 1 < argc)
@@ -120,8 +142,15 @@ int main(int argc, char** argv) {
       filter = argv[++i];
     else if (a == "--timeout" && i + 1 < argc)
       timeout = std::atof(argv[++i]);
+    else if (a == "--optimal")
+      cfg.optimal = true;
+    else if (a == "--no-symmetry")
+      cfg.symmetry = false;
     else {
-      std::fprintf(stderr, "usage: %s [--suite DIR] [--filter SUBSTRING] [--timeout S]\n", argv[0]);
+      std::fprintf(stderr,
+                   "usage: %s [--suite DIR] [--filter SUBSTRING] [--timeout S] [--optimal] "
+                   "[--no-symmetry]\n",
+                   argv[0]);
       return 35;
     }
   }
@@ -138,6 +167,7 @@ int main(int argc, char** argv) {
     auto f = split_tabs(line);
     f.resize(6);
     if ((f[0] + "/" + f[2]).find(filter) == std::string::npos) continue;
+    if (cfg.optimal && f[4].empty()) continue;
     entries.push_back({f[0], f[1], f[2], f[3], f[4], f[5]});
   }
   std::printf("%-24s %-24s %8s %8s %8s %8s %9s %10s %8s %6s %6s %8s %8s\n", "domain", "problem",
@@ -155,7 +185,7 @@ int main(int argc, char** argv) {
     const pid_t pid = fork();
     if (pid == 0) {
       close(fd[0]);
-      _exit(run_one(suite, e, timeout, fd[1]));
+      _exit(run_one(suite, e, timeout, cfg, fd[1]));
     }
     close(fd[1]);
     Totals t;

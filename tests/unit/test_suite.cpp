@@ -1,9 +1,9 @@
 // Regression over the shared IPC suite (../shared/benchmarks/pddl/MANIFEST.tsv, relative to
 // the project root): every instance parses, grounds, is solved by the default search and
 // its plan validates; instances with a known optimum of at most 14 are solved optimally by
-// A* with h_max, and those with one of at most 20 by A* with LM-cut. Each instance test writes its
-// plan cost to ASYMOV_SUITE_RESULTS_DIR, and SuiteTally sums them against the manifest's reference
-// costs (ctest runs it last).
+// A* with h_max, and those with one of at most 20 (and a few named larger ones) by A* with
+// LM-cut. Each instance test writes its plan cost to ASYMOV_SUITE_RESULTS_DIR, and SuiteTally
+// sums them against the manifest's reference costs (ctest runs it last).
 //
 // The manifest is tab-separated with '#' comment lines: domain_dir, domain_file,
 // problem_file, features_used, optimal_cost (may be empty), reference_cost (may be empty).
@@ -43,6 +43,12 @@ constexpr double kMaxOptimalForAstar = 14;
 /// The same for A* with LM-cut (each within a few seconds; h_max does not prove satellite p05's
 /// 15 in a minute, LM-cut proves satellite p06's 20 in about 6 s on a loaded 2-core machine).
 constexpr double kMaxOptimalForLmCut = 20;
+/// Larger optima A* with LM-cut proves within seconds all the same: gripper's with orbit search
+/// over its interchangeable balls and grippers (tens of milliseconds), satellite p07's 21 in
+/// about 4 s of CPU. driverlog p08's 22 takes about 18 s: it is in the benchmark
+/// (asymov_bench_pddl --optimal), not here.
+const char* const kAlsoProvedByLmCut[] = {"gripper_prob05", "gripper_prob06",
+                                          "satellite_p07_pfile7"};
 
 const std::string& suite_dir() {
   static const std::string d = std::string(ASYMOV_SOURCE_DIR) + "/../shared/benchmarks/pddl";
@@ -139,6 +145,19 @@ std::vector<Instance> small_optimal_instances(double max_optimal = kMaxOptimalFo
   return out;
 }
 
+/// The instances A* with LM-cut is asked to prove: optima up to kMaxOptimalForLmCut and the
+/// named larger ones.
+std::vector<Instance> lmcut_optimal_instances() {
+  std::vector<Instance> out;
+  for (const auto& i : instances()) {
+    if (!i.optimal) continue;
+    bool named = false;
+    for (const char* n : kAlsoProvedByLmCut) named = named || i.name == n;
+    if (*i.optimal <= kMaxOptimalForLmCut || named) out.push_back(i);
+  }
+  return out;
+}
+
 std::string result_path(const Instance& i) {
   return std::string(ASYMOV_SUITE_RESULTS_DIR) + "/" + i.name + ".tsv";
 }
@@ -219,9 +238,9 @@ TEST(SuiteManifest, Present) {
       EXPECT_LE(*i.optimal, *i.reference) << describe(i);
     }
   }
-  std::printf("[ suite    ] %zu instances, %zu with an optimum <= %g, %zu <= %g\n",
+  std::printf("[ suite    ] %zu instances, %zu with an optimum <= %g, %zu proved by LM-cut\n",
               instances().size(), small_optimal_instances().size(), kMaxOptimalForAstar,
-              small_optimal_instances(kMaxOptimalForLmCut).size(), kMaxOptimalForLmCut);
+              lmcut_optimal_instances().size());
 }
 
 class SuiteInstance : public ::testing::TestWithParam<Instance> {};
@@ -302,8 +321,7 @@ GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(SuiteOptimalLmCut);
 INSTANTIATE_TEST_SUITE_P(Ipc, SuiteInstance, ::testing::ValuesIn(instances()), instance_name);
 INSTANTIATE_TEST_SUITE_P(Ipc, SuiteOptimal, ::testing::ValuesIn(small_optimal_instances()),
                          instance_name);
-INSTANTIATE_TEST_SUITE_P(Ipc, SuiteOptimalLmCut,
-                         ::testing::ValuesIn(small_optimal_instances(kMaxOptimalForLmCut)),
+INSTANTIATE_TEST_SUITE_P(Ipc, SuiteOptimalLmCut, ::testing::ValuesIn(lmcut_optimal_instances()),
                          instance_name);
 
 // ----------------------------------------------------------------------------- tally
