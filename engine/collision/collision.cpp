@@ -824,17 +824,20 @@ MotionResult Checker::motion_valid(const Query& q, const Config& a, const Config
   if (n >= 2 && gap_at(n / 2, world::interpolate(r, a, b, static_cast<double>(n / 2) / n)) < 0)
     return res;
   for (int k = 0, free_until = -1; k <= n; ++k) {
-    const Config qk = world::interpolate(r, a, b, static_cast<double>(k) / n);
     if (k > free_until) {
-      const double gap = gap_at(k, qk);
+      const double gap = gap_at(k, world::interpolate(r, a, b, static_cast<double>(k) / n));
       if (gap < 0) return res;
       if (gap == 0) continue;  // checked exactly
       // Samples k + j with j * per_sample < gap are strictly clear.
       free_until =
           per_sample > 0 ? k + static_cast<int>(std::ceil(std::min(gap / per_sample, 1e9))) - 1 : n;
+      if (!self) {  // nothing to check on the clear samples: jump past them
+        k = std::min(free_until, n);
+        continue;
+      }
     }
     if (!self) continue;
-    self_q.q = qk;
+    self_q.q = world::interpolate(r, a, b, static_cast<double>(k) / n);
     ++res.checked;
     if (!valid(self_q, &res.report)) {
       res.valid = false;

@@ -230,6 +230,9 @@ struct Planner::Impl {
   std::map<std::vector<std::uint64_t>, int> seen;
   std::map<Packed, SymInfo> sym_cache;
   std::map<std::vector<std::uint64_t>, std::vector<int>> candidate_cache;
+  /// Per (roadmap, zone position): the nodes scanned so far and those in the zone (nodes are
+  /// only ever appended, and a node's configuration never changes).
+  std::map<std::pair<int, int>, std::pair<int, std::vector<int>>> zone_nodes;
   /// clears() answers: a pure function of the wanted path and where the body would stand (a
   /// grasp∩placement record's pose, or a roadmap node), asked again and again as the same
   /// blocked action is retried from the states that share the step.
@@ -435,15 +438,16 @@ struct Planner::Impl {
   /// is: the same connected component of the same roadmap for a robot, the same support for a
   /// resting object. Which node within is an instantiation (§4.3), re-instantiable later; so
   /// a hybrid state is not duplicated for every node the same accessibility offers.
-  std::vector<std::uint64_t> key(const State& s) const {
-    std::vector<std::uint64_t> k = s.sym;
+  std::vector<std::uint64_t> key(const State& s) const { return key(s.sym, s.geo); }
+  std::vector<std::uint64_t> key(const Packed& sym, const Geo& g) const {
+    std::vector<std::uint64_t> k = sym;
     for (int r = 0; r < R; ++r) {
-      const RobotGeo& rg = s.geo.robots[r];
+      const RobotGeo& rg = g.robots[r];
       const int rm = rm_of(rg, r);
       k.push_back(static_cast<std::uint64_t>(rg.comp + 1));
       k.push_back(static_cast<std::uint64_t>(rms[rm].component(rg.node)));
     }
-    for (const auto& o : s.geo.objects) {
+    for (const auto& o : g.objects) {
       k.push_back(static_cast<std::uint64_t>(o.carrier + 1) * 2 + (o.absent ? 1 : 0));
       k.push_back(static_cast<std::uint64_t>(o.support + 1));
     }
@@ -712,10 +716,13 @@ struct Planner::Impl {
       case Position::Spec::Config:
         if (config_node.count(p) && config_node.at(p) >= 0) out.push_back(config_node.at(p));
         break;
-      case Position::Spec::Zone:
-        for (int n = 0; n < road.node_count(); ++n)
-          if (in_zone(pos.zone, w.robots[e.robot], road.node(n).q)) out.push_back(n);
+      case Position::Spec::Zone: {
+        auto& [scanned, in] = zone_nodes[{rm, p}];
+        for (; scanned < road.node_count(); ++scanned)
+          if (in_zone(pos.zone, w.robots[e.robot], road.node(scanned).q)) in.push_back(scanned);
+        out = in;
         break;
+      }
       case Position::Spec::Supports:
       case Position::Spec::Any:
         if (pos.road == RoadType::GraspPlacement) {
@@ -740,10 +747,21 @@ struct Planner::Impl {
     return b.kind == 0 ? "object '" + w.objects[b.index].name + "'"
                        : "robot '" + w.robots[b.index].name + "'";
   }
-  /// `probe`: only whether the action can be done — the first accessible target is taken
-  /// instead of listing the whole accessibility (re-instantiation's feasibility tests).
+  /// How a motion's target is chosen among the accessible ones (§4.3).
+  enum class Access {
+    /// Drawn (seeded) uniformly among the accessible targets, found lazily: the step's
+    /// candidates are left empty (accessibility() lists them when asked).
+    Draw,
+    /// The same draw from the whole accessibility list ∩ targets, kept as the candidates
+    /// (re-instantiation picks its alternatives there).
+    Full,
+    /// Only whether the action can be done: the first accessible target is taken
+    /// (re-instantiation's feasibility tests).
+    Probe,
+  };
   Outcome realize(const Geo& g, const Packed& sym, int op, int forced,
-                  const std::vector<Blocker>& ignore = {}, bool probe = false) {
+                  const std::vector<Blocker>& ignore = {}, Access access = Access::Draw) {
+    const bool probe = access == Access::Probe;
     Outcome out;
     const OpGeom& og = m.ops[op];
     out.step.op = op;
@@ -899,7 +917,11 @@ struct Planner::Impl {
       if (!path.empty()) return arrive(std::move(out), road, robot, std::move(path), {forced});
     }
     std::vector<int> Ta;
-    if (probe) {
+    if (access == Access::Draw) {
+      std::vector<int> path =
+          road.reach_random(n, Tc, objects, robots, [&](int k) { return rng.below(k); });
+      if (!path.empty()) return arrive(std::move(out), road, robot, std::move(path), {});
+    } else if (probe) {
       const int t = road.reach_any(n, Tc, objects, robots);
       if (t >= 0) Ta.push_back(t);
     } else {
@@ -968,6 +990,22 @@ struct Planner::Impl {
       return out;
     }
     return arrive(std::move(out), road, robot, std::move(path), std::move(Ta));
+  }
+
+  /// A recorded motion's accessibility list ∩ its targets (§4.3): its candidates, or, where
+  /// its target was drawn lazily, the list as the roadmaps stand now. Consumes no randomness.
+  std::vector<int> accessibility(const Step& st) {
+    if (!st.candidates.empty() || st.kind != OpGeom::Kind::Motion || st.path.empty() || st.rm < 0)
+      return st.candidates;
+    roadmap::Roadmap& road = rms[st.rm];
+    const int n = st.path.front();
+    std::vector<int> Tc;
+    for (int t : targets(st.rm, m.ops[st.op].to, st.sym_before, st.before, false))
+      if (road.connected(n, t)) Tc.push_back(t);
+    std::vector<collision::ObjectAt> objects;
+    std::vector<collision::RobotAt> robots;
+    constraints(st.before, st.robot, objects, robots);
+    return road.reach_all(n, Tc, objects, robots);
   }
 
   /// A motion that succeeded: its path, length (the action's cost), target and
@@ -1170,7 +1208,7 @@ struct Planner::Impl {
   }
 
   // ------------------------------------------------------------------ inspection
-  StateDetail detail(int id) const {
+  StateDetail detail(int id) {
     const State& s = states[static_cast<std::size_t>(id)];
     StateDetail d;
     d.info.id = s.id;
@@ -1241,7 +1279,7 @@ struct Planner::Impl {
       mi.roadmap = st.rm;
       mi.from = st.path.empty() ? -1 : st.path.front();
       mi.target = st.target;
-      mi.accessibility = st.candidates;
+      mi.accessibility = accessibility(st);
       mi.path_nodes = static_cast<int>(st.path.size());
       for (int o = 0; o < R; ++o)
         if (o != r) mi.constraints.push_back(w.robots[o].name);
@@ -1488,7 +1526,7 @@ struct Planner::Impl {
       for (int i = 0; i < 12; ++i) put_bits(ck, o.pose.matrix().data()[i]);
     auto cit = candidate_cache.find(ck);
     if (cit == candidate_cache.end()) {
-      const Outcome base = realize(sj.before, sj.sym_before, sj.op, -1);
+      const Outcome base = realize(sj.before, sj.sym_before, sj.op, -1, {}, Access::Full);
       cit = candidate_cache.emplace(ck, base.step.candidates).first;
     }
     std::vector<int> cands;
@@ -1517,7 +1555,7 @@ struct Planner::Impl {
       for (std::size_t i = static_cast<std::size_t>(j); i < h.chain.size() && ok; ++i) {
         const Step& old = h.chain[i];
         Outcome r = realize(g, sym, old.op, static_cast<int>(i) == j ? t : old.target, {},
-                            static_cast<int>(i) != j);
+                            static_cast<int>(i) != j ? Access::Probe : Access::Draw);
         if (r.kind != Outcome::Kind::Ok || (static_cast<int>(i) == j && r.step.target != t)) {
           ok = false;
           break;
@@ -1532,7 +1570,7 @@ struct Planner::Impl {
         ++fail_chain;
         continue;
       }
-      Outcome r = realize(g, sym, op, -1, ignore, true);
+      Outcome r = realize(g, sym, op, -1, ignore, Access::Probe);
       if (r.kind != Outcome::Kind::Ok) {
         ++fail_op;
         continue;
@@ -1744,6 +1782,19 @@ struct Planner::Impl {
       }
       Packed next(states[sid].sym.size());
       tr.apply(states[sid].sym.data(), op, next.data(), scratch);
+      if (og.kind == OpGeom::Kind::Motion) {
+        // A motion stays in its robot's connected component and moves nothing else: its
+        // successor's key is known before any validation. A state already in the tree is
+        // not worth a step.
+        if (auto it = seen.find(key(next, states[sid].geo)); it != seen.end()) {
+          states[sid].tried.push_back(op);
+          evaluated += (evaluated.empty() ? "" : ", ") + std::string("{\"action\": ") +
+                       json_str(task.ops[op].name) +
+                       ", \"status\": \"duplicate\", \"same_as\": " + std::to_string(it->second) +
+                       "}";
+          continue;
+        }
+      }
       o.h = heuristic(next, states[sid].geo);
       if (o.h == kInf) {
         states[sid].tried.push_back(op);
@@ -2077,7 +2128,7 @@ int Planner::front_size() const {
   for (const State& s : impl_->states) n += !s.closed && !s.goal;
   return n;
 }
-StateDetail Planner::state_detail(int id) const {
+StateDetail Planner::state_detail(int id) {
   return impl_->detail(id);
 }
 const std::vector<roadmap::Roadmap>& Planner::roadmaps() const {

@@ -207,7 +207,9 @@ class Planner {
   /// in the order of the changes, repeats included; append-only, so a reader keeps a cursor.
   const std::vector<int>& changed_states() const;
   /// The inspector's view of a state; `id` must be in [0, state_count()).
-  StateDetail state_detail(int id) const;
+  /// Not const: a motion whose target was drawn lazily gets its accessibility list computed
+  /// (collision checks, cached in the roadmaps); the search's randomness is not touched.
+  StateDetail state_detail(int id);
   /// Size of the front (states neither closed nor goal) — for plots.
   int front_size() const;
   const std::vector<roadmap::Roadmap>& roadmaps() const;

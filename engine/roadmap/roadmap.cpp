@@ -455,22 +455,27 @@ template <class NodeOk, class EdgeOk>
 std::vector<int> Roadmap::astar(int a, int b, NodeOk&& node_ok, EdgeOk&& edge_ok) const {
   const int n = node_count();
   std::vector<double> g(n, std::numeric_limits<double>::infinity());
+  std::vector<double> h(n, -1);  // the heuristic, computed once per node reached
   std::vector<int> from(n, -1);
+  auto h_of = [&](int v) {
+    if (h[v] < 0) h[v] = distance(nodes_[v].q, nodes_[b].q);
+    return h[v];
+  };
   using Item = std::pair<double, int>;
   std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
   g[a] = 0;
-  open.emplace(distance(nodes_[a].q, nodes_[b].q), a);
+  open.emplace(h_of(a), a);
   while (!open.empty()) {
     const auto [f, u] = open.top();
     open.pop();
     if (u == b) break;
-    if (f > g[u] + distance(nodes_[u].q, nodes_[b].q) + 1e-12) continue;  // stale entry
+    if (f > g[u] + h[u] + 1e-12) continue;  // stale entry
     for (const auto& [v, e] : adj_[u]) {
       const double ng = g[u] + edges_[e].length;
       if (ng >= g[v] || !node_ok(v) || !edge_ok(e)) continue;
       g[v] = ng;
       from[v] = u;
-      open.emplace(ng + distance(nodes_[v].q, nodes_[b].q), v);
+      open.emplace(ng + h_of(v), v);
     }
   }
   if (from[b] < 0 && a != b) return {};
@@ -509,6 +514,19 @@ struct Roadmap::Constraint {
       if (st == 2) return false;
     }
     return true;
+  }
+  /// Known invalid (checked and cached) against one of the bodies; unknown counts as valid.
+  bool node_bad(int n) const {
+    for (const Impl::BodyCache* c : caches)
+      if (c->nodes[n] == 2) return true;
+    return false;
+  }
+  bool edge_bad(int e) const {
+    for (const Impl::BodyCache* c : caches) {
+      const auto it = c->edges.find(e);
+      if (it != c->edges.end() && it->second == 2) return true;
+    }
+    return false;
   }
   bool edge_ok(int e) {
     for (std::size_t i = 0; i < caches.size(); ++i) {
@@ -665,12 +683,77 @@ std::vector<int> Roadmap::reach_all(int from, const std::vector<int>& targets,
   return out;
 }
 
+std::vector<int> Roadmap::lazy_path(int a, int b, Constraint& c, int max_rounds, bool* gave_up) {
+  *gave_up = false;
+  for (int round = 0; round < max_rounds; ++round) {
+    std::vector<int> path = astar(
+        a, b, [&](int n) { return !c.node_bad(n); }, [&](int e) { return !c.edge_bad(e); });
+    if (path.empty()) return path;
+    bool ok = true;
+    for (int v : path)
+      if (!c.node_ok(v)) {
+        ok = false;
+        break;
+      }
+    for (std::size_t k = 0; ok && k + 1 < path.size(); ++k) {
+      // The edge A* took: the shortest between the two nodes not known to be invalid.
+      int best = -1;
+      for (const auto& [v, e] : adj_[path[k]])
+        if (v == path[k + 1] && !c.edge_bad(e) &&
+            (best < 0 || edges_[e].length < edges_[best].length))
+          best = e;
+      ok = best >= 0 && c.edge_ok(best);
+    }
+    if (ok) return path;
+  }
+  *gave_up = true;
+  return {};
+}
+
+std::vector<int> Roadmap::reach_random(int from, const std::vector<int>& targets,
+                                       const std::vector<collision::ObjectAt>& objects,
+                                       const std::vector<collision::RobotAt>& robots,
+                                       const std::function<int(int)>& pick) {
+  if (from < 0 || from >= node_count() || targets.empty()) return {};
+  Constraint c = constraint(objects, robots);
+  if (!c.node_ok(from)) return {};
+  std::vector<int> left;
+  for (int t : targets)
+    if (t >= 0 && t < node_count() && connected(from, t)) left.push_back(t);
+  while (!left.empty()) {
+    const int i = pick(static_cast<int>(left.size()));
+    const int t = left[static_cast<std::size_t>(i)];
+    if (c.node_ok(t)) {
+      bool gave_up = false;
+      std::vector<int> path = lazy_path(from, t, c, 8, &gave_up);
+      if (!path.empty()) return path;
+      // Cut off (or too many invalid candidates): the draw among what is reachable, from the
+      // exact accessibility ∩ targets.
+      std::vector<int> acc;
+      bfs(from, c, [&](int u) {
+        if (std::binary_search(left.begin(), left.end(), u)) acc.push_back(u);
+        return acc.size() == left.size();
+      });
+      if (acc.empty()) return {};
+      std::sort(acc.begin(), acc.end());
+      const int u = acc[static_cast<std::size_t>(pick(static_cast<int>(acc.size())))];
+      return astar(
+          from, u, [&](int n) { return c.node_ok(n); }, [&](int e) { return c.edge_ok(e); });
+    }
+    left.erase(left.begin() + i);
+  }
+  return {};
+}
+
 std::vector<int> Roadmap::shortest_path(int a, int b,
                                         const std::vector<collision::ObjectAt>& objects,
                                         const std::vector<collision::RobotAt>& robots) {
   if (a < 0 || b < 0 || a >= node_count() || b >= node_count() || !connected(a, b)) return {};
   Constraint c = constraint(objects, robots);
   if (!c.node_ok(a) || !c.node_ok(b)) return {};
+  bool gave_up = false;
+  std::vector<int> path = lazy_path(a, b, c, 8, &gave_up);
+  if (!gave_up) return path;
   return astar(
       a, b, [&](int n) { return c.node_ok(n); }, [&](int e) { return c.edge_ok(e); });
 }

@@ -19,6 +19,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -144,6 +145,19 @@ class Roadmap {
                              const std::vector<collision::ObjectAt>& objects,
                              const std::vector<collision::RobotAt>& robots = {});
 
+  /// One of `targets` (sorted ids) drawn uniformly among those reachable from `from` under the
+  /// given bodies, and the shortest valid path to it (node ids from..target); empty when none
+  /// is reachable. `pick(k)` draws an index in [0, k) (the caller's seeded generator): a
+  /// target is drawn among those left, and kept when a lazy search reaches it — the shortest
+  /// path through the nodes and edges not known to be invalid, only its own nodes and edges
+  /// then checked (and cached, as for accessible()), repeated without whatever failed. The
+  /// same distribution as drawing from reach_all()'s list, with far fewer checks: invalid
+  /// edges are rare. When a target is cut off, the remaining draw is made from reach_all().
+  std::vector<int> reach_random(int from, const std::vector<int>& targets,
+                                const std::vector<collision::ObjectAt>& objects,
+                                const std::vector<collision::RobotAt>& robots,
+                                const std::function<int(int)>& pick);
+
   /// shortest_path through nodes and edges valid against the given bodies (lazily checked,
   /// cached as for accessible()).
   std::vector<int> shortest_path(int a, int b, const std::vector<collision::ObjectAt>& objects,
@@ -212,6 +226,9 @@ class Roadmap {
   std::vector<int> astar(int a, int b, NodeOk&& node_ok, EdgeOk&& edge_ok) const;
   template <class Visit>
   void bfs(int from, Constraint& c, Visit&& visit) const;
+  /// The shortest path a..b valid under `c`, checking only the candidates' own nodes and
+  /// edges (lazy PRM); empty when there is none, or after `max_rounds` failed candidates.
+  std::vector<int> lazy_path(int a, int b, Constraint& c, int max_rounds, bool* gave_up);
   int find(int x) const;
   bool unite(int a, int b);
   bool edge_valid(const Config& a, const Config& b, ExtendStats* s) const;

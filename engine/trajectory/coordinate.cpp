@@ -12,7 +12,8 @@
 // the world a step sees while it runs differs from the plan-order one only by the steps running
 // beside it, and those are the pairs we check). For every earlier step still running at the
 // candidate start, the two are checked at synchronised instants (a grid of resolution / speed
-// seconds over their common time, both ends included): each one's robots (with what their
+// seconds from the later start until the earlier step ends, both ends included — after the
+// candidate ends, its bodies stand where it left them): each one's robots (with what their
 // current motion carries) against the other's robots and the objects it handles (carried or
 // not), and objects that slide against the other's objects. Two steps that share a robot or an
 // object never run together. A collision delays the step to the end of that earlier step, and
@@ -413,8 +414,11 @@ class Coordinator {
     for (const ObjectLayout& o : B.objects)
       for (const ObjectLayout& p : A.objects)
         if (o.object == p.object) return true;
+    // From when both run until i ends: when j ends first, its robots stand (and its objects
+    // rest) where it left them while i still moves — a state i was never validated in, since
+    // j comes after i in plan order. When i ends first, j runs in the plan-order state.
     const double lo = std::max(start_[i], s);
-    const double hi = std::min(end_[i], s + B.duration);
+    const double hi = end_[i];
     if (hi < lo) return false;
     const int n = std::max(1, static_cast<int>(std::ceil((hi - lo) / dt_)));
     for (int k = 0; k <= n; ++k) {

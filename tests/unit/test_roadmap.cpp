@@ -1225,6 +1225,34 @@ TEST(RoadmapShortestPath, UnderMovableBodiesMatchesDijkstraOverValidNodesAndEdge
         ++found;
         if (best > dijkstra(rm, a, b) + 1e-9) ++detours;
       }
+      // reach_random: a target drawn among the reachable ones, with its shortest valid path;
+      // empty exactly when none is reachable; over draws, more than one target comes.
+      std::vector<int> targets, reachable;
+      for (int b = 3; b < 152; b += 11) {
+        targets.push_back(b);
+        if (std::isfinite(dijkstra(rm, a, b, &valid))) reachable.push_back(b);
+      }
+      std::set<int> drawn;
+      for (int draw = 0; draw < 12; ++draw) {
+        std::uint64_t x = 1234567u + static_cast<std::uint64_t>(draw) * 7919u;
+        auto pick = [&](int k) {
+          x = x * 6364136223846793005ull + 1442695040888963407ull;
+          return static_cast<int>((x >> 33) % static_cast<std::uint64_t>(k));
+        };
+        const std::vector<int> p = rm.reach_random(a, targets, c.objects, c.robots, pick);
+        if (reachable.empty()) {
+          EXPECT_TRUE(p.empty()) << "case " << ci << " from " << a;
+          break;
+        }
+        ASSERT_FALSE(p.empty()) << "case " << ci << " from " << a;
+        ASSERT_TRUE(std::binary_search(reachable.begin(), reachable.end(), p.back()))
+            << "case " << ci << " from " << a << " drew " << p.back();
+        expect_path_of_length(rm, p, a, p.back(), dijkstra(rm, a, p.back(), &valid));
+        drawn.insert(p.back());
+      }
+      if (reachable.size() >= 4) {
+        EXPECT_GE(drawn.size(), 2u) << "case " << ci << " from " << a;
+      }
     }
   }
   std::printf("constrained: %d paths, %d longer than free, %d pairs cut off\n", found, detours,

@@ -272,6 +272,20 @@ TEST_F(Lanes, CrossingMotionsAreSerialised) {
   EXPECT_EQ(sample(w(), c.trajectory, 10).robots[kB], (Config{3, -3, kPi / 2, 0}));
 }
 
+TEST_F(Lanes, AStepThatEndsOnAnEarlierStepsWayWaitsForIt) {
+  // b comes later in plan order, is clear of a while both move, but stops where a passes
+  // afterwards: it may not start before a is through.
+  const auto steps =
+      std::vector<PlanStep>{step("(goto a)", {motion(kA, {{-3, 3, 0, 0.61}, {-3, -4.5, 0, 0.61}})}),
+                            step("(goto b)", {motion(kB, {{0, -3, kPi, 0}, {-3, -3, kPi, 0}})})};
+  const Coordinated c = coordinate(checker(), steps);
+  EXPECT_EQ(c.schedule[0].start, 0);
+  EXPECT_NEAR(c.schedule[1].start, c.schedule[0].end, 1e-12);
+  EXPECT_EQ(c.parallel_steps, 0);
+  const ReplayResult r = replay(checker(), c.trajectory, replay_step(w(), c.trajectory, 0.01));
+  EXPECT_TRUE(r.valid) << r.message << " at t = " << r.time;
+}
+
 TEST_F(Lanes, CausalOrderIsRespected) {
   const auto steps = std::vector<PlanStep>{
       step("(goto a)", {motion(kA, {{-3, 3, 0, 0.61}, {-3, 1.5, 0, 0.61}})}),

@@ -52,7 +52,7 @@ std::string describe_event(const nlohmann::json& e) {
         const std::string s = a.value("status", std::string());
         if (s == "pending")
           ++pending;
-        else if (a.value("action", std::string()) != "learn")
+        else if (s != "duplicate" && a.value("action", std::string()) != "learn")
           ++applicable;
       }
     l.text = state(e) + ": " + std::to_string(applicable) + " applicable, " +
