@@ -7,7 +7,7 @@
 #     minutes slower at -O0), the hybrid planner's among them (not its whole-scenario runs);
 #  4. the tests that share one collision checker between threads, and the editor's planner
 #     worker (ui/session, built without the renderer), under TSan;
-#  5. a fuzz smoke: each libFuzzer target of tests/fuzz for 10 s (70 s in all; README "Fuzzing").
+#  5. a fuzz smoke: each libFuzzer target of tests/fuzz for 10 s (80 s in all; README "Fuzzing").
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash packaging/install-deps.sh

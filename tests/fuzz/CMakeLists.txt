@@ -5,7 +5,7 @@
 # builds them all and only the engine libraries they link. tests/fuzz/run.sh runs them
 # (README "Fuzzing").
 set(ASYMOV_FUZZ_TARGETS pddl_domain pddl_problem world_yaml scenario_yaml links_yaml omplapp_cfg
-    plan_json)
+    plan_json mesh_file)
 
 add_library(asymov_fuzz_harness STATIC harness.cpp)
 target_link_libraries(asymov_fuzz_harness PUBLIC asymov_pddl asymov_task asymov_world

@@ -1,14 +1,18 @@
 #include "harness.hpp"
 
+#include <fcntl.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <memory>
 #include <optional>
 
+#include "collision/collision.hpp"
 #include "hybrid/model.hpp"
 #include "pddl/parser.hpp"
 #include "task/grounder.hpp"
@@ -120,7 +124,7 @@ const Forklifts& forklifts() {
 const std::vector<std::string>& targets() {
   static const std::vector<std::string> t{"pddl_domain",   "pddl_problem", "world_yaml",
                                           "scenario_yaml", "links_yaml",   "omplapp_cfg",
-                                          "plan_json"};
+                                          "plan_json",     "mesh_file"};
   return t;
 }
 
@@ -139,6 +143,8 @@ bool run(const std::string& target, std::string_view data) {
     omplapp_cfg(data);
   else if (target == "plan_json")
     plan_json(data);
+  else if (target == "mesh_file")
+    mesh_file(data);
   else
     return false;
   return true;
@@ -211,6 +217,95 @@ void plan_json(std::string_view data) {
   const std::string file = "fuzz-plan.json";
   auto r = trajectory::parse_plan(std::string(data), file, forklifts().scenario.world);
   if (auto* d = std::get_if<Diagnostic>(&r)) check({*d}, file);
+}
+
+}  // namespace asymov::fuzz
+
+namespace asymov::fuzz {
+
+namespace {
+
+/// Small limits, so that what comes back stays cheap to check and to build.
+world::MeshLimits fuzz_mesh_limits() {
+  world::MeshLimits l;
+  l.max_triangles = 20000;
+  l.max_world_triangles = 20000;
+  l.importer_memory_mb = 512;
+  l.importer_timeout_s = 5;
+  l.isolate = true;
+  return l;
+}
+
+/// The loader's promises about a mesh it returns.
+void check_mesh(const world::TriMesh& m, const world::MeshLimits& lim) {
+  if (m.triangles.empty()) broken("a mesh without triangles");
+  if (m.triangles.size() > lim.max_triangles) broken("a mesh over the triangle limit");
+  if (m.vertices.size() > lim.max_vertices()) broken("a mesh over the vertex limit");
+  for (const auto& t : m.triangles)
+    for (std::uint32_t i : t)
+      if (i >= m.vertices.size()) broken("a triangle with a vertex out of range");
+  for (const auto& v : m.vertices)
+    if (!v.allFinite() || v.cwiseAbs().maxCoeff() > world::kMaxMeshCoordinate)
+      broken("a vertex that is not finite or beyond +-1e6");
+}
+
+}  // namespace
+
+void mesh_file(std::string_view data) {
+  if (data.empty()) return;
+  const auto mode = static_cast<unsigned char>(data[0]);
+  const auto scale_byte = data.size() > 1 ? static_cast<unsigned char>(data[1]) : 0;
+  const std::string_view body = data.substr(1);
+  const world::MeshLimits lim = fuzz_mesh_limits();
+  constexpr std::size_t kNames = sizeof kMeshNames / sizeof kMeshNames[0];
+  const std::string file = sandbox() + "/" + kMeshNames[(mode / 2) % kNames];
+  std::variant<std::shared_ptr<const world::TriMesh>, Diagnostic> r;
+  if (mode % 2 == 0) {
+    {
+      std::ofstream out(file, std::ios::binary | std::ios::trunc);
+      out.write(body.data(), static_cast<std::streamsize>(body.size()));
+      if (!out) broken("cannot write " + file);
+    }
+    r = world::load_mesh(file, lim);
+    std::error_code ec;
+    fs::remove(file, ec);
+  } else {
+    // The reply as the importer process would write it into its pipe (a pipe holds 64 KiB:
+    // inputs are shorter).
+    int fds[2];
+    if (::pipe2(fds, O_CLOEXEC) != 0) broken("pipe failed");
+    std::size_t off = 0;
+    while (off < body.size()) {
+      const ssize_t w = ::write(fds[1], body.data() + off, body.size() - off);
+      if (w <= 0) broken("cannot write the reply into a pipe");
+      off += static_cast<std::size_t>(w);
+    }
+    ::close(fds[1]);
+    r = world::detail::read_importer_reply(fds[0], file, lim);
+    ::close(fds[0]);
+  }
+  if (const auto* d = std::get_if<Diagnostic>(&r)) {
+    if (d->message.empty()) broken("empty message: " + d->str());
+    if (d->file != file) broken("a mesh diagnostic about another file: " + d->str());
+    return;
+  }
+  const auto& mesh = std::get<std::shared_ptr<const world::TriMesh>>(r);
+  if (!mesh) broken("a null mesh");
+  check_mesh(*mesh, lim);
+  // What our code does with it: a shape in a world (scaled, as a world file may), its
+  // statistics and its collision model.
+  world::World w;
+  world::StaticBody b;
+  b.name = "m";
+  world::Mesh shape;
+  shape.mesh = mesh;
+  shape.scale = Eigen::Vector3d::Constant(std::ldexp(1.0, static_cast<int>(scale_byte % 16) - 8));
+  world::Geom g;
+  g.shape = shape;
+  b.collision.push_back(g);
+  w.statics.push_back(std::move(b));
+  if (world::stats(w).triangles != mesh->triangles.size()) broken("stats miscount a mesh");
+  const collision::CollisionModel model(w);
 }
 
 }  // namespace asymov::fuzz

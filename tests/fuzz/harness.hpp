@@ -34,6 +34,17 @@ void links_yaml(std::string_view data);
 void omplapp_cfg(std::string_view data);
 /// A plan file against the forklifts-blocked world.
 void plan_json(std::string_view data);
+/// The mesh loading path that is ours (assimp's importers are not fuzzed: they run in the
+/// importer process, whose crash is a diagnostic). The first byte chooses: even, the rest is a
+/// mesh file named by kMeshNames[byte / 2 % size] (extension and size filtering, the pipe
+/// from the importer process); odd, the rest is the importer process's reply itself
+/// (world::detail::read_importer_reply). A mesh that comes back must hold the loader's
+/// promises (triangles, indices in range, finite vertices within +-1e6, counts within the
+/// limits); it is then scaled into a world (by the second byte) and its collision model built.
+void mesh_file(std::string_view data);
+inline constexpr const char* kMeshNames[] = {
+    "m.obj", "m.stl", "m.ply", "m.dae", "m.gltf", "m.glb", "M.OBJ", "m.Stl",
+    "m.3ds", "m.txt", "m",     ".obj",  "m.obj.", "m.fbx", "m.x",   "m.blend"};
 
 /// A PDDL comment line: what comes before it is the domain, after it the problem.
 inline constexpr std::string_view kProblemSeparator = "\n;;@@problem@@\n";

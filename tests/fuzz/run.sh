@@ -4,6 +4,7 @@
 #   tests/fuzz/run.sh SECONDS [TARGET...]     # default: every target, one after the other
 #
 # TARGET is pddl_domain pddl_problem world_yaml scenario_yaml links_yaml omplapp_cfg plan_json
+# mesh_file
 # (the executables are build/fuzz/tests/fuzz/fuzz_TARGET). The corpora live in
 # build/fuzz/corpus/TARGET/ (kept between runs, so they grow): seeded on every run from the
 # files of assets/, tests/data/ and ../shared/benchmarks/ of the right kind, and from the
@@ -15,7 +16,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 
-ALL=(pddl_domain pddl_problem world_yaml scenario_yaml links_yaml omplapp_cfg plan_json)
+ALL=(pddl_domain pddl_problem world_yaml scenario_yaml links_yaml omplapp_cfg plan_json mesh_file)
 if [ $# -lt 1 ] || ! [[ $1 =~ ^[0-9]+$ ]] || [ "$1" -lt 1 ]; then
   echo "usage: tests/fuzz/run.sh SECONDS [TARGET...]   (targets: ${ALL[*]})" >&2
   exit 2
@@ -45,6 +46,8 @@ seed_files() {  # the seed files of one target, one a line
     links_yaml) find "${roots[@]}" -name 'links*.yaml' ;;
     omplapp_cfg) find "${roots[@]}" -name '*.cfg' ;;
     plan_json) find "${roots[@]}" -name '*.json' ;;
+    mesh_file) find "${roots[@]}" -type f -size -64k \( -iname '*.obj' -o -iname '*.stl' -o -iname '*.ply' \
+                 -o -iname '*.dae' -o -iname '*.gltf' -o -iname '*.glb' \) ;;
     pddl_problem) ;;  # below: pairs of domain + problem
   esac 2>/dev/null || true
 }
@@ -61,6 +64,12 @@ seed() {  # TARGET DIR
     [ -f "$f" ] || continue
     if [ "$t" = omplapp_cfg ]; then  # the harness's sandbox holds robot.obj and env.obj
       sed -E 's/^(robot[[:space:]]*=).*/\1 robot.obj/; s/^(world[[:space:]]*=).*/\1 env.obj/' "$f"
+    elif [ "$t" = mesh_file ]; then  # the first byte names the file (harness.hpp kMeshNames)
+      case ${f,,} in
+        *.obj) printf ' ' ;; *.stl) printf '"' ;; *.ply) printf '$' ;; *.dae) printf '&' ;;
+        *.gltf) printf '(' ;; *.glb) printf '*' ;;
+      esac
+      cat "$f"
     else
       cat "$f"
     fi | { h=$(tee "$dir/.seed" | sha1sum | cut -c1-16); mv "$dir/.seed" "$dir/seed-$h"; }
@@ -83,6 +92,16 @@ seed() {  # TARGET DIR
            v=0; [ "$c" = axis.x ] && v=1; [ "$p.$c" = goal.x ] && v=6; echo "$p.$c = $v"; done; done
          for c in x y z; do echo "volume.min.$c = -10"; echo "volume.max.$c = 10"; done)" \
       >"$dir/seed-minimal"
+  fi
+  if [ "$t" = mesh_file ]; then  # an importer reply (odd first byte): a tetrahedron's 4 triangles
+    {
+      printf '\001\061\110\123\115'; head -c 12 /dev/zero              # mode, magic, status...
+      printf '\004'; head -c 7 /dev/zero; printf '\004'; head -c 15 /dev/zero  # 4 vertices, 4 triangles
+      z() { head -c $((8 * $1)) /dev/zero; }
+      one() { printf '\000\000\000\000\000\000\360\077'; }  # 1.0, little-endian
+      z 3; one; z 2; z 1; one; z 1; z 2; one                     # (0 0 0) (1 0 0) (0 1 0) (0 0 1)
+      for i in 0 2 1 0 1 3 0 3 2 1 2 3; do printf "\\$(printf %03o "$i")\000\000\000"; done
+    } >"$dir/seed-reply-tetra"
   fi
   if [ -d "tests/data/fuzz/$t" ]; then
     for f in "tests/data/fuzz/$t"/*; do
