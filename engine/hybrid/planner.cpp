@@ -137,6 +137,10 @@ struct GP {
   int support = -1;
   Config q;
   int transit_node = -1, transfer_node = -1;
+  /// The support its pose rests on for the last object poses it was asked with (every
+  /// state evaluating its actions asks with the same poses).
+  mutable std::vector<Pose> memo_poses;
+  mutable int memo_support = -1;
 };
 
 /// What an object position asks of the object: rest exactly at a pose, on some supports, or
@@ -509,7 +513,14 @@ struct Planner::Impl {
     if (wnt.kind == ObjectWant::Kind::AtPose) return same_pose(gp.pose, wnt.pose, 1e-5);
     // It must rest on a support where that support is now (a disc on a disc that moved does
     // not rest any more).
-    const int s = support_of(object, gp.pose, g);
+    bool same = gp.memo_poses.size() == g.objects.size();
+    for (std::size_t i = 0; same && i < g.objects.size(); ++i)
+      same = gp.memo_poses[i].matrix() == g.objects[i].pose.matrix();
+    if (!same) {
+      gp.memo_poses = object_poses(g);
+      gp.memo_support = support_of(object, gp.pose, g);
+    }
+    const int s = gp.memo_support;
     if (s < 0) return false;
     const world::Support& sup = w.supports[s];
     if (sup.object >= 0 && (g.objects[sup.object].carrier >= 0 || g.objects[sup.object].absent))
