@@ -599,7 +599,14 @@ struct Planner::Impl {
       }
       if (fn < 0) continue;
       const int id = static_cast<int>(gps.size());
-      gps.push_back({c, pk, support, *q, tn, fn});
+      GP gp;
+      gp.comp = c;
+      gp.pose = pk;
+      gp.support = support;
+      gp.q = *q;
+      gp.transit_node = tn;
+      gp.transfer_node = fn;
+      gps.push_back(std::move(gp));
       for (auto [rm, node] : {std::pair{comp.robot, tn}, std::pair{R + c, fn}}) {
         if (static_cast<int>(gp_of[rm].size()) <= node) gp_of[rm].resize(node + 1, -1);
         gp_of[rm][node] = id;
