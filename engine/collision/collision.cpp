@@ -836,7 +836,6 @@ MotionResult Checker::motion_valid(const Query& q, const Config& a, const Config
         continue;
       }
     }
-    if (!self) continue;
     self_q.q = world::interpolate(r, a, b, static_cast<double>(k) / n);
     ++res.checked;
     if (!valid(self_q, &res.report)) {

@@ -237,6 +237,9 @@ struct Planner::Impl {
   /// Per (roadmap, zone position): the nodes scanned so far and those in the zone (nodes are
   /// only ever appended, and a node's configuration never changes).
   std::map<std::pair<int, int>, std::pair<int, std::vector<int>>> zone_nodes;
+  /// accessibility() answers per (state, chain step), with the roadmap version they hold for:
+  /// the inspector asks for the selected state at every snapshot.
+  std::map<std::pair<int, int>, std::pair<std::uint64_t, std::vector<int>>> access_cache;
   /// clears() answers: a pure function of the wanted path and where the body would stand (a
   /// grasp∩placement record's pose, or a roadmap node), asked again and again as the same
   /// blocked action is retried from the states that share the step.
@@ -1012,10 +1015,13 @@ struct Planner::Impl {
 
   /// A recorded motion's accessibility list ∩ its targets (§4.3): its candidates, or, where
   /// its target was drawn lazily, the list as the roadmaps stand now. Consumes no randomness.
-  std::vector<int> accessibility(const Step& st) {
+  std::vector<int> accessibility(int state, int j) {
+    const Step& st = states[static_cast<std::size_t>(state)].chain[static_cast<std::size_t>(j)];
     if (!st.candidates.empty() || st.kind != OpGeom::Kind::Motion || st.path.empty() || st.rm < 0)
       return st.candidates;
     roadmap::Roadmap& road = rms[st.rm];
+    const auto hit = access_cache.find({state, j});
+    if (hit != access_cache.end() && hit->second.first == road.version()) return hit->second.second;
     const int n = st.path.front();
     std::vector<int> Tc;
     for (int t : targets(st.rm, m.ops[st.op].to, st.sym_before, st.before, false))
@@ -1023,7 +1029,9 @@ struct Planner::Impl {
     std::vector<collision::ObjectAt> objects;
     std::vector<collision::RobotAt> robots;
     constraints(st.before, st.robot, objects, robots);
-    return road.reach_all(n, Tc, objects, robots);
+    std::vector<int> list = road.reach_all(n, Tc, objects, robots);
+    access_cache[{state, j}] = {road.version(), list};
+    return list;
   }
 
   /// A motion that succeeded: its path, length (the action's cost), target and
@@ -1297,7 +1305,7 @@ struct Planner::Impl {
       mi.roadmap = st.rm;
       mi.from = st.path.empty() ? -1 : st.path.front();
       mi.target = st.target;
-      mi.accessibility = accessibility(st);
+      mi.accessibility = accessibility(id, last[r]);
       mi.path_nodes = static_cast<int>(st.path.size());
       for (int o = 0; o < R; ++o)
         if (o != r) mi.constraints.push_back(w.robots[o].name);

@@ -27,9 +27,8 @@ namespace asymov::roadmap {
 
 namespace {
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
-}  // namespace
-
-namespace {
+/// Candidate paths a lazy search tries before the exact (check-on-expansion) one takes over.
+constexpr int kLazyRounds = 8;
 constexpr double kPi = 3.14159265358979323846;
 constexpr char kMagic[8] = {'A', 'S', 'Y', 'R', 'O', 'A', 'D', '1'};
 constexpr std::uint32_t kVersion = 2;  // 2: the world fingerprint after the header
@@ -725,7 +724,7 @@ std::vector<int> Roadmap::reach_random(int from, const std::vector<int>& targets
     const int t = left[static_cast<std::size_t>(i)];
     if (c.node_ok(t)) {
       bool gave_up = false;
-      std::vector<int> path = lazy_path(from, t, c, 8, &gave_up);
+      std::vector<int> path = lazy_path(from, t, c, kLazyRounds, &gave_up);
       if (!path.empty()) return path;
       // Cut off (or too many invalid candidates): the draw among what is reachable, from the
       // exact accessibility ∩ targets.
@@ -752,7 +751,7 @@ std::vector<int> Roadmap::shortest_path(int a, int b,
   Constraint c = constraint(objects, robots);
   if (!c.node_ok(a) || !c.node_ok(b)) return {};
   bool gave_up = false;
-  std::vector<int> path = lazy_path(a, b, c, 8, &gave_up);
+  std::vector<int> path = lazy_path(a, b, c, kLazyRounds, &gave_up);
   if (!gave_up) return path;
   return astar(
       a, b, [&](int n) { return c.node_ok(n); }, [&](int e) { return c.edge_ok(e); });

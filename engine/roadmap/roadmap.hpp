@@ -150,9 +150,11 @@ class Roadmap {
   /// is reachable. `pick(k)` draws an index in [0, k) (the caller's seeded generator): a
   /// target is drawn among those left, and kept when a lazy search reaches it — the shortest
   /// path through the nodes and edges not known to be invalid, only its own nodes and edges
-  /// then checked (and cached, as for accessible()), repeated without whatever failed. The
-  /// same distribution as drawing from reach_all()'s list, with far fewer checks: invalid
-  /// edges are rare. When a target is cut off, the remaining draw is made from reach_all().
+  /// then checked (and cached, as for accessible()), repeated without whatever failed. When a
+  /// target is cut off (or its lazy search gives up after a few candidate paths), the draw is
+  /// made again from reach_all()'s list. So the distribution is that of drawing from
+  /// reach_all()'s list (but for targets whose lazy search gives up), with far fewer checks:
+  /// invalid edges are rare.
   std::vector<int> reach_random(int from, const std::vector<int>& targets,
                                 const std::vector<collision::ObjectAt>& objects,
                                 const std::vector<collision::RobotAt>& robots,

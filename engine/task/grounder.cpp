@@ -13,6 +13,8 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include "common/env_number.hpp"
+
 namespace asymov::task {
 namespace {
 
@@ -1770,26 +1772,12 @@ GroundResult ground(const pddl::Domain& domain, const pddl::Problem& problem,
   return r;
 }
 
-namespace {
-
-void env_count(const char* name, std::size_t& out) {
-  const char* s = std::getenv(name);
-  if (!s || !*s) return;
-  char* end = nullptr;
-  errno = 0;
-  const double v = std::strtod(s, &end);
-  if (errno != 0 || *end != '\0' || !std::isfinite(v) || v < 1 || v > 1e15) return;
-  out = static_cast<std::size_t>(v);
-}
-
-}  // namespace
-
 GroundOptions default_ground_options() {
   GroundOptions o;
-  env_count("ASYMOV_GROUND_MAX_FACTS", o.max_facts);
-  env_count("ASYMOV_GROUND_MAX_OPERATORS", o.max_operators);
-  env_count("ASYMOV_GROUND_MAX_FORMULA_NODES", o.max_formula_nodes);
-  env_count("ASYMOV_GROUND_MAX_SIZE", o.max_ground_size);
+  env_number("ASYMOV_GROUND_MAX_FACTS", o.max_facts, 1);
+  env_number("ASYMOV_GROUND_MAX_OPERATORS", o.max_operators, 1);
+  env_number("ASYMOV_GROUND_MAX_FORMULA_NODES", o.max_formula_nodes, 1);
+  env_number("ASYMOV_GROUND_MAX_SIZE", o.max_ground_size, 1);
   return o;
 }
 

@@ -26,6 +26,8 @@
 #include <system_error>
 #include <vector>
 
+#include "common/env_number.hpp"
+
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
 #define ASYMOV_MESH_SANITIZED 1
 #elif defined(__has_feature)
@@ -445,17 +447,6 @@ Result import_isolated(const std::string& path, const MeshLimits& lim) {
                   Diagnostic::Kind::Syntax);
 }
 
-template <class T>
-void env_number(const char* name, T& out) {
-  const char* s = std::getenv(name);
-  if (!s || !*s) return;
-  char* end = nullptr;
-  errno = 0;
-  const double v = std::strtod(s, &end);
-  if (errno != 0 || *end != '\0' || !std::isfinite(v) || v < 0 || v > 1e15) return;
-  out = static_cast<T>(v);
-}
-
 }  // namespace
 
 Result detail::read_importer_reply(int fd, const std::string& path, const MeshLimits& limits) {
@@ -470,12 +461,12 @@ Result detail::read_importer_reply(int fd, const std::string& path, const MeshLi
 
 MeshLimits default_mesh_limits() {
   MeshLimits l;
-  env_number("ASYMOV_MESH_MAX_TRIANGLES", l.max_triangles);
+  env_number("ASYMOV_MESH_MAX_TRIANGLES", l.max_triangles, 0);
   // Vertex indices are 32-bit: 3 x 2^30 vertices still fit.
   l.max_triangles = std::min<std::uint64_t>(l.max_triangles, 1ull << 30);
-  env_number("ASYMOV_MESH_MAX_WORLD_TRIANGLES", l.max_world_triangles);
-  env_number("ASYMOV_MESH_IMPORT_MEMORY_MB", l.importer_memory_mb);
-  env_number("ASYMOV_MESH_IMPORT_TIMEOUT_S", l.importer_timeout_s);
+  env_number("ASYMOV_MESH_MAX_WORLD_TRIANGLES", l.max_world_triangles, 0);
+  env_number("ASYMOV_MESH_IMPORT_MEMORY_MB", l.importer_memory_mb, 0);
+  env_number("ASYMOV_MESH_IMPORT_TIMEOUT_S", l.importer_timeout_s, 0);
   if (const char* s = std::getenv("ASYMOV_MESH_IMPORT_INPROCESS"); s && std::strcmp(s, "1") == 0)
     l.isolate = false;
   return l;
