@@ -105,7 +105,7 @@ std::string plan_json(const hybrid::Problem& p, const hybrid::Planner& planner,
 }
 
 int run_hybrid_plan(const HybridArgs& a) {
-  auto loaded = hybrid::load_problem(a.scenario);
+  auto loaded = hybrid::load_problem(a.scenario, a.load);
   if (auto* ds = std::get_if<std::vector<Diagnostic>>(&loaded)) return report(*ds);
   const hybrid::Problem& p = *std::get<std::unique_ptr<hybrid::Problem>>(loaded);
   hybrid::PlannerOptions opt;

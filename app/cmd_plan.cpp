@@ -238,7 +238,6 @@ Runner add_plan(CLI::App& app) {
   add_mesh_limit_flags(app, a->limits);
   auto* seed = app.get_option("--seed");
   return [a, seed] {
-    export_limits(a->limits);  // the hybrid planner's loader reads them from there
     const bool cfg =
         a->scenario.size() > 4 && a->scenario.compare(a->scenario.size() - 4, 4, ".cfg") == 0;
     if (!cfg && a->robot.empty() && a->goal.empty()) {
@@ -250,6 +249,7 @@ Runner add_plan(CLI::App& app) {
       h.timeout = a->timeout;
       h.roadmaps_in = a->roadmap_in;
       h.roadmaps_out = a->roadmap_out;
+      h.load = load_options(a->limits);
       return run_hybrid_plan(h);
     }
     return run_plan(*a);

@@ -20,6 +20,8 @@ struct HybridArgs {
   /// Static roadmaps' budget (--roadmaps static); 0: PlannerOptions' default.
   int static_nodes = 0, static_grasps = 0;
   double timeout = 600;
+  /// The input limits of the load (the flags over the environment's defaults).
+  hybrid::LoadOptions load;
 };
 
 /// Options from the command line, defaulting to the scenario's `planner:` block.

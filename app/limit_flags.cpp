@@ -1,6 +1,5 @@
 #include "limit_flags.hpp"
 
-#include <cstdlib>
 #include <string>
 
 namespace asymov::app {
@@ -14,10 +13,6 @@ void count_option(CLI::App& app, const char* name, std::uint64_t& out, const std
   app.add_option(name, out,
                  what + " (default " + std::to_string(default_value) + "; README \"Limits\")")
       ->check(CLI::Range(std::uint64_t{1}, most));
-}
-
-void set_env(const char* name, std::uint64_t v) {
-  if (v > 0) ::setenv(name, std::to_string(v).c_str(), 1);
 }
 
 }  // namespace
@@ -67,13 +62,11 @@ world::MeshLimits mesh_limits(const LimitFlags& f) {
   return l;
 }
 
-void export_limits(const LimitFlags& f) {
-  set_env("ASYMOV_GROUND_MAX_FACTS", f.ground_facts);
-  set_env("ASYMOV_GROUND_MAX_OPERATORS", f.ground_operators);
-  set_env("ASYMOV_GROUND_MAX_FORMULA_NODES", f.formula_nodes);
-  set_env("ASYMOV_GROUND_MAX_SIZE", f.ground_size);
-  set_env("ASYMOV_MESH_MAX_TRIANGLES", f.triangles);
-  set_env("ASYMOV_MESH_MAX_WORLD_TRIANGLES", f.world_triangles);
+hybrid::LoadOptions load_options(const LimitFlags& f) {
+  hybrid::LoadOptions o;
+  o.ground = ground_options(f);
+  o.mesh = mesh_limits(f);
+  return o;
 }
 
 }  // namespace asymov::app

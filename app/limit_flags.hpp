@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 #include <cstdint>
 
+#include "hybrid/problem.hpp"
 #include "task/grounder.hpp"
 #include "world/mesh_loader.hpp"
 
@@ -24,9 +25,7 @@ void add_mesh_limit_flags(CLI::App& app, LimitFlags& f);
 task::GroundOptions ground_options(const LimitFlags& f);
 /// default_mesh_limits() (the environment's overrides), then the flags given.
 world::MeshLimits mesh_limits(const LimitFlags& f);
-/// For loaders that take their limits from the environment (the hybrid planner's problem
-/// loader): sets ASYMOV_GROUND_MAX_* and ASYMOV_MESH_MAX_* for the flags given. Called on the
-/// main thread before any other starts.
-void export_limits(const LimitFlags& f);
+/// The hybrid planner's problem loader's options: ground_options() and mesh_limits().
+hybrid::LoadOptions load_options(const LimitFlags& f);
 
 }  // namespace asymov::app

@@ -12,7 +12,8 @@ namespace {
 
 /// Parses, grounds and binds what p->scenario names (its world already loaded).
 std::variant<std::unique_ptr<Problem>, Diagnostics> finish(
-    std::unique_ptr<Problem> p, const std::chrono::steady_clock::time_point t0) {
+    std::unique_ptr<Problem> p, const LoadOptions& o,
+    const std::chrono::steady_clock::time_point t0) {
   const world::Scenario& s = p->scenario;
   for (auto [key, path] :
        {std::pair{"domain", &s.domain_file}, std::pair{"problem", &s.problem_file},
@@ -22,13 +23,13 @@ std::variant<std::unique_ptr<Problem>, Diagnostics> finish(
                                         std::string("the scenario names no ") + key +
                                             " file; expected '" + key +
                                             ": FILE' for hybrid planning")};
-  auto d = pddl::parse_domain_file(s.domain_file);
+  auto d = pddl::parse_domain_file(s.domain_file, o.parse);
   if (!d.ok()) return Diagnostics{d.error};
   p->domain = std::move(*d.value);
-  auto pr = pddl::parse_problem_file(s.problem_file, p->domain);
+  auto pr = pddl::parse_problem_file(s.problem_file, p->domain, o.parse);
   if (!pr.ok()) return Diagnostics{pr.error};
   p->problem = std::move(*pr.value);
-  auto g = task::ground(p->domain, p->problem);
+  auto g = task::ground(p->domain, p->problem, o.ground);
   if (!g.ok()) return Diagnostics{g.error};
   p->task = std::move(*g.task);
   auto links = load_links(s.links_file, s.world);
@@ -44,20 +45,22 @@ std::variant<std::unique_ptr<Problem>, Diagnostics> finish(
 
 }  // namespace
 
-std::variant<std::unique_ptr<Problem>, Diagnostics> load_problem(const std::string& file) {
+std::variant<std::unique_ptr<Problem>, Diagnostics> load_problem(const std::string& file,
+                                                                 const LoadOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   auto p = std::make_unique<Problem>();
-  world::MeshCache meshes;
+  world::MeshCache meshes(options.mesh);
   auto sc = world::load_scenario(file, meshes);
   if (auto* ds = std::get_if<world::Diagnostics>(&sc)) return *ds;
   p->scenario = std::move(std::get<world::Scenario>(sc));
-  return finish(std::move(p), t0);
+  return finish(std::move(p), options, t0);
 }
 
-std::variant<std::unique_ptr<Problem>, Diagnostics> load_problem(const ProblemFiles& files) {
+std::variant<std::unique_ptr<Problem>, Diagnostics> load_problem(const ProblemFiles& files,
+                                                                 const LoadOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   auto p = std::make_unique<Problem>();
-  world::MeshCache meshes;
+  world::MeshCache meshes(options.mesh);
   auto wr = world::load_world(files.world, meshes);
   if (auto* ds = std::get_if<world::Diagnostics>(&wr)) return *ds;
   world::Scenario& s = p->scenario;
@@ -68,7 +71,7 @@ std::variant<std::unique_ptr<Problem>, Diagnostics> load_problem(const ProblemFi
   s.domain_file = files.domain;
   s.problem_file = files.problem;
   s.links_file = files.links;
-  return finish(std::move(p), t0);
+  return finish(std::move(p), options, t0);
 }
 
 }  // namespace asymov::hybrid

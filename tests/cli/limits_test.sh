@@ -108,8 +108,12 @@ case $CASE in
       expect 0 '^\(a o[0-9]+\)$' -- pddl-plan d.pddl p.pddl --memory-limit 100
     ;;
   plan_ground_flag)
-    # `plan SCENARIO` (the hybrid planner) takes the same flags.
-    expect 34 'more than 3 reachable ground operators \(the limit; --max-ground-operators\)' -- plan "$FB" --max-ground-operators 3
+    # `plan SCENARIO` (the hybrid planner) takes the same flags, passed to its loader as
+    # options (they win over the environment, which only gives the defaults).
+    expect 34 '^/.*/forklifts-blocked/domain\.pddl:[0-9]+:[0-9]+: more than 3 reachable ground operators \(the limit; --max-ground-operators\)' -- plan "$FB" --max-ground-operators 3 &&
+      ASYMOV_GROUND_MAX_OPERATORS=5000000 expect 34 'more than 3 reachable ground operators' -- plan "$FB" --max-ground-operators 3 &&
+      ASYMOV_GROUND_MAX_OPERATORS=3 expect 34 'more than 3 reachable ground operators' -- plan "$FB" &&
+      expect 34 'more than 10 reachable ground facts \(the limit; --max-ground-facts\)' -- plan "$FB" --max-ground-facts 10
     ;;
   world_triangles)
     # All the meshes of one world together; the error at the shape that passes the limit.

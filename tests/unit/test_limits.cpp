@@ -12,6 +12,7 @@
 #include <string>
 
 #include "common/budget.hpp"
+#include "hybrid/problem.hpp"
 #include "pddl/parser.hpp"
 #include "task/grounder.hpp"
 #include "temp_dir.hpp"
@@ -514,6 +515,55 @@ TEST(GroundLimits, EnvironmentOverridesTheDefaults) {
   ScopedEnv zero("ASYMOV_GROUND_MAX_OPERATORS", "0");
   EXPECT_EQ(task::default_ground_options().max_facts, task::GroundOptions{}.max_facts);
   EXPECT_EQ(task::default_ground_options().max_operators, task::GroundOptions{}.max_operators);
+}
+
+// `plan SCENARIO`'s loader takes its limits as options (the flags); the environment only gives
+// the defaults the options start from.
+TEST(GroundLimits, TheHybridLoaderTakesItsLimitsAsOptions) {
+  const std::string fb =
+      std::string(ASYMOV_SOURCE_DIR) + "/assets/scenarios/forklifts-blocked/scenario.yaml";
+  ::unsetenv("ASYMOV_GROUND_MAX_OPERATORS");
+  {
+    hybrid::LoadOptions o;
+    o.ground.max_operators = 3;
+    auto r = hybrid::load_problem(fb, o);
+    ASSERT_TRUE(std::holds_alternative<hybrid::Diagnostics>(r));
+    const Diagnostic& d = std::get<hybrid::Diagnostics>(r).front();
+    EXPECT_EQ(d.kind, Diagnostic::Kind::Limit) << d.str();
+    EXPECT_EQ(static_cast<int>(d.exit_code()), 34);
+    EXPECT_NE(d.file.find("forklifts-blocked/domain.pddl"), std::string::npos) << d.str();
+    EXPECT_GT(d.line, 0);
+    EXPECT_NE(d.message.find("more than 3 reachable ground operators (the limit; "
+                             "--max-ground-operators)"),
+              std::string::npos)
+        << d.str();
+  }
+  {
+    // An option set explicitly wins over the environment's default.
+    ScopedEnv env("ASYMOV_GROUND_MAX_OPERATORS", "3");
+    hybrid::LoadOptions o;
+    EXPECT_EQ(o.ground.max_operators, 3u);
+    o.ground.max_operators = task::GroundOptions{}.max_operators;
+    auto r = hybrid::load_problem(fb, o);
+    ASSERT_TRUE(std::holds_alternative<std::unique_ptr<hybrid::Problem>>(r));
+  }
+  {
+    // The mesh limits too: a world over its triangle budget stops the load at the shape.
+    TempDir t("asymov-limits");
+    t.file("strip.obj", obj_strip(3000));
+    for (const char* f : {"d.pddl", "p.pddl", "l.yaml"}) t.file(f, "");
+    t.file("w.yaml", "name: w\nstatic:\n  - name: a\n    shapes:\n      - mesh: strip.obj\n");
+    const std::string sc = t.file("s.yaml",
+                                  "name: s\nworld: w.yaml\ndomain: d.pddl\nproblem: p.pddl\n"
+                                  "links: l.yaml\n");
+    hybrid::LoadOptions o;
+    o.mesh.max_world_triangles = 2000;
+    auto r = hybrid::load_problem(sc, o);
+    ASSERT_TRUE(std::holds_alternative<hybrid::Diagnostics>(r));
+    const Diagnostic& d = std::get<hybrid::Diagnostics>(r).front();
+    EXPECT_EQ(static_cast<int>(d.exit_code()), 34) << d.str();
+    EXPECT_NE(d.message.find("--max-world-triangles"), std::string::npos) << d.str();
+  }
 }
 
 TEST(ParseLimits, AHundredThousandObjectsParseInLinearTime) {
