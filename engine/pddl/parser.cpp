@@ -5,10 +5,15 @@
 #include <cctype>
 #include <cerrno>
 #include <charconv>
+#include <cstdint>
 #include <cstdlib>
+#include <cstring>
+#include <deque>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
+#include <memory>
 #include <set>
 #include <sstream>
 #include <unordered_map>
@@ -21,16 +26,89 @@ namespace {
 // ---------------------------------------------------------------------------------------------
 // Stage 1: s-expressions.
 
-struct SNode {
-  bool is_list = false;
-  std::string atom;  // lower-cased
-  std::vector<SNode> kids;
+class SNode;
+
+/// A list's children: contiguous nodes of the forest (a span; std::span's size_t would make
+/// SNode 8 bytes bigger).
+class Kids {
+ public:
+  Kids() = default;
+  Kids(const SNode* p, std::uint32_t n) : p_(p), n_(n) {}
+  std::size_t size() const { return n_; }
+  bool empty() const { return n_ == 0; }
+  inline const SNode& operator[](std::size_t k) const;
+  const SNode* begin() const { return p_; }
+  inline const SNode* end() const;
+
+ private:
+  const SNode* p_ = nullptr;
+  std::uint32_t n_ = 0;
+};
+
+/// An atom (a view of the lower-cased text) or a list (a view of its children in the forest):
+/// 24 bytes, trivially copyable. A 20 MB problem is some 3 million nodes.
+class SNode {
+ public:
+  static SNode make_atom(std::string_view text, Loc loc) {
+    SNode n;
+    n.chars_ = text.data();
+    n.size_ = static_cast<std::uint32_t>(text.size());
+    n.loc = loc;
+    return n;
+  }
+  static SNode make_list(const SNode* kids, std::uint32_t n, Loc loc) {
+    SNode s;
+    s.kids_ = kids;
+    s.size_ = n;
+    s.list_ = true;
+    s.loc = loc;
+    return s;
+  }
+  bool is_list() const { return list_; }
+  /// Empty for a list.
+  std::string_view atom() const {
+    return list_ ? std::string_view{} : std::string_view(chars_, size_);
+  }
+  Kids kids() const { return list_ ? Kids(kids_, size_) : Kids(); }
+
   Loc loc;
+
+ private:
+  union {
+    const char* chars_ = nullptr;
+    const SNode* kids_;
+  };
+  std::uint32_t size_ = 0;
+  bool list_ = false;
+};
+const SNode& Kids::operator[](std::size_t k) const {
+  return p_[k];
+}
+const SNode* Kids::end() const {
+  return p_ + n_;
+}
+
+static_assert(sizeof(SNode) <= 24, "SNode is the parse's memory: keep it small");
+
+/// The s-expressions of one file. Nodes point into `text` (the lower-cased copy, when the file
+/// had upper case, else the caller's text, which must outlive the forest) and into `chunks`.
+struct Forest {
+  std::string lowered;
+  std::vector<std::unique_ptr<SNode[]>> chunks;
+  Kids top;
 };
 
 struct Fail {
   Diagnostic diag;
 };
+
+// std::string + std::string_view (C++26 has them): the messages quote the forest's atoms.
+std::string operator+(std::string a, std::string_view b) {
+  return a.append(b);
+}
+std::string operator+(const char* a, std::string_view b) {
+  return std::string(a).append(b);
+}
 
 [[noreturn]] void fail(const std::string& file, Loc loc, const std::string& msg,
                        Diagnostic::Kind kind = Diagnostic::Kind::Syntax) {
@@ -43,113 +121,146 @@ std::string printable(unsigned char c) {
   return buf;
 }
 
-/// Builds the s-expression forest of `text` without recursion.
-std::vector<SNode> read_sexprs(std::string_view text, const std::string& file,
-                               const ParseLimits& limits) {
-  std::vector<SNode> top;
-  std::vector<SNode> stack;  // open lists
-  int line = 1, col = 1;
-  std::size_t i = 0;
+/// Bump allocation of the lists' children, in chunks of at least 64 Ki nodes.
+class NodeArena {
+ public:
+  explicit NodeArena(Forest& f) : f_(f) {}
+  SNode* take(std::size_t n) {
+    if (n > left_) {
+      const std::size_t size = std::max<std::size_t>(n, std::size_t{1} << 16);
+      f_.chunks.push_back(std::make_unique_for_overwrite<SNode[]>(size));
+      next_ = f_.chunks.back().get();
+      left_ = size;
+    }
+    SNode* p = next_;
+    next_ += n;
+    left_ -= n;
+    return p;
+  }
+
+ private:
+  Forest& f_;
+  SNode* next_ = nullptr;
+  std::size_t left_ = 0;
+};
+
+constexpr bool is_space(unsigned char c) {
+  return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\f' || c == '\v';
+}
+
+/// Builds the s-expression forest of `text` without recursion, in one pass: a stack of the
+/// finished nodes whose list is still open; a list's closing ')' moves its children into the
+/// arena, contiguous. Locations are the line and the byte column (from the line's start).
+void read_sexprs(std::string_view text, const std::string& file, const ParseLimits& limits,
+                 Forest& forest) {
+  if (std::any_of(text.begin(), text.end(), [](char c) { return c >= 'A' && c <= 'Z'; })) {
+    forest.lowered.assign(text);
+    for (char& c : forest.lowered)
+      if (c >= 'A' && c <= 'Z') c = static_cast<char>(c - 'A' + 'a');
+    text = forest.lowered;
+  }
+  const int max_nesting = std::min(limits.max_nesting, 1000);
+  NodeArena arena(forest);
+  struct Open {
+    std::size_t first;  // its first child in `done`
+    Loc loc;
+  };
+  std::vector<SNode> done;
+  std::vector<Open> open;
+  const char* const base = text.data();
   const std::size_t n = text.size();
-  auto advance = [&](char c) {
+  int line = 1;
+  std::size_t line_start = 0;  // offset of the current line's first byte
+  auto loc_at = [&](std::size_t at) { return Loc{line, static_cast<int>(at - line_start) + 1}; };
+  std::size_t i = 0;
+  while (i < n) {
+    const unsigned char c = static_cast<unsigned char>(base[i]);
     if (c == '\n') {
       ++line;
-      col = 1;
-    } else {
-      ++col;
-    }
-  };
-  auto push_done = [&](SNode&& node) {
-    if (stack.empty()) {
-      top.push_back(std::move(node));
-    } else {
-      stack.back().kids.push_back(std::move(node));
-    }
-  };
-  while (i < n) {
-    const unsigned char c = static_cast<unsigned char>(text[i]);
-    if (c == '\0') {
-      fail(file, {line, col}, "binary data (a NUL byte); expected PDDL text");
-    }
-    if (c == ';') {
-      while (i < n && text[i] != '\n') {
-        if (text[i] == '\0') fail(file, {line, col}, "binary data (a NUL byte) in a comment");
-        advance(text[i]);
-        ++i;
-      }
+      line_start = ++i;
       continue;
     }
-    if (c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\f' || c == '\v') {
-      advance(static_cast<char>(c));
+    if (is_space(c)) {
       ++i;
       continue;
     }
     if (c == '(') {
-      if (static_cast<int>(stack.size()) >= std::min(limits.max_nesting, 1000)) {
-        fail(file, {line, col},
-             "parentheses nested deeper than " +
-                 std::to_string(std::min(limits.max_nesting, 1000)) +
+      if (static_cast<int>(open.size()) >= max_nesting) {
+        fail(file, loc_at(i),
+             "parentheses nested deeper than " + std::to_string(max_nesting) +
                  " levels (the documented limit); expected flatter PDDL",
              Diagnostic::Kind::Limit);
       }
-      SNode node;
-      node.is_list = true;
-      node.loc = {line, col};
-      stack.push_back(std::move(node));
-      advance('(');
+      open.push_back({done.size(), loc_at(i)});
       ++i;
       continue;
     }
     if (c == ')') {
-      if (stack.empty()) {
-        fail(file, {line, col}, "unbalanced ')': no '(' is open here");
-      }
-      SNode node = std::move(stack.back());
-      stack.pop_back();
-      push_done(std::move(node));
-      advance(')');
+      if (open.empty()) fail(file, loc_at(i), "unbalanced ')': no '(' is open here");
+      const Open o = open.back();
+      open.pop_back();
+      const std::size_t k = done.size() - o.first;
+      if (k > std::numeric_limits<std::uint32_t>::max())
+        fail(file, o.loc, "a list of more than 2^32 elements", Diagnostic::Kind::Limit);
+      SNode* kids = k ? arena.take(k) : nullptr;
+      std::copy(done.begin() + static_cast<std::ptrdiff_t>(o.first), done.end(), kids);
+      done.resize(o.first);
+      done.push_back(SNode::make_list(kids, static_cast<std::uint32_t>(k), o.loc));
       ++i;
       continue;
     }
+    if (c == ';') {
+      const void* nl = std::memchr(base + i, '\n', n - i);
+      const std::size_t stop =
+          nl ? static_cast<std::size_t>(static_cast<const char*>(nl) - base) : n;
+      if (const void* z = std::memchr(base + i, '\0', stop - i)) {
+        fail(file, loc_at(static_cast<std::size_t>(static_cast<const char*>(z) - base)),
+             "binary data (a NUL byte) in a comment");
+      }
+      i = stop;
+      continue;
+    }
+    if (c == '\0') fail(file, loc_at(i), "binary data (a NUL byte); expected PDDL text");
     if (c < 0x20 || c == 0x7f) {
-      fail(file, {line, col},
-           "binary data (control byte " + printable(c) + "); expected PDDL text");
+      fail(file, loc_at(i), "binary data (control byte " + printable(c) + "); expected PDDL text");
     }
     if (c >= 0x80) {
-      fail(file, {line, col},
+      fail(file, loc_at(i),
            "non-ASCII byte " + printable(c) + " outside a comment; expected a PDDL name");
     }
-    SNode node;
-    node.loc = {line, col};
+    const std::size_t from = i;
+    const bool variable = c == '?';
+    ++i;
     while (i < n) {
-      const unsigned char d = static_cast<unsigned char>(text[i]);
+      const unsigned char d = static_cast<unsigned char>(base[i]);
       if (d == '(' || d == ')' || d == ';' || d <= 0x20 || d == 0x7f) break;
       // `(aircraft?a)`: a '?' inside a name starts a variable, as in FF's and VAL's lexers
-      if (d == '?' && !node.atom.empty() && node.atom[0] != '?') break;
+      if (d == '?' && !variable) break;
       if (d >= 0x80) {
-        fail(file, {line, col},
+        fail(file, loc_at(i),
              "non-ASCII byte " + printable(d) +
                  " in a name; expected ASCII letters, digits, "
                  "'-' or '_'");
       }
-      node.atom.push_back(static_cast<char>(std::tolower(d)));
-      advance(static_cast<char>(d));
       ++i;
     }
-    push_done(std::move(node));
+    done.push_back(SNode::make_atom(text.substr(from, i - from), loc_at(from)));
   }
-  if (!stack.empty()) {
-    fail(file, stack.back().loc,
+  if (!open.empty()) {
+    fail(file, open.back().loc,
          "unclosed '(' (file ends inside it); expected ')' before the end of the file");
   }
-  return top;
+  SNode* top = done.empty() ? nullptr : arena.take(done.size());
+  std::copy(done.begin(), done.end(), top);
+  forest.top = Kids(top, static_cast<std::uint32_t>(done.size()));
 }
 
 // ---------------------------------------------------------------------------------------------
 // Stage 2: domain and problem.
 
-bool is_number(const std::string& s, double* out) {
-  if (s.empty()) return false;
+bool is_number(std::string_view sv, double* out) {
+  if (sv.empty()) return false;
+  const std::string s(sv);  // strtod's grammar needs a terminated string (numbers are short)
   const char c = s[0];
   if (!(std::isdigit(static_cast<unsigned char>(c)) || c == '-' || c == '+' || c == '.')) {
     return false;
@@ -163,7 +274,7 @@ bool is_number(const std::string& s, double* out) {
   return true;
 }
 
-bool is_name(const std::string& s) {
+bool is_name(std::string_view s) {
   if (s.empty()) return false;
   if (!std::isalpha(static_cast<unsigned char>(s[0])) && s[0] != '_') return false;
   for (char c : s) {
@@ -175,36 +286,106 @@ bool is_name(const std::string& s) {
   return true;
 }
 
-const std::set<std::string>& supported_requirements() {
-  static const std::set<std::string> r = {":strips",
-                                          ":typing",
-                                          ":negative-preconditions",
-                                          ":disjunctive-preconditions",
-                                          ":equality",
-                                          ":existential-preconditions",
-                                          ":universal-preconditions",
-                                          ":quantified-preconditions",
-                                          ":conditional-effects",
-                                          ":adl",
-                                          ":numeric-fluents",
-                                          ":fluents",
-                                          ":action-costs"};
+const std::set<std::string, std::less<>>& supported_requirements() {
+  static const std::set<std::string, std::less<>> r = {":strips",
+                                                       ":typing",
+                                                       ":negative-preconditions",
+                                                       ":disjunctive-preconditions",
+                                                       ":equality",
+                                                       ":existential-preconditions",
+                                                       ":universal-preconditions",
+                                                       ":quantified-preconditions",
+                                                       ":conditional-effects",
+                                                       ":adl",
+                                                       ":numeric-fluents",
+                                                       ":fluents",
+                                                       ":action-costs"};
   return r;
 }
 
-const std::set<std::string>& unsupported_requirements() {
-  static const std::set<std::string> r = {":durative-actions",
-                                          ":duration-inequalities",
-                                          ":continuous-effects",
-                                          ":derived-predicates",
-                                          ":timed-initial-literals",
-                                          ":preferences",
-                                          ":constraints",
-                                          ":object-fluents",
-                                          ":time",
-                                          ":numeric-fluents-in-durations"};
+const std::set<std::string, std::less<>>& unsupported_requirements() {
+  static const std::set<std::string, std::less<>> r = {":durative-actions",
+                                                       ":duration-inequalities",
+                                                       ":continuous-effects",
+                                                       ":derived-predicates",
+                                                       ":timed-initial-literals",
+                                                       ":preferences",
+                                                       ":constraints",
+                                                       ":object-fluents",
+                                                       ":time",
+                                                       ":numeric-fluents-in-durations"};
   return r;
 }
+
+/// Heterogeneous lookup (string_view keys into std::string maps).
+struct SvHash {
+  using is_transparent = void;
+  std::size_t operator()(std::string_view s) const { return std::hash<std::string_view>{}(s); }
+};
+
+/// Names -> ids by open addressing (linear probing, load at most 1/2): a million objects' names
+/// in 16 bytes a slot, mostly one probe (std::unordered_map: a node and a cache miss each, the
+/// parse's hottest spot). Keys are views; what they view must outlive the map.
+class NameTable {
+ public:
+  void reserve(std::size_t n) {
+    std::size_t cap = 16;
+    while (cap < 2 * n) cap *= 2;
+    if (cap > slots_.size()) rehash(cap);
+  }
+  /// The id of `name`, or nullptr.
+  const std::uint32_t* find(std::string_view name) const {
+    if (slots_.empty()) return nullptr;
+    for (std::size_t i = hash(name) & mask();; i = (i + 1) & mask()) {
+      const Slot& s = slots_[i];
+      if (s.len == 0) return nullptr;
+      if (s.view() == name) return &s.id;
+    }
+  }
+  /// Brings `name`'s first slot towards the cache: a table of a million names is far bigger
+  /// than the cache, and a lookup is one miss; the lists are read a few names ahead.
+  void prefetch(std::string_view name) const {
+    if (!slots_.empty()) __builtin_prefetch(&slots_[hash(name) & mask()]);
+  }
+  /// Adds `name` -> `id` unless `name` is there; returns its id and whether it was added.
+  std::pair<std::uint32_t, bool> insert(std::string_view name, std::uint32_t id) {
+    if (2 * (size_ + 1) > slots_.size()) rehash(std::max<std::size_t>(16, 2 * slots_.size()));
+    for (std::size_t i = hash(name) & mask();; i = (i + 1) & mask()) {
+      Slot& s = slots_[i];
+      if (s.len == 0) {
+        s = {name.data(), static_cast<std::uint32_t>(name.size()), id};
+        ++size_;
+        return {id, true};
+      }
+      if (s.view() == name) return {s.id, false};
+    }
+  }
+
+ private:
+  struct Slot {
+    const char* chars = nullptr;
+    std::uint32_t len = 0;  // 0: empty (names are never empty)
+    std::uint32_t id = 0;
+    std::string_view view() const { return {chars, len}; }
+  };
+  static std::size_t hash(std::string_view s) { return std::hash<std::string_view>{}(s); }
+  std::size_t mask() const { return slots_.size() - 1; }
+  void rehash(std::size_t cap) {
+    std::vector<Slot> old(cap);
+    old.swap(slots_);
+    for (const Slot& s : old) {
+      if (s.len == 0) continue;
+      std::size_t i = hash(s.view()) & mask();
+      while (slots_[i].len != 0) i = (i + 1) & mask();
+      slots_[i] = s;
+    }
+  }
+  std::vector<Slot> slots_;
+  std::size_t size_ = 0;
+};
+
+/// How far ahead a long list's names are prefetched from a NameTable.
+constexpr std::size_t kAhead = 8;
 
 struct Signature {
   std::vector<std::vector<std::string>> arg_types;
@@ -215,21 +396,21 @@ class Reader {
  public:
   Reader(std::string file) : file_(std::move(file)) {}
 
-  Domain read_domain(const std::vector<SNode>& top) {
+  Domain read_domain(Kids top) {
     const SNode& def = expect_single_define(top, "domain");
     Domain d;
     d.file = file_;
     d.name = read_header_name(def, "domain");
     // Sections may come in any order; read declarations before their users.
-    std::map<std::string, const SNode*> seen;
+    std::map<std::string, const SNode*, std::less<>> seen;
     std::vector<const SNode*> actions;
-    for (std::size_t k = 2; k < def.kids.size(); ++k) {
-      const SNode& sec = def.kids[k];
-      if (!sec.is_list || sec.kids.empty() || sec.kids[0].is_list) {
+    for (std::size_t k = 2; k < def.kids().size(); ++k) {
+      const SNode& sec = def.kids()[k];
+      if (!sec.is_list() || sec.kids().empty() || sec.kids()[0].is_list()) {
         fail(file_, sec.loc,
              "expected a domain section such as (:predicates ...) or (:action ...)");
       }
-      const std::string& key = sec.kids[0].atom;
+      const std::string_view key = sec.kids()[0].atom();
       if (key == ":durative-action") {
         fail(file_, sec.loc, "durative actions (:durative-action) are not supported",
              Diagnostic::Kind::Unsupported);
@@ -248,7 +429,7 @@ class Reader {
       }
       if (key != ":requirements" && key != ":types" && key != ":constants" &&
           key != ":predicates" && key != ":functions") {
-        fail(file_, sec.kids[0].loc,
+        fail(file_, sec.kids()[0].loc,
              "unknown domain section '" + key +
                  "'; expected :requirements, :types, :constants, :predicates, :functions or "
                  ":action");
@@ -256,12 +437,12 @@ class Reader {
       if (seen.count(key)) {
         fail(file_, sec.loc, "duplicate " + key + " section; expected it once");
       }
-      seen[key] = &sec;
+      seen.insert_or_assign(std::string(key), &sec);
     }
     if (auto it = seen.find(":requirements"); it != seen.end()) {
       d.requirements = read_requirements(*it->second);
     }
-    types_.insert("object");
+    types_.emplace("object");
     if (auto it = seen.find(":types"); it != seen.end()) read_types(*it->second, d);
     if (auto it = seen.find(":constants"); it != seen.end()) {
       d.constants = read_typed_list(*it->second, 1, false, "constant");
@@ -280,31 +461,31 @@ class Reader {
     return d;
   }
 
-  Problem read_problem(const std::vector<SNode>& top, const Domain& dom) {
+  Problem read_problem(Kids top, const Domain& dom) {
     load_domain(dom);
     const SNode& def = expect_single_define(top, "problem");
     Problem p;
     p.file = file_;
     p.name = read_header_name(def, "problem");
-    std::map<std::string, const SNode*> seen;
-    for (std::size_t k = 2; k < def.kids.size(); ++k) {
-      const SNode& sec = def.kids[k];
-      if (!sec.is_list || sec.kids.empty() || sec.kids[0].is_list) {
+    std::map<std::string, const SNode*, std::less<>> seen;
+    for (std::size_t k = 2; k < def.kids().size(); ++k) {
+      const SNode& sec = def.kids()[k];
+      if (!sec.is_list() || sec.kids().empty() || sec.kids()[0].is_list()) {
         fail(file_, sec.loc, "expected a problem section such as (:objects ...) or (:init ...)");
       }
-      const std::string& key = sec.kids[0].atom;
+      const std::string_view key = sec.kids()[0].atom();
       if (key == ":constraints") {
         fail(file_, sec.loc, "state-trajectory constraints (:constraints) are not supported",
              Diagnostic::Kind::Unsupported);
       }
       if (key != ":domain" && key != ":requirements" && key != ":objects" && key != ":init" &&
           key != ":goal" && key != ":metric") {
-        fail(file_, sec.kids[0].loc,
+        fail(file_, sec.kids()[0].loc,
              "unknown problem section '" + key +
                  "'; expected :domain, :requirements, :objects, :init, :goal or :metric");
       }
       if (seen.count(key)) fail(file_, sec.loc, "duplicate " + key + " section; expected it once");
-      seen[key] = &sec;
+      seen.insert_or_assign(std::string(key), &sec);
     }
     auto dom_it = seen.find(":domain");
     if (dom_it == seen.end()) {
@@ -312,44 +493,52 @@ class Reader {
     }
     {
       const SNode& sec = *dom_it->second;
-      if (sec.kids.size() != 2 || sec.kids[1].is_list) {
+      if (sec.kids().size() != 2 || sec.kids()[1].is_list()) {
         fail(file_, sec.loc, "expected (:domain NAME)");
       }
-      p.domain_name = sec.kids[1].atom;
+      p.domain_name = sec.kids()[1].atom();
       if (p.domain_name != dom.name) {
-        fail(file_, sec.kids[1].loc,
+        fail(file_, sec.kids()[1].loc,
              "problem is for domain '" + p.domain_name + "' but the domain file " + dom.file +
                  " defines domain '" + dom.name + "'; expected matching names");
       }
     }
     if (auto it = seen.find(":requirements"); it != seen.end()) read_requirements(*it->second);
     if (auto it = seen.find(":objects"); it != seen.end()) {
-      p.objects = read_typed_list(*it->second, 1, false, "object");
-      for (const auto& o : p.objects) declare_object(o, "object");
+      // The duplicate check's table becomes the objects' table: one insertion per object.
+      p.objects = read_typed_list(*it->second, 1, false, "object", false, &problem_objects_);
+      problem_object_types_.reserve(p.objects.size());
+      for (const auto& o : p.objects) {
+        const std::uint32_t id = type_list_id(o.types);
+        const std::uint32_t* constant = objects_.find(o.name);
+        if (constant && *constant != id) fail_redeclared(o, "object");
+        problem_object_types_.push_back(id);
+      }
     }
     if (auto it = seen.find(":init"); it != seen.end()) read_init(*it->second, p);
     auto goal_it = seen.find(":goal");
     if (goal_it == seen.end()) fail(file_, def.loc, "missing (:goal ...); expected a goal");
     {
       const SNode& sec = *goal_it->second;
-      if (sec.kids.size() != 2) fail(file_, sec.loc, "expected (:goal CONDITION)");
-      p.goal = read_condition(sec.kids[1]);
+      if (sec.kids().size() != 2) fail(file_, sec.loc, "expected (:goal CONDITION)");
+      p.goal = read_condition(sec.kids()[1]);
     }
     if (auto it = seen.find(":metric"); it != seen.end()) {
       const SNode& sec = *it->second;
-      if (sec.kids.size() != 3 || sec.kids[1].is_list) {
+      if (sec.kids().size() != 3 || sec.kids()[1].is_list()) {
         fail(file_, sec.loc, "expected (:metric minimize|maximize EXPRESSION)");
       }
-      if (sec.kids[1].atom == "minimize") {
+      if (sec.kids()[1].atom() == "minimize") {
         p.metric.sense = Metric::Sense::Minimize;
-      } else if (sec.kids[1].atom == "maximize") {
+      } else if (sec.kids()[1].atom() == "maximize") {
         p.metric.sense = Metric::Sense::Maximize;
       } else {
-        fail(file_, sec.kids[1].loc,
-             "unknown metric direction '" + sec.kids[1].atom + "'; expected minimize or maximize");
+        fail(file_, sec.kids()[1].loc,
+             "unknown metric direction '" + sec.kids()[1].atom() +
+                 "'; expected minimize or maximize");
       }
       metric_context_ = true;
-      p.metric.expr = read_num_expr(sec.kids[2]);
+      p.metric.expr = read_num_expr(sec.kids()[2]);
       metric_context_ = false;
       p.metric.loc = sec.loc;
     }
@@ -358,20 +547,31 @@ class Reader {
 
  private:
   std::string file_;
-  std::set<std::string> types_;
+  std::set<std::string, std::less<>> types_;
   pddl::TypeParents type_parents_;
-  std::unordered_map<std::string, std::vector<std::string>> objects_;  // name -> types
-  std::unordered_map<std::string, Signature> predicates_;
-  std::unordered_map<std::string, Signature> functions_;
+  /// Object and constant names (views of the forest's atoms or of the domain's constants,
+  /// which outlive the reader's use of them) -> their types, interned: a million objects of
+  /// one type share one list.
+  NameTable objects_;          // the domain's constants
+  NameTable problem_objects_;  // the problem's objects -> their index (a constant may be too)
+  std::vector<std::uint32_t> problem_object_types_;  // by index
+  std::deque<std::vector<std::string>> type_lists_;  // stable references
+  std::map<std::vector<std::string>, std::uint32_t> type_list_ids_;
+  /// is_subtype() of a (type, wanted type) pair, "type\0want" -> answer: a fact's arguments
+  /// are checked against subtypes without walking the hierarchy each time.
+  std::unordered_map<std::string, bool> subtype_memo_;
+  std::unordered_map<std::string, Signature, SvHash, std::equal_to<>> predicates_;
+  std::unordered_map<std::string, Signature, SvHash, std::equal_to<>> functions_;
   std::vector<TypedName> scope_;  // variables in scope, innermost last
   bool metric_context_ = false;
 
-  const SNode& expect_single_define(const std::vector<SNode>& top, const char* what) {
+  const SNode& expect_single_define(Kids top, const char* what) {
     if (top.empty()) {
       fail(file_, {1, 1}, std::string("empty file; expected (define (") + what + " NAME) ...)");
     }
     const SNode& def = top[0];
-    if (!def.is_list || def.kids.empty() || def.kids[0].is_list || def.kids[0].atom != "define") {
+    if (!def.is_list() || def.kids().empty() || def.kids()[0].is_list() ||
+        def.kids()[0].atom() != "define") {
       fail(file_, def.loc, std::string("expected (define (") + what + " NAME) ...)");
     }
     if (top.size() > 1) {
@@ -382,95 +582,103 @@ class Reader {
   }
 
   std::string read_header_name(const SNode& def, const char* what) {
-    if (def.kids.size() < 2 || !def.kids[1].is_list || def.kids[1].kids.size() != 2 ||
-        def.kids[1].kids[0].is_list || def.kids[1].kids[0].atom != what ||
-        def.kids[1].kids[1].is_list) {
-      const Loc loc = def.kids.size() >= 2 ? def.kids[1].loc : def.loc;
+    if (def.kids().size() < 2 || !def.kids()[1].is_list() || def.kids()[1].kids().size() != 2 ||
+        def.kids()[1].kids()[0].is_list() || def.kids()[1].kids()[0].atom() != what ||
+        def.kids()[1].kids()[1].is_list()) {
+      const Loc loc = def.kids().size() >= 2 ? def.kids()[1].loc : def.loc;
       std::string other = std::string(what) == "domain" ? "problem" : "domain";
-      if (def.kids.size() >= 2 && def.kids[1].is_list && !def.kids[1].kids.empty() &&
-          !def.kids[1].kids[0].is_list && def.kids[1].kids[0].atom == other) {
+      if (def.kids().size() >= 2 && def.kids()[1].is_list() && !def.kids()[1].kids().empty() &&
+          !def.kids()[1].kids()[0].is_list() && def.kids()[1].kids()[0].atom() == other) {
         fail(file_, loc, "this file defines a " + other + "; expected a " + what + " file here");
       }
       fail(file_, loc, std::string("expected (") + what + " NAME) after define");
     }
-    return def.kids[1].kids[1].atom;
+    return std::string(def.kids()[1].kids()[1].atom());
   }
 
   std::vector<std::string> read_requirements(const SNode& sec) {
     std::vector<std::string> reqs;
-    for (std::size_t k = 1; k < sec.kids.size(); ++k) {
-      const SNode& r = sec.kids[k];
-      if (r.is_list) fail(file_, r.loc, "expected a requirement keyword such as :strips");
-      if (unsupported_requirements().count(r.atom)) {
-        fail(file_, r.loc, "requirement " + r.atom + " is not supported",
+    for (std::size_t k = 1; k < sec.kids().size(); ++k) {
+      const SNode& r = sec.kids()[k];
+      if (r.is_list()) fail(file_, r.loc, "expected a requirement keyword such as :strips");
+      if (unsupported_requirements().count(r.atom())) {
+        fail(file_, r.loc, "requirement " + r.atom() + " is not supported",
              Diagnostic::Kind::Unsupported);
       }
-      if (!supported_requirements().count(r.atom)) {
+      if (!supported_requirements().count(r.atom())) {
         fail(file_, r.loc,
-             "unknown requirement '" + r.atom + "'; expected a PDDL 2.1 requirement keyword");
+             "unknown requirement '" + r.atom() + "'; expected a PDDL 2.1 requirement keyword");
       }
-      reqs.push_back(r.atom);
+      reqs.emplace_back(r.atom());
     }
     return reqs;
   }
 
   // A typed list of names (kind 1) or variables (kind 2) from kids[start...].
+  /// `names`, when given, is the duplicate check's table, left with every name -> its index.
   std::vector<TypedName> read_typed_list(const SNode& list, std::size_t start, bool variables,
-                                         const char* what, bool allow_duplicates = false) {
+                                         const char* what, bool allow_duplicates = false,
+                                         NameTable* names = nullptr) {
     std::vector<TypedName> out;
-    std::unordered_set<std::string_view> seen;
+    out.reserve(list.kids().size());
+    NameTable local;
+    NameTable& seen = names ? *names : local;
+    if (!allow_duplicates) seen.reserve(list.kids().size());
     std::size_t pending_from = 0;
-    for (std::size_t k = start; k < list.kids.size(); ++k) {
-      const SNode& item = list.kids[k];
-      if (!item.is_list && item.atom == "-") {
+    for (std::size_t k = start; k < list.kids().size(); ++k) {
+      const SNode& item = list.kids()[k];
+      if (!allow_duplicates && k + kAhead < list.kids().size())
+        seen.prefetch(list.kids()[k + kAhead].atom());
+      if (!item.is_list() && item.atom() == "-") {
         if (out.size() == pending_from) {
           fail(file_, item.loc,
                std::string("'-' with no ") + what + " before it; expected NAME - TYPE");
         }
-        if (k + 1 >= list.kids.size()) {
+        if (k + 1 >= list.kids().size()) {
           fail(file_, item.loc, "'-' at the end of a typed list; expected a type after it");
         }
-        std::vector<std::string> types = read_type_spec(list.kids[k + 1]);
+        std::vector<std::string> types = read_type_spec(list.kids()[k + 1]);
         for (std::size_t j = pending_from; j < out.size(); ++j) out[j].types = types;
         pending_from = out.size();
         ++k;
         continue;
       }
-      if (item.is_list) {
+      if (item.is_list()) {
         fail(file_, item.loc,
              std::string("unexpected list; expected a ") + what +
                  (variables ? " variable (?name)" : " name"));
       }
       if (variables) {
-        if (item.atom.size() < 2 || item.atom[0] != '?' || !is_name(item.atom.substr(1))) {
-          fail(file_, item.loc, "'" + item.atom + "' is not a variable; expected ?name");
+        if (item.atom().size() < 2 || item.atom()[0] != '?' || !is_name(item.atom().substr(1))) {
+          fail(file_, item.loc, "'" + item.atom() + "' is not a variable; expected ?name");
         }
-      } else if (!is_name(item.atom)) {
+      } else if (!is_name(item.atom())) {
         fail(file_, item.loc,
-             "'" + item.atom + "' is not a valid " + what +
+             "'" + item.atom() + "' is not a valid " + what +
                  " name; expected a name starting "
                  "with a letter");
       }
       // A set, not a scan of `out`: a problem may list a million objects.
-      if (!allow_duplicates && !seen.insert(item.atom).second) {
+      if (!allow_duplicates &&
+          !seen.insert(item.atom(), static_cast<std::uint32_t>(out.size())).second) {
         fail(file_, item.loc,
              std::string("duplicate ") + (variables ? "parameter '" : std::string(what) + " '") +
-                 item.atom + "'; expected distinct names");
+                 item.atom() + "'; expected distinct names");
       }
-      out.push_back({item.atom, {"object"}, item.loc});
+      out.push_back({std::string(item.atom()), {"object"}, item.loc});
     }
     return out;
   }
 
   std::vector<std::string> read_type_spec(const SNode& spec) {
     std::vector<std::string> types;
-    if (spec.is_list) {
-      if (spec.kids.size() < 2 || spec.kids[0].is_list || spec.kids[0].atom != "either") {
+    if (spec.is_list()) {
+      if (spec.kids().size() < 2 || spec.kids()[0].is_list() || spec.kids()[0].atom() != "either") {
         fail(file_, spec.loc, "expected a type name or (either TYPE ...)");
       }
-      for (std::size_t j = 1; j < spec.kids.size(); ++j) {
-        if (spec.kids[j].is_list) fail(file_, spec.kids[j].loc, "expected a type name");
-        types.push_back(check_type(spec.kids[j]));
+      for (std::size_t j = 1; j < spec.kids().size(); ++j) {
+        if (spec.kids()[j].is_list()) fail(file_, spec.kids()[j].loc, "expected a type name");
+        types.push_back(check_type(spec.kids()[j]));
       }
     } else {
       types.push_back(check_type(spec));
@@ -479,27 +687,27 @@ class Reader {
   }
 
   std::string check_type(const SNode& t) {
-    if (!types_.count(t.atom)) {
-      fail(file_, t.loc, "unknown type '" + t.atom + "'; expected a type declared in :types");
+    if (!types_.count(t.atom())) {
+      fail(file_, t.loc, "unknown type '" + t.atom() + "'; expected a type declared in :types");
     }
-    return t.atom;
+    return std::string(t.atom());
   }
 
   void read_types(const SNode& sec, Domain& d) {
     // Declare all names first so a type may be used as a parent before its own entry.
-    for (std::size_t k = 1; k < sec.kids.size(); ++k) {
-      const SNode& item = sec.kids[k];
-      if (!item.is_list && item.atom != "-") {
-        if (!is_name(item.atom)) {
-          fail(file_, item.loc, "'" + item.atom + "' is not a valid type name");
+    for (std::size_t k = 1; k < sec.kids().size(); ++k) {
+      const SNode& item = sec.kids()[k];
+      if (!item.is_list() && item.atom() != "-") {
+        if (!is_name(item.atom())) {
+          fail(file_, item.loc, "'" + item.atom() + "' is not a valid type name");
         }
-        types_.insert(item.atom);
-      } else if (!item.is_list) {
+        types_.emplace(item.atom());
+      } else if (!item.is_list()) {
         ++k;  // skip the parent spec; checked below
-        if (k < sec.kids.size() && !sec.kids[k].is_list) types_.insert(sec.kids[k].atom);
-        if (k < sec.kids.size() && sec.kids[k].is_list) {
-          for (std::size_t j = 1; j < sec.kids[k].kids.size(); ++j) {
-            if (!sec.kids[k].kids[j].is_list) types_.insert(sec.kids[k].kids[j].atom);
+        if (k < sec.kids().size() && !sec.kids()[k].is_list()) types_.emplace(sec.kids()[k].atom());
+        if (k < sec.kids().size() && sec.kids()[k].is_list()) {
+          for (std::size_t j = 1; j < sec.kids()[k].kids().size(); ++j) {
+            if (!sec.kids()[k].kids()[j].is_list()) types_.emplace(sec.kids()[k].kids()[j].atom());
           }
         }
       }
@@ -557,29 +765,47 @@ class Reader {
     }
   }
 
+  std::uint32_t type_list_id(const std::vector<std::string>& types) {
+    auto [it, added] =
+        type_list_ids_.try_emplace(types, static_cast<std::uint32_t>(type_lists_.size()));
+    if (added) type_lists_.push_back(types);
+    return it->second;
+  }
+
+  /// `o.name` must outlive the reader's lookups (a domain's constant, a problem's object).
   void declare_object(const TypedName& o, const char* what) {
-    auto it = objects_.find(o.name);
-    if (it != objects_.end()) {
-      if (it->second == o.types) return;  // re-declared as it was (common in IPC problems)
-      fail(file_, o.loc,
-           std::string(what) + " '" + o.name +
-               "' is already declared with another type; "
-               "expected one declaration");
-    }
-    objects_[o.name] = o.types;
+    const std::uint32_t id = type_list_id(o.types);
+    const auto [had, added] = objects_.insert(o.name, id);
+    if (added || had == id) return;  // re-declared as it was (common in IPC problems)
+    fail_redeclared(o, what);
+  }
+
+  [[noreturn]] void fail_redeclared(const TypedName& o, const char* what) {
+    fail(file_, o.loc,
+         std::string(what) + " '" + o.name +
+             "' is already declared with another type; "
+             "expected one declaration");
+  }
+
+  /// The type list id of an object or constant, or nullptr.
+  const std::uint32_t* find_object(std::string_view name) const {
+    if (const std::uint32_t* id = objects_.find(name)) return id;
+    const std::uint32_t* index = problem_objects_.find(name);
+    return index && *index < problem_object_types_.size() ? &problem_object_types_[*index]
+                                                          : nullptr;
   }
 
   void read_predicates(const SNode& sec, Domain& d) {
-    for (std::size_t k = 1; k < sec.kids.size(); ++k) {
-      const SNode& p = sec.kids[k];
-      if (!p.is_list || p.kids.empty() || p.kids[0].is_list) {
+    for (std::size_t k = 1; k < sec.kids().size(); ++k) {
+      const SNode& p = sec.kids()[k];
+      if (!p.is_list() || p.kids().empty() || p.kids()[0].is_list()) {
         fail(file_, p.loc, "expected a predicate declaration (NAME ?param ...)");
       }
       Predicate pred;
-      pred.name = p.kids[0].atom;
+      pred.name = p.kids()[0].atom();
       pred.loc = p.loc;
       if (!is_name(pred.name))
-        fail(file_, p.kids[0].loc, "'" + pred.name + "' is not a valid predicate name");
+        fail(file_, p.kids()[0].loc, "'" + pred.name + "' is not a valid predicate name");
       if (predicates_.count(pred.name)) {
         fail(file_, p.loc,
              "duplicate predicate '" + pred.name + "'; expected unique predicate names");
@@ -595,29 +821,29 @@ class Reader {
   }
 
   void read_functions(const SNode& sec, Domain& d) {
-    for (std::size_t k = 1; k < sec.kids.size(); ++k) {
-      const SNode& f = sec.kids[k];
-      if (!f.is_list && f.atom == "-") {
-        if (k + 1 >= sec.kids.size() || sec.kids[k + 1].is_list) {
+    for (std::size_t k = 1; k < sec.kids().size(); ++k) {
+      const SNode& f = sec.kids()[k];
+      if (!f.is_list() && f.atom() == "-") {
+        if (k + 1 >= sec.kids().size() || sec.kids()[k + 1].is_list()) {
           fail(file_, f.loc, "expected a function type (number) after '-'");
         }
-        if (sec.kids[k + 1].atom != "number") {
-          fail(file_, sec.kids[k + 1].loc,
-               "function type '" + sec.kids[k + 1].atom +
+        if (sec.kids()[k + 1].atom() != "number") {
+          fail(file_, sec.kids()[k + 1].loc,
+               "function type '" + sec.kids()[k + 1].atom() +
                    "' is not supported (object fluents); expected number",
                Diagnostic::Kind::Unsupported);
         }
         ++k;
         continue;
       }
-      if (!f.is_list || f.kids.empty() || f.kids[0].is_list) {
+      if (!f.is_list() || f.kids().empty() || f.kids()[0].is_list()) {
         fail(file_, f.loc, "expected a function declaration (NAME ?param ...)");
       }
       Function fn;
-      fn.name = f.kids[0].atom;
+      fn.name = f.kids()[0].atom();
       fn.loc = f.loc;
       if (!is_name(fn.name))
-        fail(file_, f.kids[0].loc, "'" + fn.name + "' is not a valid function name");
+        fail(file_, f.kids()[0].loc, "'" + fn.name + "' is not a valid function name");
       if (functions_.count(fn.name)) {
         fail(file_, f.loc, "duplicate function '" + fn.name + "'; expected unique function names");
       }
@@ -633,46 +859,46 @@ class Reader {
   Action read_action(const SNode& sec) {
     Action a;
     a.loc = sec.loc;
-    if (sec.kids.size() < 2 || sec.kids[1].is_list) {
+    if (sec.kids().size() < 2 || sec.kids()[1].is_list()) {
       fail(file_, sec.loc,
            "expected (:action NAME :parameters (...) :precondition ... :effect ...)");
     }
-    a.name = sec.kids[1].atom;
+    a.name = sec.kids()[1].atom();
     if (!is_name(a.name))
-      fail(file_, sec.kids[1].loc, "'" + a.name + "' is not a valid action name");
+      fail(file_, sec.kids()[1].loc, "'" + a.name + "' is not a valid action name");
     a.precondition.kind = Condition::Kind::True;
     a.effect.kind = Effect::Kind::And;
     bool have_params = false, have_pre = false, have_eff = false;
     const SNode* pre = nullptr;
     const SNode* eff = nullptr;
-    for (std::size_t k = 2; k < sec.kids.size(); k += 2) {
-      const SNode& key = sec.kids[k];
-      if (key.is_list) {
+    for (std::size_t k = 2; k < sec.kids().size(); k += 2) {
+      const SNode& key = sec.kids()[k];
+      if (key.is_list()) {
         fail(file_, key.loc, "expected :parameters, :precondition or :effect before this list");
       }
-      if (k + 1 >= sec.kids.size()) {
-        fail(file_, key.loc, "'" + key.atom + "' has no value; expected a list after it");
+      if (k + 1 >= sec.kids().size()) {
+        fail(file_, key.loc, "'" + key.atom() + "' has no value; expected a list after it");
       }
-      const SNode& val = sec.kids[k + 1];
-      if (key.atom == ":parameters") {
+      const SNode& val = sec.kids()[k + 1];
+      if (key.atom() == ":parameters") {
         if (have_params) fail(file_, key.loc, "duplicate :parameters");
         have_params = true;
-        if (!val.is_list) fail(file_, val.loc, "expected a parameter list (?x - type ...)");
+        if (!val.is_list()) fail(file_, val.loc, "expected a parameter list (?x - type ...)");
         a.params = read_typed_list(val, 0, true, "parameter");
-      } else if (key.atom == ":precondition") {
+      } else if (key.atom() == ":precondition") {
         if (have_pre) fail(file_, key.loc, "duplicate :precondition");
         have_pre = true;
         pre = &val;
-      } else if (key.atom == ":effect") {
+      } else if (key.atom() == ":effect") {
         if (have_eff) fail(file_, key.loc, "duplicate :effect");
         have_eff = true;
         eff = &val;
-      } else if (key.atom == ":duration") {
+      } else if (key.atom() == ":duration") {
         fail(file_, key.loc, ":duration belongs to durative actions, which are not supported",
              Diagnostic::Kind::Unsupported);
       } else {
         fail(file_, key.loc,
-             "unknown action keyword '" + key.atom +
+             "unknown action keyword '" + key.atom() +
                  "'; expected :parameters, :precondition or "
                  ":effect");
       }
@@ -685,26 +911,26 @@ class Reader {
   }
 
   Term read_term(const SNode& n) {
-    if (n.is_list) {
+    if (n.is_list()) {
       fail(file_, n.loc,
            "unexpected list; expected a variable or an object name "
            "(object fluents are not supported)");
     }
     Term t;
-    t.name = n.atom;
+    t.name = n.atom();
     t.loc = n.loc;
-    if (!n.atom.empty() && n.atom[0] == '?') {
+    if (!n.atom().empty() && n.atom()[0] == '?') {
       t.is_var = true;
       bool found = false;
-      for (const auto& v : scope_) found = found || v.name == n.atom;
+      for (const auto& v : scope_) found = found || v.name == n.atom();
       if (!found)
         fail(file_, n.loc,
-             "unbound variable '" + n.atom +
+             "unbound variable '" + n.atom() +
                  "'; expected a parameter or a "
                  "quantified variable in scope");
-    } else if (!objects_.count(n.atom)) {
+    } else if (!find_object(n.atom())) {
       fail(file_, n.loc,
-           "unknown object or constant '" + n.atom +
+           "unknown object or constant '" + n.atom() +
                "'; expected one declared in "
                ":constants or :objects");
     }
@@ -717,21 +943,33 @@ class Reader {
         if (it->name == t.name) return it->types;
       }
     }
-    return objects_[t.name];
+    return object_types(t.name);
   }
 
-  std::vector<Term> read_args(const SNode& list, const std::string& name, const Signature& sig,
-                              const char* what) {
-    const std::size_t n = list.kids.size() - 1;
+  const std::vector<std::string>& object_types(std::string_view name) {
+    static const std::vector<std::string> none;
+    const std::uint32_t* id = find_object(name);
+    return id ? type_lists_[*id] : none;
+  }
+
+  void check_arity(const SNode& list, std::string_view name, const Signature& sig,
+                   const char* what) {
+    const std::size_t n = list.kids().size() - 1;
     if (n != sig.arg_types.size()) {
       fail(file_, list.loc,
            std::string(what) + " '" + name + "' takes " + std::to_string(sig.arg_types.size()) +
                " argument" + (sig.arg_types.size() == 1 ? "" : "s") + " but is given " +
                std::to_string(n) + "; expected the declared arity");
     }
+  }
+
+  std::vector<Term> read_args(const SNode& list, std::string_view name, const Signature& sig,
+                              const char* what) {
+    check_arity(list, name, sig, what);
     std::vector<Term> args;
-    for (std::size_t k = 1; k < list.kids.size(); ++k) {
-      args.push_back(read_term(list.kids[k]));
+    args.reserve(sig.arg_types.size());
+    for (std::size_t k = 1; k < list.kids().size(); ++k) {
+      args.push_back(read_term(list.kids()[k]));
       check_arg_type(args.back(), sig.arg_types[k - 1], name, k, what);
     }
     return args;
@@ -740,59 +978,60 @@ class Reader {
   Condition read_condition(const SNode& n) {
     Condition c;
     c.loc = n.loc;
-    if (!n.is_list) {
+    if (!n.is_list()) {
       fail(file_, n.loc,
-           "'" + n.atom +
+           "'" + n.atom() +
                "' is not a condition; expected (PREDICATE ...), (and ...), "
                "(not ...) or another goal description");
     }
-    if (n.kids.empty()) {
+    if (n.kids().empty()) {
       c.kind = Condition::Kind::True;
       return c;
     }
-    if (n.kids[0].is_list) fail(file_, n.kids[0].loc, "expected a predicate name or a connective");
-    const std::string& head = n.kids[0].atom;
+    if (n.kids()[0].is_list())
+      fail(file_, n.kids()[0].loc, "expected a predicate name or a connective");
+    const std::string_view head = n.kids()[0].atom();
     if (head == "and" || head == "or") {
       c.kind = head == "and" ? Condition::Kind::And : Condition::Kind::Or;
-      for (std::size_t k = 1; k < n.kids.size(); ++k) {
-        c.kids.push_back(read_condition(n.kids[k]));
+      for (std::size_t k = 1; k < n.kids().size(); ++k) {
+        c.kids.push_back(read_condition(n.kids()[k]));
       }
       return c;
     }
     if (head == "not") {
-      if (n.kids.size() != 2) fail(file_, n.loc, "expected (not CONDITION) with one argument");
+      if (n.kids().size() != 2) fail(file_, n.loc, "expected (not CONDITION) with one argument");
       c.kind = Condition::Kind::Not;
-      c.kids.push_back(read_condition(n.kids[1]));
+      c.kids.push_back(read_condition(n.kids()[1]));
       return c;
     }
     if (head == "imply") {
-      if (n.kids.size() != 3) fail(file_, n.loc, "expected (imply CONDITION CONDITION)");
+      if (n.kids().size() != 3) fail(file_, n.loc, "expected (imply CONDITION CONDITION)");
       c.kind = Condition::Kind::Imply;
-      c.kids.push_back(read_condition(n.kids[1]));
-      c.kids.push_back(read_condition(n.kids[2]));
+      c.kids.push_back(read_condition(n.kids()[1]));
+      c.kids.push_back(read_condition(n.kids()[2]));
       return c;
     }
     if (head == "exists" || head == "forall") {
-      if (n.kids.size() != 3 || !n.kids[1].is_list) {
+      if (n.kids().size() != 3 || !n.kids()[1].is_list()) {
         fail(file_, n.loc, "expected (" + head + " (?x - type ...) CONDITION)");
       }
       c.kind = head == "exists" ? Condition::Kind::Exists : Condition::Kind::Forall;
-      c.vars = read_typed_list(n.kids[1], 0, true, "variable");
+      c.vars = read_typed_list(n.kids()[1], 0, true, "variable");
       const std::size_t mark = scope_.size();
       for (const auto& v : c.vars) scope_.push_back(v);
-      c.kids.push_back(read_condition(n.kids[2]));
+      c.kids.push_back(read_condition(n.kids()[2]));
       scope_.resize(mark);
       return c;
     }
     if (head == "<" || head == "<=" || head == ">" || head == ">=" || head == "=") {
-      if (n.kids.size() != 3)
+      if (n.kids().size() != 3)
         fail(file_, n.loc, "expected (" + head + " ARG ARG) with two arguments");
       const bool numeric =
-          head != "=" || is_numeric_operand(n.kids[1]) || is_numeric_operand(n.kids[2]);
+          head != "=" || is_numeric_operand(n.kids()[1]) || is_numeric_operand(n.kids()[2]);
       if (!numeric) {
         c.kind = Condition::Kind::Equals;
-        c.args.push_back(read_term(n.kids[1]));
-        c.args.push_back(read_term(n.kids[2]));
+        c.args.push_back(read_term(n.kids()[1]));
+        c.args.push_back(read_term(n.kids()[2]));
         return c;
       }
       c.kind = Condition::Kind::Compare;
@@ -801,8 +1040,8 @@ class Reader {
               : head == ">"  ? CompareOp::Gt
               : head == ">=" ? CompareOp::Ge
                              : CompareOp::Eq;
-      c.exprs.push_back(read_num_expr(n.kids[1]));
-      c.exprs.push_back(read_num_expr(n.kids[2]));
+      c.exprs.push_back(read_num_expr(n.kids()[1]));
+      c.exprs.push_back(read_num_expr(n.kids()[2]));
       return c;
     }
     if (head == "at" || head == "over" || head == "preference" || head == "always" ||
@@ -816,7 +1055,7 @@ class Reader {
     }
     auto it = predicates_.find(head);
     if (it == predicates_.end()) {
-      fail(file_, n.kids[0].loc,
+      fail(file_, n.kids()[0].loc,
            "unknown predicate '" + head +
                "'; expected one declared in "
                ":predicates");
@@ -827,8 +1066,15 @@ class Reader {
     return c;
   }
 
-  bool is_subtype(const std::string& t, const std::string& want) const {
-    return pddl::is_subtype(type_parents_, t, want);
+  bool is_subtype(const std::string& t, const std::string& want) {
+    if (want == "object" || t == want) return true;
+    std::string key = t;
+    key += '\0';
+    key += want;
+    auto it = subtype_memo_.find(key);
+    if (it == subtype_memo_.end())
+      it = subtype_memo_.emplace(std::move(key), pddl::is_subtype(type_parents_, t, want)).first;
+    return it->second;
   }
 
   static std::string type_str(const std::vector<std::string>& ts) {
@@ -840,14 +1086,20 @@ class Reader {
 
   /// An object must be of the parameter's type; a variable's type must be related to it
   /// (either way: IPC domains often pass a supertype-typed variable, which grounding narrows).
-  void check_arg_type(const Term& t, const std::vector<std::string>& want, const std::string& name,
-                      std::size_t pos, const char* what) {
-    const std::vector<std::string> have = term_types(t);
+  bool arg_type_ok(const std::vector<std::string>& have, const std::vector<std::string>& want,
+                   bool is_var) {
     for (const auto& h : have) {
       for (const auto& w : want) {
-        if (is_subtype(h, w) || (t.is_var && is_subtype(w, h))) return;
+        if (is_subtype(h, w) || (is_var && is_subtype(w, h))) return true;
       }
     }
+    return false;
+  }
+
+  void check_arg_type(const Term& t, const std::vector<std::string>& want, std::string_view name,
+                      std::size_t pos, const char* what) {
+    const std::vector<std::string>& have = term_types(t);
+    if (arg_type_ok(have, want, t.is_var)) return;
     fail(file_, t.loc,
          std::string(t.is_var ? "variable '" : "object '") + t.name + "' is of type " +
              type_str(have) + " but argument " + std::to_string(pos) + " of " + what + " '" + name +
@@ -855,55 +1107,55 @@ class Reader {
   }
 
   bool is_numeric_operand(const SNode& n) const {
-    if (!n.is_list) {
-      return is_number(n.atom, nullptr) || (functions_.count(n.atom) && !objects_.count(n.atom));
+    if (!n.is_list()) {
+      return is_number(n.atom(), nullptr) || (functions_.count(n.atom()) && !find_object(n.atom()));
     }
-    if (n.kids.empty() || n.kids[0].is_list) return false;
-    const std::string& h = n.kids[0].atom;
+    if (n.kids().empty() || n.kids()[0].is_list()) return false;
+    const std::string_view h = n.kids()[0].atom();
     return functions_.count(h) || h == "+" || h == "-" || h == "*" || h == "/";
   }
 
   NumExpr read_num_expr(const SNode& n) {
     NumExpr e;
     e.loc = n.loc;
-    if (!n.is_list) {
+    if (!n.is_list()) {
       double v = 0;
-      if (is_number(n.atom, &v)) {
+      if (is_number(n.atom(), &v)) {
         e.kind = NumExpr::Kind::Const;
         e.value = v;
         return e;
       }
-      if (n.atom == "total-time" && metric_context_) {
+      if (n.atom() == "total-time" && metric_context_) {
         e.kind = NumExpr::Kind::TotalTime;
         return e;
       }
-      if (n.atom == "?duration") {
+      if (n.atom() == "?duration") {
         fail(file_, n.loc, "?duration belongs to durative actions, which are not supported",
              Diagnostic::Kind::Unsupported);
       }
-      auto it = functions_.find(n.atom);
+      auto it = functions_.find(n.atom());
       if (it != functions_.end() && it->second.arg_types.empty()) {
         e.kind = NumExpr::Kind::Fluent;
-        e.function = n.atom;
+        e.function = n.atom();
         return e;
       }
       fail(file_, n.loc,
-           "'" + n.atom +
+           "'" + n.atom() +
                "' is not a number or a function; expected a numeric "
                "expression");
     }
-    if (n.kids.empty() || n.kids[0].is_list) {
+    if (n.kids().empty() || n.kids()[0].is_list()) {
       fail(file_, n.loc,
            "expected a numeric expression: a number, (FUNCTION ...) or (+ - * / ...)");
     }
-    const std::string& h = n.kids[0].atom;
+    const std::string_view h = n.kids()[0].atom();
     if (h == "+" || h == "*" || h == "-" || h == "/") {
-      if (h == "-" && n.kids.size() == 2) {
+      if (h == "-" && n.kids().size() == 2) {
         e.kind = NumExpr::Kind::Neg;
-        e.kids.push_back(read_num_expr(n.kids[1]));
+        e.kids.push_back(read_num_expr(n.kids()[1]));
         return e;
       }
-      if (n.kids.size() < 3 || ((h == "-" || h == "/") && n.kids.size() != 3)) {
+      if (n.kids().size() < 3 || ((h == "-" || h == "/") && n.kids().size() != 3)) {
         fail(file_, n.loc, "'" + h + "' needs two arguments here; expected (" + h + " A B)");
       }
       const NumExpr::Kind k = h == "+"   ? NumExpr::Kind::Add
@@ -911,30 +1163,30 @@ class Reader {
                               : h == "-" ? NumExpr::Kind::Sub
                                          : NumExpr::Kind::Div;
       // n-ary + and * fold left into binary nodes
-      NumExpr acc = read_num_expr(n.kids[1]);
-      for (std::size_t k2 = 2; k2 < n.kids.size(); ++k2) {
+      NumExpr acc = read_num_expr(n.kids()[1]);
+      for (std::size_t k2 = 2; k2 < n.kids().size(); ++k2) {
         NumExpr node;
         node.kind = k;
         node.loc = n.loc;
         node.kids.push_back(std::move(acc));
-        node.kids.push_back(read_num_expr(n.kids[k2]));
+        node.kids.push_back(read_num_expr(n.kids()[k2]));
         acc = std::move(node);
       }
       return acc;
     }
-    if (h == "total-time" && metric_context_ && n.kids.size() == 1) {
+    if (h == "total-time" && metric_context_ && n.kids().size() == 1) {
       e.kind = NumExpr::Kind::TotalTime;
       return e;
     }
     auto it = functions_.find(h);
     if (it == functions_.end()) {
       if (predicates_.count(h)) {
-        fail(file_, n.kids[0].loc,
+        fail(file_, n.kids()[0].loc,
              "'" + h +
                  "' is a predicate, not a function; expected a "
                  "numeric expression");
       }
-      fail(file_, n.kids[0].loc,
+      fail(file_, n.kids()[0].loc,
            "unknown function '" + h + "'; expected one declared in :functions");
     }
     e.kind = NumExpr::Kind::Fluent;
@@ -946,62 +1198,63 @@ class Reader {
   Effect read_effect(const SNode& n) {
     Effect e;
     e.loc = n.loc;
-    if (!n.is_list) {
+    if (!n.is_list()) {
       fail(file_, n.loc,
-           "'" + n.atom +
+           "'" + n.atom() +
                "' is not an effect; expected (PREDICATE ...), (not ...), "
                "(and ...), (forall ...), (when ...) or a numeric effect");
     }
-    if (n.kids.empty()) {
+    if (n.kids().empty()) {
       e.kind = Effect::Kind::And;
       return e;
     }
-    if (n.kids[0].is_list)
-      fail(file_, n.kids[0].loc, "expected a predicate name or an effect keyword");
-    const std::string& head = n.kids[0].atom;
+    if (n.kids()[0].is_list())
+      fail(file_, n.kids()[0].loc, "expected a predicate name or an effect keyword");
+    const std::string_view head = n.kids()[0].atom();
     if (head == "and") {
       e.kind = Effect::Kind::And;
-      for (std::size_t k = 1; k < n.kids.size(); ++k) e.kids.push_back(read_effect(n.kids[k]));
+      for (std::size_t k = 1; k < n.kids().size(); ++k) e.kids.push_back(read_effect(n.kids()[k]));
       return e;
     }
     if (head == "not") {
-      if (n.kids.size() != 2 || !n.kids[1].is_list || n.kids[1].kids.empty() ||
-          n.kids[1].kids[0].is_list) {
+      if (n.kids().size() != 2 || !n.kids()[1].is_list() || n.kids()[1].kids().empty() ||
+          n.kids()[1].kids()[0].is_list()) {
         fail(file_, n.loc, "expected (not (PREDICATE ARGS...)) in an effect");
       }
-      const SNode& atom = n.kids[1];
-      auto it = predicates_.find(atom.kids[0].atom);
+      const SNode& atom = n.kids()[1];
+      auto it = predicates_.find(atom.kids()[0].atom());
       if (it == predicates_.end()) {
-        fail(file_, atom.kids[0].loc,
-             "unknown predicate '" + atom.kids[0].atom + "'; expected one declared in :predicates");
+        fail(file_, atom.kids()[0].loc,
+             "unknown predicate '" + atom.kids()[0].atom() +
+                 "'; expected one declared in :predicates");
       }
       e.kind = Effect::Kind::Delete;
-      e.predicate = atom.kids[0].atom;
+      e.predicate = atom.kids()[0].atom();
       e.args = read_args(atom, e.predicate, it->second, "predicate");
       return e;
     }
     if (head == "forall") {
-      if (n.kids.size() != 3 || !n.kids[1].is_list) {
+      if (n.kids().size() != 3 || !n.kids()[1].is_list()) {
         fail(file_, n.loc, "expected (forall (?x - type ...) EFFECT)");
       }
       e.kind = Effect::Kind::Forall;
-      e.vars = read_typed_list(n.kids[1], 0, true, "variable");
+      e.vars = read_typed_list(n.kids()[1], 0, true, "variable");
       const std::size_t mark = scope_.size();
       for (const auto& v : e.vars) scope_.push_back(v);
-      e.kids.push_back(read_effect(n.kids[2]));
+      e.kids.push_back(read_effect(n.kids()[2]));
       scope_.resize(mark);
       return e;
     }
     if (head == "when") {
-      if (n.kids.size() != 3) fail(file_, n.loc, "expected (when CONDITION EFFECT)");
+      if (n.kids().size() != 3) fail(file_, n.loc, "expected (when CONDITION EFFECT)");
       e.kind = Effect::Kind::When;
-      e.cond.push_back(read_condition(n.kids[1]));
-      e.kids.push_back(read_effect(n.kids[2]));
+      e.cond.push_back(read_condition(n.kids()[1]));
+      e.kids.push_back(read_effect(n.kids()[2]));
       return e;
     }
     if (head == "assign" || head == "increase" || head == "decrease" || head == "scale-up" ||
         head == "scale-down") {
-      if (n.kids.size() != 3)
+      if (n.kids().size() != 3)
         fail(file_, n.loc, "expected (" + head + " (FUNCTION ...) EXPRESSION)");
       e.kind = Effect::Kind::Numeric;
       e.op = head == "assign"     ? AssignOp::Assign
@@ -1009,14 +1262,14 @@ class Reader {
              : head == "decrease" ? AssignOp::Decrease
              : head == "scale-up" ? AssignOp::ScaleUp
                                   : AssignOp::ScaleDown;
-      NumExpr lhs = read_num_expr(n.kids[1]);
+      NumExpr lhs = read_num_expr(n.kids()[1]);
       if (lhs.kind != NumExpr::Kind::Fluent) {
-        fail(file_, n.kids[1].loc,
+        fail(file_, n.kids()[1].loc,
              "the target of " + head + " must be a function (FUNCTION ARGS...)");
       }
       e.exprs.push_back(std::move(lhs));
-      const SNode& rhs = n.kids[2];
-      if (!rhs.is_list && rhs.atom == "#t") {
+      const SNode& rhs = n.kids()[2];
+      if (!rhs.is_list() && rhs.atom() == "#t") {
         fail(file_, rhs.loc, "#t (continuous effects) is not supported",
              Diagnostic::Kind::Unsupported);
       }
@@ -1028,7 +1281,7 @@ class Reader {
     }
     auto it = predicates_.find(head);
     if (it == predicates_.end()) {
-      fail(file_, n.kids[0].loc,
+      fail(file_, n.kids()[0].loc,
            "unknown predicate '" + head +
                "'; expected one declared in "
                ":predicates or an effect keyword");
@@ -1042,10 +1295,11 @@ class Reader {
   void load_domain(const Domain& dom) {
     types_ = {"object"};
     for (const auto& t : dom.types) {
-      types_.insert(t.name);
+      types_.emplace(t.name);
       type_parents_[t.name] = t.parents;
     }
-    for (const auto& c : dom.constants) objects_[c.name] = c.types;
+    objects_.reserve(dom.constants.size());
+    for (const auto& c : dom.constants) objects_.insert(c.name, type_list_id(c.types));
     for (const auto& p : dom.predicates) {
       Signature s;
       for (const auto& a : p.params) s.arg_types.push_back(a.types);
@@ -1058,51 +1312,73 @@ class Reader {
     }
   }
 
+  /// read_args() for the initial state, where a million facts name objects: no Term made.
   std::vector<std::string> ground_args(const SNode& list, const Signature& sig,
-                                       const std::string& name, const char* what) {
-    std::vector<Term> terms = read_args(list, name, sig, what);
+                                       std::string_view name, const char* what) {
+    check_arity(list, name, sig, what);
     std::vector<std::string> out;
-    for (const auto& t : terms) {
-      if (t.is_var) fail(file_, t.loc, "variable '" + t.name + "' in :init; expected an object");
-      out.push_back(t.name);
+    out.reserve(sig.arg_types.size());
+    for (std::size_t k = 1; k < list.kids().size(); ++k) {
+      const SNode& a = list.kids()[k];
+      const std::uint32_t* id = a.is_list() || a.atom()[0] == '?' ? nullptr : find_object(a.atom());
+      if (!id) {
+        const Term t = read_term(a);  // fails with the message a formula would get
+        if (t.is_var) fail(file_, t.loc, "variable '" + t.name + "' in :init; expected an object");
+        id = find_object(a.atom());
+      }
+      if (!arg_type_ok(type_lists_[*id], sig.arg_types[k - 1], false))
+        check_arg_type(Term{std::string(a.atom()), false, a.loc}, sig.arg_types[k - 1], name, k,
+                       what);
+      out.emplace_back(a.atom());
     }
     return out;
   }
 
   void read_init(const SNode& sec, Problem& p) {
-    for (std::size_t k = 1; k < sec.kids.size(); ++k) {
-      const SNode& f = sec.kids[k];
-      if (!f.is_list || f.kids.empty() || f.kids[0].is_list) {
+    std::size_t numeric = 0;  // exact reservations: a million facts grow no vector twice
+    for (const SNode& f : sec.kids())
+      numeric += f.is_list() && !f.kids().empty() && f.kids()[0].atom() == "=";
+    p.init.reserve(sec.kids().size() - 1 - numeric);
+    p.numeric_init.reserve(numeric);
+    for (std::size_t k = 1; k < sec.kids().size(); ++k) {
+      if (k + kAhead < sec.kids().size()) {
+        // the first object of a later fact, or of its fluent: (p o ...), (= (f o ...) v)
+        const SNode* later = &sec.kids()[k + kAhead];
+        if (later->kids().size() > 1 && later->kids()[1].is_list()) later = &later->kids()[1];
+        if (later->kids().size() > 1) problem_objects_.prefetch(later->kids()[1].atom());
+      }
+      const SNode& f = sec.kids()[k];
+      if (!f.is_list() || f.kids().empty() || f.kids()[0].is_list()) {
         fail(file_, f.loc,
              "expected an initial fact (PREDICATE OBJECT...) or (= (FUNCTION ...) NUMBER)");
       }
-      const std::string& head = f.kids[0].atom;
+      const std::string_view head = f.kids()[0].atom();
       if (head == "=") {
-        if (f.kids.size() != 3) fail(file_, f.loc, "expected (= (FUNCTION ARGS...) NUMBER)");
+        if (f.kids().size() != 3) fail(file_, f.loc, "expected (= (FUNCTION ARGS...) NUMBER)");
         NumericInit ni;
         ni.loc = f.loc;
-        const SNode& lhs = f.kids[1];
-        if (lhs.is_list) {
-          if (lhs.kids.empty() || lhs.kids[0].is_list)
+        const SNode& lhs = f.kids()[1];
+        if (lhs.is_list()) {
+          if (lhs.kids().empty() || lhs.kids()[0].is_list())
             fail(file_, lhs.loc, "expected (FUNCTION ARGS...)");
-          auto it = functions_.find(lhs.kids[0].atom);
+          auto it = functions_.find(lhs.kids()[0].atom());
           if (it == functions_.end()) {
-            fail(
-                file_, lhs.kids[0].loc,
-                "unknown function '" + lhs.kids[0].atom + "'; expected one declared in :functions");
+            fail(file_, lhs.kids()[0].loc,
+                 "unknown function '" + lhs.kids()[0].atom() +
+                     "'; expected one declared in :functions");
           }
-          ni.function = lhs.kids[0].atom;
+          ni.function = lhs.kids()[0].atom();
           ni.args = ground_args(lhs, it->second, ni.function, "function");
         } else {
-          auto it = functions_.find(lhs.atom);
+          auto it = functions_.find(lhs.atom());
           if (it == functions_.end() || !it->second.arg_types.empty()) {
             fail(file_, lhs.loc,
-                 "unknown function '" + lhs.atom + "'; expected (FUNCTION ARGS...)");
+                 "unknown function '" + lhs.atom() + "'; expected (FUNCTION ARGS...)");
           }
-          ni.function = lhs.atom;
+          ni.function = lhs.atom();
         }
-        if (f.kids[2].is_list || !is_number(f.kids[2].atom, &ni.value)) {
-          fail(file_, f.kids[2].loc, "expected a number as the initial value of " + ni.function);
+        if (f.kids()[2].is_list() || !is_number(f.kids()[2].atom(), &ni.value)) {
+          fail(file_, f.kids()[2].loc, "expected a number as the initial value of " + ni.function);
         }
         p.numeric_init.push_back(std::move(ni));
         continue;
@@ -1114,7 +1390,7 @@ class Reader {
       if (head == "not") continue;  // closed world: a negative initial fact says nothing new
       auto it = predicates_.find(head);
       if (it == predicates_.end()) {
-        fail(file_, f.kids[0].loc,
+        fail(file_, f.kids()[0].loc,
              "unknown predicate '" + head +
                  "'; expected one declared in "
                  "the domain's :predicates");
@@ -1178,18 +1454,20 @@ std::optional<std::string> read_text_file(const std::string& path, std::size_t m
 ParseResult<Domain> parse_domain_text(std::string_view text, const std::string& file,
                                       const ParseLimits& limits) {
   return guarded<Domain>([&] {
-    std::vector<SNode> top = read_sexprs(text, file, limits);
+    Forest forest;
+    read_sexprs(text, file, limits, forest);
     Reader r(file);
-    return r.read_domain(top);
+    return r.read_domain(forest.top);
   });
 }
 
 ParseResult<Problem> parse_problem_text(std::string_view text, const std::string& file,
                                         const Domain& domain, const ParseLimits& limits) {
   return guarded<Problem>([&] {
-    std::vector<SNode> top = read_sexprs(text, file, limits);
+    Forest forest;
+    read_sexprs(text, file, limits, forest);
     Reader r(file);
-    return r.read_problem(top, domain);
+    return r.read_problem(forest.top, domain);
   });
 }
 

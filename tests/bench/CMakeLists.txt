@@ -16,3 +16,7 @@ if(TARGET asymov_session)
   target_link_libraries(asymov_bench_session PRIVATE asymov_session)
   target_compile_definitions(asymov_bench_session PRIVATE ASYMOV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+
+# The PDDL reader on a generated 20 MB problem: MB/s and peak RSS, optionally grounding it.
+add_executable(asymov_bench_parse parse_bench.cpp)
+target_link_libraries(asymov_bench_parse PRIVATE asymov::engine)

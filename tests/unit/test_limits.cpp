@@ -566,6 +566,60 @@ TEST(GroundLimits, TheHybridLoaderTakesItsLimitsAsOptions) {
   }
 }
 
+// The reader's forest views the text (or its lower-cased copy) and finds objects in a table of
+// its own: a large problem keeps every error located at its line and column, and reads back
+// what it was given.
+TEST(ParseLimits, ALargeProblemKeepsItsErrorsLocated) {
+  auto d = pddl::parse_domain_text(std::string(kHead) + " (:functions (w ?x - o)))", "d.pddl");
+  ASSERT_TRUE(d.ok()) << d.error.str();
+  const std::size_t n = 50000;
+  // Line 1 the header, lines 2..n+1 the objects, line n+2 "- o) (:init", then 2 lines each.
+  // Appended piece by piece: GCC 12's -Wrestrict misfires on `"o" + std::to_string(i)`.
+  std::string text = "(define (problem big) (:domain big) (:objects\n";
+  for (std::size_t i = 0; i < n; ++i) ((text += i % 7 ? 'o' : 'O') += std::to_string(i)) += '\n';
+  text += " - o) (:init\n";
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::string k = std::to_string(i);
+    ((text += "  ; ") += k) += '\n';
+    ((((((text += i % 5 ? "\t(p o" : "\t(P O") += k) += ") (= (w o") += k) += ") ") += k) += ")\n";
+  }
+  const std::string tail = ") (:goal (g)))\n";
+  auto ok = pddl::parse_problem_text(text + tail, "p.pddl", *d.value);
+  ASSERT_TRUE(ok.ok()) << ok.error.str();
+  EXPECT_EQ(ok.value->objects.size(), n);
+  ASSERT_EQ(ok.value->init.size(), n);
+  EXPECT_EQ(ok.value->objects[49999].name, "o49999");
+  EXPECT_EQ(ok.value->init[49995].args, std::vector<std::string>{"o49995"});
+  EXPECT_EQ(ok.value->init[49995].loc.line, static_cast<int>(n + 4 + 2 * 49995));
+  EXPECT_EQ(ok.value->init[49995].loc.col, 2);  // after the tab
+  EXPECT_EQ(ok.value->numeric_init[123].value, 123.0);
+  const int last = static_cast<int>(n + 2 + 2 * n + 1);  // the line after the last fact
+  struct Case {
+    std::string text, where, what;
+  };
+  for (const Case& c : std::vector<Case>{
+           {"  (p o12 o13)", ":1:3", "predicate 'p' takes 1 argument but is given 2"},
+           {"  (p Nobody)", ":1:6", "unknown object or constant 'nobody'"},
+           {"  (p ?x)", ":1:6", "unbound variable '?x'"},
+           {"  (= (w o1) x1)", ":1:13", "expected a number as the initial value of w"},
+           {std::string("  ; \x01 fine \x80 ") + '\0', ":1:14",
+            "binary data (a NUL byte) in a comment"},
+           {"  (p o\xc3\xa9)", ":1:7", "non-ASCII byte 0xc3 in a name"},
+       }) {
+    auto r = pddl::parse_problem_text(text + c.text + "\n" + tail, "p.pddl", *d.value);
+    ASSERT_FALSE(r.ok()) << c.what;
+    const std::string want = "p.pddl:" + std::to_string(last) + c.where.substr(2);
+    EXPECT_EQ(r.error.str().rfind(want + ": " + c.what, 0), 0u) << r.error.str();
+  }
+  // A duplicate object is reported where it is repeated, upper case or not.
+  auto dup = pddl::parse_problem_text(
+      "(define (problem big) (:domain big) (:objects a b\n  A - o)"
+      " (:init) (:goal (g)))",
+      "p.pddl", *d.value);
+  ASSERT_FALSE(dup.ok());
+  EXPECT_EQ(dup.error.str(), "p.pddl:2:3: duplicate object 'a'; expected distinct names");
+}
+
 TEST(ParseLimits, AHundredThousandObjectsParseInLinearTime) {
   auto d = pddl::parse_domain_text(
       std::string(kHead) + " (:action a :parameters (?x - o) :precondition (p ?x) :effect (g)))",
