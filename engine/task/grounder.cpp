@@ -297,6 +297,8 @@ class Grounder {
 
   void build_symbols() {
     for (const auto& t : dom_.types) type_parents_[t.name] = t.parents;
+    // Reserved: a million objects would otherwise rehash the table twenty times.
+    obj_id_.reserve(dom_.constants.size() + prob_.objects.size());
     for (const auto& c : dom_.constants) add_object(c);
     for (const auto& o : prob_.objects) add_object(o);
     std::set<std::string> changed_preds, changed_funcs;
@@ -673,6 +675,7 @@ class Grounder {
   }
 
   void build_actions() {
+    init_static_.reserve(prob_.init.size());
     for (const auto& a : prob_.init) {
       const int p = pred_id_.at(a.predicate);
       if (pred_static_[p]) init_static_.insert(fluent_key(a.predicate, a.args));
@@ -1117,6 +1120,7 @@ class Grounder {
   void explore() {
     where_name_ = &init_name_;
     where_file_ = &prob_.file;
+    atom_id_.reserve(prob_.init.size());
     for (const auto& a : prob_.init) {
       where_loc_ = a.loc;
       std::vector<int> args;
