@@ -233,6 +233,19 @@ struct Planner::Impl {
   std::vector<int> touched;  ///< states changed after they were added (Planner::changed_states)
   std::map<std::vector<std::uint64_t>, int> seen;
   std::map<Packed, SymInfo> sym_cache;
+  /// Conditions learned from validation (§5.4 feedback to the symbolic side): a motion found
+  /// blocked by a body that a fact removes (a door absent while `(door-open)` holds) needs that
+  /// fact. They go into a copy of the task that only the heuristic reads — applicability stays
+  /// the domain's — so that the symbolic plan length counts opening the door instead of staying
+  /// flat until a random choice opens it. (op, fact) pairs.
+  std::set<std::pair<int, int>> learned;
+  struct LearnedTask {
+    task::GroundTask task;
+    std::unique_ptr<symbolic::Transitions> tr;
+    std::unique_ptr<symbolic::Searcher> searcher;
+    std::unique_ptr<symbolic::RelaxedHeuristic> relaxed;
+  };
+  std::unique_ptr<LearnedTask> learned_task;
   std::map<std::vector<std::uint64_t>, std::vector<int>> candidate_cache;
   /// Per (roadmap, zone position): the nodes scanned so far and those in the zone (nodes are
   /// only ever appended, and a node's configuration never changes).
@@ -620,10 +633,14 @@ struct Planner::Impl {
     return out;
   }
   /// The grasp∩placement nodes for the object resting exactly at `pose` (generated once).
-  const std::vector<int>& fixed_gp(int c, const Pose& pose, const Geo& g) {
+  static std::vector<std::uint64_t> fixed_key(int c, const Pose& pose) {
     std::vector<std::uint64_t> k{static_cast<std::uint64_t>(c)};
     for (int i = 0; i < 3; ++i) put_bits(k, pose.translation()[i]);
     for (int i = 0; i < 9; ++i) put_bits(k, pose.linear().data()[i]);
+    return k;
+  }
+  const std::vector<int>& fixed_gp(int c, const Pose& pose, const Geo& g) {
+    std::vector<std::uint64_t> k = fixed_key(c, pose);
     auto it = fixed_gps.find(k);
     if (it != fixed_gps.end()) return it->second;
     roadmap::ExtendStats st;
@@ -674,7 +691,12 @@ struct Planner::Impl {
       collision::CollisionReport rep;
       ++st.checks;
       if (!checker.object_valid({object, pose, pl.support}, {}, &rep)) continue;
-      if (!generate_gp(c, pose, pl.support, &st).empty()) ++added;
+      std::vector<int> ids = generate_gp(c, pose, pl.support, &st);
+      if (ids.empty()) continue;
+      ++added;
+      // Every grasp of the object at this pose is now a node: a pick from where a place put
+      // it (fixed_gp) finds them instead of generating the same grasps again.
+      fixed_gps.emplace(fixed_key(c, pose), std::move(ids));
     }
     return added;
   }
@@ -1066,31 +1088,84 @@ struct Planner::Impl {
       }
     } timer{counters.heuristic_s, th};
     SymInfo info;
+    if (learned_task) info = estimate(sym, *learned_task->searcher, *learned_task->relaxed);
+    // The learned conditions are guesses from what blocked one motion: where they leave no
+    // plan, the domain's own estimate stands.
+    if (info.length == kInf) info = estimate(sym, searcher, relaxed);
+    return sym_cache.emplace(sym, std::move(info)).first->second;
+  }
+  SymInfo estimate(const Packed& sym, symbolic::Searcher& search, symbolic::RelaxedHeuristic& rel) {
+    SymInfo info;
     if (opt.heuristic == Heuristic::Relaxed) {
-      const double h = relaxed.evaluate(sym.data());
+      const double h = rel.evaluate(sym.data());
       if (h < kInf) {
         info.length = h;
-        info.plan = relaxed.relaxed_plan();
+        info.plan = rel.relaxed_plan();
       }
-    } else {
-      ++counters.symbolic_plans;
-      symbolic::SearchOptions so;
-      so.improve = false;
-      so.landmarks = false;
-      so.type_exploration = false;
-      Budget b;
-      b.set_work_limit(20000);
-      const symbolic::SearchResult r = searcher.solve_from(sym.data(), so, b);
-      if (r.status == symbolic::SearchStatus::Solved) {
-        info.length = static_cast<double>(r.plan.size());
-        info.plan = r.plan;
-      } else if (r.status != symbolic::SearchStatus::Unsolvable &&
-                 r.status != symbolic::SearchStatus::Exhausted) {
-        info.length = relaxed.evaluate(sym.data());  // search cut short: fall back
-        if (info.length < kInf) info.plan = relaxed.relaxed_plan();
-      }
+      return info;
     }
-    return sym_cache.emplace(sym, std::move(info)).first->second;
+    ++counters.symbolic_plans;
+    symbolic::SearchOptions so;
+    so.improve = false;
+    so.landmarks = false;
+    so.type_exploration = false;
+    Budget b;
+    b.set_work_limit(20000);
+    const symbolic::SearchResult r = search.solve_from(sym.data(), so, b);
+    if (r.status == symbolic::SearchStatus::Solved) {
+      info.length = static_cast<double>(r.plan.size());
+      info.plan = r.plan;
+    } else if (r.status != symbolic::SearchStatus::Unsolvable &&
+               r.status != symbolic::SearchStatus::Exhausted) {
+      info.length = rel.evaluate(sym.data());  // search cut short: fall back
+      if (info.length < kInf) info.plan = rel.relaxed_plan();
+    }
+    return info;
+  }
+  /// A learned condition of `op` that does not hold in `sym`, or -1.
+  int unmet_condition(int op, const Packed& sym) const {
+    for (auto it = learned.lower_bound({op, -1}); it != learned.end() && it->first == op; ++it)
+      if (!holds(sym, it->second)) return it->second;
+    return -1;
+  }
+  /// Motion `op`, validated in `sym`, was cut off by `blockers`: each blocking object that a
+  /// fact (not holding now) would remove or move away makes that fact a learned condition of
+  /// `op`. When one is new, the heuristic's task is rebuilt and every open state re-estimated.
+  void learn_conditions(int op, const Packed& sym, const std::vector<Blocker>& blockers) {
+    if (opt.heuristic == Heuristic::None || m.ops[op].kind != OpGeom::Kind::Motion) return;
+    // Kept for this ground motion only. Extended to every motion of the robot to the same
+    // position (wherever it starts), it cost more steps on problem 2 (63.9 against 33.5 mean,
+    // static roadmaps, seeds 1-10): a start on the far side of the door needs no door.
+    std::vector<int> facts;
+    for (const Blocker& b : blockers) {
+      if (b.kind != 0) continue;
+      for (const FactGeom& fe : m.fact_effects)
+        if (fe.object == b.index && !holds(sym, fe.fact) && learned.insert({op, fe.fact}).second)
+          facts.push_back(fe.fact);
+    }
+    if (facts.empty()) return;
+    for (int f : facts)
+      emit("\"event\": \"condition-learned\", \"action\": " + json_str(task.ops[op].name) +
+           ", \"needs\": " + json_str(task.facts[f]));
+    auto lt = std::make_unique<LearnedTask>();
+    lt->task = task;
+    for (const auto& [o, f] : learned) {
+      std::vector<int>& pre = lt->task.ops[o].pre;
+      if (std::find(pre.begin(), pre.end(), f) == pre.end()) pre.push_back(f);
+    }
+    lt->tr = std::make_unique<symbolic::Transitions>(lt->task);
+    lt->searcher = std::make_unique<symbolic::Searcher>(*lt->tr);
+    lt->relaxed = std::make_unique<symbolic::RelaxedHeuristic>(
+        *lt->tr, symbolic::RelaxedHeuristic::Kind::FF, false, true);
+    learned_task = std::move(lt);
+    sym_cache.clear();
+    for (State& st : states) {
+      if (st.closed || st.goal) continue;
+      const double h = heuristic(st.sym, st.geo);
+      if (h == st.h) continue;
+      st.h = h;
+      touched.push_back(st.id);
+    }
   }
   /// The geometric part: how many of the symbolic plan's motions the roadmaps cannot provide
   /// yet — no node satisfies the target, or (for each robot's first motion, whose start is
@@ -1765,6 +1840,10 @@ struct Planner::Impl {
       Option o;
       o.op = op;
       std::string st = "applicable";
+      // The successor's positions, where they are known before validation: a motion stays in
+      // its robot's connected component and moves nothing else; a symbolic action changes only
+      // what its facts make absent; pick / place are realised here already.
+      std::optional<Geo> after;
       if (og.kind == OpGeom::Kind::Motion) {
         const Entity& e = m.entities[og.entity];
         const RobotGeo& rg = s.geo.robots[std::max(e.robot, 0)];
@@ -1796,6 +1875,7 @@ struct Planner::Impl {
           continue;
         }
         o.cost = 1 + best / 10;
+        after = s.geo;
       } else if (og.kind == OpGeom::Kind::Symbolic) {
         o.cost = 1;
       } else {
@@ -1805,14 +1885,18 @@ struct Planner::Impl {
           continue;
         }
         o.cost = 1;
+        after = std::move(r.after);
       }
       Packed next(states[sid].sym.size());
       tr.apply(states[sid].sym.data(), op, next.data(), scratch);
-      if (og.kind == OpGeom::Kind::Motion) {
-        // A motion stays in its robot's connected component and moves nothing else: its
-        // successor's key is known before any validation. A state already in the tree is
-        // not worth a step.
-        if (auto it = seen.find(key(next, states[sid].geo)); it != seen.end()) {
+      if (og.kind == OpGeom::Kind::Symbolic) {
+        after = states[sid].geo;
+        apply_fact_effects(next, *after);
+      }
+      {
+        // A state already in the tree (a symbolic action whose effects already hold, a motion
+        // back to where the robot was) is not worth a step.
+        if (auto it = seen.find(key(next, *after)); it != seen.end()) {
           states[sid].tried.push_back(op);
           evaluated += (evaluated.empty() ? "" : ", ") + std::string("{\"action\": ") +
                        json_str(task.ops[op].name) +
@@ -1821,7 +1905,15 @@ struct Planner::Impl {
           continue;
         }
       }
-      o.h = heuristic(next, states[sid].geo);
+      if (const int f = unmet_condition(op, states[sid].sym); f >= 0) {
+        // Learned to be blocked until `f` holds: the successor's estimate would be as
+        // optimistic as before the validation that taught it. It is ranked as a step that
+        // gets nowhere — still a choice (the condition is a guess), never a favourite.
+        o.h = states[sid].h + 1;
+        st = "needs " + task.facts[f];
+      } else {
+        o.h = heuristic(next, states[sid].geo);
+      }
       if (o.h == kInf) {
         states[sid].tried.push_back(op);
         continue;
@@ -1893,6 +1985,7 @@ struct Planner::Impl {
       emit("\"event\": \"validation-failed\", \"state\": " + std::to_string(sid) +
            ", \"action\": " + json_str(task.ops[op].name) + ", \"reason\": " + json_str(oc.why) +
            ", \"blocking\": [" + names + "]");
+      learn_conditions(op, states[sid].sym, oc.blockers);
       Outcome re;
       const auto ta = std::chrono::steady_clock::now();
       if (!oc.blockers.empty() && adapt(states[sid], op, oc.blockers, chain, re)) {

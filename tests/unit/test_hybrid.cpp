@@ -251,6 +251,48 @@ TEST(Semantics, MotionsWaitOnTheRoadmapsAndLearningEnablesThem) {
   EXPECT_GT(planner.counters().learning_steps, 0);
 }
 
+TEST(Semantics, ABodyAFactRemovesTeachesTheHeuristicThatFact) {
+  // Problem 2: the closed door blocks a motion geometrically; the door is absent while
+  // (door-open) holds (links `facts:`). The failed validation makes (door-open) a learned
+  // condition of that ground motion in the heuristic's copy of the task: the motion is then
+  // evaluated as needing it, and a symbolic action whose effects already hold (opening an open
+  // door) is a duplicate that never costs a step.
+  auto p = load(asset_dir("forklifts-door") + "/scenario.yaml");
+  ASSERT_TRUE(p);
+  hybrid::PlannerOptions o;
+  o.seed = 1;
+  o.heuristic = hybrid::Heuristic::Symbolic;
+  o.learning = false;
+  hybrid::Planner planner(p->task, p->model, *p->checker, o);
+  std::vector<std::string> events;
+  planner.set_event_sink([&](const std::string& e) { events.push_back(e); });
+  ASSERT_EQ(planner.run(4000), hybrid::Status::Solved);
+  const auto field = [](const std::string& e, std::size_t from) {
+    const auto a = e.find("\"action\": \"", from) + 11;
+    return e.substr(a, e.find('"', a) - a);
+  };
+  std::set<std::string> learned, needing;
+  for (const auto& e : events) {
+    if (e.find("\"event\": \"condition-learned\"") != std::string::npos) {
+      EXPECT_NE(e.find("\"needs\": \"(door-open)\""), std::string::npos) << e;
+      learned.insert(field(e, 0));
+    }
+    if (e.find("\"event\": \"actions-evaluated\"") != std::string::npos)
+      for (auto at = e.find("\"status\": \"needs (door-open)\""); at != std::string::npos;
+           at = e.find("\"status\": \"needs (door-open)\"", at + 1))
+        needing.insert(field(e, e.rfind("{\"action\": ", at)));
+    // No step is spent on an action that changes nothing.
+    if (e.find("\"event\": \"duplicate\"") != std::string::npos) {
+      EXPECT_EQ(e.find("(open-door"), std::string::npos) << e;
+      EXPECT_EQ(e.find("(get-the-key"), std::string::npos) << e;
+    }
+  }
+  EXPECT_FALSE(learned.empty());
+  EXPECT_FALSE(needing.empty()) << "no learned motion was evaluated as needing the fact";
+  for (const auto& a : needing) EXPECT_TRUE(learned.count(a)) << a << " needs a fact never learned";
+  EXPECT_TRUE(mentions(planner.plan_actions(), "(open-door"));
+}
+
 // ------------------------------------------------------------------------ the paper's table
 
 /// Which of §6's solutions a forklifts plan is: the flat-box handed over through the window
@@ -271,7 +313,7 @@ TEST(Paper, Problem1BothSolutionsAndTheyReplayWithoutCollision) {
   auto p = load(asset_dir("forklifts-blocked") + "/scenario.yaml");
   ASSERT_TRUE(p);
   std::set<std::string> kinds;
-  for (std::uint64_t seed : {4u, 13u}) {
+  for (std::uint64_t seed : {1u, 8u}) {
     const Outcome r = plan(*p, seed, 3000, hybrid::Heuristic::None, false);
     ASSERT_EQ(r.status, hybrid::Status::Solved) << "seed " << seed;
     kinds.insert(kind(r.plan));
@@ -296,7 +338,7 @@ TEST(Paper, Problem2HandOverAndKeyDoor) {
   auto p = load(asset_dir("forklifts-door") + "/scenario.yaml");
   ASSERT_TRUE(p);
   std::set<std::string> kinds;
-  for (std::uint64_t seed : {2u, 6u}) {
+  for (std::uint64_t seed : {2u, 11u}) {
     const Outcome r = plan(*p, seed, 3000, hybrid::Heuristic::None, false);
     ASSERT_EQ(r.status, hybrid::Status::Solved) << "seed " << seed;
     kinds.insert(kind(r.plan));
