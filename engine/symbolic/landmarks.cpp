@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <deque>
+#include <iterator>
+#include <map>
+#include <string>
 
 namespace asymov::symbolic {
 
@@ -110,33 +113,309 @@ Landmarks::Landmarks(const Transitions& tr, const std::uint64_t* start, std::siz
   }
   std::vector<char> goal(F, 0);
   for (int g : t.goal) goal[g] = 1;
+  // Fact landmarks first (index = rank among the facts), then disjunctive ones.
+  std::vector<int> lm_fact(F, -1);  // fact -> its fact landmark
   for (std::size_t f = 0; f < F; ++f) {
-    if (StateLayout::test(goal_lms.data(), static_cast<int>(f))) {
-      facts_.push_back(static_cast<int>(f));
-      is_goal_.push_back(goal[f]);
+    if (!StateLayout::test(goal_lms.data(), static_cast<int>(f))) continue;
+    lm_fact[f] = static_cast<int>(is_goal_.size());
+    lm_begin_.push_back(static_cast<std::uint32_t>(lm_facts_.size()));
+    lm_facts_.push_back(static_cast<int>(f));
+    is_goal_.push_back(goal[f]);
+  }
+  const std::size_t num_fact_lms = is_goal_.size();
+  std::vector<std::vector<int>> parents(num_fact_lms);  // natural and greedy-necessary
+  std::vector<std::vector<int>> gn_parents(num_fact_lms);
+  // Natural orderings: p before l when p is in LM(l) (every relaxed path, hence every real
+  // path from the start, makes p true before l first becomes true).
+  for (std::size_t i = 0; i < num_fact_lms; ++i) {
+    const std::uint64_t* x = row(lm_facts_[i]);
+    for (std::size_t j = 0; j < num_fact_lms; ++j) {
+      if (j != i && StateLayout::test(x, lm_facts_[j])) parents[i].push_back(static_cast<int>(j));
     }
   }
+  // The predicate of each fact ("(p a b)" and "(not (p a b))" are different ones), for grouping
+  // preconditions into disjunctive landmarks as LAMA does.
+  std::vector<int> pred(F, 0);
+  {
+    std::vector<std::string> names;
+    for (std::size_t f = 0; f < F; ++f) {
+      const std::string& n = t.facts[f];
+      const std::size_t skip = n.rfind("(not (", 0) == 0 ? 6 : 1;
+      const std::size_t end = n.find_first_of(" )", skip);
+      const std::string key = n.substr(0, end == std::string::npos ? n.size() : end);
+      auto it = std::find(names.begin(), names.end(), key);
+      pred[f] = static_cast<int>(it - names.begin());
+      if (it == names.end()) names.push_back(key);
+    }
+  }
+  // Backchaining (Richter, Helmert & Westphal 2008) from every landmark l not true at the
+  // start, over its first achievers (relaxed operators adding a fact of l, reachable without
+  // any): a fact shared by all their preconditions is p ->gn l (a fact landmark already: the
+  // labels are complete for those); preconditions of one predicate that every first achiever
+  // has form a disjunctive landmark d ->gn l (at most 4 facts, none true at the start, none a
+  // fact landmark), which is backchained in turn.
+  constexpr std::size_t kMaxDisjunction = 4;
+  const std::size_t max_lms = std::max<std::size_t>(num_fact_lms * 4, 200);
+  std::map<std::vector<int>, int> disj_index;
+  std::vector<char> in_lm(F, 0), reach(F, 0);
+  std::vector<int> achievers, pre, shared, stack;
+  for (std::size_t i = 0; i < is_goal_.size(); ++i) {
+    const std::uint32_t b0 = lm_begin_[i];
+    const std::uint32_t b1 =
+        i + 1 < lm_begin_.size() ? lm_begin_[i + 1] : static_cast<std::uint32_t>(lm_facts_.size());
+    bool at_start = false;
+    for (std::uint32_t k = b0; k < b1; ++k) {
+      at_start = at_start || StateLayout::test(start, lm_facts_[k]);
+      in_lm[lm_facts_[k]] = 1;
+    }
+    achievers.clear();
+    if (!at_start) {
+      const bool single = b1 - b0 == 1;
+      if (!single) {
+        // relaxed reachability without the achievers of the disjunction
+        std::fill(reach.begin(), reach.end(), 0);
+        stack.clear();
+        for (std::size_t f = 0; f < F; ++f) {
+          if (StateLayout::test(start, static_cast<int>(f))) {
+            reach[f] = 1;
+            stack.push_back(static_cast<int>(f));
+          }
+        }
+        std::vector<int> unsat(rops.size());
+        for (std::size_t r = 0; r < rops.size(); ++r) {
+          unsat[r] =
+              static_cast<int>(rops[r].pre->size() + (rops[r].pre2 ? rops[r].pre2->size() : 0));
+        }
+        auto fire = [&](std::size_t r) {
+          for (int a : *rops[r].add) {
+            if (in_lm[a]) return;
+          }
+          for (int a : *rops[r].add) {
+            if (!reach[a]) {
+              reach[a] = 1;
+              stack.push_back(a);
+            }
+          }
+        };
+        for (std::size_t r = 0; r < rops.size(); ++r) {
+          if (unsat[r] == 0) fire(r);
+        }
+        while (!stack.empty()) {
+          const int f = stack.back();
+          stack.pop_back();
+          for (int r : pre_of[f]) {
+            if (--unsat[r] == 0) fire(static_cast<std::size_t>(r));
+          }
+        }
+      }
+      for (std::size_t r = 0; r < rops.size(); ++r) {
+        const R& op = rops[r];
+        bool adds = false;
+        for (int a : *op.add) adds = adds || in_lm[a];
+        if (!adds || !all_reached(op)) continue;
+        bool first = true;
+        auto check = [&](const std::vector<int>& v) {
+          for (int p : v) {
+            if (single ? StateLayout::test(row(p), lm_facts_[b0]) : !reach[p]) first = false;
+          }
+        };
+        check(*op.pre);
+        if (op.pre2) check(*op.pre2);
+        if (first) achievers.push_back(static_cast<int>(r));
+      }
+    }
+    for (std::uint32_t k = b0; k < b1; ++k) in_lm[lm_facts_[k]] = 0;
+    if (achievers.empty()) continue;
+    // shared preconditions: greedy-necessary orderings
+    bool first = true;
+    shared.clear();
+    std::vector<std::vector<int>> disj;  // per predicate: union of the achievers' preconditions
+    std::vector<int> seen_by;            // per predicate: achievers having one (count)
+    for (int r : achievers) {
+      pre.assign(rops[r].pre->begin(), rops[r].pre->end());
+      if (rops[r].pre2) pre.insert(pre.end(), rops[r].pre2->begin(), rops[r].pre2->end());
+      std::sort(pre.begin(), pre.end());
+      pre.erase(std::unique(pre.begin(), pre.end()), pre.end());
+      if (first) {
+        shared = pre;
+      } else {
+        std::vector<int> both;
+        std::set_intersection(shared.begin(), shared.end(), pre.begin(), pre.end(),
+                              std::back_inserter(both));
+        shared.swap(both);
+      }
+      std::vector<int> preds;
+      for (int p : pre) {
+        const std::size_t k = static_cast<std::size_t>(pred[p]);
+        if (k >= disj.size()) {
+          disj.resize(k + 1);
+          seen_by.resize(k + 1, 0);
+        }
+        // distinct facts, kMaxDisjunction + 1 at most (then too large)
+        std::vector<int>& d = disj[k];
+        if (d.size() <= kMaxDisjunction && std::find(d.begin(), d.end(), p) == d.end())
+          d.push_back(p);
+        if (std::find(preds.begin(), preds.end(), pred[p]) == preds.end()) preds.push_back(pred[p]);
+      }
+      for (int k : preds) ++seen_by[static_cast<std::size_t>(k)];
+      first = false;
+    }
+    for (int p : shared) {
+      if (lm_fact[p] >= 0 && static_cast<std::size_t>(lm_fact[p]) != i) {
+        if (i < num_fact_lms) gn_parents[i].push_back(lm_fact[p]);
+      }
+    }
+    if (i >= num_fact_lms) {
+      // a disjunctive landmark: its shared preconditions are ordered before it
+      for (int p : shared) {
+        if (lm_fact[p] >= 0) {
+          parents[i].push_back(lm_fact[p]);
+          gn_parents[i].push_back(lm_fact[p]);
+        }
+      }
+    }
+    for (std::size_t k = 0; k < disj.size(); ++k) {
+      if (seen_by[k] != static_cast<int>(achievers.size())) continue;
+      std::vector<int>& d = disj[k];
+      std::sort(d.begin(), d.end());
+      if (d.size() < 2 || d.size() > kMaxDisjunction) continue;
+      bool ok = true;
+      for (int f : d) ok = ok && !StateLayout::test(start, f) && lm_fact[f] < 0 && reached[f];
+      if (!ok) continue;
+      auto it = disj_index.find(d);
+      int di;
+      if (it != disj_index.end()) {
+        di = it->second;
+      } else {
+        if (is_goal_.size() >= max_lms) continue;
+        di = static_cast<int>(is_goal_.size());
+        disj_index.emplace(d, di);
+        lm_begin_.push_back(static_cast<std::uint32_t>(lm_facts_.size()));
+        lm_facts_.insert(lm_facts_.end(), d.begin(), d.end());
+        is_goal_.push_back(0);
+        parents.emplace_back();
+        gn_parents.emplace_back();
+      }
+      parents[i].push_back(di);
+      gn_parents[i].push_back(di);
+    }
+  }
+  lm_begin_.push_back(static_cast<std::uint32_t>(lm_facts_.size()));
+  const std::size_t L = is_goal_.size();
+  const std::size_t LW = words();
+  parents_.assign(L * LW, 0);
+  for (std::size_t i = 0; i < L; ++i) {
+    for (int p : parents[i]) StateLayout::set(parents_.data() + i * LW, p);
+  }
+  gn_child_begin_.assign(L + 1, 0);
+  for (std::size_t i = 0; i < L; ++i) {
+    std::sort(gn_parents[i].begin(), gn_parents[i].end());
+    gn_parents[i].erase(std::unique(gn_parents[i].begin(), gn_parents[i].end()),
+                        gn_parents[i].end());
+    for (int p : gn_parents[i]) ++gn_child_begin_[static_cast<std::size_t>(p) + 1];
+  }
+  for (std::size_t i = 0; i < L; ++i) gn_child_begin_[i + 1] += gn_child_begin_[i];
+  gn_child_.assign(gn_child_begin_.back(), 0);
+  {
+    std::vector<std::uint32_t> fill(gn_child_begin_.begin(), gn_child_begin_.end() - 1);
+    for (std::size_t i = 0; i < L; ++i) {
+      for (int p : gn_parents[i]) gn_child_[fill[p]++] = static_cast<int>(i);
+    }
+  }
+  fact_lm_begin_.assign(F + 1, 0);
+  for (int f : lm_facts_) ++fact_lm_begin_[static_cast<std::size_t>(f) + 1];
+  for (std::size_t f = 0; f < F; ++f) fact_lm_begin_[f + 1] += fact_lm_begin_[f];
+  fact_lm_.assign(lm_facts_.size(), 0);
+  {
+    std::vector<std::uint32_t> fill(fact_lm_begin_.begin(), fact_lm_begin_.end() - 1);
+    for (std::size_t i = 0; i < L; ++i) {
+      for (std::uint32_t k = lm_begin_[i]; k < lm_begin_[i + 1]; ++k)
+        fact_lm_[fill[lm_facts_[k]]++] = static_cast<int>(i);
+    }
+  }
+  num_disjunctive_ = L - num_fact_lms;
+  interesting_.assign(L, 0);
+}
+
+bool Landmarks::holds(std::size_t i, const std::uint64_t* s) const {
+  for (std::uint32_t k = lm_begin_[i]; k < lm_begin_[i + 1]; ++k) {
+    if (StateLayout::test(s, lm_facts_[k])) return true;
+  }
+  return false;
+}
+
+bool Landmarks::required_again(std::size_t i, const std::uint64_t* acc) const {
+  if (is_goal_[i]) return true;
+  // Disjunctive landmarks are not required again: over the shared suite that made plateaus
+  // (satellite p20: 119 000 expansions instead of 3 300).
+  if (i + num_disjunctive_ >= is_goal_.size()) return false;
+  for (std::uint32_t k = gn_child_begin_[i]; k < gn_child_begin_[i + 1]; ++k) {
+    if (!StateLayout::test(acc, gn_child_[k])) return true;
+  }
+  return false;
 }
 
 void Landmarks::accept(const std::uint64_t* parent_acc, const std::uint64_t* s,
                        std::uint64_t* acc) const {
   const std::size_t W = words();
   for (std::size_t w = 0; w < W; ++w) acc[w] = parent_acc ? parent_acc[w] : 0;
-  for (std::size_t i = 0; i < facts_.size(); ++i) {
-    if (StateLayout::test(s, facts_[i])) StateLayout::set(acc, static_cast<int>(i));
+  for (std::size_t i = 0; i < is_goal_.size(); ++i) {
+    if (holds(i, s)) StateLayout::set(acc, static_cast<int>(i));
   }
 }
 
 int Landmarks::count(const std::uint64_t* s, const std::uint64_t* acc) const {
   int h = 0;
-  for (std::size_t i = 0; i < facts_.size(); ++i) {
+  for (std::size_t i = 0; i < is_goal_.size(); ++i) {
     if (!StateLayout::test(acc, static_cast<int>(i))) {
       ++h;
-    } else if (is_goal_[i] && !StateLayout::test(s, facts_[i])) {
+    } else if (!holds(i, s) && required_again(i, acc)) {
       ++h;
     }
   }
   return h;
+}
+
+void Landmarks::preferred(const task::GroundTask& t, const std::uint64_t* s,
+                          const std::uint64_t* acc, const std::vector<int>& ops,
+                          std::vector<int>& out) const {
+  out.clear();
+  const std::size_t L = is_goal_.size();
+  const std::size_t LW = words();
+  bool any = false;
+  for (std::size_t i = 0; i < L; ++i) {
+    char in = 0;
+    if (!StateLayout::test(acc, static_cast<int>(i))) {
+      // a leaf of what is left: every landmark ordered before it is accepted
+      in = 1;
+      const std::uint64_t* par = parents_.data() + i * LW;
+      for (std::size_t w = 0; w < LW && in; ++w) in = (par[w] & ~acc[w]) == 0;
+    } else if (!holds(i, s)) {
+      in = required_again(i, acc) ? 1 : 0;
+    }
+    interesting_[i] = in;
+    any = any || in;
+  }
+  if (!any) return;
+  auto hits = [&](const std::vector<int>& add) {
+    for (int f : add) {
+      for (std::uint32_t k = fact_lm_begin_[f]; k < fact_lm_begin_[f + 1]; ++k) {
+        if (interesting_[fact_lm_[k]]) return true;
+      }
+    }
+    return false;
+  };
+  for (int o : ops) {
+    const task::Operator& op = t.ops[o];
+    bool pref = hits(op.add);
+    for (std::size_t c = 0; c < op.cond.size() && !pref; ++c) {
+      const task::CondEffect& ce = op.cond[c];
+      bool holds = true;
+      for (int f : ce.cond) holds = holds && StateLayout::test(s, f);
+      pref = holds && hits(ce.add);
+    }
+    if (pref) out.push_back(o);
+  }
 }
 
 }  // namespace asymov::symbolic

@@ -1,12 +1,25 @@
-// Fact landmarks of the delete relaxation and the landmark-count heuristic (as in LAMA).
+// Fact and disjunctive landmarks of the delete relaxation and the landmark-count heuristic
+// with its preferred operators (as in LAMA).
 //
-// Landmarks are found by Zhu & Givan's label propagation over the relaxed planning graph
+// Fact landmarks are found by Zhu & Givan's label propagation over the relaxed planning graph
 // from the start state: LM(f) = {f} ∪ ⋂_{o adds f} ⋃_{p ∈ pre(o)} LM(p), to a fixpoint, with
 // LM(f) = {f} for facts true at the start. Every fact in ⋃_{g ∈ goal} LM(g) must become true
 // on every plan. Numeric conditions are ignored, which only keeps more operators (sound).
+// Disjunctive landmarks come from backchaining (Richter, Helmert & Westphal): when every first
+// achiever of a landmark needs some fact of one predicate, the set of those facts (at most 4,
+// none true at the start nor a fact landmark) is one, and is backchained from in turn.
 //
-// The count heuristic is path-dependent: a state's accepted set is its parent's plus the
-// landmarks true in it; h = landmarks not yet accepted + accepted goal landmarks false now.
+// Orderings: natural (p in LM(l): p is true before l on every path from the start) and
+// greedy-necessary (p ->gn l: p is a precondition of every first achiever of l, a relaxed
+// operator adding l reachable without l, so p must hold right before l first becomes true;
+// a disjunction is ->gn the landmark it was found from).
+//
+// The count heuristic is path-dependent (LAMA): a state's accepted set is its parent's plus the
+// landmarks true in it (a disjunction: some fact of it); h = landmarks not yet accepted +
+// accepted fact landmarks false now that are required again (goals, and p ->gn l with l not
+// accepted). Its preferred operators are the applicable ones achieving an interesting landmark:
+// one not accepted whose predecessors (natural and greedy-necessary) all are, or one required
+// again. No reasonable orderings: they need mutexes, which the ground task does not carry.
 #pragma once
 
 #include <cstdint>
@@ -23,9 +36,10 @@ class Landmarks {
   /// than `max_facts` facts, where the label sets would cost too much memory.
   Landmarks(const Transitions& tr, const std::uint64_t* start, std::size_t max_facts = 20000);
 
-  std::size_t size() const { return facts_.size(); }
-  std::size_t words() const { return (facts_.size() + 63) / 64; }
-  const std::vector<int>& facts() const { return facts_; }
+  /// Landmarks found: facts, then disjunctions of facts.
+  std::size_t size() const { return is_goal_.size(); }
+  std::size_t disjunctive() const { return num_disjunctive_; }
+  std::size_t words() const { return (is_goal_.size() + 63) / 64; }
   /// True when the goal is unreachable even in the relaxation (some goal fact unlabelled).
   bool unreachable() const { return unreachable_; }
 
@@ -33,10 +47,27 @@ class Landmarks {
   void accept(const std::uint64_t* parent_acc, const std::uint64_t* s, std::uint64_t* acc) const;
   /// The landmark-count value of `s` with accepted set `acc`.
   int count(const std::uint64_t* s, const std::uint64_t* acc) const;
+  /// The operators of `ops` (applicable in `s`, increasing ids) that achieve an interesting
+  /// landmark of `s` with accepted set `acc`, in the same order. Not thread-safe (scratch).
+  void preferred(const task::GroundTask& t, const std::uint64_t* s, const std::uint64_t* acc,
+                 const std::vector<int>& ops, std::vector<int>& out) const;
+  /// Greedy-necessary orderings found (natural ones are all pairs p in LM(l)).
+  std::size_t gn_orderings() const { return gn_child_.size(); }
 
  private:
-  std::vector<int> facts_;     // landmark facts
+  bool required_again(std::size_t i, const std::uint64_t* acc) const;
+  bool holds(std::size_t i, const std::uint64_t* s) const;  // some fact of landmark i is true
+
+  std::vector<std::uint32_t> lm_begin_;  // CSR: landmark -> its facts (one for fact landmarks)
+  std::vector<int> lm_facts_;
   std::vector<char> is_goal_;  // per landmark
+  std::size_t num_disjunctive_ = 0;
+  std::vector<std::uint32_t> fact_lm_begin_;  // CSR: fact -> landmarks containing it
+  std::vector<int> fact_lm_;
+  std::vector<std::uint64_t> parents_;  // per landmark: words() words, its natural predecessors
+  std::vector<std::uint32_t> gn_child_begin_;  // CSR: landmark p -> landmarks l with p ->gn l
+  std::vector<int> gn_child_;
+  mutable std::vector<char> interesting_;  // preferred()'s scratch, per landmark
   bool unreachable_ = false;
 };
 

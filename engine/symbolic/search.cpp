@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <functional>
+#include <iterator>
 #include <random>
 #include <unordered_map>
 
@@ -322,6 +323,7 @@ struct Searcher::Impl {
     }
     const std::size_t LW = lms ? lms->words() : 0;
     std::vector<std::uint64_t> acc;
+    std::vector<int> lpref, merged;
     std::vector<double> hl;
     bool fresh;
     const StateId s0 = add_state(start, fresh);
@@ -361,6 +363,14 @@ struct Searcher::Impl {
         }
       } else if (use_pref) {
         pref.assign(rh->preferred().begin(), rh->preferred().end());
+      }
+      if (use_pref && lms && opt.landmark_preferred) {
+        // LAMA: preferred by either heuristic, in both preferred queues
+        lms->preferred(task, reg.get(id), acc.data() + std::size_t{id} * LW, ops, lpref);
+        merged.clear();
+        std::set_union(pref.begin(), pref.end(), lpref.begin(), lpref.end(),
+                       std::back_inserter(merged));
+        pref.swap(merged);
       }
       for (int o : ops) {
         const BucketQueue::Item e{id, o};

@@ -39,6 +39,9 @@ struct SearchOptions {
   bool type_exploration = true;
   /// GBFS: landmark-count queues beside the h_FF ones, as LAMA (symbolic/landmarks.hpp).
   bool landmarks = true;
+  /// GBFS with landmarks and preferred operators: operators achieving an interesting landmark
+  /// are preferred too (the union with h_FF's goes to both preferred queues, as in LAMA).
+  bool landmark_preferred = true;
   /// GBFS portfolio: expansions the first configuration (relaxed-plan helpful actions) gets
   /// before the search restarts preferring all achievers (0: no restart).
   std::uint64_t first_expansions = 30'000;

@@ -1,8 +1,10 @@
 // Delete-relaxation heuristics: values computed by hand on tiny tasks, h_max <= h_add (and
 // h_max <= h*), dead ends, goal states, preferred operators, costs, numeric relaxation; LM-cut
-// between h_max and h*; object symmetries (orbit search's representatives).
+// between h_max and h*; object symmetries (orbit search's representatives); landmarks (fact
+// and disjunctive, greedy-necessary orderings, the count and its preferred operators).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <random>
 #include <string>
@@ -480,6 +482,82 @@ TEST(Heuristics, LmCutBetweenMaxAndOptimalAlongOptimalPlans) {
     }
   }
   EXPECT_GE(supported, 3);
+}
+
+// ------------------------------------------------------------------ landmarks (LAMA)
+
+/// The landmark-count value and preferred operators after `plan`, with the accepted set
+/// carried along the path as the search does.
+struct LmAfter {
+  int h = 0;
+  std::vector<std::string> preferred;
+};
+LmAfter lm_after(const Task& t, const symbolic::Landmarks& lms,
+                 const std::vector<std::string>& plan) {
+  const auto ops = ops_by_name(t.l->task, plan);
+  std::vector<std::uint64_t> acc(lms.words()), next(lms.words());
+  std::vector<int> prefix;
+  auto s = init(*t.tr);
+  lms.accept(nullptr, s.data(), acc.data());
+  for (int o : ops) {
+    prefix.push_back(o);
+    s = state_after(*t.tr, prefix);
+    lms.accept(acc.data(), s.data(), next.data());
+    acc.swap(next);
+  }
+  LmAfter r;
+  r.h = lms.count(s.data(), acc.data());
+  std::vector<int> app, pref;
+  t.tr->applicable_ops(s.data(), app);
+  lms.preferred(t.l->task, s.data(), acc.data(), app, pref);
+  for (int o : pref) r.preferred.push_back(t.l->task.ops[static_cast<std::size_t>(o)].name);
+  std::sort(r.preferred.begin(), r.preferred.end());
+  return r;
+}
+
+TEST(Landmarks, GripperFactAndDisjunctiveLandmarks) {
+  auto t = make("gripper");
+  ASSERT_TRUE(t.l);
+  const auto s0 = init(*t.tr);
+  symbolic::Landmarks lms(*t.tr, s0.data());
+  // Facts: (at b1 rb), (at b2 rb), (at-robby rb), and (at b1 ra), (at b2 ra), (at-robby ra)
+  // true at the start. Disjunctions: (carry b g) for either gripper, one per ball (every first
+  // achiever of (at b rb) is a drop needing one); (free left|right) is true at the start.
+  EXPECT_EQ(lms.size(), 8u);
+  EXPECT_EQ(lms.disjunctive(), 2u);
+  EXPECT_FALSE(lms.unreachable());
+  // e.g. (at-robby rb) ->gn (at b rb), (at-robby ra) ->gn (at-robby rb), (carry b *) ->gn (at b rb)
+  EXPECT_GE(lms.gn_orderings(), 6u);
+  // Not accepted at the start: the two goals, (at-robby rb) and the two disjunctions (h_FF's 5).
+  EXPECT_EQ(lm_after(t, lms, {}).h, 5);
+  EXPECT_EQ(lm_after(t, lms, {"(pick b1 ra left)"}).h, 4);
+}
+
+TEST(Landmarks, RequiredAgainThroughGreedyNecessaryOrderings) {
+  auto t = make("gripper");
+  ASSERT_TRUE(t.l);
+  const auto s0 = init(*t.tr);
+  symbolic::Landmarks lms(*t.tr, s0.data());
+  // After pick b1, move: (at-robby ra), accepted but false, is needed again right before
+  // (carry b2 *), not accepted yet: goals 2 + (carry b2 *) + (at-robby ra) = 4 (h* is 5).
+  EXPECT_EQ(lm_after(t, lms, {"(pick b1 ra left)", "(move ra rb)"}).h, 4);
+  // With both balls held the robot need not come back: the two goals remain, and at rb the
+  // ball-holding disjunctions are accepted and true.
+  EXPECT_EQ(lm_after(t, lms, {"(pick b1 ra left)", "(pick b2 ra right)", "(move ra rb)"}).h, 2);
+}
+
+TEST(Landmarks, PreferredOperatorsAchieveInterestingLandmarks) {
+  auto t = make("gripper");
+  ASSERT_TRUE(t.l);
+  const auto s0 = init(*t.tr);
+  symbolic::Landmarks lms(*t.tr, s0.data());
+  // Holding both balls in ra: (at-robby rb) is the only landmark left whose predecessors are
+  // all accepted (the goals need it first): moving is preferred, dropping back in ra is not.
+  const auto r = lm_after(t, lms, {"(pick b1 ra left)", "(pick b2 ra right)"});
+  EXPECT_EQ(r.preferred, std::vector<std::string>{"(move ra rb)"});
+  // At rb, the drops achieve the goals.
+  const auto r2 = lm_after(t, lms, {"(pick b1 ra left)", "(pick b2 ra right)", "(move ra rb)"});
+  EXPECT_EQ(r2.preferred, (std::vector<std::string>{"(drop b1 rb left)", "(drop b2 rb right)"}));
 }
 
 }  // namespace
