@@ -756,6 +756,9 @@ struct Searcher::Impl {
       std::uint64_t pool =
           static_cast<std::uint64_t>(opt.improve_factor * static_cast<double>(first));
       pool = std::clamp(pool, opt.improve_min, std::max(opt.improve_min, opt.improve_max));
+      const double num_ops = static_cast<double>(std::max<std::size_t>(1, task.ops.size()));
+      const double work_pool = std::max(0.0, opt.improve_work / num_ops);
+      if (work_pool < static_cast<double>(pool)) pool = static_cast<std::uint64_t>(work_pool);
       const HeuristicKind hk = opt.heuristic;
       for (double w : {5.0, 3.0, 2.0, 1.5, 1.0}) {
         if (res.cost <= 0 || pool == 0) break;

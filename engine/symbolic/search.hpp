@@ -58,6 +58,11 @@ struct SearchOptions {
   std::uint64_t improve_min = 3'000;
   double improve_factor = 1;
   std::uint64_t improve_max = 4'000;
+  /// ... and at most improve_work / (ground operators) of them: an evaluation explores every
+  /// operator, so on large tasks the cap above alone costs seconds (tidybot, 30 000 operators:
+  /// 333 evaluations instead of 3 000; transport p08: 2.6 -> 1.3 s of CPU; the suite's cost
+  /// sum 11 235 -> 11 297, reference 11 832). Counted work, so runs stay deterministic.
+  double improve_work = 1e7;
   /// A*: orbit search over the task's object symmetries (symbolic/symmetry.hpp): one state
   /// per orbit, plans mapped back; the optimal cost is unchanged.
   bool symmetry = true;
