@@ -4,7 +4,11 @@
 // the process's CPU time (user + system: on a shared machine, steadier than wall time).
 //
 //   asymov_bench_pddl [--suite DIR] [--filter SUBSTRING] [--timeout S] [--optimal]
-//                     [--no-symmetry]
+//                     [--no-symmetry] [--no-landmarks] [--no-landmark-preferred]
+//                     [--no-improve] [--no-type-exploration] [--helpful-achievers]
+//                     [--first-expansions N] [--improve-max N] [--improve-work W]
+//
+// The last nine change the default configuration (symbolic::SearchOptions), for comparisons.
 //
 // --optimal runs A* with LM-cut (orbit search over object symmetries unless --no-symmetry)
 // on the instances with a listed optimum instead of the default configuration; the cost
@@ -58,6 +62,7 @@ struct Totals {
 struct Config {
   bool optimal = false;
   bool symmetry = true;
+  asymov::symbolic::SearchOptions opt;  // the default configuration, with the flags' changes
 };
 
 int run_one(const std::string& suite, const Entry& e, double timeout, const Config& cfg,
@@ -90,7 +95,7 @@ int run_one(const std::string& suite, const Entry& e, double timeout, const Conf
   Budget budget;
   budget.set_timeout(timeout);
   const auto t2 = Clock::now();
-  symbolic::SearchOptions opt;
+  symbolic::SearchOptions opt = cfg.opt;
   if (cfg.optimal) {
     opt.algorithm = symbolic::Algorithm::Astar;
     opt.heuristic = symbolic::HeuristicKind::LmCut;
@@ -146,10 +151,29 @@ int main(int argc, char** argv) {
       cfg.optimal = true;
     else if (a == "--no-symmetry")
       cfg.symmetry = false;
+    else if (a == "--no-landmarks")
+      cfg.opt.landmarks = false;
+    else if (a == "--no-landmark-preferred")
+      cfg.opt.landmark_preferred = false;
+    else if (a == "--no-improve")
+      cfg.opt.improve = false;
+    else if (a == "--no-type-exploration")
+      cfg.opt.type_exploration = false;
+    else if (a == "--helpful-achievers")
+      cfg.opt.helpful_achievers = true;
+    else if (a == "--first-expansions" && i + 1 < argc)
+      cfg.opt.first_expansions = std::strtoull(argv[++i], nullptr, 10);
+    else if (a == "--improve-max" && i + 1 < argc)
+      cfg.opt.improve_max = std::strtoull(argv[++i], nullptr, 10);
+    else if (a == "--improve-work" && i + 1 < argc)
+      cfg.opt.improve_work = std::atof(argv[++i]);
     else {
       std::fprintf(stderr,
                    "usage: %s [--suite DIR] [--filter SUBSTRING] [--timeout S] [--optimal] "
-                   "[--no-symmetry]\n",
+                   "[--no-symmetry]\n"
+                   "       [--no-landmarks] [--no-landmark-preferred] [--no-improve] "
+                   "[--no-type-exploration] [--helpful-achievers]\n"
+                   "       [--first-expansions N] [--improve-max N] [--improve-work W]\n",
                    argv[0]);
       return 35;
     }
