@@ -691,12 +691,7 @@ struct Planner::Impl {
       collision::CollisionReport rep;
       ++st.checks;
       if (!checker.object_valid({object, pose, pl.support}, {}, &rep)) continue;
-      std::vector<int> ids = generate_gp(c, pose, pl.support, &st);
-      if (ids.empty()) continue;
-      ++added;
-      // Every grasp of the object at this pose is now a node: a pick from where a place put
-      // it (fixed_gp) finds them instead of generating the same grasps again.
-      fixed_gps.emplace(fixed_key(c, pose), std::move(ids));
+      if (!generate_gp(c, pose, pl.support, &st).empty()) ++added;
     }
     return added;
   }
@@ -1842,7 +1837,7 @@ struct Planner::Impl {
       std::string st = "applicable";
       // The successor's positions, where they are known before validation: a motion stays in
       // its robot's connected component and moves nothing else; a symbolic action changes only
-      // what its facts make absent; pick / place are realised here already.
+      // what its facts make absent.
       std::optional<Geo> after;
       if (og.kind == OpGeom::Kind::Motion) {
         const Entity& e = m.entities[og.entity];
@@ -1884,8 +1879,10 @@ struct Planner::Impl {
           states[sid].tried.push_back(op);
           continue;
         }
+        // Not checked for duplicates here: a pick or place back into the tree is still
+        // chosen and found at expansion, where it makes its state stale. Pruned here, it cost
+        // problem 1 more steps with learning (226.7 against 180.0 mean, symbolic, 30 seeds).
         o.cost = 1;
-        after = std::move(r.after);
       }
       Packed next(states[sid].sym.size());
       tr.apply(states[sid].sym.data(), op, next.data(), scratch);
@@ -1896,7 +1893,7 @@ struct Planner::Impl {
       {
         // A state already in the tree (a symbolic action whose effects already hold, a motion
         // back to where the robot was) is not worth a step.
-        if (auto it = seen.find(key(next, *after)); it != seen.end()) {
+        if (auto it = after ? seen.find(key(next, *after)) : seen.end(); it != seen.end()) {
           states[sid].tried.push_back(op);
           evaluated += (evaluated.empty() ? "" : ", ") + std::string("{\"action\": ") +
                        json_str(task.ops[op].name) +
