@@ -633,14 +633,10 @@ struct Planner::Impl {
     return out;
   }
   /// The grasp∩placement nodes for the object resting exactly at `pose` (generated once).
-  static std::vector<std::uint64_t> fixed_key(int c, const Pose& pose) {
+  const std::vector<int>& fixed_gp(int c, const Pose& pose, const Geo& g) {
     std::vector<std::uint64_t> k{static_cast<std::uint64_t>(c)};
     for (int i = 0; i < 3; ++i) put_bits(k, pose.translation()[i]);
     for (int i = 0; i < 9; ++i) put_bits(k, pose.linear().data()[i]);
-    return k;
-  }
-  const std::vector<int>& fixed_gp(int c, const Pose& pose, const Geo& g) {
-    std::vector<std::uint64_t> k = fixed_key(c, pose);
     auto it = fixed_gps.find(k);
     if (it != fixed_gps.end()) return it->second;
     roadmap::ExtendStats st;
@@ -1837,8 +1833,9 @@ struct Planner::Impl {
       std::string st = "applicable";
       // The successor's positions, where they are known before validation: a motion stays in
       // its robot's connected component and moves nothing else; a symbolic action changes only
-      // what its facts make absent.
-      std::optional<Geo> after;
+      // what its facts make absent. Null for pick / place.
+      const Geo* after = nullptr;
+      Geo fact_geo;
       if (og.kind == OpGeom::Kind::Motion) {
         const Entity& e = m.entities[og.entity];
         const RobotGeo& rg = s.geo.robots[std::max(e.robot, 0)];
@@ -1870,7 +1867,7 @@ struct Planner::Impl {
           continue;
         }
         o.cost = 1 + best / 10;
-        after = s.geo;
+        after = &s.geo;
       } else if (og.kind == OpGeom::Kind::Symbolic) {
         o.cost = 1;
       } else {
@@ -1887,20 +1884,19 @@ struct Planner::Impl {
       Packed next(states[sid].sym.size());
       tr.apply(states[sid].sym.data(), op, next.data(), scratch);
       if (og.kind == OpGeom::Kind::Symbolic) {
-        after = states[sid].geo;
-        apply_fact_effects(next, *after);
+        fact_geo = states[sid].geo;
+        apply_fact_effects(next, fact_geo);
+        after = &fact_geo;
       }
-      {
-        // A state already in the tree (a symbolic action whose effects already hold, a motion
-        // back to where the robot was) is not worth a step.
-        if (auto it = after ? seen.find(key(next, *after)) : seen.end(); it != seen.end()) {
-          states[sid].tried.push_back(op);
-          evaluated += (evaluated.empty() ? "" : ", ") + std::string("{\"action\": ") +
-                       json_str(task.ops[op].name) +
-                       ", \"status\": \"duplicate\", \"same_as\": " + std::to_string(it->second) +
-                       "}";
-          continue;
-        }
+      // A state already in the tree (a symbolic action whose effects already hold, a motion
+      // back to where the robot was) is not worth a step.
+      if (auto it = after ? seen.find(key(next, *after)) : seen.end(); it != seen.end()) {
+        states[sid].tried.push_back(op);
+        evaluated += (evaluated.empty() ? "" : ", ") + std::string("{\"action\": ") +
+                     json_str(task.ops[op].name) +
+                     ", \"status\": \"duplicate\", \"same_as\": " + std::to_string(it->second) +
+                     "}";
+        continue;
       }
       if (const int f = unmet_condition(op, states[sid].sym); f >= 0) {
         // Learned to be blocked until `f` holds: the successor's estimate would be as
