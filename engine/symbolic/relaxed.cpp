@@ -118,11 +118,6 @@ RelaxedHeuristic::RelaxedHeuristic(const Transitions& tr, Kind kind, bool cost_p
   }
   cost_.assign(num_nodes_, kInfinity);
   supporter_.assign(num_nodes_, -1);
-  hot_.resize(rops_.size());
-  for (std::size_t r = 0; r < rops_.size(); ++r) {
-    const ROp& ro = rops_[r];
-    hot_[r] = Hot{0.0, 0, 0, ro.add_begin, ro.add_end, ro.pre_end - ro.pre_begin, ro.op};
-  }
   op_cost_.assign(task_.ops.size(), 0);
   for (std::size_t o = 0; o < task_.ops.size(); ++o) {
     const auto& op = task_.ops[o];
@@ -130,6 +125,15 @@ RelaxedHeuristic::RelaxedHeuristic(const Transitions& tr, Kind kind, bool cost_p
     if (plus_one_ && !op.is_goal_op && !unit_) c += 1;
     op_cost_[o] = c;
   }
+  hot_.resize(rops_.size() + 1);
+  for (std::size_t r = 0; r < rops_.size(); ++r) {
+    const ROp& ro = rops_[r];
+    hot_[r] = Hot{0.0, op_cost(ro.op), 0, 0, ro.add_begin, ro.pre_end - ro.pre_begin};
+    if (ro.op >= 0 && !task_.ops[ro.op].cost_is_const)
+      var_cost_rops_.push_back(static_cast<int>(r));
+    if (ro.num) any_num_effects_ = true;
+  }
+  hot_.back() = Hot{0.0, 0.0, 0, 0, static_cast<std::uint32_t>(add_.size()), 0};
   buckets_on_ = var_cost_ops_.empty();
   for (double c : op_cost_) {
     if (!(c >= 0 && c < 1e9 && c == std::floor(c))) buckets_on_ = false;
@@ -164,7 +168,8 @@ void RelaxedHeuristic::push(double c, int node) {
 void RelaxedHeuristic::settle(double c, int node) {
   if (c > cost_[node]) return;  // stale
   const bool is_max = kind_ == Kind::Max;
-  for (std::uint32_t i = pre_of_begin_[node]; i < pre_of_begin_[node + 1]; ++i) {
+  const std::uint32_t end = pre_of_begin_[node + 1];
+  for (std::uint32_t i = pre_of_begin_[node]; i < end; ++i) {
     const int r = pre_of_[i];
     Hot& h = touch(r);
     h.acc = is_max ? std::max(h.acc, c) : h.acc + c;
@@ -365,8 +370,9 @@ void RelaxedHeuristic::fire(int r) {
   // acc holds the max (h_max) or sum (h_add) of the precondition costs, accumulated as each
   // precondition was popped: no second pass over the preconditions here
   const Hot& ro = touch(r);
-  const double c = ro.acc + op_cost(ro.op);
-  for (std::uint32_t i = ro.add_begin; i < ro.add_end; ++i) {
+  const double c = ro.acc + ro.cost;
+  const std::uint32_t add_end = hot_[static_cast<std::size_t>(r) + 1].add_begin;
+  for (std::uint32_t i = ro.add_begin; i < add_end; ++i) {
     const int f = add_[i];
     if (c < cost_[f]) {
       cost_[f] = c;
@@ -374,7 +380,7 @@ void RelaxedHeuristic::fire(int r) {
       push(c, f);
     }
   }
-  if (rops_[r].num) {
+  if (any_num_effects_ && rops_[r].num) {
     fired_[r] = 1;
     push(c, num_nodes_ + r);  // numeric effects take effect at cost c
   }
@@ -395,6 +401,7 @@ double RelaxedHeuristic::evaluate(const std::uint64_t* s) {
     if (plus_one_ && !unit_) c += 1;
     op_cost_[o] = c;
   }
+  for (int r : var_cost_rops_) hot_[r].cost = op_cost_[rops_[r].op];
   heap_.clear();
   top_bucket_ = 0;
   in_bucket_ = false;

@@ -76,6 +76,8 @@ class RelaxedHeuristic {
   std::vector<int> cond_of_var_;
   std::vector<int> no_pre_rops_;
   std::vector<int> var_cost_ops_;             // operators whose cost depends on the state
+  std::vector<int> var_cost_rops_;            // relaxed ops of those operators
+  bool any_num_effects_ = false;              // some relaxed op has numeric effects
   std::vector<std::uint32_t> readers_begin_;  // CSR: numeric var -> relaxed ops reading it
   std::vector<int> readers_;
   std::vector<std::uint8_t> fired_;  // per relaxed op, this evaluation
@@ -84,14 +86,16 @@ class RelaxedHeuristic {
   // per evaluation
   std::vector<double> cost_;    // per node
   std::vector<int> supporter_;  // per node: relaxed op
-  // Per relaxed op, what the exploration touches, in one 32-byte record (one cache line holds
-  // two): reset lazily, when first touched in an evaluation (its epoch is stale).
+  // Per relaxed op, everything the exploration touches, in one 32-byte record (one cache line
+  // holds two): its cost and add range too, so firing reads nothing else of the op. Reset
+  // lazily, when first touched in an evaluation (its epoch is stale). One sentinel record at
+  // the end: a record's adds end where the next one's begin.
   struct Hot {
-    double acc;  // max (h_max) or sum (h_add) of the popped precondition costs
-    int unsat;   // preconditions not popped yet
+    double acc;   // max (h_max) or sum (h_add) of the popped precondition costs
+    double cost;  // the operator's cost in this evaluation (0 for the goal)
+    int unsat;    // preconditions not popped yet
     std::uint32_t epoch;
-    std::uint32_t add_begin, add_end, npre;
-    int op;
+    std::uint32_t add_begin, npre;
   };
   Hot& touch(int r) {
     Hot& h = hot_[r];
