@@ -152,6 +152,36 @@ T heap_pop(std::vector<T>& h) {
 
 enum : std::uint8_t { kNew = 0, kOpen = 1, kClosed = 2, kDead = 3 };
 
+/// Novelty 1 per heuristic value: the facts seen in evaluated states, one bitset per h value.
+class NoveltyTable {
+ public:
+  explicit NoveltyTable(std::size_t fact_words) : words_(fact_words) {}
+  /// Whether `s` has a fact no earlier state of value `h` had; records its facts.
+  bool novel(const std::uint64_t* s, double h) {
+    const std::size_t k = h >= 1e6 ? 1'000'000 : static_cast<std::size_t>(h < 0 ? 0 : h);
+    auto it = index_.find(k);
+    if (it == index_.end()) {
+      it = index_.emplace(k, bits_.size()).first;
+      bits_.resize(bits_.size() + words_, 0);
+    }
+    std::uint64_t* b = bits_.data() + it->second;
+    bool is_new = false;
+    for (std::size_t w = 0; w < words_; ++w) {
+      if (s[w] & ~b[w]) {
+        is_new = true;
+        b[w] |= s[w];
+      }
+    }
+    return is_new;
+  }
+  std::size_t bytes() const { return bits_.capacity() * 8 + index_.size() * 32; }
+
+ private:
+  std::size_t words_;
+  std::unordered_map<std::size_t, std::size_t> index_;  // h value -> offset into bits_
+  std::vector<std::uint64_t> bits_;
+};
+
 /// Type-based exploration (Xie, Mueller & Holte 2014): entries bucketed by (h, g) of their
 /// parent; a pop takes a uniformly random bucket, then a uniformly random entry of it. It
 /// escapes the plateaus and local minima where the h-ordered queues get stuck. Seeded: runs
@@ -339,10 +369,15 @@ struct Searcher::Impl {
       lms->accept(nullptr, start, acc.data());
       hl.push_back(lms->count(start, acc.data()));
     }
-    // Queues: 0 h_FF, 1 h_FF preferred, 2 landmarks, 3 landmarks preferred, 4 type-based.
-    BucketQueue open[4];
+    // Queues: 0 h_FF, 1 h_FF preferred, 2 landmarks, 3 landmarks preferred, 4 successors of
+    // novel states (by h_FF), 5 type-based.
+    BucketQueue open[5];
     TypeQueue typed(0x5eed);
-    int prio[5] = {0, 0, 0, 0, 0};
+    int prio[6] = {0, 0, 0, 0, 0, 0};
+    const bool use_novelty = opt.novelty && opt.type_exploration;
+    NoveltyTable novelty(tr.layout().fact_words());
+    std::vector<std::uint8_t> novel;  // per state
+    if (use_novelty) novel.push_back(novelty.novel(start, h[s0]));
     double best_h = h[s0], best_l = lms ? hl[s0] : 0;
     auto expand = [&](StateId id) {
       status[id] = kClosed;
@@ -372,9 +407,11 @@ struct Searcher::Impl {
                        std::back_inserter(merged));
         pref.swap(merged);
       }
+      const bool is_novel = use_novelty && novel[id];
       for (int o : ops) {
         const BucketQueue::Item e{id, o};
         open[0].push(h[id], e);
+        if (is_novel) open[4].push(h[id], e);
         if (lms) open[2].push(hl[id], e);
         if (opt.type_exploration) typed.push(h[id], g[id], e);
         ++stats.generated;
@@ -392,9 +429,9 @@ struct Searcher::Impl {
     }
     expand(s0);
     while (true) {
-      const std::size_t queue_bytes = open[0].bytes() + open[1].bytes() + open[2].bytes() +
-                                      open[3].bytes() +
-                                      typed.size() * 2 * sizeof(BucketQueue::Item);
+      const std::size_t queue_bytes =
+          open[0].bytes() + open[1].bytes() + open[2].bytes() + open[3].bytes() + open[4].bytes() +
+          novelty.bytes() + novel.capacity() + typed.size() * 2 * sizeof(BucketQueue::Item);
       const Budget::Stop stop = budget.check(1, bytes(0, 0) + queue_bytes + acc.capacity() * 8);
       if (stop != Budget::Stop::None) {
         res.status = from_stop(stop);
@@ -407,8 +444,8 @@ struct Searcher::Impl {
       // Alternate between the non-empty queues: the one popped least often goes next (the
       // preferred queues' counts drop by 1000 whenever a heuristic improves).
       int q = -1;
-      for (int k = 0; k < 5; ++k) {
-        const bool nonempty = k == 4 ? !typed.empty() : !open[k].empty();
+      for (int k = 0; k < 6; ++k) {
+        const bool nonempty = k == 5 ? !typed.empty() : !open[k].empty();
         if (nonempty && (q < 0 || prio[k] < prio[q])) q = k;
       }
       if (q < 0) {
@@ -416,7 +453,7 @@ struct Searcher::Impl {
         return res;
       }
       ++prio[q];
-      const BucketQueue::Item e = q == 4 ? typed.pop() : open[q].pop();
+      const BucketQueue::Item e = q == 5 ? typed.pop() : open[q].pop();
       tr.apply(reg.get(e.parent), e.op, buf.data(), scratch);
       const double ng = g[e.parent] + tr.cost(reg.get(e.parent), e.op);
       const StateId id = add_state(buf.data(), fresh);
@@ -431,6 +468,7 @@ struct Searcher::Impl {
                     acc.data() + std::size_t{id} * LW);
         hl.push_back(lms->count(buf.data(), acc.data() + std::size_t{id} * LW));
       }
+      if (use_novelty) novel.push_back(h[id] != kInfinity && novelty.novel(buf.data(), h[id]));
       if (h[id] == kInfinity) {
         status[id] = kDead;
         continue;

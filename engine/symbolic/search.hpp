@@ -37,6 +37,14 @@ struct SearchOptions {
   bool helpful_achievers = false;
   /// GBFS: a third queue of type-based exploration (random over (h, g) buckets, seeded).
   bool type_exploration = true;
+  /// GBFS: a queue of the successors of novel states only, ordered by h_FF: a state is novel
+  /// when it makes some fact true that no evaluated state of the same h_FF value had (novelty 1
+  /// of Lipovetzky & Geffner's best-first width search, partitioned by h). It leaves large
+  /// plateaus and dead-end subtrees that the relaxation does not see (tidybot p06: an object's
+  /// target cell walled in, 73 885 -> 17 366 expansions). Only together with
+  /// type_exploration: both are the exploration queues, and a caller that turns exploration off
+  /// (the hybrid planner's short plans) gets neither.
+  bool novelty = true;
   /// GBFS: landmark-count queues beside the h_FF ones, as LAMA (symbolic/landmarks.hpp).
   bool landmarks = true;
   /// GBFS with landmarks and preferred operators: operators achieving an interesting landmark

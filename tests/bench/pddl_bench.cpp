@@ -4,11 +4,14 @@
 // the process's CPU time (user + system: on a shared machine, steadier than wall time).
 //
 //   asymov_bench_pddl [--suite DIR] [--filter SUBSTRING] [--timeout S] [--optimal]
-//                     [--no-symmetry] [--no-landmarks] [--no-landmark-preferred]
-//                     [--no-improve] [--no-type-exploration] [--helpful-achievers]
+//                     [--no-symmetry] [--details] [--no-landmarks] [--no-landmark-preferred]
+//                     [--no-improve] [--no-type-exploration] [--no-novelty]
+//                     [--helpful-achievers]
 //                     [--first-expansions N] [--improve-max N] [--improve-work W]
 //
-// The last nine change the default configuration (symbolic::SearchOptions), for comparisons.
+// --details adds a line per instance: the first plan's cost and time, evaluations, generated
+// and registered states, improvement phases, the initial heuristic value.
+// The last ten change the default configuration (symbolic::SearchOptions), for comparisons.
 //
 // --optimal runs A* with LM-cut (orbit search over object symmetries unless --no-symmetry)
 // on the instances with a listed optimum instead of the default configuration; the cost
@@ -62,6 +65,7 @@ struct Totals {
 struct Config {
   bool optimal = false;
   bool symmetry = true;
+  bool details = false;  ///< a second line per instance: first plan, evaluations, phases
   asymov::symbolic::SearchOptions opt;  // the default configuration, with the flags' changes
 };
 
@@ -119,6 +123,16 @@ int run_one(const std::string& suite, const Entry& e, double timeout, const Conf
               ts > 0 ? static_cast<double>(r.stats.evaluated) / ts : 0.0, cost.c_str(),
               e.reference.empty() ? "-" : e.reference.c_str(),
               e.optimal.empty() ? "-" : e.optimal.c_str(), u.ru_maxrss / 1024, cpu);
+  if (cfg.details) {
+    std::printf(
+        "  first plan: cost %.0f at %.4f s; evaluated %llu, generated %llu, states %llu, "
+        "improvement phases %d, initial h %.0f\n",
+        r.stats.first_plan_cost, r.stats.first_plan_seconds,
+        static_cast<unsigned long long>(r.stats.evaluated),
+        static_cast<unsigned long long>(r.stats.generated),
+        static_cast<unsigned long long>(r.stats.states), r.stats.improvement_phases,
+        r.stats.initial_h);
+  }
   std::fflush(stdout);
   Totals t;
   t.total_s = since(t0);
@@ -151,6 +165,8 @@ int main(int argc, char** argv) {
       cfg.optimal = true;
     else if (a == "--no-symmetry")
       cfg.symmetry = false;
+    else if (a == "--details")
+      cfg.details = true;
     else if (a == "--no-landmarks")
       cfg.opt.landmarks = false;
     else if (a == "--no-landmark-preferred")
@@ -159,6 +175,8 @@ int main(int argc, char** argv) {
       cfg.opt.improve = false;
     else if (a == "--no-type-exploration")
       cfg.opt.type_exploration = false;
+    else if (a == "--no-novelty")
+      cfg.opt.novelty = false;
     else if (a == "--helpful-achievers")
       cfg.opt.helpful_achievers = true;
     else if (a == "--first-expansions" && i + 1 < argc)
@@ -170,9 +188,9 @@ int main(int argc, char** argv) {
     else {
       std::fprintf(stderr,
                    "usage: %s [--suite DIR] [--filter SUBSTRING] [--timeout S] [--optimal] "
-                   "[--no-symmetry]\n"
+                   "[--no-symmetry] [--details]\n"
                    "       [--no-landmarks] [--no-landmark-preferred] [--no-improve] "
-                   "[--no-type-exploration] [--helpful-achievers]\n"
+                   "[--no-type-exploration] [--no-novelty] [--helpful-achievers]\n"
                    "       [--first-expansions N] [--improve-max N] [--improve-work W]\n",
                    argv[0]);
       return 35;
