@@ -1,8 +1,9 @@
 ;; Towers of Hanoi with physical discs (hanoi-p0bis, after the aSyMov thesis): the basic
 ;; goto / pick / place domain of `asymov gen-pddl` plus the symbolic rules of the game — a disc is
-;; taken only when nothing is on it and put only on an empty peg or a larger disc. Where a disc
-;; rests is its position (on ?d ?p) with (pos-on ?p ?place); links.yaml says which support each
-;; place is.
+;; taken only when nothing is on it and put only on an empty peg or a larger disc that rests (a
+;; disc on the forks is no place for another: pick takes its top from the clear places, place
+;; gives it back). Where a disc rests is its position (on ?d ?p) with (pos-on ?p ?place);
+;; links.yaml says which support each place is.
 (define (domain asymov-hanoi)
   (:requirements :strips :typing)
   (:types robot position road-type pos-type place - object
@@ -31,13 +32,15 @@
                        (belongs-to ?pc ?c grasp-placement)
                        (connection ?pr ?pc) (connection ?po ?pc)
                        (pos-on ?po ?below) (top ?o ?top) (clear ?top))
-    :effect (and (not (on ?r ?pr)) (not (on ?o ?po)) (on ?c ?pc) (clear ?below)))
+    :effect (and (not (on ?r ?pr)) (not (on ?o ?po)) (on ?c ?pc) (clear ?below)
+                 (not (clear ?top))))
   (:action place
     :parameters (?c - robot ?r - robot ?o - obj ?pc - position ?pr - position ?po - position
-                 ?below - place)
+                 ?below - place ?top - place)
     :precondition (and (compose ?r ?o ?c) (on ?c ?pc)
                        (belongs-to ?pc ?c grasp-placement)
                        (belongs-to ?pr ?r transit) (belongs-to ?po ?o transit)
                        (connection ?pc ?pr) (connection ?pc ?po)
-                       (pos-on ?po ?below) (clear ?below) (may-rest ?o ?below))
-    :effect (and (not (on ?c ?pc)) (on ?r ?pr) (on ?o ?po) (not (clear ?below)))))
+                       (pos-on ?po ?below) (clear ?below) (may-rest ?o ?below)
+                       (top ?o ?top))
+    :effect (and (not (on ?c ?pc)) (on ?r ?pr) (on ?o ?po) (not (clear ?below)) (clear ?top))))
