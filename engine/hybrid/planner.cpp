@@ -237,10 +237,26 @@ struct Planner::Impl {
   /// blocked by a body that a fact removes (a door absent while `(door-open)` holds) needs that
   /// fact. They go into a copy of the task that only the heuristic reads — applicability stays
   /// the domain's — so that the symbolic plan length counts opening the door instead of staying
-  /// flat until a random choice opens it. (op, fact) pairs.
+  /// flat until a random choice opens it. (op, fact) pairs; a negative fact -(f + 1) means
+  /// "f must not hold": a body that re-instantiation could not move off the way stands where
+  /// its `on` fact f puts it (forklift-2 waiting at the stack forklift-1 wants to reach).
   std::set<std::pair<int, int>> learned;
   struct LearnedTask {
     task::GroundTask task;
+    /// The facts "(not f)" appended to the task for negative conditions: (new fact, f).
+    std::vector<std::pair<int, int>> negated;
+    /// sym in the learned task's layout: the complements appended, numeric values after them.
+    const std::uint64_t* state(const Packed& sym, std::size_t fact_words, Packed& buf) const {
+      if (negated.empty()) return sym.data();
+      const std::size_t words = (task.facts.size() + 63) / 64;
+      buf.assign(words + (sym.size() - fact_words), 0);
+      std::copy(sym.begin(), sym.begin() + static_cast<std::ptrdiff_t>(fact_words), buf.begin());
+      std::copy(sym.begin() + static_cast<std::ptrdiff_t>(fact_words), sym.end(),
+                buf.begin() + static_cast<std::ptrdiff_t>(words));
+      for (auto [nf, f] : negated)
+        if (!symbolic::StateLayout::test(sym.data(), f)) symbolic::StateLayout::set(buf.data(), nf);
+      return buf.data();
+    }
     std::unique_ptr<symbolic::Transitions> tr;
     std::unique_ptr<symbolic::Searcher> searcher;
     std::unique_ptr<symbolic::RelaxedHeuristic> relaxed;
@@ -1079,16 +1095,21 @@ struct Planner::Impl {
       }
     } timer{counters.heuristic_s, th};
     SymInfo info;
-    if (learned_task) info = estimate(sym, *learned_task->searcher, *learned_task->relaxed);
+    if (learned_task) {
+      Packed buf;
+      info = estimate(learned_task->state(sym, tr.layout().fact_words(), buf),
+                      *learned_task->searcher, *learned_task->relaxed);
+    }
     // The learned conditions are guesses from what blocked one motion: where they leave no
     // plan, the domain's own estimate stands.
-    if (info.length == kInf) info = estimate(sym, searcher, relaxed);
+    if (info.length == kInf) info = estimate(sym.data(), searcher, relaxed);
     return sym_cache.emplace(sym, std::move(info)).first->second;
   }
-  SymInfo estimate(const Packed& sym, symbolic::Searcher& search, symbolic::RelaxedHeuristic& rel) {
+  SymInfo estimate(const std::uint64_t* sym, symbolic::Searcher& search,
+                   symbolic::RelaxedHeuristic& rel) {
     SymInfo info;
     if (opt.heuristic == Heuristic::Relaxed) {
-      const double h = rel.evaluate(sym.data());
+      const double h = rel.evaluate(sym);
       if (h < kInf) {
         info.length = h;
         info.plan = rel.relaxed_plan();
@@ -1102,56 +1123,117 @@ struct Planner::Impl {
     so.type_exploration = false;
     Budget b;
     b.set_work_limit(20000);
-    const symbolic::SearchResult r = search.solve_from(sym.data(), so, b);
+    const symbolic::SearchResult r = search.solve_from(sym, so, b);
     if (r.status == symbolic::SearchStatus::Solved) {
       info.length = static_cast<double>(r.plan.size());
       info.plan = r.plan;
     } else if (r.status != symbolic::SearchStatus::Unsolvable &&
                r.status != symbolic::SearchStatus::Exhausted) {
-      info.length = rel.evaluate(sym.data());  // search cut short: fall back
+      info.length = rel.evaluate(sym);  // search cut short: fall back
       if (info.length < kInf) info.plan = rel.relaxed_plan();
     }
     return info;
   }
-  /// A learned condition of `op` that does not hold in `sym`, or -1.
+  /// A learned condition of `op` that does not hold in `sym` (as learned: -(f + 1) for "not
+  /// f"), or kNoCondition.
+  static constexpr int kNoCondition = std::numeric_limits<int>::min();
   int unmet_condition(int op, const Packed& sym) const {
-    for (auto it = learned.lower_bound({op, -1}); it != learned.end() && it->first == op; ++it)
-      if (!holds(sym, it->second)) return it->second;
-    return -1;
+    for (auto it = learned.lower_bound({op, kNoCondition + 1});
+         it != learned.end() && it->first == op; ++it)
+      if (it->second >= 0 ? !holds(sym, it->second) : holds(sym, -it->second - 1))
+        return it->second;
+    return kNoCondition;
+  }
+  std::string condition_text(int c) const {
+    return c >= 0 ? task.facts[c] : "(not " + task.facts[-c - 1] + ")";
   }
   /// Motion `op`, validated in `sym`, was cut off by `blockers`: each blocking object that a
   /// fact (not holding now) would remove or move away makes that fact a learned condition of
-  /// `op`. When one is new, the heuristic's task is rebuilt and every open state re-estimated.
-  void learn_conditions(int op, const Packed& sym, const std::vector<Blocker>& blockers) {
+  /// `op`. With `stuck` (adaptation found no instantiation that clears the way), each blocking
+  /// robot or object that stands where its `on` fact puts it makes "not that fact" one: it has
+  /// to go elsewhere first. When one is new, the heuristic's task is rebuilt and every open
+  /// state re-estimated.
+  void learn_conditions(int op, const Packed& sym, const std::vector<Blocker>& blockers,
+                        bool stuck) {
     if (opt.heuristic == Heuristic::None || m.ops[op].kind != OpGeom::Kind::Motion) return;
     // Kept for this ground motion only. Extended to every motion of the robot to the same
     // position (wherever it starts), it cost more steps on problem 2 (63.9 against 33.5 mean,
     // static roadmaps, seeds 1-10): a start on the far side of the door needs no door.
-    std::vector<int> facts;
+    std::vector<int> conds;
     for (const Blocker& b : blockers) {
-      if (b.kind != 0) continue;
-      for (const FactGeom& fe : m.fact_effects)
-        if (fe.object == b.index && !holds(sym, fe.fact) && learned.insert({op, fe.fact}).second)
-          facts.push_back(fe.fact);
+      if (!stuck) {
+        if (b.kind != 0) continue;
+        for (const FactGeom& fe : m.fact_effects)
+          if (fe.object == b.index && !holds(sym, fe.fact) && learned.insert({op, fe.fact}).second)
+            conds.push_back(fe.fact);
+        continue;
+      }
+      for (int e = 0; e < static_cast<int>(m.entities.size()); ++e) {
+        const Entity& en = m.entities[e];
+        const bool is = b.kind == 0 ? en.kind == Entity::Kind::Object && en.object == b.index
+                                    : en.kind != Entity::Kind::Object && en.robot == b.index;
+        if (!is) continue;
+        for (int f : on_facts[e])
+          if (holds(sym, f) && learned.insert({op, -f - 1}).second) conds.push_back(-f - 1);
+      }
     }
-    if (facts.empty()) return;
-    for (int f : facts)
+    if (conds.empty()) return;
+    for (int c : conds)
       emit("\"event\": \"condition-learned\", \"action\": " + json_str(task.ops[op].name) +
-           ", \"needs\": " + json_str(task.facts[f]));
+           ", \"needs\": " + json_str(condition_text(c)));
     auto lt = std::make_unique<LearnedTask>();
     lt->task = task;
-    for (const auto& [o, f] : learned) {
-      std::vector<int>& pre = lt->task.ops[o].pre;
+    task::GroundTask& t = lt->task;
+    std::map<int, int> neg;  // f -> its "(not f)" in t
+    for (const auto& [o, c] : learned) {
+      int f = c;
+      if (c < 0) {
+        const int g = -c - 1;
+        auto it = neg.find(g);
+        if (it == neg.end()) {
+          const int nf = static_cast<int>(t.facts.size());
+          t.facts.push_back("(not " + task.facts[g] + ")");
+          t.complement.push_back(g);
+          if (t.complement[g] < 0) t.complement[g] = nf;
+          it = neg.emplace(g, nf).first;
+          lt->negated.emplace_back(nf, g);
+          if (std::find(task.init.begin(), task.init.end(), g) == task.init.end())
+            t.init.push_back(nf);
+        }
+        f = it->second;
+      }
+      std::vector<int>& pre = t.ops[o].pre;
       if (std::find(pre.begin(), pre.end(), f) == pre.end()) pre.push_back(f);
     }
+    // Every change of f changes its complement the other way.
+    const auto mirror = [&](std::vector<int>& add, std::vector<int>& del) {
+      const std::vector<int> a = add, d = del;
+      for (int f : a)
+        if (auto it = neg.find(f); it != neg.end()) del.push_back(it->second);
+      for (int f : d)
+        if (auto it = neg.find(f); it != neg.end()) add.push_back(it->second);
+    };
+    if (!neg.empty())
+      for (task::Operator& o : t.ops) {
+        mirror(o.add, o.del);
+        for (task::CondEffect& ce : o.cond) mirror(ce.add, ce.del);
+      }
     lt->tr = std::make_unique<symbolic::Transitions>(lt->task);
     lt->searcher = std::make_unique<symbolic::Searcher>(*lt->tr);
     lt->relaxed = std::make_unique<symbolic::RelaxedHeuristic>(
         *lt->tr, symbolic::RelaxedHeuristic::Kind::FF, false, true);
     learned_task = std::move(lt);
-    sym_cache.clear();
+    // A new condition of `op` changes only the estimates whose plan runs `op`: every other
+    // plan is still one of the new task. Those are estimated again.
+    for (auto it = sym_cache.begin(); it != sym_cache.end();) {
+      const std::vector<int>& plan = it->second.plan;
+      if (it->second.length == kInf || std::find(plan.begin(), plan.end(), op) != plan.end())
+        it = sym_cache.erase(it);
+      else
+        ++it;
+    }
     for (State& st : states) {
-      if (st.closed || st.goal) continue;
+      if (st.closed || st.goal || sym_cache.count(st.sym)) continue;
       const double h = heuristic(st.sym, st.geo);
       if (h == st.h) continue;
       st.h = h;
@@ -1898,12 +1980,12 @@ struct Planner::Impl {
                      "}";
         continue;
       }
-      if (const int f = unmet_condition(op, states[sid].sym); f >= 0) {
+      if (const int f = unmet_condition(op, states[sid].sym); f != kNoCondition) {
         // Learned to be blocked until `f` holds: the successor's estimate would be as
         // optimistic as before the validation that taught it. It is ranked as a step that
         // gets nowhere — still a choice (the condition is a guess), never a favourite.
         o.h = states[sid].h + 1;
-        st = "needs " + task.facts[f];
+        st = "needs " + condition_text(f);
       } else {
         o.h = heuristic(next, states[sid].geo);
       }
@@ -1978,12 +2060,17 @@ struct Planner::Impl {
       emit("\"event\": \"validation-failed\", \"state\": " + std::to_string(sid) +
            ", \"action\": " + json_str(task.ops[op].name) + ", \"reason\": " + json_str(oc.why) +
            ", \"blocking\": [" + names + "]");
-      learn_conditions(op, states[sid].sym, oc.blockers);
+      learn_conditions(op, states[sid].sym, oc.blockers, false);
       Outcome re;
       const auto ta = std::chrono::steady_clock::now();
       if (!oc.blockers.empty() && adapt(states[sid], op, oc.blockers, chain, re)) {
         oc = std::move(re);
         revision = 1;
+      } else if (!opt.learning) {
+        // With static roadmaps what blocks a motion stays in its way. While roadmaps learn,
+        // a cut-off is as often a roadmap still too thin to go round (problem 1, learning,
+        // hybrid: 696 mean steps with these conditions against 157 without, seeds 1-10).
+        learn_conditions(op, states[sid].sym, oc.blockers, true);
       }
       counters.adapt_s +=
           std::chrono::duration<double>(std::chrono::steady_clock::now() - ta).count();

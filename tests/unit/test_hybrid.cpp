@@ -274,8 +274,11 @@ TEST(Semantics, ABodyAFactRemovesTeachesTheHeuristicThatFact) {
   std::set<std::string> learned, needing;
   for (const auto& e : events) {
     if (e.find("\"event\": \"condition-learned\"") != std::string::npos) {
-      EXPECT_NE(e.find("\"needs\": \"(door-open)\""), std::string::npos) << e;
-      learned.insert(field(e, 0));
+      // (door-open), or (static roadmaps) a robot that must leave where it stands first.
+      EXPECT_TRUE(e.find("\"needs\": \"(door-open)\"") != std::string::npos ||
+                  e.find("\"needs\": \"(not (on forklift-") != std::string::npos)
+          << e;
+      if (e.find("\"needs\": \"(door-open)\"") != std::string::npos) learned.insert(field(e, 0));
     }
     if (e.find("\"event\": \"actions-evaluated\"") != std::string::npos)
       for (auto at = e.find("\"status\": \"needs (door-open)\""); at != std::string::npos;
@@ -291,6 +294,35 @@ TEST(Semantics, ABodyAFactRemovesTeachesTheHeuristicThatFact) {
   EXPECT_FALSE(needing.empty()) << "no learned motion was evaluated as needing the fact";
   for (const auto& a : needing) EXPECT_TRUE(learned.count(a)) << a << " needs a fact never learned";
   EXPECT_TRUE(mentions(planner.plan_actions(), "(open-door"));
+}
+
+TEST(Semantics, ABodyThatCannotBeMovedOffTheWayMustLeaveFirst) {
+  // Problem 1, static roadmaps: the big-box blocks the passage and no other placement of it (it
+  // has not moved) clears the way. The motion learns "not (on big-box big-box-init)" in the
+  // heuristic's copy of the task, so the symbolic plan length counts moving the big-box first;
+  // the motion is evaluated as needing it until the big-box has left.
+  auto p = load(asset_dir("forklifts-blocked") + "/scenario.yaml");
+  ASSERT_TRUE(p);
+  hybrid::PlannerOptions o;
+  o.seed = 1;
+  o.heuristic = hybrid::Heuristic::Symbolic;
+  o.learning = false;
+  hybrid::Planner planner(p->task, p->model, *p->checker, o);
+  std::vector<std::string> events;
+  planner.set_event_sink([&](const std::string& e) { events.push_back(e); });
+  ASSERT_EQ(planner.run(4000), hybrid::Status::Solved);
+  int learned = 0, needing = 0;
+  for (const auto& e : events) {
+    if (e.find("\"event\": \"condition-learned\"") != std::string::npos &&
+        e.find("\"needs\": \"(not (on big-box big-box-init))\"") != std::string::npos)
+      ++learned;
+    if (e.find("\"event\": \"actions-evaluated\"") != std::string::npos &&
+        e.find("\"status\": \"needs (not (on big-box big-box-init))\"") != std::string::npos)
+      ++needing;
+  }
+  EXPECT_GT(learned, 0);
+  EXPECT_GT(needing, 0);
+  EXPECT_TRUE(mentions(planner.plan_actions(), "(pick forklift-1 big-box"));
 }
 
 // ------------------------------------------------------------------------ the paper's table
