@@ -49,7 +49,8 @@ gtest_discover_tests(asymov_geometry_tests
   PROPERTIES LABELS unit TIMEOUT 120)
 
 # Roadmaps (OMPL-based): a binary of their own, label "unit".
-add_executable(asymov_roadmap_tests unit/test_roadmap.cpp unit/test_grasp_placement.cpp)
+add_executable(asymov_roadmap_tests unit/test_roadmap.cpp unit/test_grasp_placement.cpp
+               unit/test_kd_nearest.cpp)
 target_link_libraries(asymov_roadmap_tests PRIVATE asymov::engine GTest::gtest_main
                       asymov::warnings)
 target_compile_definitions(asymov_roadmap_tests PRIVATE

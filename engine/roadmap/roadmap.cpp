@@ -16,11 +16,13 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <optional>
 #include <queue>
 #include <type_traits>
 #include <unordered_map>
 #include <variant>
 
+#include "roadmap/kd_nearest.hpp"
 #include "world/kinematics.hpp"
 
 namespace asymov::roadmap {
@@ -143,6 +145,12 @@ struct Roadmap::Impl {
   const std::vector<Node>* nodes = nullptr;
   Config query;  // the configuration id -1 stands for in nearest-neighbour queries
   ompl::NearestNeighborsGNATNoThreadSafety<int> nn;
+  /// Free bases: the k-d tree over embed()'s bound instead of GNAT (the same neighbours, far
+  /// fewer metric evaluations in SE(3)).
+  std::optional<KdNearest> kd;
+  double kd_lever = 0;                 ///< the metric's rotation lever (measured, rounded down)
+  std::vector<double> kd_joint_lever;  ///< per movable joint coordinate
+  std::vector<double> kd_f, kd_g;      ///< scratch: a query's two embeddings
   struct BodyCache {
     std::vector<std::int8_t> nodes;  // 0 unknown, 1 valid, 2 invalid
     std::unordered_map<int, std::int8_t> edges;
@@ -154,6 +162,40 @@ struct Roadmap::Impl {
   std::vector<std::pair<double, int>> gd_open;
 
   const Config& cfg(int i) const { return i < 0 ? query : (*nodes)[i].q; }
+
+  /// Free base: position, 2 × lever × unit quaternion (`flip`: its antipode), lever × each joint.
+  /// Its Euclidean distance is at most the metric: the angle θ between two rotations is at
+  /// least twice the chord between their nearer quaternions (θ = 4 asin(chord / 2)), and a
+  /// sum of norms is at least the norm of the whole.
+  void embed(const Config& q, bool flip, std::vector<double>& f) const {
+    f.resize(7 + kd_joint_lever.size());
+    Eigen::Vector4d u(q[3], q[4], q[5], q[6]);
+    u.normalize();
+    if (flip) u = -u;
+    for (int i = 0; i < 3; ++i) f[i] = q[i];
+    for (int i = 0; i < 4; ++i) f[3 + i] = 2 * kd_lever * u[i];
+    for (std::size_t i = 0; i < kd_joint_lever.size(); ++i) f[7 + i] = kd_joint_lever[i] * q[7 + i];
+  }
+  void index(int id) {
+    if (!kd) {
+      nn.add(id);
+      return;
+    }
+    const Config& q = (*nodes)[id].q;
+    embed(q, q[6] < 0, kd_f);  // stored with w >= 0: one hemisphere, a tighter tree
+    kd->add(id, kd_f.data());
+  }
+  void nearest(const Config& q, std::size_t k, std::vector<int>& out) {
+    if (!kd) {
+      query = q;
+      nn.nearestK(-1, k, out);
+      return;
+    }
+    embed(q, false, kd_f);
+    embed(q, true, kd_g);
+    kd->nearest_k(
+        {kd_f.data(), kd_g.data()}, k, [&](int id) { return metric(q, (*nodes)[id].q); }, out);
+  }
 };
 
 Roadmap::Roadmap(const collision::Checker& checker, world::Composition composition, RoadType type,
@@ -173,6 +215,27 @@ Roadmap::Roadmap(const collision::Checker& checker, world::Composition compositi
   Impl* im = impl_.get();
   impl_->nn.setDistanceFunction(
       [im](const int& a, const int& b) { return im->metric(im->cfg(a), im->cfg(b)); });
+  const world::Robot& r = w.robots.at(comp_.robot);
+  if (r.base == world::BaseType::Free) {
+    // The metric's levers, measured on it (a sum of independent terms), rounded down so that
+    // the embedding stays a lower bound.
+    constexpr double kDown = 1 - 1e-9;
+    Config a(static_cast<std::size_t>(r.dof()), 0.0);
+    a[6] = 1;
+    Config b = a;
+    b[3] = std::sin(kPi / 4);
+    b[6] = std::cos(kPi / 4);
+    impl_->kd_lever = impl_->metric(a, b) / (kPi / 2) * kDown;
+    for (std::size_t i = 7; i < a.size(); ++i) {
+      b = a;
+      b[i] = 1;
+      impl_->kd_joint_lever.push_back(impl_->metric(a, b) * kDown);
+    }
+    std::vector<int> group(a.size(), 0);  // position; rotation; each joint
+    for (std::size_t i = 3; i < a.size(); ++i) group[i] = i < 7 ? 1 : static_cast<int>(i) - 5;
+    impl_->kd.emplace(std::move(group));
+    impl_->kd->set_epsilon(params_.nn_epsilon);
+  }
 }
 
 Roadmap::~Roadmap() = default;
@@ -269,10 +332,7 @@ int Roadmap::insert(const Config& q, ExtendStats* s) {
                                                std::log(static_cast<double>(n) + 1))));
   }
   std::vector<int> near;
-  if (n > 0) {
-    impl_->query = q;
-    impl_->nn.nearestK(-1, static_cast<std::size_t>(k), near);
-  }
+  if (n > 0) impl_->nearest(q, static_cast<std::size_t>(k), near);
   nodes_.push_back({q});
   adj_.emplace_back();
   parent_.push_back(id);
@@ -301,7 +361,7 @@ int Roadmap::insert(const Config& q, ExtendStats* s) {
       if (s) ++s->merges;
     }
   }
-  impl_->nn.add(id);
+  impl_->index(id);
   for (auto& [key, cache] : impl_->caches) cache.nodes.push_back(0);
   return id;
 }
@@ -790,7 +850,10 @@ std::size_t Roadmap::memory_bytes() const {
   b += edges_.capacity() * sizeof(Edge);
   for (const auto& a : adj_) b += sizeof(a) + a.capacity() * sizeof(a[0]);
   b += parent_.capacity() * sizeof(int);
-  b += nodes_.size() * (sizeof(int) * 2 + sizeof(void*));  // GNAT: ids in leaves and pivots
+  if (impl_->kd)
+    b += impl_->kd->memory_bytes();
+  else
+    b += nodes_.size() * (sizeof(int) * 2 + sizeof(void*));  // GNAT: ids in leaves and pivots
   return b;
 }
 
@@ -977,7 +1040,7 @@ std::variant<Roadmap, Diagnostic> Roadmap::load(const std::string& path,
     rm.parent_.push_back(id);
     rm.leaf_.push_back(0);
     ++rm.components_;
-    rm.impl_->nn.add(id);
+    rm.impl_->index(id);
   }
   const std::uint64_t m = u64();
   if (short_read || m > (body.size() - pos) / 16)

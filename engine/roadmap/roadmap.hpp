@@ -4,9 +4,10 @@
 //
 // Built on OMPL's pieces, not its planners: OMPL's RNG (seeded locally, setLocalSeed — its
 // global seed cannot be reset, PITFALLS.md) for sampling, OMPL's GNAT nearest-neighbour
-// structure, our collision Checker for node and motion validity. No threads (OMPL's PRM
-// starts one), no decision depends on time: a roadmap is a pure function of its world,
-// parameters, seed and the calls made on it.
+// structure (free bases: our k-d tree, kd_nearest.hpp — the same neighbours for a fraction of
+// GNAT's metric evaluations in SE(3)), our collision Checker for node and motion validity. No
+// threads (OMPL's PRM starts one), no decision depends on time: a roadmap is a pure function of its
+// world, parameters, seed and the calls made on it.
 //
 // * Nodes are valid configurations against the static world (and the robot itself); edges
 //   are motions valid against the same, checked at `resolution` of swept distance (metres:
@@ -60,6 +61,12 @@ struct Params {
   /// component and the roadmap is a forest, where one movable body on an edge cuts off the whole
   /// subtree behind it — constrained accessibility (§4.3) then finds no way round.
   double cycle_factor = 0;
+  /// Free bases: neighbours found by a (1 + nn_epsilon)-approximate search — each of the k is
+  /// at most that factor farther than the true one of its rank (kd_nearest.hpp). In SE(3) the
+  /// exact search (0) visits a large part of the roadmap per sample; 1 makes it several times
+  /// cheaper, with roadmaps as good for single queries (asymov plan X.cfg, bench roadmap).
+  /// Other bases: exact (OMPL's GNAT) whatever this says.
+  double nn_epsilon = 0;
 };
 
 /// What one extend() call did: the inputs of the learning action's cost (seed §5.1).
