@@ -205,6 +205,7 @@ Row run_ours(const Problem& p, const BenchArgs& a, Row* reuse, double* bytes_nod
     roadmap::Params params;
     params.seed = static_cast<std::uint32_t>(run + 1);
     params.resolution = p.resolution;
+    params.nn_epsilon = 0.5;  // as asymov plan: approximate neighbours in large SE(3) roadmaps
     roadmap::Roadmap rm(checker, world::Composition{0, {}}, roadmap::RoadType::Transit, params);
     Budget budget;
     budget.set_timeout(a.limit);

@@ -29,7 +29,7 @@ struct PlanArgs {
   HybridArgs hybrid;
   std::string scenario, json, roadmap_in, roadmap_out, robot, goal;
   std::uint32_t seed = 1;
-  double timeout = 60, resolution = 0, bridge = 0;
+  double timeout = 60, resolution = 0, bridge = 0, nn_epsilon = 0.5;
   int max_nodes = 200000, shortcut = 200;
   std::uint64_t max_work = 0;  ///< samples drawn (counted work; 0: no limit)
   LimitFlags limits;
@@ -98,6 +98,7 @@ int run_plan(const PlanArgs& a) {
   roadmap::Params params;
   params.seed = a.seed;
   params.bridge = a.bridge;
+  params.nn_epsilon = a.nn_epsilon;
   // OMPL.app problems are in mesh units: 1 % of the volume's diagonal, as OMPL's default.
   params.resolution = a.resolution > 0   ? a.resolution
                       : sc.start.empty() ? 0.01
@@ -205,6 +206,12 @@ Runner add_plan(CLI::App& app) {
                  "Fraction of bridge-test samples (narrow passages), 0 to 1 (default 0)")
       ->check(CLI::Range(0.0, 1.0));
   app.add_option("--shortcut", a->shortcut, "Shortcut attempts on the path")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option(
+         "--nn-epsilon", a->nn_epsilon,
+         "Free bases (OMPL.app problems), roadmaps of 4096 nodes or more: neighbours within "
+         "(1 + E) of the nearest, "
+         "0 = exact; a scenario's robots are searched exactly (default 0.5)")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--json", a->json, "Write status, time, roadmap figures and the path as JSON");
   app.add_option("--roadmap-in", a->roadmap_in,

@@ -31,6 +31,8 @@ namespace {
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 /// Candidate paths a lazy search tries before the exact (check-on-expansion) one takes over.
 constexpr int kLazyRounds = 8;
+/// Roadmap size from which Params::nn_epsilon applies.
+constexpr int kApproximateFrom = 4096;
 constexpr double kPi = 3.14159265358979323846;
 constexpr char kMagic[8] = {'A', 'S', 'Y', 'R', 'O', 'A', 'D', '1'};
 constexpr std::uint32_t kVersion = 2;  // 2: the world fingerprint after the header
@@ -151,6 +153,7 @@ struct Roadmap::Impl {
   double kd_lever = 0;                 ///< the metric's rotation lever (measured, rounded down)
   std::vector<double> kd_joint_lever;  ///< per movable joint coordinate
   std::vector<double> kd_f, kd_g;      ///< scratch: a query's two embeddings
+  double epsilon = 0;                  ///< Params::nn_epsilon
   struct BodyCache {
     std::vector<std::int8_t> nodes;  // 0 unknown, 1 valid, 2 invalid
     std::unordered_map<int, std::int8_t> edges;
@@ -191,6 +194,9 @@ struct Roadmap::Impl {
       nn.nearestK(-1, k, out);
       return;
     }
+    // Small roadmaps are searched exactly: cheap there, and their exact neighbours give shorter
+    // edges (cubicles: 20 % more collision checks with approximate ones).
+    kd->set_epsilon(kd->size() >= kApproximateFrom ? epsilon : 0);
     embed(q, false, kd_f);
     embed(q, true, kd_g);
     kd->nearest_k(
@@ -234,7 +240,7 @@ Roadmap::Roadmap(const collision::Checker& checker, world::Composition compositi
     std::vector<int> group(a.size(), 0);  // position; rotation; each joint
     for (std::size_t i = 3; i < a.size(); ++i) group[i] = i < 7 ? 1 : static_cast<int>(i) - 5;
     impl_->kd.emplace(std::move(group));
-    impl_->kd->set_epsilon(params_.nn_epsilon);
+    impl_->epsilon = params_.nn_epsilon;
   }
 }
 

@@ -61,11 +61,12 @@ struct Params {
   /// component and the roadmap is a forest, where one movable body on an edge cuts off the whole
   /// subtree behind it — constrained accessibility (§4.3) then finds no way round.
   double cycle_factor = 0;
-  /// Free bases: neighbours found by a (1 + nn_epsilon)-approximate search — each of the k is
-  /// at most that factor farther than the true one of its rank (kd_nearest.hpp). In SE(3) the
-  /// exact search (0) visits a large part of the roadmap per sample; 1 makes it several times
-  /// cheaper, with roadmaps as good for single queries (asymov plan X.cfg, bench roadmap).
-  /// Other bases: exact (OMPL's GNAT) whatever this says.
+  /// Free bases, once the roadmap holds 4096 nodes: neighbours found by a (1 + nn_epsilon)-
+  /// approximate search — each of the k at most that factor farther than the true one of its
+  /// rank (kd_nearest.hpp). In SE(3) the exact search (0) visits a large part of the roadmap
+  /// per sample; 0.5 halves a 40,000-node Twistycool run's time for 0.5 % more collision
+  /// checks (asymov plan X.cfg and bench roadmap use it). Below 4096 nodes, and on other bases
+  /// (OMPL's GNAT), the search is exact whatever this says.
   double nn_epsilon = 0;
 };
 
