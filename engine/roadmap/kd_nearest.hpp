@@ -28,8 +28,8 @@ class KdNearest {
   /// holding more than `leaf_size` points is split.
   explicit KdNearest(std::vector<int> group, int leaf_size = 12)
       : dims_(static_cast<int>(group.size())), leaf_size_(leaf_size), group_(std::move(group)) {
-    groups_ = group_.empty() ? 0 : *std::max_element(group_.begin(), group_.end()) + 1;
     nodes_.emplace_back();
+    boxes_.resize(2 * group_.size());
   }
 
   int dims() const { return dims_; }
@@ -41,19 +41,18 @@ class KdNearest {
 
   /// Adds point `id` with embedding `f` (dims() values).
   void add(int id, const double* f) {
-    const std::size_t at = static_cast<std::size_t>(id) * static_cast<std::size_t>(dims_);
-    if (feats_.size() < at + static_cast<std::size_t>(dims_)) {
-      feats_.resize(at + static_cast<std::size_t>(dims_));
+    if (seen_.size() <= static_cast<std::size_t>(id))
       seen_.resize(static_cast<std::size_t>(id) + 1, 0);
-    }
-    std::copy(f, f + dims_, feats_.begin() + static_cast<std::ptrdiff_t>(at));
     ++count_;
     int ni = 0;
-    while (nodes_[ni].dim >= 0) {
+    while (true) {
+      grow(ni, f, count_ == 1);
       const Node& n = nodes_[ni];
+      if (n.dim < 0) break;
       ni = f[n.dim] < n.split ? n.left : n.right;
     }
     nodes_[ni].items.push_back(id);
+    nodes_[ni].feats.insert(nodes_[ni].feats.end(), f, f + dims_);
     if (static_cast<int>(nodes_[ni].items.size()) > leaf_size_) split(ni);
   }
 
@@ -73,8 +72,6 @@ class KdNearest {
     }
     k_ = k;
     for (const double* q : queries) {
-      off_.assign(static_cast<std::size_t>(dims_), 0.0);
-      gsum_.assign(static_cast<std::size_t>(groups_), 0.0);
       search(0, q, exact);
     }
     std::sort_heap(heap_.begin(), heap_.end());
@@ -82,8 +79,9 @@ class KdNearest {
   }
 
   std::size_t memory_bytes() const {
-    std::size_t b = feats_.capacity() * sizeof(double) + seen_.capacity() * sizeof(unsigned);
-    for (const Node& n : nodes_) b += sizeof(Node) + n.items.capacity() * sizeof(int);
+    std::size_t b = seen_.capacity() * sizeof(unsigned);
+    for (const Node& n : nodes_)
+      b += sizeof(Node) + n.items.capacity() * sizeof(int) + n.feats.capacity() * sizeof(double);
     return b;
   }
 
@@ -93,56 +91,67 @@ class KdNearest {
     double split = 0;
     int left = -1, right = -1;
     std::vector<int> items;
+    std::vector<double> feats;  ///< a leaf's points' embeddings, dims_ each (contiguous: cache)
   };
 
   int dims_, leaf_size_;
   std::vector<int> group_;
-  int groups_ = 0;
   int count_ = 0;
-  std::vector<double> feats_;  ///< dims_ per id
   std::vector<Node> nodes_;
   // nearest_k's scratch
   std::vector<unsigned> seen_;  ///< == stamp_: exact distance already taken this query
   unsigned stamp_ = 0;
   std::size_t k_ = 0;
   double slack_ = 1 - 1e-9;
-  std::vector<double> off_;                   ///< per coordinate: the query's distance to the cell
-  std::vector<double> gsum_;                  ///< per group: the sum of off_² over its coordinates
+  std::vector<double> boxes_;                 ///< per node: box()
   std::vector<std::pair<double, int>> heap_;  ///< max-heap of the best (distance, id)
-
-  const double* feat(int id) const {
-    return feats_.data() + static_cast<std::size_t>(id) * static_cast<std::size_t>(dims_);
-  }
 
   void split(int ni) {
     std::vector<int> items = std::move(nodes_[ni].items);
+    std::vector<double> feats = std::move(nodes_[ni].feats);
+    const std::size_t m = items.size(), D = static_cast<std::size_t>(dims_);
+    auto at = [&](std::size_t i, int d) { return feats[i * D + static_cast<std::size_t>(d)]; };
     int best = -1;
     double spread = 0;
     for (int d = 0; d < dims_; ++d) {
-      double lo = feat(items[0])[d], hi = lo;
-      for (int id : items) lo = std::min(lo, feat(id)[d]), hi = std::max(hi, feat(id)[d]);
+      double lo = at(0, d), hi = lo;
+      for (std::size_t i = 0; i < m; ++i) lo = std::min(lo, at(i, d)), hi = std::max(hi, at(i, d));
       if (hi - lo > spread) spread = hi - lo, best = d;
     }
-    if (best < 0) {  // all points equal: nothing to split on
-      nodes_[ni].items = std::move(items);
-      return;
-    }
     std::vector<double> v;
-    for (int id : items) v.push_back(feat(id)[best]);
-    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
-    double s = v[v.size() / 2];
-    if (s <= *std::min_element(v.begin(), v.end())) {  // the median is the least value
-      s = 0.5 * (s + *std::max_element(v.begin(), v.end()));
-      if (s <= *std::min_element(v.begin(), v.end())) {
-        nodes_[ni].items = std::move(items);
-        return;
+    for (std::size_t i = 0; best >= 0 && i < m; ++i) v.push_back(at(i, best));
+    double s = 0;
+    bool ok = best >= 0;  // all points equal: nothing to split on
+    if (ok) {
+      std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(m / 2), v.end());
+      s = v[m / 2];
+      const double lo = *std::min_element(v.begin(), v.end());
+      if (s <= lo) {  // the median is the least value: the midpoint instead
+        s = 0.5 * (s + *std::max_element(v.begin(), v.end()));
+        ok = s > lo;
       }
     }
+    if (!ok) {
+      nodes_[ni].items = std::move(items);
+      nodes_[ni].feats = std::move(feats);
+      return;
+    }
     Node left, right;
-    for (int id : items) (feat(id)[best] < s ? left : right).items.push_back(id);
+    for (std::size_t i = 0; i < m; ++i) {
+      Node& side = at(i, best) < s ? left : right;
+      side.items.push_back(items[i]);
+      side.feats.insert(side.feats.end(), feats.begin() + static_cast<std::ptrdiff_t>(i * D),
+                        feats.begin() + static_cast<std::ptrdiff_t>((i + 1) * D));
+    }
     const int l = static_cast<int>(nodes_.size());
     nodes_.push_back(std::move(left));
     nodes_.push_back(std::move(right));
+    boxes_.resize(nodes_.size() * 2 * D);
+    for (int c : {l, l + 1}) {
+      const Node& child = nodes_[c];
+      for (std::size_t i = 0; i < child.items.size(); ++i)
+        grow(c, child.feats.data() + i * D, i == 0);
+    }
     Node& n = nodes_[ni];
     n.dim = best;
     n.split = s;
@@ -155,8 +164,45 @@ class KdNearest {
   bool beyond(double bound) const {
     return heap_.size() >= k_ && bound * slack_ > heap_.front().first;
   }
-  /// The bound between two embeddings: groups are runs of consecutive coordinates.
-  double point_bound(const double* q, const double* f) const {
+  /// A node's bounding box of its points: lo (dims_ values), then hi. Tighter than its k-d
+  /// cell where the points lie on a curved set (unit quaternions) or a cell is split on few
+  /// coordinates (8 of them, 12 levels deep at 40,000 points).
+  double* box(int ni) {
+    return boxes_.data() + static_cast<std::size_t>(ni) * 2 * static_cast<std::size_t>(dims_);
+  }
+  const double* box(int ni) const {
+    return boxes_.data() + static_cast<std::size_t>(ni) * 2 * static_cast<std::size_t>(dims_);
+  }
+  void grow(int ni, const double* f, bool first) {
+    double* b = box(ni);
+    for (int d = 0; d < dims_; ++d) {
+      b[d] = first ? f[d] : std::min(b[d], f[d]);
+      b[dims_ + d] = first ? f[d] : std::max(b[dims_ + d], f[d]);
+    }
+  }
+  /// The bound from q to any point in node ni's box.
+  double box_bound(int ni, const double* q) const {
+    const double* b = box(ni);
+    double sum = 0, run = 0;
+    for (int d = 0; d < dims_; ++d) {
+      const double o = q[d] < b[d] ? b[d] - q[d] : q[d] > b[dims_ + d] ? q[d] - b[dims_ + d] : 0.0;
+      run += o * o;
+      if (d + 1 == dims_ || group_[d + 1] != group_[d]) {
+        sum += std::sqrt(run);
+        run = 0;
+      }
+    }
+    return sum;
+  }
+
+  /// Whether the bound between two embeddings is beyond(): groups are runs of consecutive
+  /// coordinates. Their Euclidean distance, never more than the bound, is tried first.
+  bool point_beyond(const double* q, const double* f) {
+    if (heap_.size() < k_) return false;
+    const double w = heap_.front().first;
+    double total = 0;
+    for (int d = 0; d < dims_; ++d) total += (q[d] - f[d]) * (q[d] - f[d]);
+    if (total * slack_ * slack_ > w * w) return true;
     double b = 0, run = 0;
     for (int d = 0; d < dims_; ++d) {
       run += (q[d] - f[d]) * (q[d] - f[d]);
@@ -165,21 +211,17 @@ class KdNearest {
         run = 0;
       }
     }
-    return b;
-  }
-  double bound_of(const std::vector<double>& sums) const {
-    double b = 0;
-    for (double v : sums) b += std::sqrt(v);
-    return b;
+    return b * slack_ > w;
   }
 
   template <class Exact>
   void search(int ni, const double* q, Exact& exact) {
     const Node& n = nodes_[ni];
     if (n.dim < 0) {
-      for (int id : n.items) {
+      for (std::size_t i = 0; i < n.items.size(); ++i) {
+        const int id = n.items[i];
         if (seen_[static_cast<std::size_t>(id)] == stamp_) continue;
-        if (beyond(point_bound(q, feat(id)))) continue;
+        if (point_beyond(q, n.feats.data() + i * static_cast<std::size_t>(dims_))) continue;
         seen_[static_cast<std::size_t>(id)] = stamp_;
         const std::pair<double, int> item{exact(id), id};
         if (heap_.size() < k_) {
@@ -193,20 +235,13 @@ class KdNearest {
       }
       return;
     }
-    const double diff = q[n.dim] - n.split;
-    const int near = diff < 0 ? n.left : n.right, far = diff < 0 ? n.right : n.left;
-    const int dim = n.dim;
-    search(near, q, exact);
-    double& o = off_[static_cast<std::size_t>(dim)];
-    double& g = gsum_[static_cast<std::size_t>(group_[dim])];
-    const double old = o, old_g = g;
-    g += diff * diff - old * old;
-    if (!beyond(bound_of(gsum_))) {
-      o = diff;
-      search(far, q, exact);
-      o = old;
-    }
-    g = old_g;
+    // The child with the nearer box first; each skipped when its box is beyond.
+    int a = n.left, b = n.right;
+    double ba = box_bound(a, q), bb = box_bound(b, q);
+    if (bb < ba) std::swap(a, b), std::swap(ba, bb);
+    if (beyond(ba)) return;
+    search(a, q, exact);
+    if (!beyond(bb)) search(b, q, exact);
   }
 };
 
