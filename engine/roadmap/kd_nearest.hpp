@@ -8,7 +8,8 @@
 // bound is the sum over groups of the Euclidean distance within each — the metric is a sum of
 // norms, one per group, each at least its group's Euclidean distance. Cells and points whose
 // bound exceeds the k-th best distance are skipped, and the metric is evaluated only for the
-// points left, so the answer is the exact k nearest (ties ordered by id), a linear scan's.
+// points left, so the answer is the exact k nearest (ties ordered by id), a linear scan's — or,
+// with set_epsilon(), a (1 + epsilon)-approximate one.
 //
 // Points are non-negative ids (the roadmap's node ids), each added once. Single-threaded, like
 // every mutation of a roadmap; nearest_k() uses scratch space and is not const.
@@ -98,12 +99,12 @@ class KdNearest {
   std::vector<int> group_;
   int count_ = 0;
   std::vector<Node> nodes_;
+  std::vector<double> boxes_;  ///< per node: box()
   // nearest_k's scratch
   std::vector<unsigned> seen_;  ///< == stamp_: exact distance already taken this query
   unsigned stamp_ = 0;
   std::size_t k_ = 0;
   double slack_ = 1 - 1e-9;
-  std::vector<double> boxes_;                 ///< per node: box()
   std::vector<std::pair<double, int>> heap_;  ///< max-heap of the best (distance, id)
 
   void split(int ni) {
