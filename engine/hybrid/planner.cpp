@@ -2137,17 +2137,68 @@ struct Planner::Impl {
   }
 
   // ------------------------------------------------------------------ post-processing
-  /// Shortcuts a motion against the bodies standing during it (the constrained shortcut):
-  /// random pairs of waypoints, seeded, joined when the straight motion is valid.
-  std::vector<Config> shortcut(const Step& st, std::vector<Config> path) {
-    if (path.size() < 3) return path;
+  /// The query of a motion against the static world and the bodies standing during it.
+  collision::Query motion_query(const Step& st, const Config& q0) const {
     const RobotGeo& rg = st.before.robots[st.robot];
-    collision::Query q = collision::query_for(st.robot, path.front());
+    collision::Query q = collision::query_for(st.robot, q0);
     q.composition = composition_of(rg, st.robot);
     q.contacts = rms[st.rm].contacts();
     constraints(st.before, st.robot, q.objects, q.robots);
+    return q;
+  }
+  /// A motion's roadmap path with every edge checked again continuously (conservative
+  /// advancement: nothing slips between two configurations, however thin) against the static world
+  /// and the bodies standing during it. The roadmap checked them at its resolution, where a corner
+  /// can graze a table for a few millimetres between two checked configurations. An edge that fails
+  /// is cut from the roadmap and the path searched again to the same node — through nodes added
+  /// round the grazing configuration (seeded draws) where the roadmap has no other way; when
+  /// that fails too the path stays as it is (and `asymov validate` reports the contact).
+  std::vector<int> verified_path(const Step& st) {
+    std::vector<int> path = st.path;
+    if (path.size() < 2) return path;
+    roadmap::Roadmap& road = rms[st.rm];
+    const collision::Query q = motion_query(st, road.node(path.front()).q);
     collision::MotionOptions mo;
     mo.resolution = opt.resolution;
+    mo.continuous = true;
+    const world::Robot& robot = w.robots[st.robot];
+    for (int round = 0; round < 32; ++round) {
+      int bad = -1;
+      double at = 0;
+      for (std::size_t k = 0; k + 1 < path.size() && bad < 0; ++k) {
+        const auto r = checker.motion_valid(q, road.node(path[k]).q, road.node(path[k + 1]).q, mo);
+        if (!r.valid) {
+          bad = static_cast<int>(k);
+          at = r.first_invalid;
+        }
+      }
+      if (bad < 0) break;
+      const Config qa = road.node(path[bad]).q, qb = road.node(path[bad + 1]).q;
+      road.cut_edge(road.edge_between(path[bad], path[bad + 1]));
+      ++counters.edges_cut;
+      std::vector<int> again = road.shortest_path(path.front(), path.back(), q.objects, q.robots);
+      // No other way: nodes drawn round the grazing configuration (seeded) give one.
+      for (int k = 0; k < 64 && again.size() < 2; ++k) {
+        Config qn = world::interpolate(robot, qa, qb, at);
+        for (std::size_t d = 0; d < qn.size(); ++d) qn[d] += 0.1 * (2 * rng.uniform() - 1);
+        if (road.add_node(qn) >= 0)
+          again = road.shortest_path(path.front(), path.back(), q.objects, q.robots);
+      }
+      if (again.size() < 2) break;
+      path = std::move(again);
+    }
+    return path;
+  }
+  /// Shortcuts a motion against the bodies standing during it (the constrained shortcut):
+  /// random pairs of waypoints, seeded, joined when the straight motion is valid (at the
+  /// resolution, then continuously, as in verified_path()).
+  std::vector<Config> shortcut(const Step& st, std::vector<Config> path) {
+    if (path.size() < 3) return path;
+    const collision::Query q = motion_query(st, path.front());
+    collision::MotionOptions mo, exact;
+    mo.resolution = opt.resolution;
+    exact.resolution = opt.resolution;
+    exact.continuous = true;
     for (int it = 0; it < opt.shortcut_iterations && path.size() > 2; ++it) {
       const int n = static_cast<int>(path.size());
       int i = rng.below(n), j = rng.below(n);
@@ -2155,7 +2206,10 @@ struct Planner::Impl {
       if (j - i < 2) continue;
       // Keep the first and last edges (approach, lift): they enter grasps straight.
       if (i == 0 || j == n - 1) continue;
-      if (!checker.motion_valid(q, path[i], path[j], mo).valid) continue;
+      // The resolution's check first (most candidates fail it early), then the exact one.
+      if (!checker.motion_valid(q, path[i], path[j], mo).valid ||
+          !checker.motion_valid(q, path[i], path[j], exact).valid)
+        continue;
       path.erase(path.begin() + i + 1, path.begin() + j);
     }
     return path;
@@ -2180,7 +2234,8 @@ struct Planner::Impl {
         case OpGeom::Kind::Motion:
         case OpGeom::Kind::Switch: {
           std::vector<Config> path;
-          for (int n : st.path) path.push_back(rms[st.rm].node(n).q);
+          for (int n : st.kind == OpGeom::Kind::Motion ? verified_path(st) : st.path)
+            path.push_back(rms[st.rm].node(n).q);
           if (st.kind == OpGeom::Kind::Motion) path = shortcut(st, std::move(path));
           trajectory::StepMotion mo;
           mo.robot = st.robot;

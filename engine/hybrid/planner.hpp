@@ -104,6 +104,9 @@ struct Counters {
   int validation_failures = 0;
   int reinstantiations = 0;
   int pending_reenabled = 0;
+  /// Post-processing: roadmap edges of the plan's motions that the continuous check found
+  /// grazing a body between two configurations the resolution checked (cut, path searched again).
+  int edges_cut = 0;
   std::uint64_t symbolic_plans = 0;
   std::uint64_t nodes = 0, edges = 0, samples = 0;
   /// Where the time went (reported only; never used for decisions).

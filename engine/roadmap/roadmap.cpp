@@ -252,6 +252,7 @@ Roadmap::Roadmap(Roadmap&& o) noexcept
       params_(o.params_),
       nodes_(std::move(o.nodes_)),
       edges_(std::move(o.edges_)),
+      cut_(std::move(o.cut_)),
       adj_(std::move(o.adj_)),
       parent_(std::move(o.parent_)),
       components_(o.components_),
@@ -270,6 +271,7 @@ Roadmap& Roadmap::operator=(Roadmap&& o) noexcept {
   params_ = o.params_;
   nodes_ = std::move(o.nodes_);
   edges_ = std::move(o.edges_);
+  cut_ = std::move(o.cut_);
   adj_ = std::move(o.adj_);
   parent_ = std::move(o.parent_);
   components_ = o.components_;
@@ -359,6 +361,7 @@ int Roadmap::insert(const Config& q, ExtendStats* s) {
     if (!edge_valid(nodes_[u].q, q, s)) continue;
     const int e = static_cast<int>(edges_.size());
     edges_.push_back({u, id, len});
+    cut_.push_back(0);
     adj_[id].emplace_back(u, e);
     adj_[u].emplace_back(id, e);
     if (s) ++s->edges_added;
@@ -433,6 +436,7 @@ int Roadmap::add_leaf(const Config& q, int to, ExtendStats* s) {
   ++components_;
   const int e = static_cast<int>(edges_.size());
   edges_.push_back({to, id, distance(q, nodes_[to].q)});
+  cut_.push_back(0);
   adj_[id].emplace_back(to, e);
   adj_[to].emplace_back(id, e);
   unite(to, id);
@@ -513,7 +517,20 @@ ExtendStats Roadmap::extend(int nodes, Budget* budget, std::uint64_t max_samples
 std::vector<int> Roadmap::shortest_path(int a, int b) const {
   if (a < 0 || b < 0 || a >= node_count() || b >= node_count() || !connected(a, b)) return {};
   return astar(
-      a, b, [](int) { return true; }, [](int) { return true; });
+      a, b, [](int) { return true; }, [&](int e) { return !cut_[e]; });
+}
+
+void Roadmap::cut_edge(int e) {
+  if (e < 0 || e >= edge_count() || cut_[e]) return;
+  cut_[e] = 1;
+  ++version_;
+}
+
+int Roadmap::edge_between(int a, int b) const {
+  if (a < 0 || a >= node_count()) return -1;
+  for (auto [v, e] : adj_[a])
+    if (v == b && !cut_[e]) return e;
+  return -1;
 }
 
 template <class NodeOk, class EdgeOk>
@@ -587,6 +604,7 @@ struct Roadmap::Constraint {
     return false;
   }
   bool edge_bad(int e) const {
+    if (rm->cut_[e]) return true;
     for (const Impl::BodyCache* c : caches) {
       const auto it = c->edges.find(e);
       if (it != c->edges.end() && it->second == 2) return true;
@@ -594,6 +612,7 @@ struct Roadmap::Constraint {
     return false;
   }
   bool edge_ok(int e) {
+    if (rm->cut_[e]) return false;
     for (std::size_t i = 0; i < caches.size(); ++i) {
       auto [it, fresh] = caches[i]->edges.emplace(e, 0);
       if (fresh) {
@@ -1061,6 +1080,7 @@ std::variant<Roadmap, Diagnostic> Roadmap::load(const std::string& path,
       return fail(Diagnostic::Kind::Syntax, "roadmap edge " + std::to_string(i) + " is malformed");
     const int id = static_cast<int>(rm.edges_.size());
     rm.edges_.push_back(e);
+    rm.cut_.push_back(0);
     rm.adj_[e.a].emplace_back(e.b, id);
     rm.adj_[e.b].emplace_back(e.a, id);
     rm.unite(e.a, e.b);

@@ -130,6 +130,14 @@ class Roadmap {
   int component_count() const { return components_; }
   bool connected(int a, int b) const { return component(a) == component(b); }
 
+  /// Takes edge `e` out of every later search (paths, accessibility): a finer check than the
+  /// resolution's found it invalid (a grazing contact between two checked configurations).
+  /// Components are not split — connected() stays a necessary condition — and the edge is
+  /// still saved; version() grows.
+  void cut_edge(int e);
+  /// The edge joining nodes a and b that is not cut, or -1.
+  int edge_between(int a, int b) const;
+
   /// Shortest path (A* on edge lengths, swept-distance heuristic), node ids a..b; empty when
   /// not connected.
   std::vector<int> shortest_path(int a, int b) const;
@@ -218,6 +226,7 @@ class Roadmap {
   Params params_;
   std::vector<Node> nodes_;
   std::vector<Edge> edges_;
+  std::vector<std::uint8_t> cut_;  ///< per edge: found invalid after it was added (cut_edge)
   std::vector<std::vector<std::pair<int, int>>> adj_;  // (neighbour, edge id)
   mutable std::vector<int> parent_;                    // union-find
   int components_ = 0;

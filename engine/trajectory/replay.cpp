@@ -67,6 +67,13 @@ std::vector<ContactAllowance> handling_contacts(const World& w, const Trajectory
       }
     }
   }
+  // A grasping link may touch an object it has a grasp of (within tol), as the planner's
+  // transit roadmaps allow: a motion that ends at a grasp configuration and leaves without
+  // taking the object (a goto to the place where it could be taken, then elsewhere).
+  for (const world::Grasp& g : w.grasps)
+    if (g.robot >= 0 && g.robot < static_cast<int>(w.robots.size()) && g.object >= 0)
+      allow(out, {BodyRef::Kind::Link, g.robot, g.link}, {BodyRef::Kind::Object, g.object, -1},
+            tol);
   for (const std::vector<int>& objs : held)
     for (std::size_t i = 0; i < objs.size(); ++i)
       for (std::size_t k = 0; k < i; ++k)

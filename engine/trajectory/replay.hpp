@@ -11,7 +11,8 @@
 //   world and the other objects no robot holds.
 // Contacts that are part of handling objects are not collisions (collision.hpp's rule: a pair
 // counts as colliding only when no translation of `contact_tolerance` separates it): a robot's
-// links with the objects it carries at some time (the grasp, the approach, the retreat), two
+// links with the objects it carries at some time (the grasp, the approach, the retreat), a
+// grasping link with an object it has a grasp of (a motion to where it could take it), two
 // objects one robot carries, a carried object with the supports it is taken from and put on
 // (found from its pose at the interval's ends), and — as in every check — a resting object with
 // its support. Anything deeper is a collision.

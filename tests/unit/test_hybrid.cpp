@@ -366,6 +366,33 @@ TEST(Paper, Problem1BothSolutionsAndTheyReplayWithoutCollision) {
   EXPECT_EQ(kinds, (std::set<std::string>{"big-box moved", "hand-over"})) << found;
 }
 
+TEST(PostProcessing, GrazingEdgesAreCutAndThePlansReplayWithoutCollision) {
+  // Roadmap edges are checked at the motion-check resolution: between two checked
+  // configurations a corner can graze a table for a few millimetres. Post-processing checks the
+  // plan's edges continuously and routes round those that fail. These runs produced such plans
+  // before (problem 2, symbolic, seed 4: a chassis through table-left; problem 1, none, seed 10:
+  // forks touching the big-box at a grasp configuration it leaves without taking it).
+  auto p2 = load(asset_dir("forklifts-door") + "/scenario.yaml");
+  auto p1 = load(asset_dir("forklifts-blocked") + "/scenario.yaml");
+  ASSERT_TRUE(p1 && p2);
+  int cut = 0;
+  for (auto [p, seed, h] : {std::tuple{p2.get(), 4u, hybrid::Heuristic::Symbolic},
+                            std::tuple{p1.get(), 10u, hybrid::Heuristic::None},
+                            std::tuple{p2.get(), 3u, hybrid::Heuristic::None}}) {
+    hybrid::PlannerOptions o;
+    o.seed = seed;
+    o.heuristic = h;
+    o.learning = false;
+    hybrid::Planner planner(p->task, p->model, *p->checker, o);
+    ASSERT_EQ(planner.run(4000), hybrid::Status::Solved) << "seed " << seed;
+    const hybrid::PlanResult res = planner.post_process();
+    cut += planner.counters().edges_cut;
+    const auto rep = trajectory::replay(*p->checker, res.coordinated.trajectory, 0.05);
+    EXPECT_TRUE(rep.valid) << "seed " << seed << ": " << rep.message;
+  }
+  EXPECT_GT(cut, 0);
+}
+
 TEST(Paper, Problem2HandOverAndKeyDoor) {
   auto p = load(asset_dir("forklifts-door") + "/scenario.yaml");
   ASSERT_TRUE(p);
