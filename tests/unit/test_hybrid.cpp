@@ -251,6 +251,25 @@ TEST(Semantics, MotionsWaitOnTheRoadmapsAndLearningEnablesThem) {
   EXPECT_GT(planner.counters().learning_steps, 0);
 }
 
+/// A run with static roadmaps and the symbolic heuristic, seed 1: its status, every trace
+/// event and the plan's actions.
+struct TracedRun {
+  hybrid::Status status = hybrid::Status::Running;
+  std::vector<std::string> events, plan;
+};
+TracedRun traced_static_symbolic(const hybrid::Problem& p) {
+  hybrid::PlannerOptions o;
+  o.seed = 1;
+  o.heuristic = hybrid::Heuristic::Symbolic;
+  o.learning = false;
+  hybrid::Planner planner(p.task, p.model, *p.checker, o);
+  TracedRun r;
+  planner.set_event_sink([&](const std::string& e) { r.events.push_back(e); });
+  r.status = planner.run(4000);
+  r.plan = planner.plan_actions();
+  return r;
+}
+
 TEST(Semantics, ABodyAFactRemovesTeachesTheHeuristicThatFact) {
   // Problem 2: the closed door blocks a motion geometrically; the door is absent while
   // (door-open) holds (links `facts:`). The failed validation makes (door-open) a learned
@@ -259,14 +278,9 @@ TEST(Semantics, ABodyAFactRemovesTeachesTheHeuristicThatFact) {
   // door) is a duplicate that never costs a step.
   auto p = load(asset_dir("forklifts-door") + "/scenario.yaml");
   ASSERT_TRUE(p);
-  hybrid::PlannerOptions o;
-  o.seed = 1;
-  o.heuristic = hybrid::Heuristic::Symbolic;
-  o.learning = false;
-  hybrid::Planner planner(p->task, p->model, *p->checker, o);
-  std::vector<std::string> events;
-  planner.set_event_sink([&](const std::string& e) { events.push_back(e); });
-  ASSERT_EQ(planner.run(4000), hybrid::Status::Solved);
+  const TracedRun run = traced_static_symbolic(*p);
+  ASSERT_EQ(run.status, hybrid::Status::Solved);
+  const std::vector<std::string>& events = run.events;
   const auto field = [](const std::string& e, std::size_t from) {
     const auto a = e.find("\"action\": \"", from) + 11;
     return e.substr(a, e.find('"', a) - a);
@@ -293,7 +307,7 @@ TEST(Semantics, ABodyAFactRemovesTeachesTheHeuristicThatFact) {
   EXPECT_FALSE(learned.empty());
   EXPECT_FALSE(needing.empty()) << "no learned motion was evaluated as needing the fact";
   for (const auto& a : needing) EXPECT_TRUE(learned.count(a)) << a << " needs a fact never learned";
-  EXPECT_TRUE(mentions(planner.plan_actions(), "(open-door"));
+  EXPECT_TRUE(mentions(run.plan, "(open-door"));
 }
 
 TEST(Semantics, ABodyThatCannotBeMovedOffTheWayMustLeaveFirst) {
@@ -303,14 +317,9 @@ TEST(Semantics, ABodyThatCannotBeMovedOffTheWayMustLeaveFirst) {
   // the motion is evaluated as needing it until the big-box has left.
   auto p = load(asset_dir("forklifts-blocked") + "/scenario.yaml");
   ASSERT_TRUE(p);
-  hybrid::PlannerOptions o;
-  o.seed = 1;
-  o.heuristic = hybrid::Heuristic::Symbolic;
-  o.learning = false;
-  hybrid::Planner planner(p->task, p->model, *p->checker, o);
-  std::vector<std::string> events;
-  planner.set_event_sink([&](const std::string& e) { events.push_back(e); });
-  ASSERT_EQ(planner.run(4000), hybrid::Status::Solved);
+  const TracedRun run = traced_static_symbolic(*p);
+  ASSERT_EQ(run.status, hybrid::Status::Solved);
+  const std::vector<std::string>& events = run.events;
   int learned = 0, needing = 0;
   for (const auto& e : events) {
     if (e.find("\"event\": \"condition-learned\"") != std::string::npos &&
@@ -322,7 +331,7 @@ TEST(Semantics, ABodyThatCannotBeMovedOffTheWayMustLeaveFirst) {
   }
   EXPECT_GT(learned, 0);
   EXPECT_GT(needing, 0);
-  EXPECT_TRUE(mentions(planner.plan_actions(), "(pick forklift-1 big-box"));
+  EXPECT_TRUE(mentions(run.plan, "(pick forklift-1 big-box"));
 }
 
 // ------------------------------------------------------------------------ the paper's table
