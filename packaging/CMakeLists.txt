@@ -1,5 +1,6 @@
 # Install rules and the Debian package (CPack DEB). README "Packaging"; tested by
-# packaging/test-deb.sh (not part of CI: it installs the package on the machine).
+# packaging/test-deb.sh (not part of CI: it installs the package on the machine) and, on a
+# freshly bootstrapped Debian 12 where apt resolves every Depends, packaging/test-deb-fresh.sh.
 #
 # Installed layout (prefix /usr in the package):
 #   bin/asymov                                   the program (shaders embedded, ui/shaders)
@@ -61,8 +62,12 @@ scenarios, render screenshots and export MP4 videos (EGL, llvmpipe without a
 GPU), and to run reproducible benchmarks. Example scenarios are included.")
 # The libraries asymov links (dpkg-shlibdeps), and those it loads at run time, which
 # shlibdeps cannot see: libepoxy and Dear ImGui's OpenGL3 backend dlopen libEGL.so.1 and
-# libGL.so.1 (glvnd); Mesa's EGL and its DRI drivers give llvmpipe when there is no GPU.
+# libGL.so.1 (glvnd); Mesa's EGL and its DRI drivers give llvmpipe when there is no GPU;
+# GLFW dlopens libXrandr, libXinerama, libXcursor and libXi for its X11 windows (monitors,
+# cursors, input), which Debian's libglfw3 does not declare (test-deb-fresh.sh found them:
+# on a fresh install the window loaded them from packages no dependency brought in).
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
-set(CPACK_DEBIAN_PACKAGE_DEPENDS "libgl1, libegl1, libegl-mesa0, libgl1-mesa-dri")
+set(CPACK_DEBIAN_PACKAGE_DEPENDS
+    "libgl1, libegl1, libegl-mesa0, libgl1-mesa-dri, libxrandr2, libxinerama1, libxcursor1, libxi6")
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "bash-completion")
 include(CPack)

@@ -6,9 +6,8 @@
 #
 #   bash packaging/test-deb.sh [BUILD_DIR]      # default build/package (release, no tests)
 #
-# BUILD_DIR is configured from the release preset with tests and benchmarks off when it does
-# not exist yet: cpack builds every target of its folder, and build/release's are hundreds.
-# Any BUILD_DIR already configured (build/release included) is used as it is.
+# BUILD_DIR: see build-deb.sh (default build/package, configured without tests when new).
+# test-deb-fresh.sh installs the same package into a freshly bootstrapped Debian 12 instead.
 # Set ASYMOV_KEEP_PACKAGE=1 to leave the package installed afterwards.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -32,15 +31,8 @@ step() { printf '\n== %s\n' "$*"; }
 
 # -- build ---------------------------------------------------------------------------------
 step "build ($build) and package"
-if [ ! -f "$build/CMakeCache.txt" ]; then
-  cmake --preset release -B "$build" -DASYMOV_BUILD_TESTS=OFF -DASYMOV_BUILD_BENCH=OFF
-fi
-cmake --build "$build" --target asymov asymov_man
-rm -f "$build"/asymov-studio_*.deb
-(cd "$build" && cpack -G DEB)
+deb=$(bash packaging/build-deb.sh "$build")
 version=$(sed -n 's/^CMAKE_PROJECT_VERSION:STATIC=//p' "$build/CMakeCache.txt")
-deb=$(ls "$build"/asymov-studio_"$version"_*.deb)
-deb=$(cd "$(dirname "$deb")" && pwd)/$(basename "$deb")
 echo "package: $deb ($(du -h "$deb" | cut -f1), $(stat -c %s "$deb") bytes)"
 
 # -- inspect -------------------------------------------------------------------------------
@@ -54,7 +46,8 @@ depends=$(field Depends)
 echo "Depends: $depends"
 # Those that dpkg-shlibdeps finds (linked), and those the program loads at run time.
 for p in libc6 libstdc++6 libompl16 libfcl0.7 libassimp5 libavcodec59 libavformat59 \
-  libswscale6 libepoxy0 libglfw3 libyaml-cpp0.7 libgl1 libegl1 libegl-mesa0 libgl1-mesa-dri; do
+  libswscale6 libepoxy0 libglfw3 libyaml-cpp0.7 libgl1 libegl1 libegl-mesa0 libgl1-mesa-dri \
+  libxrandr2 libxinerama1 libxcursor1 libxi6; do
   tr ',' '\n' <<<"$depends" | awk '{ print $1 }' | grep -qxF "$p" || fail "Depends lacks $p"
 done
 
