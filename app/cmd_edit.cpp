@@ -67,7 +67,9 @@ Runner add_edit(CLI::App& app) {
   app.add_option("--size", a->size, "Window size WIDTHxHEIGHT")->capture_default_str();
   app.add_option(
       "--do", a->script,
-      std::string("Script (with --headless): ';'-separated commands:\n") + ui::script_reference());
+      std::string("Script: ';'-separated commands, run once the scenario is loaded (in the "
+                  "window, which then stays open unless the script ends with quit):\n") +
+          ui::script_reference());
   app.add_option("--screenshot", a->screenshot,
                  "PNG of the whole window (3D view and UI) after the script (--headless)");
   app.add_option("--seed", a->seed, "Planner seed (instead of the scenario's)")

@@ -844,9 +844,23 @@ if(ASYMOV_BUILD_UI)
     set_tests_properties(cli.edit.window_xvfb PROPERTIES LABELS cli
                          SKIP_REGULAR_EXPRESSION "window test NOT run")
   endif()
+  # Crash recovery in the window (tests/cli/recovery_window_test.sh): an edit made by a --do
+  # script, the editor killed with SIGKILL, the next window session recovers, saves and quits.
+  get_filename_component(FB_DIR ${FB} DIRECTORY)
+  if(XVFB_RUN)
+    add_test(NAME cli.edit.recovery_window_xvfb
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/recovery_window_test.sh
+                     "$<TARGET_FILE:asymov>" "${FB_DIR}" "${XVFB_RUN}")
+    set_tests_properties(cli.edit.recovery_window_xvfb PROPERTIES LABELS cli TIMEOUT 120
+                         ENVIRONMENT "${ASYMOV_MESA_ENV}")
+  else()
+    add_test(NAME cli.edit.recovery_window_xvfb
+             COMMAND bash -c "echo 'window recovery test NOT run: xvfb-run not found (apt-get install xvfb)'")
+    set_tests_properties(cli.edit.recovery_window_xvfb PROPERTIES LABELS cli
+                         SKIP_REGULAR_EXPRESSION "window recovery test NOT run")
+  endif()
   # A broken PDDL domain (a copy of forklifts-blocked with a stray token) loads into the UI's
   # error view: the screenshot is written, the located error is printed, exit 30.
-  get_filename_component(FB_DIR ${FB} DIRECTORY)
   add_test(NAME cli.edit.broken_pddl_shown
            COMMAND bash -c [=[
 set -u

@@ -177,7 +177,7 @@ class Editor {
  public:
   Editor(const EditorOptions& o, GlContext& ctx);
   ~Editor();
-  int run_window();
+  int run_window(const std::vector<ScriptCommand>& commands);
   int run_script(const std::vector<ScriptCommand>& commands);
 
  private:
@@ -259,6 +259,8 @@ class Editor {
   }
   bool timings() const { return !opt_.headless; }
   int exec(const ScriptCommand& c);
+  int exec_all(const std::vector<ScriptCommand>& commands);
+  void script_frame();
   bool screenshot(const std::string& path, std::string& error);
   void note(const std::string& s);
 
@@ -611,6 +613,8 @@ void Editor::recover(const world::World& w) {
   note("recovered the unsaved work of a session that did not quit normally (" + std::to_string(n) +
        " edited bodies, " + std::to_string(r->docs.size()) +
        " files); Save keeps it, Revert edits discards it");
+  // Also on stderr in the window (note() prints only headless): a log of what came back.
+  if (!opt_.headless) std::fprintf(stderr, "asymov edit: %s\n", note_.c_str());
 }
 
 bool Editor::unsaved() const {
@@ -1971,7 +1975,7 @@ struct BusyPlanner {
 
 }  // namespace
 
-int Editor::run_window() {
+int Editor::run_window(const std::vector<ScriptCommand>& commands) {
   GLFWwindow* win = ctx_.window();
   glfwSetWindowUserPointer(win, this);
   glfwSetDropCallback(win, [](GLFWwindow* wnd, int n, const char** paths) {
@@ -1996,6 +2000,10 @@ int Editor::run_window() {
       ed->note(p + ": not a scenario (.yaml) or a trace (.jsonl)");
     }
   });
+  // --do in the window: the script runs once the scenario is loaded, each command followed by
+  // a drawn frame; then the window stays open for the user (or the script's `quit` ends it).
+  if (!commands.empty())
+    if (const int rc = exec_all(commands); rc != 0) return rc;
   double last = glfwGetTime();
   // --measure-frames: frame times to buffer swap while the worker runs the search flat out.
   std::vector<double> measured;
@@ -2199,7 +2207,7 @@ int Editor::exec(const ScriptCommand& c) {
     tab_request_ = true;
   } else if (n == "frames") {
     const long long k = std::clamp(arg_i(0), 0LL, 1000LL);
-    for (long long i = 0; i < k; ++i) frame(1.0f / 60.0f, true);
+    for (long long i = 0; i < k; ++i) script_frame();
   } else if (n == "measure-frames") {
     // The frame-time target (issue 7): whole frames (scene, 3D view, UI), each finished on the
     // GPU (glFinish: headless there is no buffer swap), while the worker runs the search flat
@@ -2283,11 +2291,18 @@ int Editor::exec(const ScriptCommand& c) {
     std::string err;
     if (!save_edits(err)) return fail(err, 32);
     wait(opt_.load_timeout_s);
+  } else if (n == "quit") {
+    quit_ = true;
   }
   return 0;
 }
 
-int Editor::run_script(const std::vector<ScriptCommand>& commands) {
+void Editor::script_frame() {
+  frame(1.0f / 60.0f, true);
+  if (glfw_) ctx_.swap();
+}
+
+int Editor::exec_all(const std::vector<ScriptCommand>& commands) {
   // The initial load (and --seed) before the first command.
   flush_output();
   session_->wait_idle(opt_.load_timeout_s);
@@ -2300,11 +2315,17 @@ int Editor::run_script(const std::vector<ScriptCommand>& commands) {
     session_->wait_idle(30);
   }
   // One frame first: the layout (viewport size) exists before the commands run.
-  frame(1.0f / 60.0f, true);
+  script_frame();
   for (const auto& c : commands) {
     if (const int rc = exec(c); rc != 0) return rc;
-    frame(1.0f / 60.0f, true);
+    script_frame();
+    if (quit_) break;
   }
+  return 0;
+}
+
+int Editor::run_script(const std::vector<ScriptCommand>& commands) {
+  if (const int rc = exec_all(commands); rc != 0) return rc;
   // Auto-sized windows get their size in their first frame; selections scroll in the next.
   for (int i = 0; i < 3; ++i) frame(1.0f / 60.0f, true);
   const bool load_failed = snap_->phase == Phase::Error;
@@ -2334,8 +2355,6 @@ int run_editor(const EditorOptions& o) {
     std::fprintf(stderr, "asymov edit: %s\n", e->c_str());
     return 35;
   }
-  if (!o.headless && !o.script.empty())
-    std::fprintf(stderr, "asymov edit: --do runs only with --headless; ignored\n");
   // The backend is chosen before GLFW is touched: glfwInit fails without a display.
   if (!o.headless && !display_available()) {
     std::fprintf(stderr,
@@ -2358,8 +2377,8 @@ int run_editor(const EditorOptions& o) {
   }
   try {
     Editor ed(o, *ctx);
-    return o.headless ? ed.run_script(std::get<std::vector<ScriptCommand>>(parsed))
-                      : ed.run_window();
+    const auto& commands = std::get<std::vector<ScriptCommand>>(parsed);
+    return o.headless ? ed.run_script(commands) : ed.run_window(commands);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "asymov edit: internal error: %s (please report it)\n", e.what());
     return 40;

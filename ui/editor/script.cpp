@@ -43,6 +43,7 @@ const std::vector<Spec>& specs() {
       {"move-object", {Arg::Word, Arg::Number, Arg::Number, Arg::Number, Arg::Number}, 1},
       {"open-file", {Arg::Word}, 0},
       {"save", {}, 0},
+      {"quit", {}, 0},
   };
   return s;
 }
@@ -146,7 +147,8 @@ const char* script_reference() {
          "trace-step K         show the replayed search after step K\n"
          "move-object NAME X Y Z [YAW]  edit an object's initial pose (not saved)\n"
          "open-file WHICH      show world, domain, problem or links in the text view\n"
-         "save                 save the edited world (atomic) and reload it\n";
+         "save                 save the edited world (atomic) and reload it\n"
+         "quit                 end here (window: close without asking; unsaved work is lost)\n";
 }
 
 }  // namespace asymov::ui
