@@ -7,19 +7,25 @@
 // time), wall and CPU time and peak RSS.
 //
 //   asymov_bench_parse [--mb 20] [--one-fact] [--ground] [--operators] [--keep DIR]
+//   asymov_bench_parse --digest DOMAIN PROBLEM
 //
 // The task is one step (`go` over the two objects of type t) unless --operators adds an
 // action over the objects of type o (one ground operator per object). --keep DIR leaves
 // DIR/domain.pddl and DIR/problem.pddl (e.g. for `asymov pddl-plan --stats` or perf).
+// --digest grounds DOMAIN PROBLEM and prints a 64-bit digest of the whole ground task (every
+// fact, operator, condition, effect and number, in order), to check that a change of the
+// grounder leaves its output byte-identical.
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "pddl/parser.hpp"
 #include "task/grounder.hpp"
@@ -97,6 +103,117 @@ std::size_t write_problem(const std::string& path, std::size_t target_bytes, boo
   return total;
 }
 
+/// FNV-1a over a serialisation of the ground task, every field in order.
+class Digest {
+ public:
+  void bytes(const void* p, std::size_t n) {
+    const auto* b = static_cast<const unsigned char*>(p);
+    for (std::size_t i = 0; i < n; ++i) h_ = (h_ ^ b[i]) * 1099511628211ull;
+  }
+  void str(const std::string& s) {
+    num(s.size());
+    bytes(s.data(), s.size());
+  }
+  template <class T>
+  void num(T v) {
+    bytes(&v, sizeof v);
+  }
+  void ints(const std::vector<int>& v) {
+    num(v.size());
+    bytes(v.data(), v.size() * sizeof(int));
+  }
+  void expr(const asymov::task::NumExpr& e) {
+    num(e.code.size());
+    for (const auto& c : e.code) {
+      num(static_cast<int>(c.op));
+      num(c.var);
+      num(c.value);
+    }
+  }
+  void effects(const std::vector<asymov::task::NumEffect>& v) {
+    num(v.size());
+    for (const auto& e : v) {
+      num(static_cast<int>(e.op));
+      num(e.var);
+      expr(e.value);
+    }
+  }
+  std::uint64_t value() const { return h_; }
+
+ private:
+  std::uint64_t h_ = 14695981039346656037ull;
+};
+
+int digest(const char* domain, const char* problem) {
+  using namespace asymov;
+  auto d = pddl::parse_domain_file(domain);
+  if (!d.ok()) {
+    std::fprintf(stderr, "%s\n", d.error.str().c_str());
+    return 1;
+  }
+  auto p = pddl::parse_problem_file(problem, *d.value);
+  if (!p.ok()) {
+    std::fprintf(stderr, "%s\n", p.error.str().c_str());
+    return 1;
+  }
+  auto g = task::ground(*d.value, *p.value);
+  if (!g.ok()) {
+    std::printf("error: %s\n", g.error.str().c_str());
+    return 0;
+  }
+  const task::GroundTask& t = *g.task;
+  Digest h;
+  h.num(t.facts.size());
+  for (const auto& f : t.facts) h.str(f);
+  h.ints(t.complement);
+  h.num(t.num_vars.size());
+  for (const auto& v : t.num_vars) h.str(v);
+  h.num(t.num_conditions.size());
+  for (const auto& c : t.num_conditions) {
+    h.num(static_cast<int>(c.cmp));
+    h.expr(c.lhs);
+    h.expr(c.rhs);
+  }
+  h.num(t.ops.size());
+  for (const auto& o : t.ops) {
+    h.str(o.name);
+    h.ints(o.pre);
+    h.ints(o.num_pre);
+    h.ints(o.add);
+    h.ints(o.del);
+    h.effects(o.num);
+    h.num(o.cond.size());
+    for (const auto& c : o.cond) {
+      h.ints(c.cond);
+      h.ints(c.num_cond);
+      h.ints(c.add);
+      h.ints(c.del);
+      h.effects(c.num);
+    }
+    h.num(o.cost);
+    h.num(o.cost_is_const);
+    h.expr(o.cost_expr);
+    h.num(o.is_goal_op);
+    h.num(o.schema);
+  }
+  h.ints(t.init);
+  h.num(t.init_values.size());
+  for (double v : t.init_values) h.num(v);
+  h.ints(t.goal);
+  h.ints(t.goal_num);
+  h.num(t.unit_cost);
+  h.num(t.has_numeric);
+  h.str(t.metric_description);
+  const task::GroundStats& s = t.stats;
+  for (std::size_t v :
+       {s.lifted_actions, s.ground_operators, s.pruned_unreachable_ops, s.facts, s.static_facts,
+        s.complement_facts, s.numeric_vars, s.static_numeric, s.dropped_numeric, s.num_conditions})
+    h.num(v);
+  std::printf("facts %zu operators %zu num_vars %zu digest %016llx\n", t.facts.size(), t.ops.size(),
+              t.num_vars.size(), static_cast<unsigned long long>(h.value()));
+  return 0;
+}
+
 struct Figures {
   double parse_wall = 0, parse_cpu = 0, ground_wall = 0, ground_cpu = 0;
   long rss_mb = 0, facts = 0, operators = 0;
@@ -165,6 +282,7 @@ int main(int argc, char** argv) {
   double mb = 20;
   bool ground = false, operators = false, one_fact = false;
   std::string keep;
+  if (argc == 4 && std::string(argv[1]) == "--digest") return digest(argv[2], argv[3]);
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--mb" && i + 1 < argc) {
@@ -179,8 +297,9 @@ int main(int argc, char** argv) {
       keep = argv[++i];
     } else {
       std::fprintf(stderr,
-                   "usage: %s [--mb 20] [--one-fact] [--ground] [--operators] [--keep DIR]\n",
-                   argv[0]);
+                   "usage: %s [--mb 20] [--one-fact] [--ground] [--operators] [--keep DIR]\n"
+                   "       %s --digest DOMAIN PROBLEM\n",
+                   argv[0], argv[0]);
       return 35;
     }
   }
