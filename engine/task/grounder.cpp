@@ -9,9 +9,10 @@
 #include <limits>
 #include <map>
 #include <set>
+#include <stdexcept>
 #include <string>
+#include <string_view>
 #include <unordered_map>
-#include <unordered_set>
 
 #include "common/env_number.hpp"
 
@@ -33,6 +34,74 @@ struct Fail {
   Diagnostic diag;
   Budget::Stop stop = Budget::Stop::None;
 };
+
+/// An open-addressing hash index of dense ids whose keys live elsewhere (objects' names, atoms'
+/// predicates and arguments): a slot holds an id and 32 bits of its key's hash, 8 bytes, with
+/// no node and no copy of the key. Linear probing, at most half full. `eq(id)` says whether
+/// id's key is the one looked for; ids are never removed.
+class IdIndex {
+ public:
+  void reserve(std::size_t n) {
+    if (2 * n > slots_.size()) rehash(capacity_for(n));
+  }
+  template <class Eq>
+  int find(std::uint64_t hash, Eq&& eq) const {
+    if (slots_.empty()) return -1;
+    const std::uint32_t h = fold(hash);
+    for (std::size_t i = h & mask_;; i = (i + 1) & mask_) {
+      const Slot& s = slots_[i];
+      if (s.id < 0) return -1;
+      if (s.hash == h && eq(s.id)) return s.id;
+    }
+  }
+  /// Adds `id`, whose key is not in the index yet.
+  void insert(std::uint64_t hash, int id) {
+    if (2 * (size_ + 1) > slots_.size()) rehash(capacity_for(size_ + 1));
+    place(fold(hash), id);
+    ++size_;
+  }
+
+ private:
+  struct Slot {
+    std::uint32_t hash = 0;
+    int id = -1;
+  };
+  static std::uint32_t fold(std::uint64_t h) { return static_cast<std::uint32_t>(h ^ (h >> 32)); }
+  static std::size_t capacity_for(std::size_t n) {
+    std::size_t c = 16;
+    while (c < 2 * n) c *= 2;
+    return c;
+  }
+  void place(std::uint32_t h, int id) {
+    std::size_t i = h & mask_;
+    while (slots_[i].id >= 0) i = (i + 1) & mask_;
+    slots_[i] = {h, id};
+  }
+  void rehash(std::size_t capacity) {
+    std::vector<Slot> old = std::move(slots_);
+    slots_.assign(capacity, Slot{});
+    mask_ = capacity - 1;
+    for (const Slot& s : old)
+      if (s.id >= 0) place(s.hash, s.id);
+  }
+  std::vector<Slot> slots_;
+  std::size_t mask_ = 0, size_ = 0;
+};
+
+inline std::uint64_t name_hash(std::string_view s) {
+  return std::hash<std::string_view>{}(s);
+}
+
+/// A predicate (or function) and its arguments' object ids.
+inline std::uint64_t atom_hash(int pred, const std::vector<int>& args) {
+  std::uint64_t h = 0x9e3779b97f4a7c15ull * (static_cast<std::uint64_t>(pred) + 1);
+  for (int a : args) {
+    h ^= static_cast<std::uint32_t>(a);
+    h *= 0xff51afd7ed558ccdull;
+    h ^= h >> 29;
+  }
+  return h;
+}
 
 /// Terms in rules: >= 0 a variable index, < 0 the object -(t + 1).
 inline int obj_term(int obj) {
@@ -119,6 +188,7 @@ class Grounder {
 
   GroundTask run() {
     build_symbols();
+    read_init();
     build_actions();
     explore();
     return instantiate();
@@ -131,7 +201,7 @@ class Grounder {
 
   // Symbols.
   std::vector<std::string> obj_names_;
-  std::unordered_map<std::string, int> obj_id_;
+  IdIndex obj_index_;  // name -> index in obj_names_
   std::unordered_map<std::string, int> type_id_;
   std::vector<std::vector<int>> type_objs_;
   std::vector<std::vector<std::uint8_t>> is_type_;
@@ -140,7 +210,15 @@ class Grounder {
   std::vector<std::string> pred_names_;
   std::vector<bool> pred_static_;
   std::unordered_map<std::string, bool> func_static_;
-  std::unordered_map<std::string, double> static_values_;  // "f a b" -> value
+  std::unordered_map<std::string, int> func_id_;
+  // The initial state's numeric values, the last one given of each fluent: (function, object
+  // ids) -> value; the arguments of value v are value_args_[value_arg_begin_[v] ..
+  // value_arg_begin_[v + 1]).
+  IdIndex value_index_;
+  std::vector<int> value_func_;
+  std::vector<int> value_arg_begin_ = {0};
+  std::vector<int> value_args_;
+  std::vector<double> values_;
 
   // Lifted actions and rules.
   std::vector<pddl::Action> synthetic_;  // the goal action, when the goal needs one
@@ -162,7 +240,7 @@ class Grounder {
   bool instantiating_ = false;  // enumerate_free's bound: operators/facts, or ground size
 
   // Atoms and reachability.
-  std::unordered_map<std::string, int> atom_id_;
+  IdIndex atom_index_;  // (predicate, arguments) -> atom
   std::vector<int> atom_pred_;
   std::vector<std::vector<int>> atom_args_;
   std::vector<std::uint8_t> atom_processed_;
@@ -171,7 +249,7 @@ class Grounder {
   std::unordered_map<std::uint64_t, std::vector<int>> arg_index_;
   std::deque<int> queue_;
   const std::vector<int> empty_;
-  std::unordered_set<std::string> instance_keys_;
+  IdIndex instance_index_;  // (action, disjunct, binding) -> index in instances_ (until sorted)
   std::vector<Instance> instances_;
   bool goal_is_action_ = false;
   const std::string goal_name_ = kGoalAction;
@@ -267,9 +345,21 @@ class Grounder {
     return false;
   }
 
+  int find_object(std::string_view name, std::uint64_t hash) const {
+    return obj_index_.find(hash, [&](int id) { return obj_names_[id] == name; });
+  }
+  int find_object(std::string_view name) const { return find_object(name, name_hash(name)); }
+  /// The id of an object the parser has checked is declared.
+  int object_id(const std::string& name) const {
+    const int id = find_object(name);
+    if (id < 0) throw std::out_of_range("internal: undeclared object " + name);
+    return id;
+  }
+
   void add_object(const TypedName& o) {
-    if (obj_id_.count(o.name)) return;
-    obj_id_[o.name] = static_cast<int>(obj_names_.size());
+    const std::uint64_t h = name_hash(o.name);
+    if (find_object(o.name, h) >= 0) return;
+    obj_index_.insert(h, static_cast<int>(obj_names_.size()));
     obj_names_.push_back(o.name);
     obj_declared_.push_back(&o.types);
   }
@@ -289,16 +379,55 @@ class Grounder {
     }
   }
 
-  static std::string fluent_key(const std::string& f, const std::vector<std::string>& args) {
-    std::string k = f;
-    for (const auto& a : args) k += " " + a;
-    return k;
+  int func_id(const std::string& f) const {
+    auto it = func_id_.find(f);
+    return it == func_id_.end() ? -1 : it->second;
+  }
+  int find_value(int func, const std::vector<int>& args, std::uint64_t hash) const {
+    return value_index_.find(hash, [&](int v) {
+      return value_func_[v] == func &&
+             std::equal(args.begin(), args.end(), value_args_.begin() + value_arg_begin_[v],
+                        value_args_.begin() + value_arg_begin_[v + 1]);
+    });
+  }
+  /// The initial value of (func args), or -1 when the problem gives none.
+  int find_value(int func, const std::vector<int>& args) const {
+    return func < 0 ? -1 : find_value(func, args, atom_hash(func, args));
+  }
+  double value_or(int func, const std::vector<int>& args, double none) const {
+    const int v = find_value(func, args);
+    return v < 0 ? none : values_[v];
+  }
+  void read_numeric_init() {
+    value_index_.reserve(prob_.numeric_init.size());
+    std::vector<int> args;
+    for (const auto& ni : prob_.numeric_init) {
+      const int f = func_id(ni.function);
+      bool known = f >= 0;
+      args.clear();
+      for (const auto& a : ni.args) {
+        args.push_back(find_object(a));
+        known = known && args.back() >= 0;
+      }
+      if (!known) continue;  // no fluent of the task can name it
+      const std::uint64_t h = atom_hash(f, args);
+      const int v = find_value(f, args, h);
+      if (v >= 0) {
+        values_[v] = ni.value;
+        continue;
+      }
+      value_index_.insert(h, static_cast<int>(values_.size()));
+      value_func_.push_back(f);
+      value_args_.insert(value_args_.end(), args.begin(), args.end());
+      value_arg_begin_.push_back(static_cast<int>(value_args_.size()));
+      values_.push_back(ni.value);
+    }
   }
 
   void build_symbols() {
     for (const auto& t : dom_.types) type_parents_[t.name] = t.parents;
     // Reserved: a million objects would otherwise rehash the table twenty times.
-    obj_id_.reserve(dom_.constants.size() + prob_.objects.size());
+    obj_index_.reserve(dom_.constants.size() + prob_.objects.size());
     for (const auto& c : dom_.constants) add_object(c);
     for (const auto& o : prob_.objects) add_object(o);
     std::set<std::string> changed_preds, changed_funcs;
@@ -313,10 +442,11 @@ class Grounder {
     pred_static_.push_back(false);
     rules_by_pred_.resize(pred_names_.size());
     pred_atoms_.resize(pred_names_.size());
-    for (const auto& f : dom_.functions) func_static_[f.name] = !changed_funcs.count(f.name);
-    for (const auto& ni : prob_.numeric_init) {
-      static_values_[fluent_key(ni.function, ni.args)] = ni.value;
+    for (const auto& f : dom_.functions) {
+      func_static_[f.name] = !changed_funcs.count(f.name);
+      func_id_.emplace(f.name, static_cast<int>(func_id_.size()));
     }
+    read_numeric_init();
   }
 
   // ------------------------------------------------------------------------ normalisation
@@ -417,20 +547,23 @@ class Grounder {
   }
 
   /// Truth of a ground atom of a static predicate, or -1 when not both static and ground.
+  /// Before the exploration the only atoms are those of the initial state (read_init).
   int static_truth(const Condition& atom) {
     const int p = pred_id_.at(atom.predicate);
     if (!pred_static_[p]) return -1;
     for (const auto& a : atom.args) {
       if (a.is_var) return -1;
     }
-    return init_static_.count(atom_key_names(atom.predicate, atom.args)) ? 1 : 0;
+    static_args_.clear();
+    for (const auto& a : atom.args) {
+      const int o = find_object(a.name);
+      if (o < 0) return 0;
+      static_args_.push_back(o);
+    }
+    const int id = find_atom(p, static_args_);
+    return id >= 0 && atom_init_[id] ? 1 : 0;
   }
-  std::unordered_set<std::string> init_static_;
-  static std::string atom_key_names(const std::string& p, const std::vector<Term>& args) {
-    std::string k = p;
-    for (const auto& a : args) k += " " + a.name;
-    return k;
-  }
+  std::vector<int> static_args_;
 
   Condition simplify_junction(Condition c) {
     const bool is_and = c.kind == CKind::And;
@@ -644,7 +777,7 @@ class Grounder {
   }
 
   int encode(const Term& t, const std::vector<std::string>& names) {
-    if (!t.is_var) return obj_term(obj_id_.at(t.name));
+    if (!t.is_var) return obj_term(object_id(t.name));
     for (std::size_t i = names.size(); i-- > 0;) {
       if (names[i] == t.name) return static_cast<int>(i);
     }
@@ -675,11 +808,6 @@ class Grounder {
   }
 
   void build_actions() {
-    init_static_.reserve(prob_.init.size());
-    for (const auto& a : prob_.init) {
-      const int p = pred_id_.at(a.predicate);
-      if (pred_static_[p]) init_static_.insert(fluent_key(a.predicate, a.args));
-    }
     // The goal as an artificial action when it is not a plain conjunction of literals.
     {
       at(prob_.goal.loc, goal_name_, prob_.file);
@@ -838,29 +966,29 @@ class Grounder {
   }
 
   // --------------------------------------------------------------------------- atoms
-  static std::string atom_key(int pred, const std::vector<int>& args) {
-    std::string k(reinterpret_cast<const char*>(&pred), sizeof pred);
-    k.append(reinterpret_cast<const char*>(args.data()), args.size() * sizeof(int));
-    return k;
+  int find_atom(int pred, const std::vector<int>& args, std::uint64_t hash) const {
+    return atom_index_.find(
+        hash, [&](int id) { return atom_pred_[id] == pred && atom_args_[id] == args; });
+  }
+  int find_atom(int pred, const std::vector<int>& args) const {
+    return find_atom(pred, args, atom_hash(pred, args));
   }
 
   int intern_atom(int pred, const std::vector<int>& args) {
-    auto [it, inserted] =
-        atom_id_.emplace(atom_key(pred, args), static_cast<int>(atom_pred_.size()));
-    if (inserted) {
-      atom_pred_.push_back(pred);
-      atom_args_.push_back(args);
-      atom_processed_.push_back(0);
-      atom_init_.push_back(0);
-      queue_.push_back(it->second);
-      charge(128 + 16 * args.size());  // key, hash node, arguments, flags, queue, indexes
-    }
-    return it->second;
-  }
-
-  int find_atom(int pred, const std::vector<int>& args) const {
-    auto it = atom_id_.find(atom_key(pred, args));
-    return it == atom_id_.end() ? -1 : it->second;
+    const std::uint64_t h = atom_hash(pred, args);
+    int id = find_atom(pred, args, h);
+    if (id >= 0) return id;
+    id = static_cast<int>(atom_pred_.size());
+    atom_index_.insert(h, id);
+    atom_pred_.push_back(pred);
+    atom_args_.push_back(args);
+    atom_processed_.push_back(0);
+    atom_init_.push_back(0);
+    queue_.push_back(id);
+    // The estimate of the string-keyed table this index replaced, so that --memory-limit
+    // trips where it did: key, hash node, arguments, flags, queue, indexes.
+    charge(128 + 16 * args.size());
+    return id;
   }
 
   static std::uint64_t index_key(int pred, int pos, int obj) {
@@ -1036,13 +1164,18 @@ class Grounder {
       check_facts(la);
       return;
     }
-    std::string key(reinterpret_cast<const char*>(&r.action), sizeof(int));
-    key.append(reinterpret_cast<const char*>(&r.disjunct), sizeof(int));
-    key.append(reinterpret_cast<const char*>(b.data()), b.size() * sizeof(int));
-    if (!instance_keys_.insert(std::move(key)).second) return;
+    const std::uint64_t h = atom_hash(r.action, b) ^
+                            (0xc2b2ae3d27d4eb4full * (static_cast<std::uint64_t>(r.disjunct) + 1));
+    const auto same = [&](int i) {
+      const Instance& x = instances_[static_cast<std::size_t>(i)];
+      return x.action == r.action && x.disjunct == r.disjunct && x.binding == b;
+    };
+    if (instance_index_.find(h, same) >= 0) return;
+    instance_index_.insert(h, static_cast<int>(instances_.size()));
     instances_.push_back({r.action, r.disjunct, b});
     if (instances_.size() > opt_.max_operators) operators_fail(la);
-    charge(160 + 8 * b.size());  // key, set node, the instance
+    charge(160 +
+           8 * b.size());  // the estimate of the string set this replaced: key, node, instance
     for (const LEffect& le : la.effects[r.disjunct]) {
       if (le.kind != Effect::Kind::Add || !le.cond.empty() || !le.extra_names.empty()) continue;
       std::vector<int> args;
@@ -1117,17 +1250,31 @@ class Grounder {
     return n;
   }
 
-  void explore() {
+  /// The initial state's atoms are the first ones, in the order of the problem file; those of
+  /// static predicates decide static_truth during normalisation.
+  void read_init() {
     where_name_ = &init_name_;
     where_file_ = &prob_.file;
-    atom_id_.reserve(prob_.init.size());
+    atom_index_.reserve(prob_.init.size());
+    std::vector<int> args;
     for (const auto& a : prob_.init) {
       where_loc_ = a.loc;
-      std::vector<int> args;
-      for (const auto& o : a.args) args.push_back(obj_id_.at(o));
+      args.clear();
+      for (const auto& o : a.args) args.push_back(object_id(o));
       const int id = intern_atom(pred_id_.at(a.predicate), args);
       atom_init_[id] = 1;
     }
+    init_end_loc_ = where_loc_;
+    where_loc_ = Loc{};
+    where_name_ = nullptr;
+    where_file_ = nullptr;
+  }
+  Loc init_end_loc_;
+
+  void explore() {
+    where_loc_ = init_end_loc_;
+    where_name_ = &init_name_;
+    where_file_ = &prob_.file;
     static_bounds();
     std::vector<int> b;
     std::vector<std::uint8_t> done;
@@ -1175,6 +1322,7 @@ class Grounder {
   double metric_time_weight_ = 0;
   double metric_offset_ = 0;
   std::unordered_map<std::string, double> metric_weights_;
+  std::unordered_map<std::string, int> metric_value_of_;  // key of metric_weights_ -> value
 
   int fact(int atom) {
     auto it = fact_of_atom_.find(atom);
@@ -1197,19 +1345,31 @@ class Grounder {
 
   std::string obj_name_of(const Term& t) {
     if (!t.is_var) return t.name;
+    return obj_names_[static_cast<std::size_t>(obj_id_of(t))];
+  }
+  /// The object of a term under the current binding (-1: a constant that is no object).
+  int obj_id_of(const Term& t) {
+    if (!t.is_var) return find_object(t.name);
     for (std::size_t i = cur_names_.size(); i-- > 0;) {
-      if (cur_names_[i] == t.name) return obj_names_[(*cur_binding_)[i]];
+      if (cur_names_[i] == t.name) return (*cur_binding_)[i];
     }
     throw Fail{Diagnostic{Diagnostic::Kind::Syntax, cur_file_, t.loc.line, t.loc.col,
                           "internal: unbound variable " + t.name}};
   }
+  /// The initial value of a fluent under the current binding, or `none`.
+  double initial_value(const pddl::NumExpr& e, double none) {
+    fluent_args_.clear();
+    for (const auto& t : e.args) fluent_args_.push_back(obj_id_of(t));
+    return value_or(func_id(e.function), fluent_args_, none);
+  }
+  std::vector<int> fluent_args_;
 
-  int num_var(const std::string& key) {
+  /// `key` is ground_fluent_key(e).
+  int num_var(const std::string& key, const pddl::NumExpr& e) {
     auto [it, inserted] = num_var_id_.emplace(key, static_cast<int>(task_.num_vars.size()));
     if (inserted) {
       task_.num_vars.push_back("(" + key + ")");
-      auto v = static_values_.find(key);
-      task_.init_values.push_back(v == static_values_.end() ? std::nan("") : v->second);
+      task_.init_values.push_back(initial_value(e, std::nan("")));
     }
     return it->second;
   }
@@ -1225,12 +1385,10 @@ class Grounder {
         out.code.push_back({Op::Const, -1, 0});
         return;
       case K::Fluent: {
-        const std::string key = ground_fluent_key(e);
         if (func_static_.at(e.function)) {
-          auto v = static_values_.find(key);
-          out.code.push_back({Op::Const, -1, v == static_values_.end() ? std::nan("") : v->second});
+          out.code.push_back({Op::Const, -1, initial_value(e, std::nan(""))});
         } else {
-          out.code.push_back({Op::Var, num_var(key), 0});
+          out.code.push_back({Op::Var, num_var(ground_fluent_key(e), e), 0});
         }
         return;
       }
@@ -1367,13 +1525,17 @@ class Grounder {
         metric_time_weight_ += scale;
         return true;
       case K::Fluent: {
-        std::string k = e.function;
-        for (const auto& t : e.args) k += " " + t.name;
+        // The metric's fluents are ground: their arguments are objects, by name.
+        std::vector<int> args;
+        for (const auto& t : e.args) args.push_back(find_object(t.name));
+        const int v = find_value(func_id(e.function), args);
         if (func_static_.at(e.function)) {
-          auto v = static_values_.find(k);
-          metric_offset_ += scale * (v == static_values_.end() ? 0 : v->second);
+          metric_offset_ += scale * (v < 0 ? 0 : values_[v]);
         } else {
+          std::string k = e.function;
+          for (const auto& t : e.args) k += " " + t.name;
           metric_weights_[k] += scale;
+          metric_value_of_[k] = v;
         }
         return true;
       }
@@ -1417,8 +1579,8 @@ class Grounder {
     for (const auto& [k, w] : metric_weights_) metric_funcs.insert(k.substr(0, k.find(' ')));
     if (metric_linear_) {
       for (const auto& [k, w] : metric_weights_) {
-        auto v = static_values_.find(k);
-        if (v != static_values_.end()) metric_offset_ += w * v->second;
+        const int v = metric_value_of_.at(k);
+        if (v >= 0) metric_offset_ += w * values_[v];
       }
     }
     bool metric_ok = metric_linear_;
@@ -1483,7 +1645,7 @@ class Grounder {
                   {NumExpr::Op::Const, -1, metric_weights_[key]});
               metric_eff.back().value.code.push_back({NumExpr::Op::Mul, -1, 0});
             }
-            ne.var = num_var(key);
+            ne.var = num_var(key, lhs);
             ce.num.push_back(std::move(ne));
           } else {
             std::vector<int> args;
