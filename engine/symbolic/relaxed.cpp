@@ -125,20 +125,22 @@ RelaxedHeuristic::RelaxedHeuristic(const Transitions& tr, Kind kind, bool cost_p
     if (plus_one_ && !op.is_goal_op && !unit_) c += 1;
     op_cost_[o] = c;
   }
-  hot_.resize(rops_.size() + 1);
+  hot_.assign(rops_.size(), Hot{0.0, 0, 0});
+  cold_.resize(rops_.size() + 1);
   for (std::size_t r = 0; r < rops_.size(); ++r) {
     const ROp& ro = rops_[r];
-    hot_[r] = Hot{0.0, op_cost(ro.op), 0, 0, ro.add_begin, ro.pre_end - ro.pre_begin};
+    cold_[r] = Cold{op_cost(ro.op), ro.add_begin, ro.pre_end - ro.pre_begin};
     if (ro.op >= 0 && !task_.ops[ro.op].cost_is_const)
       var_cost_rops_.push_back(static_cast<int>(r));
     if (ro.num) any_num_effects_ = true;
   }
-  hot_.back() = Hot{0.0, 0.0, 0, 0, static_cast<std::uint32_t>(add_.size()), 0};
+  cold_.back() = Cold{0.0, static_cast<std::uint32_t>(add_.size()), 0};
   buckets_on_ = var_cost_ops_.empty();
   for (double c : op_cost_) {
     if (!(c >= 0 && c < 1e9 && c == std::floor(c))) buckets_on_ = false;
   }
   iv_.assign(nv, {0, 0});
+  node_bits_.assign((static_cast<std::size_t>(num_nodes_) + 63) / 64 + 1, 0);
   mark_node_.assign(num_nodes_, 0);
   mark_op_.assign(task_.ops.size(), 0);
   heap_.reserve(1024);
@@ -180,12 +182,45 @@ void RelaxedHeuristic::settle(double c, int node) {
   }
 }
 
+void RelaxedHeuristic::sort_nodes(std::vector<int>& b) {
+  // A bucket holds distinct nodes (a node is pushed only when its cost strictly drops; only
+  // numeric pseudo-nodes may repeat). A large one is ordered through a bitmap over the nodes
+  // instead of a comparison sort: the same order, in time linear in the bucket and the span
+  // of its words.
+  if (any_num_effects_ || b.size() < 32) {
+    std::sort(b.begin(), b.end());
+    return;
+  }
+  int lo = b[0], hi = b[0];
+  for (int n : b) {
+    lo = std::min(lo, n);
+    hi = std::max(hi, n);
+  }
+  const std::size_t wlo = static_cast<std::size_t>(lo) >> 6,
+                    whi = static_cast<std::size_t>(hi) >> 6;
+  if (whi - wlo > 4 * b.size()) {
+    std::sort(b.begin(), b.end());
+    return;
+  }
+  for (int n : b) node_bits_[static_cast<std::size_t>(n) >> 6] |= std::uint64_t{1} << (n & 63);
+  std::size_t k = 0;
+  for (std::size_t w = wlo; w <= whi; ++w) {
+    std::uint64_t bits = node_bits_[w];
+    node_bits_[w] = 0;
+    while (bits) {
+      b[k++] = static_cast<int>(w * 64 + static_cast<std::size_t>(__builtin_ctzll(bits)));
+      bits &= bits - 1;
+    }
+  }
+  b.resize(k);
+}
+
 void RelaxedHeuristic::explore_buckets() {
   for (cur_bucket_ = 0; cur_bucket_ < top_bucket_ && !goal_reached_; ++cur_bucket_) {
     if (buckets_[cur_bucket_].empty()) continue;
     // the bucket in node order, merged with the nodes pushed at this cost while settling it
     // (zero-cost operators): exactly the heap's (cost, node) order
-    std::sort(buckets_[cur_bucket_].begin(), buckets_[cur_bucket_].end());
+    sort_nodes(buckets_[cur_bucket_]);
     in_bucket_ = true;
     const double c = static_cast<double>(cur_bucket_);
     std::size_t pos = 0;
@@ -369,9 +404,9 @@ void RelaxedHeuristic::fire(int r) {
   }
   // acc holds the max (h_max) or sum (h_add) of the precondition costs, accumulated as each
   // precondition was popped: no second pass over the preconditions here
-  const Hot& ro = touch(r);
-  const double c = ro.acc + ro.cost;
-  const std::uint32_t add_end = hot_[static_cast<std::size_t>(r) + 1].add_begin;
+  const Cold& ro = cold_[r];
+  const double c = touch(r).acc + ro.cost;
+  const std::uint32_t add_end = cold_[static_cast<std::size_t>(r) + 1].add_begin;
   for (std::uint32_t i = ro.add_begin; i < add_end; ++i) {
     const int f = add_[i];
     if (c < cost_[f]) {
@@ -401,7 +436,7 @@ double RelaxedHeuristic::evaluate(const std::uint64_t* s) {
     if (plus_one_ && !unit_) c += 1;
     op_cost_[o] = c;
   }
-  for (int r : var_cost_rops_) hot_[r].cost = op_cost_[rops_[r].op];
+  for (int r : var_cost_rops_) cold_[r].cost = op_cost_[rops_[r].op];
   heap_.clear();
   top_bucket_ = 0;
   in_bucket_ = false;

@@ -57,6 +57,7 @@ class RelaxedHeuristic {
   void push(double c, int node);
   void settle(double c, int node);
   void explore_buckets();
+  void sort_nodes(std::vector<int>& bucket);
   Interval eval_interval(const task::NumExpr& e) const;
   bool satisfiable(const task::NumCondition& c) const;
   void widen(int r, double c);
@@ -86,27 +87,31 @@ class RelaxedHeuristic {
   // per evaluation
   std::vector<double> cost_;    // per node
   std::vector<int> supporter_;  // per node: relaxed op
-  // Per relaxed op, everything the exploration touches, in one 32-byte record (one cache line
-  // holds two): its cost and add range too, so firing reads nothing else of the op. Reset
-  // lazily, when first touched in an evaluation (its epoch is stale). One sentinel record at
-  // the end: a record's adds end where the next one's begin.
+  // Per relaxed op, what settling a precondition updates, in one 16-byte record (a cache
+  // line holds four: on tasks with tens of thousands of operators the records stay in L2),
+  // reset lazily when first touched in an evaluation (its epoch is stale); and, read only
+  // then and when it fires, its cost, add range and precondition count. One sentinel cold
+  // record at the end: a record's adds end where the next one's begin.
   struct Hot {
-    double acc;   // max (h_max) or sum (h_add) of the popped precondition costs
-    double cost;  // the operator's cost in this evaluation (0 for the goal)
-    int unsat;    // preconditions not popped yet
+    double acc;  // max (h_max) or sum (h_add) of the popped precondition costs
+    int unsat;   // preconditions not popped yet
     std::uint32_t epoch;
+  };
+  struct Cold {
+    double cost;  // the operator's cost in this evaluation (0 for the goal)
     std::uint32_t add_begin, npre;
   };
   Hot& touch(int r) {
     Hot& h = hot_[r];
     if (h.epoch != hot_epoch_) {
       h.epoch = hot_epoch_;
-      h.unsat = static_cast<int>(h.npre);
+      h.unsat = static_cast<int>(cold_[r].npre);
       h.acc = 0;
     }
     return h;
   }
   std::vector<Hot> hot_;
+  std::vector<Cold> cold_;
   std::uint32_t hot_epoch_ = 0;
   std::vector<double> op_cost_;               // per operator, in this state
   std::vector<Interval> iv_;                  // per numeric var
@@ -117,7 +122,8 @@ class RelaxedHeuristic {
   static constexpr std::size_t kMaxBuckets = std::size_t{1} << 18;
   bool buckets_on_ = false;
   std::vector<std::vector<int>> buckets_;
-  std::vector<int> extra_;  // min-heap: nodes pushed at the cost being settled
+  std::vector<int> extra_;                // min-heap: nodes pushed at the cost being settled
+  std::vector<std::uint64_t> node_bits_;  // sort_nodes' scratch, all zero between calls
   std::size_t cur_bucket_ = 0, top_bucket_ = 0;
   bool in_bucket_ = false;
   std::vector<std::uint32_t> mark_node_, mark_op_;

@@ -60,22 +60,51 @@ std::pair<StateId, bool> StateRegistry::insert(const std::uint64_t* s) {
 
 Transitions::Transitions(const task::GroundTask& t) : task_(t), layout_(t) {
   // Index each operator under its rarest precondition (fewest operators share it so far).
-  by_fact_.assign(t.facts.size(), {});
-  std::vector<std::size_t> uses(t.facts.size(), 0);
+  const std::size_t F = t.facts.size(), O = t.ops.size();
+  std::vector<std::size_t> uses(F, 0);
   for (const auto& op : t.ops) {
     for (int f : op.pre) ++uses[f];
   }
-  for (std::size_t o = 0; o < t.ops.size(); ++o) {
-    const auto& pre = t.ops[o].pre;
-    if (pre.empty()) {
+  std::vector<int> key(O, -1);
+  std::vector<std::uint32_t> count(F + 1, 0);
+  pre_begin_.reserve(O + 1);
+  pre_begin_.push_back(0);
+  has_num_pre_.assign(O, 0);
+  std::vector<std::pair<std::uint32_t, std::uint64_t>> words;
+  for (std::size_t o = 0; o < O; ++o) {
+    const auto& op = t.ops[o];
+    has_num_pre_[o] = op.num_pre.empty() ? 0 : 1;
+    words.clear();
+    for (int f : op.pre) {
+      words.emplace_back(static_cast<std::uint32_t>(f >> 6), std::uint64_t{1} << (f & 63));
+    }
+    std::sort(words.begin(), words.end());
+    for (std::size_t i = 0; i < words.size(); ++i) {
+      if (!pre_word_.empty() && pre_word_.size() > pre_begin_.back() &&
+          pre_word_.back() == words[i].first) {
+        pre_mask_.back() |= words[i].second;
+      } else {
+        pre_word_.push_back(words[i].first);
+        pre_mask_.push_back(words[i].second);
+      }
+    }
+    pre_begin_.push_back(static_cast<std::uint32_t>(pre_word_.size()));
+    if (op.pre.empty()) {
       no_fact_pre_.push_back(static_cast<int>(o));
       continue;
     }
-    int best = pre[0];
-    for (int f : pre) {
+    int best = op.pre[0];
+    for (int f : op.pre) {
       if (uses[f] < uses[best]) best = f;
     }
-    by_fact_[best].push_back(static_cast<int>(o));
+    key[o] = best;
+    ++count[best + 1];
+  }
+  for (std::size_t f = 0; f < F; ++f) count[f + 1] += count[f];
+  by_fact_begin_ = count;
+  by_fact_.assign(count[F], 0);
+  for (std::size_t o = 0; o < O; ++o) {
+    if (key[o] >= 0) by_fact_[count[key[o]]++] = static_cast<int>(o);
   }
   goal_mask_.assign(layout_.fact_words(), 0);
   for (int f : t.goal) StateLayout::set(goal_mask_.data(), f);
@@ -100,18 +129,16 @@ bool Transitions::is_goal(const std::uint64_t* s) const {
   return true;
 }
 
-bool Transitions::applicable(const std::uint64_t* s, int o) const {
-  const auto& op = task_.ops[o];
-  for (int f : op.pre) {
-    if (!StateLayout::test(s, f)) return false;
-  }
-  if (!op.num_pre.empty()) {
-    const double* vals = layout_.values(s);
-    for (int c : op.num_pre) {
-      if (!task_.num_conditions[c].holds(vals)) return false;
-    }
+bool Transitions::numeric_hold(const std::uint64_t* s, int o) const {
+  const double* vals = layout_.values(s);
+  for (int c : task_.ops[o].num_pre) {
+    if (!task_.num_conditions[c].holds(vals)) return false;
   }
   return true;
+}
+
+bool Transitions::applicable(const std::uint64_t* s, int o) const {
+  return facts_hold(s, o) && (!has_num_pre_[o] || numeric_hold(s, o));
 }
 
 void Transitions::applicable_ops(const std::uint64_t* s, std::vector<int>& out) const {
@@ -124,7 +151,8 @@ void Transitions::applicable_ops(const std::uint64_t* s, std::vector<int>& out) 
     while (bits) {
       const int f = static_cast<int>(w * 64 + static_cast<std::size_t>(__builtin_ctzll(bits)));
       bits &= bits - 1;
-      for (int o : by_fact_[f]) {
+      for (std::uint32_t i = by_fact_begin_[f]; i < by_fact_begin_[f + 1]; ++i) {
+        const int o = by_fact_[i];
         if (applicable(s, o)) out.push_back(o);
       }
     }

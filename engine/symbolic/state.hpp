@@ -91,9 +91,26 @@ class Transitions {
   double cost(const std::uint64_t* s, int op) const;
 
  private:
+  /// The fact preconditions of `op` hold in `s` (numeric ones not looked at).
+  bool facts_hold(const std::uint64_t* s, int op) const {
+    for (std::uint32_t i = pre_begin_[op]; i < pre_begin_[op + 1]; ++i) {
+      if ((s[pre_word_[i]] & pre_mask_[i]) != pre_mask_[i]) return false;
+    }
+    return true;
+  }
+  bool numeric_hold(const std::uint64_t* s, int op) const;
+
   const task::GroundTask& task_;
   StateLayout layout_;
-  std::vector<std::vector<int>> by_fact_;  // ops indexed by one of their preconditions
+  // Per operator, its fact preconditions grouped by state word (CSR: word index and mask), so
+  // a test reads a few contiguous words instead of the operator record.
+  std::vector<std::uint32_t> pre_begin_;
+  std::vector<std::uint32_t> pre_word_;
+  std::vector<std::uint64_t> pre_mask_;
+  std::vector<std::uint8_t> has_num_pre_;
+  // CSR: ops indexed by their rarest precondition
+  std::vector<std::uint32_t> by_fact_begin_;
+  std::vector<int> by_fact_;
   std::vector<int> no_fact_pre_;
   std::vector<std::uint64_t> goal_mask_;
 };

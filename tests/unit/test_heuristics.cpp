@@ -10,11 +10,13 @@
 #include <string>
 #include <vector>
 
+#include "pddl/parser.hpp"
 #include "symbolic/landmarks.hpp"
 #include "symbolic/relaxed.hpp"
 #include "symbolic/search.hpp"
 #include "symbolic/state.hpp"
 #include "symbolic/symmetry.hpp"
+#include "task/grounder.hpp"
 #include "test_util.hpp"
 
 namespace asymov::test {
@@ -359,6 +361,153 @@ TEST(Heuristics, EvaluationsAreCountedAndRepeatable) {
   }
   EXPECT_EQ(ff.evaluations(), 2 * states.size());
   EXPECT_EQ(ff.kind(), HK::FF);
+}
+
+/// A task with many facts true at once (items spread over a corridor), so the relaxed
+/// exploration's cost buckets hold many nodes each.
+std::unique_ptr<Loaded> corridor(int cells, int items) {
+  std::string dom = R"((define (domain corridor) (:requirements :strips :typing)
+    (:types cell item)
+    (:predicates (at ?c - cell) (adj ?a ?b - cell) (item-at ?i - item ?c - cell)
+                 (holding ?i - item) (free))
+    (:action move :parameters (?a ?b - cell) :precondition (and (at ?a) (adj ?a ?b))
+      :effect (and (at ?b) (not (at ?a))))
+    (:action pick :parameters (?i - item ?c - cell)
+      :precondition (and (at ?c) (item-at ?i ?c) (free))
+      :effect (and (holding ?i) (not (item-at ?i ?c)) (not (free))))
+    (:action drop :parameters (?i - item ?c - cell) :precondition (and (at ?c) (holding ?i))
+      :effect (and (item-at ?i ?c) (free) (not (holding ?i))))))";
+  // Appended piece by piece: GCC 12 warns (-Wrestrict, falsely) on "c" + std::to_string(i).
+  auto name = [](char kind, int i) {
+    std::string n(1, kind);
+    n += std::to_string(i);
+    return n;
+  };
+  std::string prob = "(define (problem c) (:domain corridor) (:objects";
+  for (int c = 0; c < cells; ++c) (prob += ' ') += name('c', c);
+  prob += " - cell";
+  for (int i = 0; i < items; ++i) (prob += ' ') += name('i', i);
+  prob += " - item) (:init (at c0) (free)";
+  for (int c = 0; c + 1 < cells; ++c) {
+    const std::string a = name('c', c), b = name('c', c + 1);
+    prob += " (adj ";
+    prob += a;
+    prob += ' ';
+    prob += b;
+    prob += ") (adj ";
+    prob += b;
+    prob += ' ';
+    prob += a;
+    prob += ')';
+  }
+  auto item_at = [&](int i, int c) {
+    prob += " (item-at ";
+    prob += name('i', i);
+    prob += ' ';
+    prob += name('c', c);
+    prob += ')';
+  };
+  for (int i = 0; i < items; ++i) item_at(i, i % cells);
+  prob += ") (:goal (and";
+  for (int i = 0; i < items; ++i) item_at(i, (i * 7 + 3) % cells);
+  prob += ")))";
+  auto d = pddl::parse_domain_text(dom, "corridor-domain");
+  if (!d.ok()) {
+    ADD_FAILURE() << d.error.str();
+    return nullptr;
+  }
+  auto pr = pddl::parse_problem_text(prob, "corridor-problem", *d.value);
+  if (!pr.ok()) {
+    ADD_FAILURE() << pr.error.str();
+    return nullptr;
+  }
+  auto g = task::ground(*d.value, *pr.value);
+  if (!g.ok()) {
+    ADD_FAILURE() << g.error.str();
+    return nullptr;
+  }
+  auto out = std::make_unique<Loaded>();
+  out->domain = std::move(*d.value);
+  out->problem = std::move(*pr.value);
+  out->task = std::move(*g.task);
+  return out;
+}
+
+/// h_max or h_add by a plain fixpoint over the ground operators (STRIPS and conditional
+/// effects, constant costs), the definition the exploration must agree with.
+double fixpoint(const task::GroundTask& t, const std::uint64_t* s, bool max) {
+  std::vector<double> cost(t.facts.size(), kInfinity);
+  for (std::size_t f = 0; f < t.facts.size(); ++f)
+    if (symbolic::StateLayout::test(s, static_cast<int>(f))) cost[f] = 0;
+  auto combine = [&](const std::vector<int>& a, const std::vector<int>* b) {
+    double c = 0;
+    for (int f : a) c = max ? std::max(c, cost[f]) : c + cost[f];
+    if (b) {
+      for (int f : *b) c = max ? std::max(c, cost[f]) : c + cost[f];
+    }
+    return c;
+  };
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (const auto& op : t.ops) {
+      auto relax = [&](const std::vector<int>* extra, const std::vector<int>& adds) {
+        const double c = combine(op.pre, extra) + op.cost;
+        for (int f : adds) {
+          if (c < cost[f]) {
+            cost[f] = c;
+            changed = true;
+          }
+        }
+      };
+      relax(nullptr, op.add);
+      for (const auto& ce : op.cond) relax(&ce.cond, ce.add);
+    }
+  }
+  return combine(t.goal, nullptr);
+}
+
+TEST(Heuristics, MaxAndAddAgreeWithAFixpointOnLargeBuckets) {
+  for (int items : {8, 40, 120}) {
+    auto l = corridor(12, items);
+    ASSERT_TRUE(l);
+    Transitions tr(l->task);
+    RelaxedHeuristic hmax(tr, HK::Max), hadd(tr, HK::Add), hff(tr, HK::FF);
+    for (const auto& s : walk(tr, 80, 11)) {
+      EXPECT_EQ(hmax.evaluate(s.data()), fixpoint(l->task, s.data(), true)) << items;
+      EXPECT_EQ(hadd.evaluate(s.data()), fixpoint(l->task, s.data(), false)) << items;
+      const double f = hff.evaluate(s.data());
+      EXPECT_LE(f, hadd.evaluate(s.data())) << items;
+      for (int o : hff.preferred()) EXPECT_TRUE(tr.applicable(s.data(), o));
+    }
+  }
+  for (const char* dir : {"gripper", "briefcase", "doors", "blocks", "lights", "roads"}) {
+    auto t = make(dir);
+    ASSERT_TRUE(t.l);
+    RelaxedHeuristic hmax(*t.tr, HK::Max), hadd(*t.tr, HK::Add);
+    for (const auto& s : walk(*t.tr, 40, 5)) {
+      EXPECT_EQ(hmax.evaluate(s.data()), fixpoint(t.l->task, s.data(), true)) << dir;
+      EXPECT_EQ(hadd.evaluate(s.data()), fixpoint(t.l->task, s.data(), false)) << dir;
+    }
+  }
+}
+
+TEST(Transitions, ApplicableOperatorsAreExactlyThoseWhosePreconditionsHold) {
+  auto l = corridor(10, 50);
+  ASSERT_TRUE(l);
+  Transitions tr(l->task);
+  std::vector<int> ops, expected;
+  for (const auto& s : walk(tr, 60, 13)) {
+    ops.clear();
+    tr.applicable_ops(s.data(), ops);
+    expected.clear();
+    for (std::size_t o = 0; o < l->task.ops.size(); ++o) {
+      bool ok = true;
+      for (int f : l->task.ops[o].pre) ok = ok && symbolic::StateLayout::test(s.data(), f);
+      if (ok) expected.push_back(static_cast<int>(o));
+    }
+    EXPECT_EQ(ops, expected);
+    for (int o : expected) EXPECT_TRUE(tr.applicable(s.data(), o));
+  }
 }
 
 // ------------------------------------------------------------------------- symmetries
