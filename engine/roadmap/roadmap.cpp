@@ -154,9 +154,53 @@ struct Roadmap::Impl {
   std::vector<double> kd_joint_lever;  ///< per movable joint coordinate
   std::vector<double> kd_f, kd_g;      ///< scratch: a query's two embeddings
   double epsilon = 0;                  ///< Params::nn_epsilon
+  /// Edge id -> check result, open addressing with linear probing: looked up for every edge
+  /// a constrained search relaxes (a fifth of the hybrid search's time went to the chains of
+  /// a node-based hash map).
+  class EdgeStates {
+   public:
+    /// The entry of `e` (0 when it was not there: unknown).
+    std::int8_t& at(int e) {
+      if ((size_ + 1) * 2 > keys_.size()) grow();
+      std::size_t i = slot(e);
+      while (keys_[i] != e) {
+        if (keys_[i] < 0) {
+          keys_[i] = e;
+          ++size_;
+          return values_[i];
+        }
+        i = (i + 1) & (keys_.size() - 1);
+      }
+      return values_[i];
+    }
+    std::int8_t get(int e) const {
+      if (keys_.empty()) return 0;
+      for (std::size_t i = slot(e);; i = (i + 1) & (keys_.size() - 1)) {
+        if (keys_[i] == e) return values_[i];
+        if (keys_[i] < 0) return 0;
+      }
+    }
+
+   private:
+    std::size_t slot(int e) const {
+      return (static_cast<std::uint32_t>(e) * 0x9E3779B1u) & (keys_.size() - 1);
+    }
+    void grow() {
+      std::vector<int> keys = std::move(keys_);
+      std::vector<std::int8_t> values = std::move(values_);
+      keys_.assign(std::max<std::size_t>(64, keys.size() * 2), -1);
+      values_.assign(keys_.size(), 0);
+      size_ = 0;
+      for (std::size_t i = 0; i < keys.size(); ++i)
+        if (keys[i] >= 0) at(keys[i]) = values[i];
+    }
+    std::vector<int> keys_;  // -1: empty
+    std::vector<std::int8_t> values_;
+    std::size_t size_ = 0;
+  };
   struct BodyCache {
     std::vector<std::int8_t> nodes;  // 0 unknown, 1 valid, 2 invalid
-    std::unordered_map<int, std::int8_t> edges;
+    EdgeStates edges;                // the same, per edge id
   };
   std::map<BodyKey, BodyCache> caches;
   // graph_distance's scratch (growth is single-threaded, like every mutation of a roadmap).
@@ -605,17 +649,15 @@ struct Roadmap::Constraint {
   }
   bool edge_bad(int e) const {
     if (rm->cut_[e]) return true;
-    for (const Impl::BodyCache* c : caches) {
-      const auto it = c->edges.find(e);
-      if (it != c->edges.end() && it->second == 2) return true;
-    }
+    for (const Impl::BodyCache* c : caches)
+      if (c->edges.get(e) == 2) return true;
     return false;
   }
   bool edge_ok(int e) {
     if (rm->cut_[e]) return false;
     for (std::size_t i = 0; i < caches.size(); ++i) {
-      auto [it, fresh] = caches[i]->edges.emplace(e, 0);
-      if (fresh) {
+      std::int8_t& state = caches[i]->edges.at(e);
+      if (state == 0) {
         const Edge& ed = rm->edges_[e];
         // Only the part of the motion whose base comes within reach of the body needs exact
         // checks: the base moves linearly, so that part is one interval [s0, s1] of the edge.
@@ -637,7 +679,7 @@ struct Roadmap::Constraint {
           }
         }
         if (s1 < s0) {
-          it->second = 1;
+          state = 1;
           continue;
         }
         const world::Robot& robot = rm->checker_->world().robots[rm->comp_.robot];
@@ -648,9 +690,9 @@ struct Roadmap::Constraint {
         collision::MotionOptions mo;
         mo.segments = std::max(
             1, static_cast<int>(std::ceil(ed.length * (s1 - s0) / rm->params_.resolution)));
-        it->second = rm->checker_->motion_valid(probes[i], a, b, mo).valid ? 1 : 2;
+        state = rm->checker_->motion_valid(probes[i], a, b, mo).valid ? 1 : 2;
       }
-      if (it->second == 2) return false;
+      if (state == 2) return false;
     }
     return true;
   }
