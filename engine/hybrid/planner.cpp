@@ -2039,6 +2039,9 @@ struct Planner::Impl {
     } else {
       expand(sid, chosen.op);
     }
+    int cut = 0;
+    for (const roadmap::Roadmap& r : rms) cut += r.cut_count();
+    counters.search_edges_cut = cut - counters.edges_cut;
     search_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (budget && budget->check_now() != Budget::Stop::None && status == Status::Running)
       status = Status::Stopped;

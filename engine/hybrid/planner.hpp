@@ -107,6 +107,9 @@ struct Counters {
   /// Post-processing: roadmap edges of the plan's motions that the continuous check found
   /// grazing a body between two configurations the resolution checked (cut, path searched again).
   int edges_cut = 0;
+  /// The search: edges of the paths it found that the continuous check against the static
+  /// world failed (cut; the path was searched again without them).
+  int search_edges_cut = 0;
   std::uint64_t symbolic_plans = 0;
   std::uint64_t nodes = 0, edges = 0, samples = 0;
   /// Where the time went (reported only; never used for decisions).

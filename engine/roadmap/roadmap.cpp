@@ -31,6 +31,8 @@ namespace {
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 /// Candidate paths a lazy search tries before the exact (check-on-expansion) one takes over.
 constexpr int kLazyRounds = 8;
+// Roadmap::cut_ per edge: not checked beyond the resolution, cut, checked exactly.
+constexpr std::uint8_t kCut = 1, kExact = 2;
 /// Roadmap size from which Params::nn_epsilon applies.
 constexpr int kApproximateFrom = 4096;
 constexpr double kPi = 3.14159265358979323846;
@@ -297,6 +299,7 @@ Roadmap::Roadmap(Roadmap&& o) noexcept
       nodes_(std::move(o.nodes_)),
       edges_(std::move(o.edges_)),
       cut_(std::move(o.cut_)),
+      cut_count_(o.cut_count_),
       adj_(std::move(o.adj_)),
       parent_(std::move(o.parent_)),
       components_(o.components_),
@@ -316,6 +319,7 @@ Roadmap& Roadmap::operator=(Roadmap&& o) noexcept {
   nodes_ = std::move(o.nodes_);
   edges_ = std::move(o.edges_);
   cut_ = std::move(o.cut_);
+  cut_count_ = o.cut_count_;
   adj_ = std::move(o.adj_);
   parent_ = std::move(o.parent_);
   components_ = o.components_;
@@ -561,19 +565,20 @@ ExtendStats Roadmap::extend(int nodes, Budget* budget, std::uint64_t max_samples
 std::vector<int> Roadmap::shortest_path(int a, int b) const {
   if (a < 0 || b < 0 || a >= node_count() || b >= node_count() || !connected(a, b)) return {};
   return astar(
-      a, b, [](int) { return true; }, [&](int e) { return !cut_[e]; });
+      a, b, [](int) { return true; }, [&](int e) { return cut_[e] != kCut; });
 }
 
 void Roadmap::cut_edge(int e) {
-  if (e < 0 || e >= edge_count() || cut_[e]) return;
-  cut_[e] = 1;
+  if (e < 0 || e >= edge_count() || cut_[e] == kCut) return;
+  cut_[e] = kCut;
+  ++cut_count_;
   ++version_;
 }
 
 int Roadmap::edge_between(int a, int b) const {
   if (a < 0 || a >= node_count()) return -1;
   for (auto [v, e] : adj_[a])
-    if (v == b && !cut_[e]) return e;
+    if (v == b && cut_[e] != kCut) return e;
   return -1;
 }
 
@@ -648,13 +653,13 @@ struct Roadmap::Constraint {
     return false;
   }
   bool edge_bad(int e) const {
-    if (rm->cut_[e]) return true;
+    if (rm->cut_[e] == kCut) return true;
     for (const Impl::BodyCache* c : caches)
       if (c->edges.get(e) == 2) return true;
     return false;
   }
   bool edge_ok(int e) {
-    if (rm->cut_[e]) return false;
+    if (rm->cut_[e] == kCut) return false;
     for (std::size_t i = 0; i < caches.size(); ++i) {
       std::int8_t& state = caches[i]->edges.at(e);
       if (state == 0) {
@@ -809,6 +814,44 @@ std::vector<int> Roadmap::reach_all(int from, const std::vector<int>& targets,
   return out;
 }
 
+bool Roadmap::edge_exact(int e) {
+  if (cut_[e] == kExact) return true;
+  if (cut_[e] == kCut) return false;
+  const Edge& ed = edges_[e];
+  collision::MotionOptions mo;
+  mo.resolution = params_.resolution;
+  mo.continuous = true;
+  if (checker_->motion_valid(base_query(nodes_[ed.a].q), nodes_[ed.a].q, nodes_[ed.b].q, mo)
+          .valid) {
+    cut_[e] = kExact;
+    return true;
+  }
+  cut_edge(e);
+  return false;
+}
+
+bool Roadmap::path_exact(const std::vector<int>& path, Constraint& c) {
+  for (std::size_t k = 0; k + 1 < path.size(); ++k) {
+    // The edge the search took: the shortest between the two nodes not known to be invalid.
+    int best = -1;
+    for (const auto& [v, e] : adj_[path[k]])
+      if (v == path[k + 1] && !c.edge_bad(e) &&
+          (best < 0 || edges_[e].length < edges_[best].length))
+        best = e;
+    if (best < 0 || !edge_exact(best)) return false;
+  }
+  return true;
+}
+
+std::vector<int> Roadmap::exact_astar(int a, int b, Constraint& c) {
+  for (int round = 0; round < kLazyRounds; ++round) {
+    std::vector<int> path = astar(
+        a, b, [&](int n) { return c.node_ok(n); }, [&](int e) { return c.edge_ok(e); });
+    if (path.empty() || path_exact(path, c)) return path;
+  }
+  return {};
+}
+
 std::vector<int> Roadmap::lazy_path(int a, int b, Constraint& c, int max_rounds, bool* gave_up) {
   *gave_up = false;
   for (int round = 0; round < max_rounds; ++round) {
@@ -830,7 +873,7 @@ std::vector<int> Roadmap::lazy_path(int a, int b, Constraint& c, int max_rounds,
           best = e;
       ok = best >= 0 && c.edge_ok(best);
     }
-    if (ok) return path;
+    if (ok && path_exact(path, c)) return path;
   }
   *gave_up = true;
   return {};
@@ -863,8 +906,7 @@ std::vector<int> Roadmap::reach_random(int from, const std::vector<int>& targets
       if (acc.empty()) return {};
       std::sort(acc.begin(), acc.end());
       const int u = acc[static_cast<std::size_t>(pick(static_cast<int>(acc.size())))];
-      return astar(
-          from, u, [&](int n) { return c.node_ok(n); }, [&](int e) { return c.edge_ok(e); });
+      return exact_astar(from, u, c);
     }
     left.erase(left.begin() + i);
   }
@@ -880,8 +922,7 @@ std::vector<int> Roadmap::shortest_path(int a, int b,
   bool gave_up = false;
   std::vector<int> path = lazy_path(a, b, c, kLazyRounds, &gave_up);
   if (!gave_up) return path;
-  return astar(
-      a, b, [&](int n) { return c.node_ok(n); }, [&](int e) { return c.edge_ok(e); });
+  return exact_astar(a, b, c);
 }
 
 std::vector<Config> Roadmap::shortcut(const std::vector<Config>& path, int iterations) {

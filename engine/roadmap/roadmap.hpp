@@ -135,6 +135,8 @@ class Roadmap {
   /// Components are not split — connected() stays a necessary condition — and the edge is
   /// still saved; version() grows.
   void cut_edge(int e);
+  /// Edges cut so far (cut_edge, or a continuous check of a path's edge that failed).
+  int cut_count() const { return cut_count_; }
   /// The edge joining nodes a and b that is not cut, or -1.
   int edge_between(int a, int b) const;
 
@@ -170,14 +172,15 @@ class Roadmap {
   /// target is cut off (or its lazy search gives up after a few candidate paths), the draw is
   /// made again from reach_all()'s list. So the distribution is that of drawing from
   /// reach_all()'s list (but for targets whose lazy search gives up), with far fewer checks:
-  /// invalid edges are rare.
+  /// invalid edges are rare. The path's edges are also checked continuously against what the
+  /// roadmap itself avoids (the static world; once per edge, which is cut when it fails).
   std::vector<int> reach_random(int from, const std::vector<int>& targets,
                                 const std::vector<collision::ObjectAt>& objects,
                                 const std::vector<collision::RobotAt>& robots,
                                 const std::function<int(int)>& pick);
 
   /// shortest_path through nodes and edges valid against the given bodies (lazily checked,
-  /// cached as for accessible()).
+  /// cached as for accessible()), its edges checked continuously as for reach_random().
   std::vector<int> shortest_path(int a, int b, const std::vector<collision::ObjectAt>& objects,
                                  const std::vector<collision::RobotAt>& robots = {});
 
@@ -226,7 +229,9 @@ class Roadmap {
   Params params_;
   std::vector<Node> nodes_;
   std::vector<Edge> edges_;
-  std::vector<std::uint8_t> cut_;  ///< per edge: found invalid after it was added (cut_edge)
+  /// Per edge: 1 found invalid after it was added (cut_edge), 2 passed the continuous check.
+  std::vector<std::uint8_t> cut_;
+  int cut_count_ = 0;
   std::vector<std::vector<std::pair<int, int>>> adj_;  // (neighbour, edge id)
   mutable std::vector<int> parent_;                    // union-find
   int components_ = 0;
@@ -248,6 +253,13 @@ class Roadmap {
   /// The shortest path a..b valid under `c`, checking only the candidates' own nodes and
   /// edges (lazy PRM); empty when there is none, or after `max_rounds` failed candidates.
   std::vector<int> lazy_path(int a, int b, Constraint& c, int max_rounds, bool* gave_up);
+  /// Edge e checked continuously against what the roadmap avoids (once; cut when it fails):
+  /// between two configurations the resolution checked, a corner can graze a wall.
+  bool edge_exact(int e);
+  /// Every edge of `path` (the ones a search under `c` took) passes edge_exact().
+  bool path_exact(const std::vector<int>& path, Constraint& c);
+  /// A* under `c` whose path passes path_exact(), searched again without what was cut.
+  std::vector<int> exact_astar(int a, int b, Constraint& c);
   int find(int x) const;
   bool unite(int a, int b);
   bool edge_valid(const Config& a, const Config& b, ExtendStats* s) const;

@@ -377,10 +377,12 @@ TEST(Paper, Problem1BothSolutionsAndTheyReplayWithoutCollision) {
 
 TEST(PostProcessing, GrazingEdgesAreCutAndThePlansReplayWithoutCollision) {
   // Roadmap edges are checked at the motion-check resolution: between two checked
-  // configurations a corner can graze a table for a few millimetres. Post-processing checks the
-  // plan's edges continuously and routes round those that fail. These runs produced such plans
-  // before (problem 2, symbolic, seed 4: a chassis through table-left; problem 1, none, seed 10:
-  // forks touching the big-box at a grasp configuration it leaves without taking it).
+  // configurations a corner can graze a table for a few millimetres. The search checks the
+  // edges of the paths it finds continuously against the static world, post-processing the
+  // plan's edges against the standing bodies too, and both route round those that fail. These
+  // runs produced such plans before (problem 2, symbolic, seed 4: a chassis through table-left;
+  // problem 1, none, seed 10: forks touching the big-box at a grasp configuration it leaves
+  // without taking it).
   auto p2 = load(asset_dir("forklifts-door") + "/scenario.yaml");
   auto p1 = load(asset_dir("forklifts-blocked") + "/scenario.yaml");
   ASSERT_TRUE(p1 && p2);
@@ -395,7 +397,7 @@ TEST(PostProcessing, GrazingEdgesAreCutAndThePlansReplayWithoutCollision) {
     hybrid::Planner planner(p->task, p->model, *p->checker, o);
     ASSERT_EQ(planner.run(4000), hybrid::Status::Solved) << "seed " << seed;
     const hybrid::PlanResult res = planner.post_process();
-    cut += planner.counters().edges_cut;
+    cut += planner.counters().edges_cut + planner.counters().search_edges_cut;
     const auto rep = trajectory::replay(*p->checker, res.coordinated.trajectory, 0.05);
     EXPECT_TRUE(rep.valid) << "seed " << seed << ": " << rep.message;
   }
