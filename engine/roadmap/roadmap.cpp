@@ -830,15 +830,17 @@ bool Roadmap::edge_exact(int e) {
   return false;
 }
 
+int Roadmap::taken_edge(int a, int b, const Constraint& c) const {
+  int best = -1;
+  for (const auto& [v, e] : adj_[a])
+    if (v == b && !c.edge_bad(e) && (best < 0 || edges_[e].length < edges_[best].length)) best = e;
+  return best;
+}
+
 bool Roadmap::path_exact(const std::vector<int>& path, Constraint& c) {
   for (std::size_t k = 0; k + 1 < path.size(); ++k) {
-    // The edge the search took: the shortest between the two nodes not known to be invalid.
-    int best = -1;
-    for (const auto& [v, e] : adj_[path[k]])
-      if (v == path[k + 1] && !c.edge_bad(e) &&
-          (best < 0 || edges_[e].length < edges_[best].length))
-        best = e;
-    if (best < 0 || !edge_exact(best)) return false;
+    const int e = taken_edge(path[k], path[k + 1], c);
+    if (e < 0 || !edge_exact(e)) return false;
   }
   return true;
 }
@@ -865,13 +867,8 @@ std::vector<int> Roadmap::lazy_path(int a, int b, Constraint& c, int max_rounds,
         break;
       }
     for (std::size_t k = 0; ok && k + 1 < path.size(); ++k) {
-      // The edge A* took: the shortest between the two nodes not known to be invalid.
-      int best = -1;
-      for (const auto& [v, e] : adj_[path[k]])
-        if (v == path[k + 1] && !c.edge_bad(e) &&
-            (best < 0 || edges_[e].length < edges_[best].length))
-          best = e;
-      ok = best >= 0 && c.edge_ok(best);
+      const int e = taken_edge(path[k], path[k + 1], c);
+      ok = e >= 0 && c.edge_ok(e);
     }
     if (ok && path_exact(path, c)) return path;
   }

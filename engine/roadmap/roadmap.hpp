@@ -256,6 +256,9 @@ class Roadmap {
   /// Edge e checked continuously against what the roadmap avoids (once; cut when it fails):
   /// between two configurations the resolution checked, a corner can graze a wall.
   bool edge_exact(int e);
+  /// The edge a search under `c` took from a to b: the shortest between them not known to be
+  /// invalid, or -1.
+  int taken_edge(int a, int b, const Constraint& c) const;
   /// Every edge of `path` (the ones a search under `c` took) passes edge_exact().
   bool path_exact(const std::vector<int>& path, Constraint& c);
   /// A* under `c` whose path passes path_exact(), searched again without what was cut.

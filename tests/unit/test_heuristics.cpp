@@ -411,26 +411,7 @@ std::unique_ptr<Loaded> corridor(int cells, int items) {
   prob += ") (:goal (and";
   for (int i = 0; i < items; ++i) item_at(i, (i * 7 + 3) % cells);
   prob += ")))";
-  auto d = pddl::parse_domain_text(dom, "corridor-domain");
-  if (!d.ok()) {
-    ADD_FAILURE() << d.error.str();
-    return nullptr;
-  }
-  auto pr = pddl::parse_problem_text(prob, "corridor-problem", *d.value);
-  if (!pr.ok()) {
-    ADD_FAILURE() << pr.error.str();
-    return nullptr;
-  }
-  auto g = task::ground(*d.value, *pr.value);
-  if (!g.ok()) {
-    ADD_FAILURE() << g.error.str();
-    return nullptr;
-  }
-  auto out = std::make_unique<Loaded>();
-  out->domain = std::move(*d.value);
-  out->problem = std::move(*pr.value);
-  out->task = std::move(*g.task);
-  return out;
+  return load_text(dom, prob, "corridor");
 }
 
 /// h_max or h_add by a plain fixpoint over the ground operators (STRIPS and conditional

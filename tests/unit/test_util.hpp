@@ -34,6 +34,22 @@ struct Loaded {
   task::GroundTask task;
 };
 
+/// Grounds a parsed domain + problem, or adds a test failure naming the error and returns null.
+inline std::unique_ptr<Loaded> ground_parsed(pddl::ParseResult<pddl::Domain> d,
+                                             pddl::ParseResult<pddl::Problem> p,
+                                             const task::GroundOptions& opt = {}) {
+  auto g = task::ground(*d.value, *p.value, opt);
+  if (!g.ok()) {
+    ADD_FAILURE() << "task does not ground: " << g.error.str();
+    return nullptr;
+  }
+  auto out = std::make_unique<Loaded>();
+  out->domain = std::move(*d.value);
+  out->problem = std::move(*p.value);
+  out->task = std::move(*g.task);
+  return out;
+}
+
 /// Parses and grounds `domain` + `problem` (paths relative to tests/data); on any error adds
 /// a test failure naming it and returns null.
 inline std::unique_ptr<Loaded> load(const std::string& domain, const std::string& problem,
@@ -48,16 +64,23 @@ inline std::unique_ptr<Loaded> load(const std::string& domain, const std::string
     ADD_FAILURE() << "problem does not parse: " << p.error.str();
     return nullptr;
   }
-  auto g = task::ground(*d.value, *p.value, opt);
-  if (!g.ok()) {
-    ADD_FAILURE() << "task does not ground: " << g.error.str();
+  return ground_parsed(std::move(d), std::move(p), opt);
+}
+
+/// The same from PDDL texts (`name` names them in error messages).
+inline std::unique_ptr<Loaded> load_text(const std::string& domain, const std::string& problem,
+                                         const std::string& name = "text") {
+  auto d = pddl::parse_domain_text(domain, name + "-domain");
+  if (!d.ok()) {
+    ADD_FAILURE() << "domain does not parse: " << d.error.str();
     return nullptr;
   }
-  auto out = std::make_unique<Loaded>();
-  out->domain = std::move(*d.value);
-  out->problem = std::move(*p.value);
-  out->task = std::move(*g.task);
-  return out;
+  auto p = pddl::parse_problem_text(problem, name + "-problem", *d.value);
+  if (!p.ok()) {
+    ADD_FAILURE() << "problem does not parse: " << p.error.str();
+    return nullptr;
+  }
+  return ground_parsed(std::move(d), std::move(p));
 }
 
 /// `dir/domain.pddl` + `dir/problem`.
