@@ -108,6 +108,10 @@ const Config kConfigs[] = {
     {"wastar_add", Algorithm::Wastar, HeuristicKind::Add, true, true, false},
 };
 
+/// Work (Budget::check units, one per open-list pop) a configuration may use: counted, so the
+/// outcome does not depend on the machine's speed; the largest run here uses 675.
+constexpr std::uint64_t kWorkLimit = 100'000;
+
 class EveryAlgorithm : public ::testing::TestWithParam<std::tuple<Instance, Config>> {};
 
 TEST_P(EveryAlgorithm, SolvesWithAValidPlan) {
@@ -118,9 +122,10 @@ TEST_P(EveryAlgorithm, SolvesWithAValidPlan) {
   opt.preferred = cfg.preferred;
   opt.improve = cfg.improve;
   Budget budget;
-  budget.set_timeout(60);  // a safety net only
+  budget.set_work_limit(kWorkLimit);
   const SearchResult res = t.searcher->solve(opt, budget);
-  ASSERT_EQ(res.status, SearchStatus::Solved) << symbolic::to_string(res.status);
+  ASSERT_EQ(res.status, SearchStatus::Solved) << "not solved: " << symbolic::to_string(res.status)
+                                              << " after " << budget.work() << " work units";
   const double cost = validated_cost(t, res);
   EXPECT_GE(cost, inst.optimal - 1e-9)
       << "cheaper than the optimum: the validator or the PDDL is wrong";

@@ -11,6 +11,7 @@
 
 #include <cctype>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -43,6 +44,15 @@ constexpr double kMaxOptimalForAstar = 14;
 /// The same for A* with LM-cut (each within a few seconds; h_max does not prove satellite p05's
 /// 15 in a minute, LM-cut proves satellite p06's 20 in about 6 s on a loaded 2-core machine).
 constexpr double kMaxOptimalForLmCut = 20;
+/// Work (Budget::check units: one per open-list pop, summed over a run's phases) each search
+/// may use. Counted, never timed, so a test's outcome does not depend on the machine's speed
+/// or load; hitting the limit fails the test with "step-limit". The largest runs of the suite
+/// use 198 002 (default search, depots-numeric instance-6) and 461 437 (A* with h_max,
+/// zenotravel p08); the limits leave a margin of 20 or more over them (each test prints its
+/// "[ work ]"), and ctest's TIMEOUT (tests/CMakeLists.txt) is the only wall-clock guard,
+/// against hangs.
+constexpr std::uint64_t kDefaultSearchWork = 5'000'000;
+constexpr std::uint64_t kOptimalSearchWork = 10'000'000;
 /// Larger optima A* with LM-cut proves within seconds all the same: gripper's with orbit search
 /// over its interchangeable balls and grippers (tens of milliseconds), satellite p07's 21 in
 /// about 4 s of CPU. driverlog p08's 22 takes about 18 s: it is in the benchmark
@@ -257,9 +267,14 @@ TEST_P(SuiteInstance, SolvedAndValid) {
   symbolic::Transitions tr(s->task);
   symbolic::Searcher searcher(tr);
   Budget budget;
-  budget.set_timeout(60);  // a safety net, not a claim about speed
+  budget.set_work_limit(kDefaultSearchWork);
   const symbolic::SearchResult res = searcher.solve(symbolic::SearchOptions{}, budget);
-  ASSERT_EQ(res.status, symbolic::SearchStatus::Solved) << symbolic::to_string(res.status);
+  std::printf("[ work     ] %s: %llu of %llu\n", inst.name.c_str(),
+              static_cast<unsigned long long>(budget.work()),
+              static_cast<unsigned long long>(kDefaultSearchWork));
+  ASSERT_EQ(res.status, symbolic::SearchStatus::Solved)
+      << "not solved: " << symbolic::to_string(res.status) << " after " << budget.work()
+      << " work units";
   const std::optional<double> cost = validate(*s, res.plan);
   ASSERT_TRUE(cost.has_value());
   if (s->task.metric_description == "metric" ||
@@ -287,9 +302,14 @@ void expect_optimum(const Instance& inst, symbolic::HeuristicKind h) {
   opt.algorithm = symbolic::Algorithm::Astar;
   opt.heuristic = h;
   Budget budget;
-  budget.set_timeout(60);
+  budget.set_work_limit(kOptimalSearchWork);
   const symbolic::SearchResult res = searcher.solve(opt, budget);
-  ASSERT_EQ(res.status, symbolic::SearchStatus::Solved) << symbolic::to_string(res.status);
+  std::printf("[ work     ] %s (%s): %llu of %llu\n", inst.name.c_str(), symbolic::to_string(h),
+              static_cast<unsigned long long>(budget.work()),
+              static_cast<unsigned long long>(kOptimalSearchWork));
+  ASSERT_EQ(res.status, symbolic::SearchStatus::Solved)
+      << "not solved: " << symbolic::to_string(res.status) << " after " << budget.work()
+      << " work units";
   EXPECT_DOUBLE_EQ(res.cost, *inst.optimal);
   if (h == symbolic::HeuristicKind::LmCut) {
     EXPECT_LE(res.stats.initial_h, *inst.optimal + 1e-9) << "LM-cut above the optimum";
