@@ -413,6 +413,8 @@ void RelaxedHeuristic::fire(int r) {
       cost_[f] = c;
       supporter_[f] = r;
       push(c, f);
+    } else if (ties_last_ && c == cost_[f] && ro.cost > 0) {
+      supporter_[f] = r;  // its preconditions cost less than c: no cycle
     }
   }
   if (any_num_effects_ && rops_[r].num) {

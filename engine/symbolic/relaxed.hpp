@@ -41,6 +41,11 @@ class RelaxedHeuristic {
   /// the evaluated state and needed by the plan). FF's helpful actions add such facts.
   bool is_subgoal(int fact) const { return mark_node_[fact] == epoch_; }
   Kind kind() const { return kind_; }
+  /// h_FF's best supporter of a fact among achievers reaching it at the same h_add cost: the
+  /// first to fire (false, the default, as Fast Downward) or the last (true). Values of all
+  /// three kinds are the same either way; the relaxed plan and the helpful actions may differ.
+  /// Only achievers with a positive cost are ever swapped in, so supporters stay acyclic.
+  void set_supporter_ties_last(bool last) { ties_last_ = last; }
   std::uint64_t evaluations() const { return evaluations_; }
 
  private:
@@ -68,6 +73,7 @@ class RelaxedHeuristic {
   const task::GroundTask& task_;
   Kind kind_;
   bool plus_one_, unit_;
+  bool ties_last_ = false;
   int num_facts_, num_nodes_, goal_rop_;
   std::vector<ROp> rops_;
   std::vector<int> pre_, add_;

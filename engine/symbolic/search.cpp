@@ -351,6 +351,11 @@ struct Searcher::Impl {
       lms = std::make_unique<Landmarks>(tr, start);
       if (lms->size() == 0) lms.reset();
     }
+    if (rh) {
+      const bool last = opt.supporter_ties == SearchOptions::Ties::Last ||
+                        (opt.supporter_ties == SearchOptions::Ties::Auto && lms);
+      rh->set_supporter_ties_last(last);
+    }
     const std::size_t LW = lms ? lms->words() : 0;
     std::vector<std::uint64_t> acc;
     std::vector<int> lpref, merged;
@@ -506,6 +511,7 @@ struct Searcher::Impl {
     SearchResult res;
     reset();
     RelaxedHeuristic* rh = heuristic(hk, plus_one);
+    if (rh) rh->set_supporter_ties_last(false);
     const bool admissible =
         hk == HeuristicKind::Max || hk == HeuristicKind::Blind || hk == HeuristicKind::LmCut;
     Symmetry* sym = nullptr;
@@ -594,6 +600,7 @@ struct Searcher::Impl {
     SearchResult res;
     reset();
     RelaxedHeuristic* rh = heuristic(HeuristicKind::FF, true);
+    rh->set_supporter_ties_last(false);
     bool fresh;
     StateId cur = add_state(start, fresh);
     g[cur] = 0;

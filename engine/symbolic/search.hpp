@@ -47,6 +47,18 @@ struct SearchOptions {
   bool novelty = true;
   /// GBFS: landmark-count queues beside the h_FF ones, as LAMA (symbolic/landmarks.hpp).
   bool landmarks = true;
+  /// GBFS: h_FF's best supporter of a fact among achievers of equal h_add cost
+  /// (RelaxedHeuristic::set_supporter_ties_last). The choice changes relaxed plans and helpful
+  /// actions, and the search follows chaotically; over the shared suite the last achiever
+  /// takes 23.1 s of CPU against 31.4 s for the first (FD's; both runs under the same load),
+  /// tidybot p06 1.1 against 5.5 s, p05 0.7 against 1.8 s, depots-numeric instance-6 0.4
+  /// against 3.1 s, but depot p19 0.7 against 0.2 s and depot p06 1.3 against 1.2 s (cost 112
+  /// against 66); cost sum 11 380 against 11 261. Auto: the last with the landmark queues
+  /// (the satisficing default), the first without them (the hybrid planner's short plans
+  /// turn landmarks off: its plans stay as they were). The improvement phases, A* and EHC
+  /// always take the first.
+  enum class Ties { Auto, First, Last };
+  Ties supporter_ties = Ties::Auto;
   /// GBFS with landmarks and preferred operators: operators achieving an interesting landmark
   /// are preferred too (the union with h_FF's goes to both preferred queues, as in LAMA).
   bool landmark_preferred = true;

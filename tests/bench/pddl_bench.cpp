@@ -8,10 +8,11 @@
 //                     [--no-improve] [--no-type-exploration] [--no-novelty]
 //                     [--helpful-achievers]
 //                     [--first-expansions N] [--improve-max N] [--improve-work W]
+//                     [--supporter-ties first|last]
 //
 // --details adds a line per instance: the first plan's cost and time, evaluations, generated
 // and registered states, improvement phases, the initial heuristic value.
-// The last ten change the default configuration (symbolic::SearchOptions), for comparisons.
+// The last eleven change the default configuration (symbolic::SearchOptions), for comparisons.
 //
 // --optimal runs A* with LM-cut (orbit search over object symmetries unless --no-symmetry)
 // on the instances with a listed optimum instead of the default configuration; the cost
@@ -185,13 +186,18 @@ int main(int argc, char** argv) {
       cfg.opt.improve_max = std::strtoull(argv[++i], nullptr, 10);
     else if (a == "--improve-work" && i + 1 < argc)
       cfg.opt.improve_work = std::atof(argv[++i]);
+    else if (a == "--supporter-ties" && i + 1 < argc && std::string(argv[i + 1]) == "first")
+      cfg.opt.supporter_ties = asymov::symbolic::SearchOptions::Ties::First, ++i;
+    else if (a == "--supporter-ties" && i + 1 < argc && std::string(argv[i + 1]) == "last")
+      cfg.opt.supporter_ties = asymov::symbolic::SearchOptions::Ties::Last, ++i;
     else {
       std::fprintf(stderr,
                    "usage: %s [--suite DIR] [--filter SUBSTRING] [--timeout S] [--optimal] "
                    "[--no-symmetry] [--details]\n"
                    "       [--no-landmarks] [--no-landmark-preferred] [--no-improve] "
                    "[--no-type-exploration] [--no-novelty] [--helpful-achievers]\n"
-                   "       [--first-expansions N] [--improve-max N] [--improve-work W]\n",
+                   "       [--first-expansions N] [--improve-max N] [--improve-work W]\n"
+                   "       [--supporter-ties first|last]\n",
                    argv[0]);
       return 35;
     }
