@@ -63,6 +63,7 @@ RelaxedHeuristic::RelaxedHeuristic(const Transitions& tr, Kind kind, bool cost_p
   }
   goal_rop_ = static_cast<int>(rops_.size());
   add_rop(-1, task_.goal, task_.goal_num, nullptr, nullptr, {}, nullptr);
+  prune_irrelevant();
 
   // CSR: node -> relaxed ops.
   std::vector<std::uint32_t> count(num_nodes_ + 1, 0);
@@ -144,6 +145,75 @@ RelaxedHeuristic::RelaxedHeuristic(const Transitions& tr, Kind kind, bool cost_p
   mark_node_.assign(num_nodes_, 0);
   mark_op_.assign(task_.ops.size(), 0);
   heap_.reserve(1024);
+}
+
+void RelaxedHeuristic::prune_irrelevant() {
+  // Backward relevance from the goal: a relaxed op is relevant when it adds a relevant fact,
+  // and its preconditions are then relevant. The value of every relevant fact (the goal's
+  // among them) depends only on relevant ops, which fire in the same order with or without
+  // the others, and the relaxed plan and its helpful actions only ever hold supporters of
+  // relevant facts: dropping the rest (and the irrelevant adds of relevant ops) changes no
+  // value, supporter or preferred operator. Numeric tasks keep everything (conditions and
+  // effects interact through intervals).
+  if (num_nodes_ != num_facts_ || !task_.num_vars.empty()) return;
+  for (const ROp& r : rops_) {
+    if (r.num) return;
+  }
+  const std::size_t F = static_cast<std::size_t>(num_facts_);
+  std::vector<std::uint32_t> adder_begin(F + 1, 0);
+  for (const ROp& r : rops_) {
+    for (std::uint32_t i = r.add_begin; i < r.add_end; ++i) ++adder_begin[add_[i] + 1];
+  }
+  for (std::size_t f = 0; f < F; ++f) adder_begin[f + 1] += adder_begin[f];
+  std::vector<int> adders(adder_begin[F]);
+  {
+    std::vector<std::uint32_t> fill(adder_begin.begin(), adder_begin.end() - 1);
+    for (std::size_t ri = 0; ri < rops_.size(); ++ri) {
+      const ROp& r = rops_[ri];
+      for (std::uint32_t i = r.add_begin; i < r.add_end; ++i)
+        adders[fill[add_[i]]++] = static_cast<int>(ri);
+    }
+  }
+  std::vector<std::uint8_t> fact_rel(F, 0), rop_rel(rops_.size(), 0);
+  std::vector<int> stack;
+  auto mark_rop = [&](int ri) {
+    if (rop_rel[ri]) return;
+    rop_rel[ri] = 1;
+    const ROp& r = rops_[ri];
+    for (std::uint32_t i = r.pre_begin; i < r.pre_end; ++i) {
+      if (!fact_rel[pre_[i]]) {
+        fact_rel[pre_[i]] = 1;
+        stack.push_back(pre_[i]);
+      }
+    }
+  };
+  mark_rop(goal_rop_);
+  while (!stack.empty()) {
+    const int f = stack.back();
+    stack.pop_back();
+    for (std::uint32_t i = adder_begin[f]; i < adder_begin[f + 1]; ++i) mark_rop(adders[i]);
+  }
+  std::vector<ROp> rops;
+  std::vector<int> pre, add;
+  for (std::size_t ri = 0; ri < rops_.size(); ++ri) {
+    if (!rop_rel[ri]) continue;
+    ROp r = rops_[ri];
+    if (static_cast<int>(ri) == goal_rop_) goal_rop_ = static_cast<int>(rops.size());
+    const std::uint32_t pb = static_cast<std::uint32_t>(pre.size());
+    pre.insert(pre.end(), pre_.begin() + r.pre_begin, pre_.begin() + r.pre_end);
+    const std::uint32_t ab = static_cast<std::uint32_t>(add.size());
+    for (std::uint32_t i = r.add_begin; i < r.add_end; ++i) {
+      if (fact_rel[add_[i]]) add.push_back(add_[i]);
+    }
+    r.pre_begin = pb;
+    r.pre_end = static_cast<std::uint32_t>(pre.size());
+    r.add_begin = ab;
+    r.add_end = static_cast<std::uint32_t>(add.size());
+    rops.push_back(r);
+  }
+  rops_.swap(rops);
+  pre_.swap(pre);
+  add_.swap(add);
 }
 
 double RelaxedHeuristic::op_cost(int op) const {

@@ -58,6 +58,7 @@ class RelaxedHeuristic {
     std::uint32_t add_begin, add_end;
     const std::vector<task::NumEffect>* num;  // may be null
   };
+  void prune_irrelevant();
   void fire(int r);
   void push(double c, int node);
   void settle(double c, int node);
