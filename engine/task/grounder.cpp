@@ -1312,9 +1312,13 @@ class Grounder {
   std::unordered_map<int, int> fact_of_atom_;  // atom -> fact id
   std::unordered_map<std::string, int> num_var_id_;
   std::unordered_map<std::string, int> num_cond_id_;
-  std::vector<std::string> cur_names_;
+  // What the current binding binds and where it comes from, for obj_id_of and its errors:
+  // pointers, not copies (they are set once per ground operator and effect).
+  const std::vector<std::string> no_names_;
+  const std::string no_file_;
+  const std::vector<std::string>* cur_names_ = &no_names_;
   const std::vector<int>* cur_binding_ = nullptr;
-  std::string cur_file_;
+  const std::string* cur_file_ = &no_file_;
   std::set<int> negated_facts_;
 
   // numeric metric
@@ -1350,10 +1354,10 @@ class Grounder {
   /// The object of a term under the current binding (-1: a constant that is no object).
   int obj_id_of(const Term& t) {
     if (!t.is_var) return find_object(t.name);
-    for (std::size_t i = cur_names_.size(); i-- > 0;) {
-      if (cur_names_[i] == t.name) return (*cur_binding_)[i];
+    for (std::size_t i = cur_names_->size(); i-- > 0;) {
+      if ((*cur_names_)[i] == t.name) return (*cur_binding_)[i];
     }
-    throw Fail{Diagnostic{Diagnostic::Kind::Syntax, cur_file_, t.loc.line, t.loc.col,
+    throw Fail{Diagnostic{Diagnostic::Kind::Syntax, *cur_file_, t.loc.line, t.loc.col,
                           "internal: unbound variable " + t.name}};
   }
   /// The initial value of a fluent under the current binding, or `none`.
@@ -1443,7 +1447,7 @@ class Grounder {
       fail(loc,
            "numeric expression too deeply nested; expected fewer than " +
                std::to_string(NumExpr::kMaxStack) + " pending operands",
-           Diagnostic::Kind::Limit, cur_file_);
+           Diagnostic::Kind::Limit, *cur_file_);
     }
     return out;
   }
@@ -1548,7 +1552,7 @@ class Grounder {
       case K::Mul:
       case K::Div: {
         if (has_total_time(e.kids[0]) && has_total_time(e.kids[1])) return false;
-        cur_names_.clear();
+        cur_names_ = &no_names_;
         NumExpr a, b;
         ground_expr(e.kids[0], a);
         ground_expr(e.kids[1], b);
@@ -1586,14 +1590,36 @@ class Grounder {
     bool metric_ok = metric_linear_;
     std::vector<std::pair<int, std::vector<NumEffect>>> metric_deltas;  // per op
 
+    // Per action, disjunct and effect: the join rule over the effect's condition and the names
+    // of its variables (the action's, then the effect's own), built once, not per instance.
+    struct EffectPrep {
+      Rule rule;
+      std::vector<std::string> names;
+    };
+    std::vector<std::vector<std::vector<EffectPrep>>> prep(actions_.size());
+    for (std::size_t a = 0; a < actions_.size(); ++a) {
+      const LAction& la = actions_[a];
+      prep[a].resize(la.effects.size());
+      for (std::size_t d = 0; d < la.effects.size() && d < la.pre.size(); ++d) {
+        const LConj& lc = la.pre[d];
+        for (const LEffect& le : la.effects[d]) {
+          std::vector<int> types = lc.var_types;
+          types.insert(types.end(), le.extra_types.begin(), le.extra_types.end());
+          EffectPrep ep{rule_from(le.cond, types), lc.var_names};
+          ep.names.insert(ep.names.end(), le.extra_names.begin(), le.extra_names.end());
+          prep[a][d].push_back(std::move(ep));
+        }
+      }
+    }
+
     instantiating_ = true;
     for (const Instance& inst : instances_) {
       const LAction& la = actions_[inst.action];
       const LConj& lc = la.pre[inst.disjunct];
       const bool is_goal = la.name == kGoalAction;
-      cur_file_ = is_goal ? prob_.file : dom_.file;
+      cur_file_ = is_goal ? &prob_.file : &dom_.file;
       at(la.loc, la.name, is_goal ? prob_.file : dom_.file);
-      cur_names_ = lc.var_names;
+      cur_names_ = &lc.var_names;
       cur_binding_ = &inst.binding;
       Operator op;
       op.schema = inst.action;
@@ -1607,21 +1633,20 @@ class Grounder {
       for (int i = 0; i < la.params; ++i) op.name += " " + obj_names_[inst.binding[i]];
       op.name += ")";
       std::vector<NumEffect> metric_eff;
-      for (const LEffect& le : la.effects[inst.disjunct]) {
+      const std::vector<LEffect>& effects = la.effects[inst.disjunct];
+      for (std::size_t ei = 0; ei < effects.size(); ++ei) {
         // the effect's own variables are enumerated by a join over its condition, with the
         // operator's binding fixed
-        std::vector<int> types = lc.var_types;
-        types.insert(types.end(), le.extra_types.begin(), le.extra_types.end());
-        const Rule cr = rule_from(le.cond, types);
+        const LEffect& le = effects[ei];
+        const EffectPrep& ep = prep[inst.action][inst.disjunct][ei];
+        const Rule& cr = ep.rule;
         std::vector<int> b = inst.binding;
         b.resize(cr.num_vars, -1);
         std::vector<std::uint8_t> done(cr.atoms.size(), 0);
-        std::vector<std::string> names = lc.var_names;
-        names.insert(names.end(), le.extra_names.begin(), le.extra_names.end());
         auto emit = [&](const std::vector<int>& bb) {
           if (++ground_size_ > opt_.max_ground_size) ground_size_fail();
           charge(16);
-          cur_names_ = names;
+          cur_names_ = &ep.names;
           cur_binding_ = &bb;
           CondEffect ce;
           std::vector<int> cneg;
@@ -1663,7 +1688,7 @@ class Grounder {
           }
         };
         join(cr, b, done, static_cast<int>(cr.atoms.size()), emit);
-        cur_names_ = lc.var_names;
+        cur_names_ = &lc.var_names;
         cur_binding_ = &inst.binding;
       }
       sort_unique(op.add);
@@ -1691,8 +1716,8 @@ class Grounder {
       Subst s;
       Condition g = nnf(prob_.goal, false, s);
       auto d = dnf(g, prob_.file);
-      cur_file_ = prob_.file;
-      cur_names_.clear();
+      cur_file_ = &prob_.file;
+      cur_names_ = &no_names_;
       std::vector<int> none;
       cur_binding_ = &none;
       std::vector<LLit> lits;
