@@ -126,6 +126,37 @@ bool boxes_overlap(const Eigen::Vector3d& ha, const Pose& ta, const Eigen::Vecto
   return true;
 }
 
+/// A lower bound of the distance between two boxes (half extents, world poses): the largest
+/// gap between their projections on the same 15 axes, each normalised (a projection gap on a
+/// unit axis is no larger than the distance of any two points of the boxes). 0 when no axis
+/// separates them (they overlap or touch).
+double box_gap(const Eigen::Vector3d& ha, const Pose& ta, const Eigen::Vector3d& hb,
+               const Pose& tb) {
+  const Eigen::Matrix3d& ra = ta.linear();
+  const Eigen::Matrix3d r = ra.transpose() * tb.linear();
+  const Eigen::Vector3d t = ra.transpose() * (tb.translation() - ta.translation());
+  Eigen::Matrix3d ar = r.cwiseAbs();
+  ar.array() += 1e-12;
+  double gap = 0;
+  for (int i = 0; i < 3; ++i) gap = std::max(gap, std::abs(t[i]) - ha[i] - ar.row(i).dot(hb));
+  for (int j = 0; j < 3; ++j)
+    gap = std::max(gap, std::abs(t.dot(r.col(j))) - ar.col(j).dot(ha) - hb[j]);
+  for (int i = 0; i < 3; ++i) {
+    const int i1 = (i + 1) % 3, i2 = (i + 2) % 3;
+    for (int j = 0; j < 3; ++j) {
+      // |a_i x b_j| = sin of their angle; near-parallel axes separate nothing new.
+      const double len2 = 1 - r(i, j) * r(i, j);
+      if (len2 < 1e-6) continue;
+      const int j1 = (j + 1) % 3, j2 = (j + 2) % 3;
+      const double dist = std::abs(t[i2] * r(i1, j) - t[i1] * r(i2, j));
+      const double rad =
+          ha[i1] * ar(i2, j) + ha[i2] * ar(i1, j) + hb[j1] * ar(i, j2) + hb[j2] * ar(i, j1);
+      if (dist > rad) gap = std::max(gap, (dist - rad) / std::sqrt(len2));
+    }
+  }
+  return gap;
+}
+
 template <class BV>
 std::shared_ptr<fcl::CollisionGeometryd> bvh(const std::vector<Eigen::Vector3d>& v,
                                              const std::vector<std::array<std::uint32_t, 3>>& t) {
@@ -305,8 +336,11 @@ struct CollisionModel::Impl {
   }
 
   /// The smallest gap between box b and the box of a static part that `ref` may touch, or
-  /// `best` when none is nearer (the tree is pruned by its nodes' boxes).
-  double static_gap(const Box3& b, const BodyRef& ref, const World& w, double best) const {
+  /// `best` when none is nearer (the tree is pruned by its nodes' boxes). With the moving
+  /// part itself (`part` at `pose`), box shapes' gaps are their separating-axis gaps.
+  double static_gap(const Box3& b, const BodyRef& ref, const World& w, double best,
+                    const Part* part = nullptr, const Pose* pose = nullptr,
+                    const std::vector<int>* only = nullptr) const {
     if (tree.empty()) return best;
     int stack[64];
     int top = 0;
@@ -317,8 +351,13 @@ struct CollisionModel::Impl {
       if (n.left < 0) {
         for (int i = n.first; i < n.first + n.count; ++i) {
           const StaticPart& sp = statics[order[i]];
-          const double d = sp.box.distance(b);
+          double d = sp.box.distance(b);
           if (d >= best || w.collision_allowed(ref, {BodyRef::Kind::Static, sp.body, -1})) continue;
+          if (only && std::find(only->begin(), only->end(), sp.body) == only->end()) continue;
+          // Two boxes: their separating-axis gap, tighter than the boxes' when they turn.
+          if (part && part->is_box && sp.part.is_box)
+            d = std::max(d, box_gap(part->box_half, *pose, sp.part.box_half, sp.pose));
+          if (d >= best) continue;
           best = d;
           if (best <= 0) return 0;
         }
@@ -328,6 +367,29 @@ struct CollisionModel::Impl {
       stack[top++] = n.right;
     }
     return best;
+  }
+
+  /// Calls f(i, gap) for every static part i whose box is nearer to b than `bound` (gap: the
+  /// boxes' gap), the tree pruned by `bound`, which f may lower as it goes.
+  template <class F>
+  void near_statics(const Box3& b, const double& bound, F&& f) const {
+    if (tree.empty()) return;
+    int stack[64];
+    int top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+      const Node& n = tree[stack[--top]];
+      if (n.box.distance(b) >= bound) continue;
+      if (n.left < 0) {
+        for (int i = n.first; i < n.first + n.count; ++i) {
+          const double d = statics[order[i]].box.distance(b);
+          if (d < bound) f(order[i], d);
+        }
+        continue;
+      }
+      stack[top++] = n.left;
+      stack[top++] = n.right;
+    }
   }
 
   template <class F>
@@ -420,7 +482,8 @@ struct Scratch {
   std::vector<Pose> links, att;
   std::vector<ContactAllowance> contacts;
   std::vector<int> first;
-  std::vector<Moving> box_mine, box_others;  // motion_valid's box advancement
+  std::vector<Moving> box_mine, box_others;    // motion_valid's box advancement
+  std::vector<Moving> dist_mine, dist_others;  // distance()
 };
 Scratch& scratch() {
   thread_local Scratch s;
@@ -459,6 +522,7 @@ struct Ctx {
   const World& w;
   std::vector<ContactAllowance>& contacts;
   std::uint64_t narrow = 0, culled = 0;
+  const std::vector<int>* statics_only = nullptr;  ///< Query::statics_only, when not empty
 
   bool hit(const Part& a, const Pose& ta, const Part& b, const Pose& tb) {
     ++narrow;
@@ -521,6 +585,9 @@ struct Ctx {
     m.query_tree(a.box, [&](int si) {
       const auto& s = m.statics[si];
       const BodyRef sref{BodyRef::Kind::Static, s.body, -1};
+      if (statics_only &&
+          std::find(statics_only->begin(), statics_only->end(), s.body) == statics_only->end())
+        return false;
       if (w.collision_allowed(a.ref, sref)) return false;
       if (!pair(*a.part, a.pose, a.ref, s.part, s.pose, sref)) return false;
       *hit = sref;
@@ -655,6 +722,7 @@ bool Checker::valid(const Query& q, CollisionReport* report) const {
   Scratch& sc = scratch();
   sc.contacts.assign(q.contacts.begin(), q.contacts.end());
   Ctx ctx{m, w, sc.contacts};
+  if (!q.statics_only.empty()) ctx.statics_only = &q.statics_only;
   std::vector<Moving>& mine = sc.mine;
   std::vector<Moving>& others = sc.others;
   mine.clear();
@@ -713,10 +781,20 @@ MotionResult Checker::motion_valid(const Query& q, const Config& a, const Config
   MotionResult res;
   // The robot alone uses the model's metric (its link radii are computed once); a carried
   // object widens the levers, so compositions get their own.
-  auto swept = [&] {
-    if (q.composition.attachments.empty()) return model_.impl().metrics[q.composition.robot](a, b);
+  auto swept_between = [&](const Config& x, const Config& y) {
+    if (q.composition.attachments.empty()) return model_.impl().metrics[q.composition.robot](x, y);
     const std::vector<double> extra = world::attachment_reach(w, q.composition);
-    return world::swept_bound(r, a, b, &extra);
+    return world::swept_bound(r, x, y, &extra);
+  };
+  auto swept = [&] { return swept_between(a, b); };
+  // The robot's parts against each other (self-collision, what it carries) depend on its
+  // joints alone — the base moves them rigidly —, so they are sampled at the resolution of
+  // the joints' own swept distance: the motion with the base held still.
+  auto joints_swept = [&] {
+    Config held = a;
+    std::copy_n(b.begin(), std::min<std::size_t>(world::base_coords(r.base), b.size()),
+                held.begin());
+    return swept_between(held, b);
   };
   int n = opts.segments;
   if (n <= 0 && !opts.continuous)
@@ -724,12 +802,39 @@ MotionResult Checker::motion_valid(const Query& q, const Config& a, const Config
   Query probe = q;
   if (opts.continuous) {
     const double bound = swept();
+    // distance() covers every pair but those it leaves out and valid() still checks: the
+    // robot's own parts and the query's contact pairs (allowed within their tolerance). So
+    // between the end points each configuration is checked exactly only against the bodies
+    // the contacts name (`near`), and found invalid where the clearance drops under the minimum.
+    Query near = q;
+    auto named = [&](BodyRef::Kind kind, int index) {
+      for (const ContactAllowance& c : q.contacts)
+        if ((c.a.kind == kind && c.a.index == index) || (c.b.kind == kind && c.b.index == index))
+          return true;
+      return false;
+    };
+    near.objects.clear();
+    for (const ObjectAt& o : q.objects)
+      if (named(BodyRef::Kind::Object, o.object)) near.objects.push_back(o);
+    near.robots.clear();
+    for (const RobotAt& o : q.robots)
+      if (named(BodyRef::Kind::Link, o.composition.robot)) near.robots.push_back(o);
+    near.statics_only.clear();
+    for (const ContactAllowance& c : q.contacts)
+      for (const BodyRef& x : {c.a, c.b})
+        if (x.kind == BodyRef::Kind::Static &&
+            (q.statics_only.empty() || std::find(q.statics_only.begin(), q.statics_only.end(),
+                                                 x.index) != q.statics_only.end()))
+          near.statics_only.push_back(x.index);
+    near.statics = q.statics && !near.statics_only.empty();
     double s = 0;
     int guard = 0;
     while (true) {
+      const bool end = s <= 0 || s >= 1;
       probe.q = world::interpolate(r, a, b, s);
+      near.q = probe.q;
       ++res.checked;
-      if (!valid(probe, &res.report)) {  // self-collision, bounds, or already touching
+      if (!valid(end ? probe : near, &res.report)) {  // self-collision, bounds, or touching
         res.valid = false;
         res.first_invalid = s;
         return res;
@@ -739,6 +844,7 @@ MotionResult Checker::motion_valid(const Query& q, const Config& a, const Config
       if (d < opts.clearance || ++guard > 1000000) {
         res.valid = false;
         res.first_invalid = s;
+        if (!end && !valid(probe, &res.report)) return res;  // the pair that touches
         res.report = {};
         res.report.message = "clearance " + std::to_string(d) + " is under the minimum of " +
                              std::to_string(opts.clearance) + " (continuous check)";
@@ -746,20 +852,20 @@ MotionResult Checker::motion_valid(const Query& q, const Config& a, const Config
       }
       s = bound <= 0 ? 1.0 : std::min(1.0, s + d / bound);
     }
-    // Self-collision between the advancement points, at the resolution (when there is any).
+    // Between the advancement points: self-collision and the contact pairs, on the
+    // resolution's grid (box advancement; the joints' own swept distance for self-collision).
     if (!q.self_collision || (model_.impl().self_pairs[q.composition.robot].empty() &&
                               q.composition.attachments.empty()))
       return res;
-    const int self_n =
-        std::max(1, static_cast<int>(std::ceil(bound / std::max(opts.resolution, 1e-9))));
-    for (int k = 1; k < self_n; ++k) {
-      probe.q = world::interpolate(r, a, b, static_cast<double>(k) / self_n);
-      ++res.checked;
-      if (!valid(probe, &res.report)) {
-        res.valid = false;
-        res.first_invalid = static_cast<double>(k) / self_n;
-        return res;
-      }
+    near.check_bounds = false;
+    MotionOptions grid;
+    grid.resolution = opts.resolution;
+    const MotionResult between = motion_valid(near, a, b, grid);
+    res.checked += between.checked;
+    if (!between.valid) {
+      res.valid = false;
+      res.first_invalid = between.first_invalid;
+      res.report = between.report;
     }
     return res;
   }
@@ -778,8 +884,9 @@ MotionResult Checker::motion_valid(const Query& q, const Config& a, const Config
   }
   // Box advancement: walk the same grid in order and skip the samples that cannot touch
   // anything. The parts' boxes hold the parts, so the smallest gap g between the moving parts'
-  // boxes and the boxes of what they may hit (statics, the query's objects and robots) bounds
-  // the clearance from below, and no point moves more than swept / n per sample: the next
+  // boxes and the boxes of what they may hit (statics, the query's objects and robots) — for
+  // two box shapes the larger separating-axis gap (box_gap) — bounds the clearance from
+  // below, and no point moves more than swept / n per sample: the next
   // floor(g n / swept) samples touch nothing. Every other sample is checked exactly, so the
   // answer is the grid's, with far fewer exact checks — most samples of a roadmap edge are
   // far from the obstacles. Self-collision (links that can meet, carried objects) is checked
@@ -803,7 +910,15 @@ MotionResult Checker::motion_valid(const Query& q, const Config& a, const Config
   self_q.check_bounds = false;
   self_q.objects.clear();
   self_q.robots.clear();
-  const double per_sample = swept() / n;
+  const double sw = swept();
+  const double per_sample = sw / n;
+  // Self-collision on every stride-th sample (and the last): the joints move at most
+  // per_sample between two of them.
+  int stride = n;
+  if (self) {
+    const double jsw = joints_swept();
+    if (jsw > 0) stride = std::max(1, static_cast<int>(std::min(sw / jsw, static_cast<double>(n))));
+  }
   std::vector<Moving>& mine = scratch().box_mine;
   // The gap at sample k, or 0 once the sample is checked exactly and found valid; -1: invalid.
   auto gap_at = [&](int k, const Config& qk) {
@@ -811,9 +926,16 @@ MotionResult Checker::motion_valid(const Query& q, const Config& a, const Config
     compose(m, w, q.composition, qk, mine, nullptr);
     double gap = std::numeric_limits<double>::infinity();
     for (const Moving& pa : mine) {
-      if (q.statics) gap = m.static_gap(pa.box, pa.ref, w, gap);
-      for (const Moving& pb : others)
-        if (!w.collision_allowed(pa.ref, pb.ref)) gap = std::min(gap, pa.box.distance(pb.box));
+      if (q.statics)
+        gap = m.static_gap(pa.box, pa.ref, w, gap, pa.part, &pa.pose,
+                           q.statics_only.empty() ? nullptr : &q.statics_only);
+      for (const Moving& pb : others) {
+        if (w.collision_allowed(pa.ref, pb.ref)) continue;
+        double d = pa.box.distance(pb.box);
+        if (d < gap && pa.part->is_box && pb.part->is_box)
+          d = std::max(d, box_gap(pa.part->box_half, pa.pose, pb.part->box_half, pb.pose));
+        gap = std::min(gap, d);
+      }
       if (gap <= 0) break;
     }
     if (gap > 0) return gap;
@@ -836,6 +958,10 @@ MotionResult Checker::motion_valid(const Query& q, const Config& a, const Config
         continue;
       }
     }
+    if (k % stride != 0 && k != n) {  // clear, and no self-check due: on to the next one due
+      k = std::min({(k / stride + 1) * stride, free_until + 1, n}) - 1;
+      continue;
+    }
     self_q.q = world::interpolate(r, a, b, static_cast<double>(k) / n);
     ++res.checked;
     if (!valid(self_q, &res.report)) {
@@ -851,43 +977,98 @@ double Checker::distance(const Query& q) const {
   distances_.fetch_add(1, std::memory_order_relaxed);
   const Impl& m = model_.impl();
   const World& w = model_.world();
-  std::vector<Moving> mine, others;
+  Scratch& sc = scratch();
+  std::vector<Moving>& mine = sc.dist_mine;
+  std::vector<Moving>& others = sc.dist_others;
+  mine.clear();
+  others.clear();
   compose(m, w, q.composition, q.q, mine, nullptr);
   for (const ObjectAt& o : q.objects)
     add_body(others, m.objects.at(o.object), o.pose, {BodyRef::Kind::Object, o.object, -1});
   for (const RobotAt& r : q.robots) compose(m, w, r.composition, r.q, others, nullptr);
-  for (const auto& s : m.statics)
-    others.push_back({&s.part, s.pose, s.box, {BodyRef::Kind::Static, s.body, -1}});
-  double best = std::numeric_limits<double>::infinity();
-  auto pair_distance = [&](const Moving& a, const Moving& b) {
+  auto in_contact = [&](const BodyRef& x, const BodyRef& y) {
+    for (const ContactAllowance& c : q.contacts)
+      if ((c.a == x && c.b == y) || (c.a == y && c.b == x)) return true;
+    return false;
+  };
+  auto excluded = [&](const BodyRef& x, const BodyRef& y) {
+    if (y.kind == BodyRef::Kind::Static && !q.statics_only.empty() &&
+        std::find(q.statics_only.begin(), q.statics_only.end(), y.index) == q.statics_only.end())
+      return true;
+    return x == y || w.collision_allowed(x, y) || in_contact(x, y);
+  };
+  // The parts' boxes bound their distance from below — for two boxes their separating-axis
+  // gap, tighter. First the pair of the smallest bound (the statics' tree pruned by it), whose
+  // exact distance is the first best; then the exact distance of every other pair whose bound
+  // is under the best so far: the same minimum as over every pair, mostly for one or two GJK
+  // calls and a few tree nodes.
+  auto lower = [&](const Part& pa, const Pose& ta, const Part& pb, const Pose& tb, double gap) {
+    return pa.is_box && pb.is_box ? std::max(gap, box_gap(pa.box_half, ta, pb.box_half, tb)) : gap;
+  };
+  auto exact = [&](const Part& pa, const Pose& ta, const Part& pb, const Pose& tb,
+                   double box_gap_ab) {
     for (auto solver : {fcl::GST_INDEP, fcl::GST_LIBCCD}) {
       try {
         fcl::DistanceRequestd req;
         req.gjk_solver_type = solver;
         fcl::DistanceResultd res;
-        fcl::distance(a.part->dist_geom.get(), a.pose, b.part->dist_geom.get(), b.pose, req, res);
+        fcl::distance(pa.dist_geom.get(), ta, pb.dist_geom.get(), tb, req, res);
         return std::max(0.0, res.min_distance);
       } catch (const std::exception&) {
         // libccd's EPA throws on degenerate simplices (fcl #319); try the other solver.
       }
     }
     fcl::CollisionResultd res;
-    fcl::collide(a.part->geom.get(), a.pose, b.part->geom.get(), b.pose, m.request, res);
-    return res.isCollision() ? 0.0 : a.box.distance(b.box);
+    fcl::collide(pa.geom.get(), ta, pb.geom.get(), tb, m.request, res);
+    return res.isCollision() ? 0.0 : box_gap_ab;
   };
-  auto in_contact = [&](const BodyRef& x, const BodyRef& y) {
-    for (const ContactAllowance& c : q.contacts)
-      if ((c.a == x && c.b == y) || (c.a == y && c.b == x)) return true;
-    return false;
-  };
-  for (const Moving& a : mine)
-    for (const Moving& b : others) {
-      if (a.ref == b.ref || w.collision_allowed(a.ref, b.ref) || in_contact(a.ref, b.ref)) continue;
-      if (a.box.distance(b.box) >= best) continue;
-      best = std::min(best, pair_distance(a, b));
-      if (best <= 0) return 0;
+  auto static_ref = [&](int si) { return BodyRef{BodyRef::Kind::Static, m.statics[si].body, -1}; };
+  double bound = std::numeric_limits<double>::infinity();
+  int ca = -1, cb = 0;  // the pair of the smallest bound: mine[ca], others[cb] or static ~cb
+  double cgap = 0;
+  for (int i = 0; i < static_cast<int>(mine.size()); ++i) {
+    const Moving& a = mine[i];
+    for (int j = 0; j < static_cast<int>(others.size()); ++j) {
+      const Moving& b = others[j];
+      double g = a.box.distance(b.box);
+      if (g >= bound || excluded(a.ref, b.ref)) continue;
+      const double lb = lower(*a.part, a.pose, *b.part, b.pose, g);
+      if (lb < bound) std::tie(bound, ca, cb, cgap) = std::make_tuple(lb, i, j, g);
     }
-  return best;
+    if (!q.statics) continue;
+    m.near_statics(a.box, bound, [&](int si, double g) {
+      if (excluded(a.ref, static_ref(si))) return;
+      const auto& st = m.statics[si];
+      const double lb = lower(*a.part, a.pose, st.part, st.pose, g);
+      if (lb < bound) std::tie(bound, ca, cb, cgap) = std::make_tuple(lb, i, ~si, g);
+    });
+  }
+  double best = std::numeric_limits<double>::infinity();
+  if (ca < 0) return best;
+  {
+    const Moving& a = mine[ca];
+    best = cb >= 0 ? exact(*a.part, a.pose, *others[cb].part, others[cb].pose, cgap)
+                   : exact(*a.part, a.pose, m.statics[~cb].part, m.statics[~cb].pose, cgap);
+  }
+  for (int i = 0; i < static_cast<int>(mine.size()) && best > 0; ++i) {
+    const Moving& a = mine[i];
+    for (int j = 0; j < static_cast<int>(others.size()) && best > 0; ++j) {
+      const Moving& b = others[j];
+      const double g = a.box.distance(b.box);
+      if ((i == ca && j == cb) || g >= best || excluded(a.ref, b.ref) ||
+          lower(*a.part, a.pose, *b.part, b.pose, g) >= best)
+        continue;
+      best = std::min(best, exact(*a.part, a.pose, *b.part, b.pose, g));
+    }
+    if (!q.statics || best <= 0) continue;
+    m.near_statics(a.box, best, [&](int si, double g) {
+      if ((i == ca && ~si == cb) || best <= 0 || excluded(a.ref, static_ref(si))) return;
+      const auto& st = m.statics[si];
+      if (lower(*a.part, a.pose, st.part, st.pose, g) >= best) return;
+      best = std::min(best, exact(*a.part, a.pose, st.part, st.pose, g));
+    });
+  }
+  return best <= 0 ? 0 : best;
 }
 
 bool Checker::attachment_valid(const world::Composition& c, CollisionReport* report,

@@ -84,6 +84,8 @@ struct Query {
   /// Test against the static world (roadmaps checking movable constraints on nodes already
   /// valid against it turn this off).
   bool statics = true;
+  /// With `statics`: only these static bodies (indices into World::statics); empty = all.
+  std::vector<int> statics_only;
   double contact_tolerance = 0.005;  ///< for the automatic grasp and resting allowances
 };
 
@@ -108,7 +110,8 @@ struct MotionOptions {
   /// clearance d(s) (distance()) before it can touch anything, and it moves at most
   /// swept_bound(a, b) per unit of s, so s advances by d(s) / swept_bound — no obstacle can be
   /// tunnelled through, however thin. Invalid where the clearance drops under `clearance`.
-  /// Self-collision, which distance() leaves out, is still checked at the resolution's samples.
+  /// Self-collision, which distance() leaves out, is still checked at the resolution's samples
+  /// (of the joints' swept distance, as in the grid mode).
   bool continuous = false;
   double clearance = 1e-4;  ///< metres (continuous mode)
 };
@@ -165,14 +168,16 @@ class Checker {
 
   /// Checks interpolate(a, b, s) for s on a grid of the motion's swept distance
   /// (MotionOptions): the middle first, then in order, skipping the samples whose parts' boxes
-  /// are too far from anything to touch it (box advancement; the answer is the grid's).
+  /// are too far from anything to touch it (box advancement; the answer is the grid's). The
+  /// robot's parts against each other (self-collision, what it carries) are checked on a
+  /// grid of the joints' own swept distance: the base moves them rigidly.
   /// `q.q` is ignored; both end points are checked.
   MotionResult motion_valid(const Query& q, const Config& a, const Config& b,
                             const MotionOptions& opts = {}) const;
 
   /// Smallest distance between the query's robot (and what it carries) and everything else
-  /// (0 when they touch). Self-distances, allowed pairs and the query's contact pairs are not
-  /// included. Uses FCL's own GJK (libccd's
+  /// (0 when they touch; the static world only when `q.statics`). Self-distances, allowed
+  /// pairs and the query's contact pairs are not included. Uses FCL's own GJK (libccd's
   /// throws on some inputs, fcl #319/#390) and falls back to libccd, then to 0 with a
   /// collision check, should one throw.
   double distance(const Query& q) const;

@@ -1620,7 +1620,7 @@ struct Planner::Impl {
     return wp;
   }
   /// Whether body b, re-instantiated at node t of step sj's roadmap, stays off the path.
-  bool clears(const WantedPath& wp, const Blocker& b, const Step& sj, int t) const {
+  bool clears(const WantedPath& wp, const Blocker& b, const Step& sj, int t) {
     std::vector<std::uint64_t> key{
         static_cast<std::uint64_t>(wp.robot), static_cast<std::uint64_t>(wp.rm),
         static_cast<std::uint64_t>(b.kind),   static_cast<std::uint64_t>(b.index),
@@ -1631,57 +1631,19 @@ struct Planner::Impl {
     clears_cache.emplace(std::move(key), ok);
     return ok;
   }
-  bool clears_uncached(const WantedPath& wp, const Blocker& b, const Step& sj, int t) const {
-    collision::Query q = collision::query_for(wp.robot, {});
-    q.composition = rms[wp.rm].composition();
-    q.contacts = rms[wp.rm].contacts();
-    q.statics = false;
-    q.self_collision = false;
-    q.check_bounds = false;
-    // The body's bounding sphere: an edge whose base stays farther from it than the body's
-    // radius plus the mover's reach cannot touch it, and is not checked (a conservative cull:
-    // the edges that are checked are checked exactly as before).
-    Eigen::Vector3d centre;
-    double radius = 0;
+  bool clears_uncached(const WantedPath& wp, const Blocker& b, const Step& sj, int t) {
+    // The path's nodes and edges under the body where it would stand, checked by the roadmap
+    // (bodies out of the mover's reach culled, results cached per pose).
+    std::vector<collision::ObjectAt> objects;
+    std::vector<collision::RobotAt> robots;
     if (b.kind == 0) {
       const GP* gp = gp_at(sj.rm, t);
       if (!gp) return true;
-      q.objects = {{b.index, gp->pose, gp->support}};
-      world::Link as_link;
-      as_link.collision = w.objects[b.index].collision;
-      centre = gp->pose.translation();
-      radius = world::link_radius(as_link);
+      objects = {{b.index, gp->pose, gp->support}};
     } else {
-      world::Composition c = rms[sj.rm].composition();
-      const world::Robot& other = w.robots[c.robot];
-      centre = world::base_pose(other, rms[sj.rm].node(t).q).translation();
-      radius = roadmap::composition_reach(other, world::attachment_reach(w, c));
-      q.robots = {{c, rms[sj.rm].node(t).q}};
+      robots = {{rms[sj.rm].composition(), rms[sj.rm].node(t).q}};
     }
-    collision::MotionOptions mo;
-    mo.resolution = opt.resolution;
-    const roadmap::Roadmap& road = rms[wp.rm];
-    const world::Robot& mover = w.robots[wp.robot];
-    const double clear = radius + road.reach();
-    const auto far = [&](const Config& qa, const Config& qb) {
-      const Eigen::Vector3d pa = world::base_pose(mover, qa).translation();
-      const Eigen::Vector3d pb = world::base_pose(mover, qb).translation();
-      const Eigen::Vector3d d = pb - pa;
-      const double len2 = d.squaredNorm();
-      const double s = len2 > 1e-12 ? std::clamp((centre - pa).dot(d) / len2, 0.0, 1.0) : 0.0;
-      return (pa + s * d - centre).norm() > clear * (1 + 1e-9) + 1e-9;
-    };
-    for (std::size_t i = 0; i + 1 < wp.nodes.size(); ++i) {
-      const Config& qa = road.node(wp.nodes[i]).q;
-      const Config& qb = road.node(wp.nodes[i + 1]).q;
-      if (far(qa, qb)) continue;
-      if (!checker.motion_valid(q, qa, qb, mo).valid) return false;
-    }
-    if (wp.nodes.size() == 1) {
-      q.q = road.node(wp.nodes[0]).q;
-      return checker.valid(q);
-    }
-    return true;
+    return rms[wp.rm].path_clear(wp.nodes, objects, robots);
   }
 
   /// `off_the_way`: skip the candidates that leave b on the motion's wanted path (b blocks it);
@@ -2155,12 +2117,18 @@ struct Planner::Impl {
   /// can graze a table for a few millimetres between two checked configurations. An edge that fails
   /// is cut from the roadmap and the path searched again to the same node — through nodes added
   /// round the grazing configuration (seeded draws) where the roadmap has no other way; when
-  /// that fails too the path stays as it is (and `asymov validate` reports the contact).
+  /// that fails too the path stays as it is (and `asymov validate` reports the contact). Edges
+  /// that the search's own continuous check passed (Roadmap::exact_between) are checked
+  /// against the bodies only.
   std::vector<int> verified_path(const Step& st) {
     std::vector<int> path = st.path;
     if (path.size() < 2) return path;
     roadmap::Roadmap& road = rms[st.rm];
     const collision::Query q = motion_query(st, road.node(path.front()).q);
+    // An edge the search already checked continuously against the static world needs it only
+    // against the bodies.
+    collision::Query bodies = q;
+    bodies.statics = false;
     collision::MotionOptions mo;
     mo.resolution = opt.resolution;
     mo.continuous = true;
@@ -2169,7 +2137,8 @@ struct Planner::Impl {
       int bad = -1;
       double at = 0;
       for (std::size_t k = 0; k + 1 < path.size() && bad < 0; ++k) {
-        const auto r = checker.motion_valid(q, road.node(path[k]).q, road.node(path[k + 1]).q, mo);
+        const auto r = checker.motion_valid(road.exact_between(path[k], path[k + 1]) ? bodies : q,
+                                            road.node(path[k]).q, road.node(path[k + 1]).q, mo);
         if (!r.valid) {
           bad = static_cast<int>(k);
           at = r.first_invalid;

@@ -142,6 +142,53 @@ const char* to_string(RoadType t) {
   return "?";
 }
 
+namespace {
+
+/// A planar base whose other joints are all prismatic or fixed (a forklift): every point of
+/// the composition, at any joint values, lies in the vertical cylinder of radius `rho` round
+/// the base point, between `zlo` and `zhi` above it — a much tighter bound than reach() for
+/// bodies beside it. `planar` false: reach()'s sphere only.
+struct MoverBound {
+  bool planar = false;
+  double rho = 0, zlo = 0, zhi = 0;
+};
+
+/// The composition's vertical-cylinder bound, when its base is
+/// planar, the base origin is not turned, and no revolute joint turns links against the base:
+/// then every point is an affine function of the joint values with a constant orientation in
+/// the base frame, so the bounds at the corners of the joint limits hold every configuration.
+MoverBound mover_bound(const world::World& w, const world::Composition& c) {
+  MoverBound b;
+  const world::Robot& r = w.robots.at(c.robot);
+  if (r.base != world::BaseType::Planar || !r.base_origin.linear().isIdentity(1e-12)) return b;
+  std::vector<const world::Joint*> prismatic;
+  for (const world::Joint& j : r.joints) {
+    if (j.type == world::JointType::Revolute) return b;
+    if (j.type == world::JointType::Prismatic) prismatic.push_back(&j);
+  }
+  if (prismatic.size() > 10) return b;
+  const Eigen::Vector3d origin = r.base_origin.translation();
+  Eigen::AlignedBox3d box;
+  const int base = world::base_coords(r.base);
+  for (unsigned corner = 0; corner < (1u << prismatic.size()); ++corner) {
+    Config q(static_cast<std::size_t>(r.dof()), 0.0);
+    for (std::size_t k = 0; k < prismatic.size(); ++k)
+      q[base + k] = corner >> k & 1 ? prismatic[k]->upper : prismatic[k]->lower;
+    box.extend(world::composition_bounds(w, c, q));
+  }
+  if (box.isEmpty()) return b;
+  b.planar = true;
+  for (int k = 0; k < 4; ++k)
+    b.rho = std::max(b.rho,
+                     std::hypot(k & 1 ? box.max().x() - origin.x() : box.min().x() - origin.x(),
+                                k & 2 ? box.max().y() - origin.y() : box.min().y() - origin.y()));
+  b.zlo = box.min().z() - origin.z();
+  b.zhi = box.max().z() - origin.z();
+  return b;
+}
+
+}  // namespace
+
 struct Roadmap::Impl {
   ompl::RNG rng;
   ompl::RNG shortcut_rng;
@@ -156,6 +203,7 @@ struct Roadmap::Impl {
   std::vector<double> kd_joint_lever;  ///< per movable joint coordinate
   std::vector<double> kd_f, kd_g;      ///< scratch: a query's two embeddings
   double epsilon = 0;                  ///< Params::nn_epsilon
+  MoverBound mover;                    ///< the composition's vertical-cylinder bound
   /// Edge id -> check result, open addressing with linear probing: looked up for every edge
   /// a constrained search relaxes (a fifth of the hybrid search's time went to the chains of
   /// a node-based hash map).
@@ -268,6 +316,7 @@ Roadmap::Roadmap(const collision::Checker& checker, world::Composition compositi
   impl_->nn.setDistanceFunction(
       [im](const int& a, const int& b) { return im->metric(im->cfg(a), im->cfg(b)); });
   const world::Robot& r = w.robots.at(comp_.robot);
+  impl_->mover = mover_bound(w, comp_);
   if (r.base == world::BaseType::Free) {
     // The metric's levers, measured on it (a sum of independent terms), rounded down so that
     // the embedding stays a lower bound.
@@ -582,6 +631,13 @@ int Roadmap::edge_between(int a, int b) const {
   return -1;
 }
 
+bool Roadmap::exact_between(int a, int b) const {
+  if (a < 0 || a >= node_count()) return false;
+  for (auto [v, e] : adj_[a])
+    if (v == b && cut_[e] == kExact) return true;
+  return false;
+}
+
 template <class NodeOk, class EdgeOk>
 std::vector<int> Roadmap::astar(int a, int b, NodeOk&& node_ok, EdgeOk&& edge_ok) const {
   const int n = node_count();
@@ -622,8 +678,10 @@ struct Roadmap::Constraint {
   Roadmap* rm;
   std::vector<Impl::BodyCache*> caches;
   std::vector<collision::Query> probes;
-  /// Each body's bounding sphere: nodes and edges whose composition stays farther away are
-  /// valid against it without an exact check.
+  /// Each body's bounds where it stands, and their bounding sphere: nodes and edges whose
+  /// composition (reach() round the base point, or the vertical cylinder of a planar mover,
+  /// MoverBound) stays clear of them are valid against the body without an exact check.
+  std::vector<Eigen::AlignedBox3d> bounds;
   std::vector<Eigen::Vector3d> centres;
   std::vector<double> radii;
 
@@ -631,11 +689,30 @@ struct Roadmap::Constraint {
     return world::base_pose(rm->checker_->world().robots[rm->comp_.robot], rm->nodes_[n].q)
         .translation();
   }
+  void add_body(const Eigen::AlignedBox3d& b) {
+    bounds.push_back(b);
+    centres.push_back(b.center());
+    radii.push_back(0.5 * b.diagonal().norm());
+  }
+  /// The planar mover's cylinder at base point p stays clear of body i.
+  bool cylinder_clear(const Eigen::Vector3d& p, std::size_t i) const {
+    const MoverBound& mb = rm->impl_->mover;
+    const Eigen::AlignedBox3d& b = bounds[i];
+    if (p.z() + mb.zhi < b.min().z() || p.z() + mb.zlo > b.max().z()) return true;
+    const double dx = std::max({b.min().x() - p.x(), 0.0, p.x() - b.max().x()});
+    const double dy = std::max({b.min().y() - p.y(), 0.0, p.y() - b.max().y()});
+    return std::hypot(dx, dy) > mb.rho;
+  }
+  bool node_clear(int n, std::size_t i) const {
+    const Eigen::Vector3d p = base_point(n);
+    if (rm->impl_->mover.planar) return cylinder_clear(p, i);
+    return (p - centres[i]).norm() > radii[i] + rm->reach_;
+  }
   bool node_ok(int n) {
     for (std::size_t i = 0; i < caches.size(); ++i) {
       std::int8_t& st = caches[i]->nodes[n];
       if (st == 0) {
-        if ((base_point(n) - centres[i]).norm() > radii[i] + rm->reach_) {
+        if (node_clear(n, i)) {
           st = 1;
         } else {
           probes[i].q = rm->nodes_[n].q;
@@ -667,8 +744,22 @@ struct Roadmap::Constraint {
         // Only the part of the motion whose base comes within reach of the body needs exact
         // checks: the base moves linearly, so that part is one interval [s0, s1] of the edge.
         const Eigen::Vector3d pa = base_point(ed.a), pb = base_point(ed.b);
-        const double r = radii[i] + rm->reach_;
-        const Eigen::Vector3d d = pb - pa, f = pa - centres[i];
+        const MoverBound& mb = rm->impl_->mover;
+        // A planar mover: the base moves in the horizontal plane, so its cylinder misses a
+        // body above or below it all along, and otherwise the part of the edge within rho of
+        // the body's horizontal bounding circle is the one to check.
+        if (mb.planar &&
+            (pa.z() + mb.zhi < bounds[i].min().z() || pa.z() + mb.zlo > bounds[i].max().z())) {
+          state = 1;
+          continue;
+        }
+        Eigen::Vector3d d = pb - pa, f = pa - centres[i];
+        double r = radii[i] + rm->reach_;
+        if (mb.planar) {
+          d.z() = 0;
+          f.z() = 0;
+          r = mb.rho + 0.5 * Eigen::Vector2d(bounds[i].sizes().x(), bounds[i].sizes().y()).norm();
+        }
         const double A = d.squaredNorm(), B = 2 * f.dot(d), C = f.squaredNorm() - r * r;
         double s0 = 0, s1 = 1;
         if (A < 1e-12) {
@@ -705,7 +796,7 @@ struct Roadmap::Constraint {
 
 Roadmap::Constraint Roadmap::constraint(const std::vector<collision::ObjectAt>& objects,
                                         const std::vector<collision::RobotAt>& robots) {
-  Constraint c{this, {}, {}, {}, {}};
+  Constraint c{this, {}, {}, {}, {}, {}};
   const world::World& w = checker_->world();
   auto probe_for = [&](collision::Query q) {
     q.composition = comp_;
@@ -725,10 +816,9 @@ Roadmap::Constraint Roadmap::constraint(const std::vector<collision::ObjectAt>& 
     collision::Query q = collision::query_for(comp_.robot, {});
     q.objects = {o};
     c.probes.push_back(probe_for(std::move(q)));
-    world::Link as_link;
-    as_link.collision = w.objects.at(o.object).collision;
-    c.centres.push_back(o.pose.translation());
-    c.radii.push_back(world::link_radius(as_link));
+    Eigen::AlignedBox3d b;
+    world::add_bounds(w.objects.at(o.object).collision, o.pose, b);
+    c.add_body(b);
   }
   for (const auto& r : robots) {
     BodyKey key{1, r.composition.robot, {}};
@@ -743,9 +833,7 @@ Roadmap::Constraint Roadmap::constraint(const std::vector<collision::ObjectAt>& 
     collision::Query q = collision::query_for(comp_.robot, {});
     q.robots = {r};
     c.probes.push_back(probe_for(std::move(q)));
-    const world::Robot& other = w.robots.at(r.composition.robot);
-    c.centres.push_back(world::base_pose(other, r.q).translation());
-    c.radii.push_back(composition_reach(other, world::attachment_reach(w, r.composition)));
+    c.add_body(world::composition_bounds(w, r.composition, r.q));
   }
   return c;
 }
@@ -790,6 +878,34 @@ int Roadmap::reach_any(int from, const std::vector<int>& targets,
   if (from < 0 || from >= node_count() || targets.empty()) return -1;
   Constraint c = constraint(objects, robots);
   if (!c.node_ok(from)) return -1;
+  std::vector<int> prev(nodes_.size());
+  std::vector<int> todo;
+  for (int round = 0; round < kLazyRounds; ++round) {
+    // Breadth-first through what is not known invalid: the candidate with the fewest edges.
+    std::fill(prev.begin(), prev.end(), -2);
+    todo.assign(1, from);
+    prev[from] = -1;
+    int hit = -1;
+    for (std::size_t k = 0; k < todo.size() && hit < 0; ++k) {
+      const int u = todo[k];
+      if (std::binary_search(targets.begin(), targets.end(), u)) {
+        hit = u;
+        break;
+      }
+      for (const auto& [v, e] : adj_[u])
+        if (prev[v] == -2 && !c.node_bad(v) && !c.edge_bad(e)) {
+          prev[v] = u;
+          todo.push_back(v);
+        }
+    }
+    if (hit < 0) return -1;  // every way is known to be cut
+    bool ok = true;
+    for (int v = hit; ok && prev[v] >= 0; v = prev[v]) {
+      const int e = taken_edge(prev[v], v, c);
+      ok = c.node_ok(v) && e >= 0 && c.edge_ok(e);
+    }
+    if (ok) return hit;
+  }
   int found = -1;
   bfs(from, c, [&](int u) {
     if (!std::binary_search(targets.begin(), targets.end(), u)) return false;
@@ -797,6 +913,21 @@ int Roadmap::reach_any(int from, const std::vector<int>& targets,
     return true;
   });
   return found;
+}
+
+bool Roadmap::path_clear(const std::vector<int>& path,
+                         const std::vector<collision::ObjectAt>& objects,
+                         const std::vector<collision::RobotAt>& robots) {
+  Constraint c = constraint(objects, robots);
+  for (std::size_t k = 0; k < path.size(); ++k) {
+    if (path[k] < 0 || path[k] >= node_count() || !c.node_ok(path[k])) return false;
+    if (k == 0) continue;
+    bool any = false;  // some edge between the two is valid
+    for (const auto& [v, e] : adj_[path[k - 1]])
+      if (v == path[k] && !any) any = c.edge_ok(e);
+    if (!any) return false;
+  }
+  return true;
 }
 
 std::vector<int> Roadmap::reach_all(int from, const std::vector<int>& targets,

@@ -139,6 +139,9 @@ class Roadmap {
   int cut_count() const { return cut_count_; }
   /// The edge joining nodes a and b that is not cut, or -1.
   int edge_between(int a, int b) const;
+  /// Nodes a and b are joined by an edge that passed the continuous check against what the
+  /// roadmap avoids (the static world; the paths the constrained searches return).
+  bool exact_between(int a, int b) const;
 
   /// Shortest path (A* on edge lengths, swept-distance heuristic), node ids a..b; empty when
   /// not connected.
@@ -150,12 +153,21 @@ class Roadmap {
   std::vector<int> accessible(int from, const std::vector<collision::ObjectAt>& objects,
                               const std::vector<collision::RobotAt>& robots = {});
 
-  /// The first of `targets` (sorted ids) found reachable from `from` under the given bodies
-  /// (breadth-first, lazily checked and cached as for accessible()), or -1: a feasibility test
-  /// that stops early instead of listing the whole accessibility.
+  /// One of `targets` (sorted ids) reachable from `from` under the given bodies, one with the
+  /// fewest edges on the way, or -1: a feasibility test that stops early instead of listing
+  /// the whole accessibility. Lazy: a path with the fewest edges to a target through the
+  /// nodes and edges not known to be invalid, only its own nodes and edges then checked (and
+  /// cached, as for accessible()), repeated without whatever failed; after a few failed
+  /// candidates, the breadth-first walk. Where a target is reachable it checks a path's worth
+  /// instead of a region's.
   int reach_any(int from, const std::vector<int>& targets,
                 const std::vector<collision::ObjectAt>& objects,
                 const std::vector<collision::RobotAt>& robots = {});
+  /// Every node and edge of `path` (node ids, consecutive ones joined by an edge) is valid
+  /// under the given bodies (lazily checked and cached as for accessible(); an edge that is
+  /// cut does not count).
+  bool path_clear(const std::vector<int>& path, const std::vector<collision::ObjectAt>& objects,
+                  const std::vector<collision::RobotAt>& robots = {});
   /// The `targets` (sorted ids) reachable from `from` under the given bodies: accessible(from)
   /// ∩ targets, found by the same breadth-first walk, which stops once every target is found
   /// (the same answer with fewer edge checks when the targets are near).

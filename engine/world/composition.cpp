@@ -76,4 +76,16 @@ std::vector<double> attachment_reach(const World& w, const Composition& c) {
   return extra;
 }
 
+Eigen::AlignedBox3d composition_bounds(const World& w, const Composition& c, const Config& q) {
+  const Robot& r = w.robots.at(c.robot);
+  std::vector<Pose> links, att;
+  forward_kinematics(r, q, links);
+  attachment_poses(c, links, att);
+  Eigen::AlignedBox3d box;
+  for (std::size_t l = 0; l < links.size(); ++l) add_bounds(r.links[l].collision, links[l], box);
+  for (std::size_t i = 0; i < c.attachments.size(); ++i)
+    add_bounds(w.objects.at(c.attachments[i].object).collision, att[i], box);
+  return box;
+}
+
 }  // namespace asymov::world

@@ -40,4 +40,7 @@ void attachment_poses(const Composition& c, const std::vector<Pose>& link_poses,
 /// Per-link extra radius the attached objects add (for swept_bound).
 std::vector<double> attachment_reach(const World& w, const Composition& c);
 
+/// World-frame bounds of the composition's collision shapes (links and attached objects) at q.
+Eigen::AlignedBox3d composition_bounds(const World& w, const Composition& c, const Config& q);
+
 }  // namespace asymov::world

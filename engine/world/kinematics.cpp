@@ -40,6 +40,30 @@ double shape_radius(const Geom& g) {
 }
 }  // namespace
 
+void add_bounds(const std::vector<Geom>& shapes, const Pose& at, Eigen::AlignedBox3d& box) {
+  for (const Geom& g : shapes) {
+    const Pose p = at * g.origin;
+    auto corners = [&](const Eigen::Vector3d& half) {
+      for (int k = 0; k < 8; ++k)
+        box.extend(p * Eigen::Vector3d(k & 1 ? half.x() : -half.x(), k & 2 ? half.y() : -half.y(),
+                                       k & 4 ? half.z() : -half.z()));
+    };
+    std::visit(
+        [&](const auto& s) {
+          using T = std::decay_t<decltype(s)>;
+          if constexpr (std::is_same_v<T, Box>) corners(0.5 * s.size);
+          if constexpr (std::is_same_v<T, Cylinder>)
+            corners(Eigen::Vector3d(s.radius, s.radius, 0.5 * s.length));
+          if constexpr (std::is_same_v<T, Sphere>) corners(Eigen::Vector3d::Constant(s.radius));
+          if constexpr (std::is_same_v<T, Capsule>)
+            corners(Eigen::Vector3d(s.radius, s.radius, 0.5 * s.length + s.radius));
+          if constexpr (std::is_same_v<T, Mesh>)
+            for (const auto& v : s.mesh->vertices) box.extend(p * v.cwiseProduct(s.scale));
+        },
+        g.shape);
+  }
+}
+
 double link_radius(const Link& l) {
   double r = 0;
   for (const Geom& g : l.collision) r = std::max(r, shape_radius(g));

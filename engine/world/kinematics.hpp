@@ -57,4 +57,9 @@ class SweptMetric {
 /// Largest distance from a link frame's origin to any point of its collision geometry.
 double link_radius(const Link& l);
 
+/// Extends `box` to hold the collision shapes placed in frame `at`: boxes by their corners,
+/// meshes by their vertices, cylinders, capsules and spheres by the corners of their own
+/// bounding boxes.
+void add_bounds(const std::vector<Geom>& shapes, const Pose& at, Eigen::AlignedBox3d& box);
+
 }  // namespace asymov::world

@@ -1128,6 +1128,45 @@ TEST(CollisionDistance, HandComputed) {
   }
 }
 
+TEST(CollisionDistance, NearestOfManyBoxesMatchesBruteForce) {
+  // Axis-aligned boxes: the distance of two is the gap between them, so the nearest of many
+  // (found through the statics' tree and the boxes' bounds, nearest first) can be checked
+  // against every pair. Some statics stand on top of each other and some probes touch.
+  World w;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> pos(-4, 4), size(0.1, 1.2);
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> boxes;  // lo, hi
+  for (int i = 0; i < 60; ++i) {
+    const Eigen::Vector3d c(pos(rng), pos(rng), pos(rng)), e(size(rng), size(rng), size(rng));
+    std::string name = "box-";
+    name += std::to_string(i);
+    w.statics.push_back(body(name, translation(c.x(), c.y(), c.z()), {geom(Box{e})}));
+    boxes.emplace_back(c - e / 2, c + e / 2);
+  }
+  const Eigen::Vector3d probe(0.3, 0.5, 0.2);
+  w.robots.push_back(flyer("probe", {geom(Box{probe})}));
+  const CollisionModel m(w);
+  const Checker c(m);
+  int touching = 0;
+  for (int k = 0; k < 200; ++k) {
+    const Eigen::Vector3d p(pos(rng), pos(rng), pos(rng));
+    double want = std::numeric_limits<double>::infinity();
+    for (const auto& [lo, hi] : boxes) {
+      const Eigen::Vector3d gap =
+          (lo - (p + probe / 2)).cwiseMax((p - probe / 2) - hi).cwiseMax(Eigen::Vector3d::Zero());
+      want = std::min(want, gap.norm());
+    }
+    touching += want == 0;
+    const double got = c.distance(query_for(0, at(p.x(), p.y(), p.z())));
+    if (want == 0)
+      EXPECT_EQ(got, 0) << "probe at " << p.transpose();
+    else
+      EXPECT_NEAR(got, want, 1e-6) << "probe at " << p.transpose();
+  }
+  EXPECT_GT(touching, 5);
+  EXPECT_LT(touching, 150);
+}
+
 // --------------------------------------------------------------- counters and bounds
 TEST(CollisionCounters, CountExactly) {
   World w = block_and_probe(Box{{1, 1, 1}});

@@ -769,6 +769,61 @@ TEST(RoadmapAccessible, MatchesBruteForceUnderMovableBodies) {
   EXPECT_TRUE(rm.accessible(rm.node_count(), {in_opening}).empty());
 }
 
+/// A planar robot with a prismatic lift: a 0.4 x 0.3 x 0.3 body and forks (0.5 x 0.2 x 0.02)
+/// that reach 0.8 m ahead of the base and rise from 0.05 to 0.87 m.
+world::Robot lift_robot(const std::string& name) {
+  world::Robot r = box_robot(name);
+  r.links[0].collision = {box_geom(0.4, 0.3, 0.3, translation(0, 0, 0.15))};
+  world::Link forks;
+  forks.name = "forks";
+  forks.collision.push_back(box_geom(0.5, 0.2, 0.02, translation(0.25, 0, 0.01)));
+  r.links.push_back(forks);
+  r.joints = {
+      {"lift", world::JointType::Prismatic, 0, 1, translation(0.3, 0, 0.05), {0, 0, 1}, 0, 0.8}};
+  r.initial = {-1, 0, 0, 0};
+  return r;
+}
+
+TEST(RoadmapAccessible, PlanarLiftRobotAmongBodiesAtEveryHeight) {
+  // The bodies a planar robot with prismatic joints may touch are culled by its vertical
+  // cylinder (its horizontal reach round the base, its height range over every lift): the
+  // accessibility is still the brute force's, bodies out of its height range cost no check,
+  // and one beside the lifted forks is seen.
+  World w;
+  w.name = "lift-room";
+  w.robots = {lift_robot("lifter"), lift_robot("other")};
+  for (const char* name : {"low", "high"}) {
+    world::Object o;
+    o.name = name;
+    o.collision.push_back(box_geom(0.3, 0.3, 0.2, translation(0, 0, 0.1)));
+    w.objects.push_back(o);
+  }
+  const auto env = make_env(std::move(w));
+  Roadmap rm = transit(*env, 23);
+  grow_until(rm, 50, 400, [&] { return rm.node_count() >= 150 && rm.component_count() == 1; });
+  ASSERT_EQ(rm.component_count(), 1);
+  const ObjectAt middle{0, translation(0, 0, 0), -1};
+  const ObjectAt shelf{1, translation(0.5, 0.3, 0.6), -1};  // only lifted forks reach it
+  const ObjectAt above{1, translation(0, 0, 0.95), -1};     // over everything
+  const ObjectAt far_left{0, translation(-3.2, 0, 0), -1};  // out of horizontal reach
+  const RobotAt lifted{world::Composition{1, {}}, {1.0, -0.5, kPi, 0.8}};
+  for (int from : {0, rm.node_count() / 2, rm.node_count() - 1}) {
+    expect_accessible(rm, from, {middle});
+    expect_accessible(rm, from, {shelf});
+    expect_accessible(rm, from, {middle, shelf}, {lifted});
+    expect_accessible(rm, from, {above}, {lifted});
+  }
+  env->checker->reset_counters();
+  EXPECT_EQ(rm.accessible(0, {above}).size(), static_cast<std::size_t>(rm.node_count()));
+  EXPECT_EQ(rm.accessible(0, {far_left}).size(), static_cast<std::size_t>(rm.node_count()));
+  EXPECT_EQ(env->checker->counters().configurations, 0u) << "culled bodies were checked";
+  // A body at the forks' height only, beside the robot, is checked.
+  const ObjectAt other_shelf{1, translation(-0.5, -0.3, 0.6), -1};
+  rm.accessible(0, {other_shelf});
+  EXPECT_GT(env->checker->counters().configurations, 0u);
+  expect_accessible(rm, 0, {other_shelf});
+}
+
 // ---------------------------------------------------------------------------------------------
 // save() / load().
 
