@@ -81,36 +81,45 @@ SearchStatus from_stop(Budget::Stop s) {
   return SearchStatus::Exhausted;
 }
 
-/// The lazy search's open list: FIFO buckets indexed by the (integral) heuristic value, so an
-/// entry is just (parent, operator), 8 bytes, and push / pop are O(1) amortised.
-class BucketQueue {
+/// An entry of the lazy search's open lists: a parent state and an operator applicable in it.
+struct QueueItem {
+  StateId parent;
+  int op;
+};
+
+/// The lazy search's h-ordered open lists: FIFO buckets indexed by the (integral) key, over
+/// runs of entries. A run is one parent's successors (or preferred successors) in operator
+/// order, all pushed with the parent's key, held as a range of a pool of operator ids that the
+/// queues of one search share; pops come out entry by entry, in the order of a FIFO bucket
+/// queue of single entries. 12 bytes per run and queue plus 4 per operator, once, instead of
+/// 8 per entry and queue (satellite p20 generates 900 000 entries into three such queues).
+class RunQueue {
  public:
-  struct Item {
-    StateId parent;
-    int op;
-  };
+  explicit RunQueue(const std::vector<int>& pool) : pool_(pool) {}
   bool empty() const { return size_ == 0; }
-  std::size_t size() const { return size_; }
   std::size_t bytes() const { return bytes_; }
-  void push(double h, Item it) {
+  /// Queues (parent, pool[begin]), ..., (parent, pool[end - 1]) under key h.
+  void push_run(double h, StateId parent, std::uint32_t begin, std::uint32_t end) {
+    if (begin == end) return;
     const std::size_t k = h >= 1e8 ? 100'000'000 : static_cast<std::size_t>(h < 0 ? 0 : h);
     if (k >= buckets_.size()) {
       buckets_.resize(k + 1);
       heads_.resize(k + 1, 0);
     }
     auto& b = buckets_[k];
-    if (b.size() == b.capacity()) bytes_ += b.capacity() * sizeof(Item);
-    b.push_back(it);
+    if (b.size() == b.capacity()) bytes_ += b.capacity() * sizeof(Run);
+    b.push_back({parent, begin, end});
     if (k < min_) min_ = k;
-    ++size_;
+    size_ += end - begin;
   }
-  Item pop() {
+  QueueItem pop() {
     while (heads_[min_] == buckets_[min_].size()) ++min_;
     auto& b = buckets_[min_];
-    const Item it = b[heads_[min_]++];
-    if (heads_[min_] == b.size()) {
-      bytes_ -= b.capacity() * sizeof(Item);
-      std::vector<Item>().swap(b);
+    Run& r = b[heads_[min_]];
+    const QueueItem it{r.parent, pool_[r.begin++]};
+    if (r.begin == r.end && ++heads_[min_] == b.size()) {
+      bytes_ -= b.capacity() * sizeof(Run);
+      std::vector<Run>().swap(b);
       heads_[min_] = 0;
     }
     --size_;
@@ -118,7 +127,12 @@ class BucketQueue {
   }
 
  private:
-  std::vector<std::vector<Item>> buckets_;
+  struct Run {
+    StateId parent;
+    std::uint32_t begin, end;
+  };
+  const std::vector<int>& pool_;
+  std::vector<std::vector<Run>> buckets_;
   std::vector<std::size_t> heads_;
   std::size_t min_ = ~std::size_t{0};
   std::size_t size_ = 0;
@@ -191,7 +205,7 @@ class TypeQueue {
   explicit TypeQueue(std::uint64_t seed) : rng_(seed) {}
   bool empty() const { return buckets_.empty(); }
   std::size_t size() const { return size_; }
-  void push(double h, double g, const BucketQueue::Item& e) {
+  void push(double h, double g, const QueueItem& e) {
     const auto key = std::make_pair(h, g);
     auto it = index_.find(key);
     if (it == index_.end()) {
@@ -201,11 +215,11 @@ class TypeQueue {
     buckets_[it->second].second.push_back(e);
     ++size_;
   }
-  BucketQueue::Item pop() {
+  QueueItem pop() {
     const std::size_t b = std::uniform_int_distribution<std::size_t>(0, buckets_.size() - 1)(rng_);
     auto& entries = buckets_[b].second;
     const std::size_t i = std::uniform_int_distribution<std::size_t>(0, entries.size() - 1)(rng_);
-    const BucketQueue::Item e = entries[i];
+    const QueueItem e = entries[i];
     entries[i] = entries.back();
     entries.pop_back();
     --size_;
@@ -227,7 +241,7 @@ class TypeQueue {
     }
   };
   std::mt19937_64 rng_;
-  std::vector<std::pair<std::pair<double, double>, std::vector<BucketQueue::Item>>> buckets_;
+  std::vector<std::pair<std::pair<double, double>, std::vector<QueueItem>>> buckets_;
   std::unordered_map<std::pair<double, double>, std::size_t, KeyHash> index_;
   std::size_t size_ = 0;
 };
@@ -376,7 +390,9 @@ struct Searcher::Impl {
     }
     // Queues: 0 h_FF, 1 h_FF preferred, 2 landmarks, 3 landmarks preferred, 4 successors of
     // novel states (by h_FF), 5 type-based.
-    BucketQueue open[5];
+    std::vector<int> pool;  // the operators of every run (RunQueue), in push order
+    RunQueue open[5] = {RunQueue(pool), RunQueue(pool), RunQueue(pool), RunQueue(pool),
+                        RunQueue(pool)};
     TypeQueue typed(0x5eed);
     int prio[6] = {0, 0, 0, 0, 0, 0};
     const bool use_novelty = opt.novelty && opt.type_exploration;
@@ -413,19 +429,21 @@ struct Searcher::Impl {
         pref.swap(merged);
       }
       const bool is_novel = use_novelty && novel[id];
-      for (int o : ops) {
-        const BucketQueue::Item e{id, o};
-        open[0].push(h[id], e);
-        if (is_novel) open[4].push(h[id], e);
-        if (lms) open[2].push(hl[id], e);
-        if (opt.type_exploration) typed.push(h[id], g[id], e);
-        ++stats.generated;
+      const auto b0 = static_cast<std::uint32_t>(pool.size());
+      pool.insert(pool.end(), ops.begin(), ops.end());
+      const auto b1 = static_cast<std::uint32_t>(pool.size());
+      open[0].push_run(h[id], id, b0, b1);
+      if (is_novel) open[4].push_run(h[id], id, b0, b1);
+      if (lms) open[2].push_run(hl[id], id, b0, b1);
+      if (opt.type_exploration) {
+        for (int o : ops) typed.push(h[id], g[id], {id, o});
       }
-      if (use_pref) {
-        for (int o : pref) {
-          open[1].push(h[id], {id, o});
-          if (lms) open[3].push(hl[id], {id, o});
-        }
+      stats.generated += ops.size();
+      if (use_pref && !pref.empty()) {
+        pool.insert(pool.end(), pref.begin(), pref.end());
+        const auto p1 = static_cast<std::uint32_t>(pool.size());
+        open[1].push_run(h[id], id, b1, p1);
+        if (lms) open[3].push_run(hl[id], id, b1, p1);
       }
     };
     if (tr.is_goal(start)) {
@@ -434,9 +452,10 @@ struct Searcher::Impl {
     }
     expand(s0);
     while (true) {
-      const std::size_t queue_bytes =
-          open[0].bytes() + open[1].bytes() + open[2].bytes() + open[3].bytes() + open[4].bytes() +
-          novelty.bytes() + novel.capacity() + typed.size() * 2 * sizeof(BucketQueue::Item);
+      const std::size_t queue_bytes = open[0].bytes() + open[1].bytes() + open[2].bytes() +
+                                      open[3].bytes() + open[4].bytes() +
+                                      pool.capacity() * sizeof(int) + novelty.bytes() +
+                                      novel.capacity() + typed.size() * 2 * sizeof(QueueItem);
       const Budget::Stop stop = budget.check(1, bytes(0, 0) + queue_bytes + acc.capacity() * 8);
       if (stop != Budget::Stop::None) {
         res.status = from_stop(stop);
@@ -458,7 +477,7 @@ struct Searcher::Impl {
         return res;
       }
       ++prio[q];
-      const BucketQueue::Item e = q == 5 ? typed.pop() : open[q].pop();
+      const QueueItem e = q == 5 ? typed.pop() : open[q].pop();
       tr.apply(reg.get(e.parent), e.op, buf.data(), scratch);
       const double ng = g[e.parent] + tr.cost(reg.get(e.parent), e.op);
       const StateId id = add_state(buf.data(), fresh);
