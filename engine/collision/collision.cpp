@@ -337,10 +337,12 @@ struct CollisionModel::Impl {
 
   /// The smallest gap between box b and the box of a static part that `ref` may touch, or
   /// `best` when none is nearer (the tree is pruned by its nodes' boxes). With the moving
-  /// part itself (`part` at `pose`), box shapes' gaps are their separating-axis gaps.
+  /// part itself (`part` at `pose`), box shapes' gaps under `refine_below` are their
+  /// separating-axis gaps.
   double static_gap(const Box3& b, const BodyRef& ref, const World& w, double best,
                     const Part* part = nullptr, const Pose* pose = nullptr,
-                    const std::vector<int>* only = nullptr) const {
+                    const std::vector<int>* only = nullptr,
+                    double refine_below = std::numeric_limits<double>::infinity()) const {
     if (tree.empty()) return best;
     int stack[64];
     int top = 0;
@@ -355,7 +357,7 @@ struct CollisionModel::Impl {
           if (d >= best || w.collision_allowed(ref, {BodyRef::Kind::Static, sp.body, -1})) continue;
           if (only && std::find(only->begin(), only->end(), sp.body) == only->end()) continue;
           // Two boxes: their separating-axis gap, tighter than the boxes' when they turn.
-          if (part && part->is_box && sp.part.is_box)
+          if (part && part->is_box && sp.part.is_box && d < refine_below)
             d = std::max(d, box_gap(part->box_half, *pose, sp.part.box_half, sp.pose));
           if (d >= best) continue;
           best = d;
@@ -773,6 +775,52 @@ bool Checker::valid(const Query& q, CollisionReport* report) const {
   return true;
 }
 
+namespace {
+
+/// A lower bound of distance(q) from the parts' boxes alone (for two box shapes their
+/// separating-axis gap), over the same pairs: no self-distances, allowed or contact pairs.
+double clearance_bound(const CollisionModel::Impl& m, const World& w, const Query& q) {
+  Scratch& sc = scratch();
+  std::vector<Moving>& mine = sc.dist_mine;
+  std::vector<Moving>& others = sc.dist_others;
+  mine.clear();
+  others.clear();
+  compose(m, w, q.composition, q.q, mine, nullptr);
+  for (const ObjectAt& o : q.objects)
+    add_body(others, m.objects.at(o.object), o.pose, {BodyRef::Kind::Object, o.object, -1});
+  for (const RobotAt& r : q.robots) compose(m, w, r.composition, r.q, others, nullptr);
+  auto in_contact = [&](const BodyRef& x, const BodyRef& y) {
+    for (const ContactAllowance& c : q.contacts)
+      if ((c.a == x && c.b == y) || (c.a == y && c.b == x)) return true;
+    return false;
+  };
+  double gap = std::numeric_limits<double>::infinity();
+  for (const Moving& a : mine) {
+    for (const Moving& b : others) {
+      if (a.ref == b.ref || w.collision_allowed(a.ref, b.ref) || in_contact(a.ref, b.ref)) continue;
+      double d = a.box.distance(b.box);
+      if (d < gap && a.part->is_box && b.part->is_box)
+        d = std::max(d, box_gap(a.part->box_half, a.pose, b.part->box_half, b.pose));
+      gap = std::min(gap, d);
+    }
+    if (!q.statics) continue;
+    m.near_statics(a.box, gap, [&](int si, double d) {
+      const auto& st = m.statics[si];
+      const BodyRef sref{BodyRef::Kind::Static, st.body, -1};
+      if (w.collision_allowed(a.ref, sref) || in_contact(a.ref, sref)) return;
+      if (!q.statics_only.empty() &&
+          std::find(q.statics_only.begin(), q.statics_only.end(), st.body) == q.statics_only.end())
+        return;
+      if (a.part->is_box && st.part.is_box)
+        d = std::max(d, box_gap(a.part->box_half, a.pose, st.part.box_half, st.pose));
+      gap = std::min(gap, d);
+    });
+  }
+  return gap;
+}
+
+}  // namespace
+
 MotionResult Checker::motion_valid(const Query& q, const Config& a, const Config& b,
                                    const MotionOptions& opts) const {
   motions_.fetch_add(1, std::memory_order_relaxed);
@@ -801,6 +849,7 @@ MotionResult Checker::motion_valid(const Query& q, const Config& a, const Config
     n = std::max(1, static_cast<int>(std::ceil(swept() / std::max(opts.resolution, 1e-9))));
   Query probe = q;
   if (opts.continuous) {
+    constexpr double kExactBelow = 0.01;  // metres
     const double bound = swept();
     // distance() covers every pair but those it leaves out and valid() still checks: the
     // robot's own parts and the query's contact pairs (allowed within their tolerance). So
@@ -840,7 +889,10 @@ MotionResult Checker::motion_valid(const Query& q, const Config& a, const Config
         return res;
       }
       if (s >= 1) break;
-      const double d = distance(probe);
+      // The boxes' bound where it is far from everything (a few box tests), the exact
+      // distance near it (GJK).
+      double d = clearance_bound(model_.impl(), w, probe);
+      if (d < kExactBelow) d = distance(probe);
       if (d < opts.clearance || ++guard > 1000000) {
         res.valid = false;
         res.first_invalid = s;
@@ -920,6 +972,9 @@ MotionResult Checker::motion_valid(const Query& q, const Config& a, const Config
     if (jsw > 0) stride = std::max(1, static_cast<int>(std::min(sw / jsw, static_cast<double>(n))));
   }
   std::vector<Moving>& mine = scratch().box_mine;
+  // Boxes' gaps of 16 samples or more already skip plenty: only nearer ones are worth their
+  // separating-axis gap.
+  const double refine_below = 16 * per_sample;
   // The gap at sample k, or 0 once the sample is checked exactly and found valid; -1: invalid.
   auto gap_at = [&](int k, const Config& qk) {
     mine.clear();
@@ -928,11 +983,11 @@ MotionResult Checker::motion_valid(const Query& q, const Config& a, const Config
     for (const Moving& pa : mine) {
       if (q.statics)
         gap = m.static_gap(pa.box, pa.ref, w, gap, pa.part, &pa.pose,
-                           q.statics_only.empty() ? nullptr : &q.statics_only);
+                           q.statics_only.empty() ? nullptr : &q.statics_only, refine_below);
       for (const Moving& pb : others) {
         if (w.collision_allowed(pa.ref, pb.ref)) continue;
         double d = pa.box.distance(pb.box);
-        if (d < gap && pa.part->is_box && pb.part->is_box)
+        if (d < gap && d < refine_below && pa.part->is_box && pb.part->is_box)
           d = std::max(d, box_gap(pa.part->box_half, pa.pose, pb.part->box_half, pb.pose));
         gap = std::min(gap, d);
       }

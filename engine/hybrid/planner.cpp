@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <limits>
 #include <map>
+#include <numeric>
 #include <set>
 #include <sstream>
 
@@ -2171,6 +2172,11 @@ struct Planner::Impl {
     mo.resolution = opt.resolution;
     exact.resolution = opt.resolution;
     exact.continuous = true;
+    // The waypoints' original indices: a pair found invalid once is not checked again (the
+    // draws, and so the result, stay the same).
+    std::vector<int> ids(path.size());
+    std::iota(ids.begin(), ids.end(), 0);
+    std::set<std::pair<int, int>> failed;
     for (int it = 0; it < opt.shortcut_iterations && path.size() > 2; ++it) {
       const int n = static_cast<int>(path.size());
       int i = rng.below(n), j = rng.below(n);
@@ -2178,11 +2184,15 @@ struct Planner::Impl {
       if (j - i < 2) continue;
       // Keep the first and last edges (approach, lift): they enter grasps straight.
       if (i == 0 || j == n - 1) continue;
+      if (failed.count({ids[i], ids[j]})) continue;
       // The resolution's check first (most candidates fail it early), then the exact one.
       if (!checker.motion_valid(q, path[i], path[j], mo).valid ||
-          !checker.motion_valid(q, path[i], path[j], exact).valid)
+          !checker.motion_valid(q, path[i], path[j], exact).valid) {
+        failed.insert({ids[i], ids[j]});
         continue;
+      }
       path.erase(path.begin() + i + 1, path.begin() + j);
+      ids.erase(ids.begin() + i + 1, ids.begin() + j);
     }
     return path;
   }

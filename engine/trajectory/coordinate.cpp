@@ -72,6 +72,10 @@ struct StepLayout {
   std::vector<int> robots;            ///< involved robots (moving or taking / leaving), sorted
   std::vector<Config> robot_pre;      ///< per involved robot: its configuration before the step
   std::vector<ObjectLayout> objects;  ///< handled objects, sorted by object
+  /// Holds every body of the step at every instant (robots at the dense samples, widened by
+  /// the resolution; objects where they rest), unless an object slides (`bounded` false).
+  Eigen::AlignedBox3d bounds;
+  bool bounded = true;
 };
 
 /// The plan-order state between steps.
@@ -299,6 +303,21 @@ class Coordinator {
                        [](const Phase& a, const Phase& b) { return a.t1 < b.t1; });
       L.objects.push_back(std::move(ol));
     }
+    for (std::size_t k = 0; k < step.motions.size(); ++k)
+      for (const Config& q : L.motions[k].sample_q)
+        L.bounds.extend(world::composition_bounds(w_, step.motions[k].composition, q));
+    for (std::size_t i = 0; i < L.robots.size(); ++i)
+      L.bounds.extend(world::composition_bounds(w_, Composition{L.robots[i], {}}, L.robot_pre[i]));
+    for (const ObjectLayout& ol : L.objects) {
+      L.bounded = L.bounded && !ol.slides;
+      world::add_bounds(w_.objects[ol.object].collision, ol.pre, L.bounds);
+      for (const Phase& ph : ol.phases)
+        world::add_bounds(w_.objects[ol.object].collision, ph.to, L.bounds);
+    }
+    // Between two samples no point moves more than the resolution.
+    const Eigen::Vector3d margin = Eigen::Vector3d::Constant(opt_.resolution + 1e-9);
+    if (!L.bounds.isEmpty())
+      L.bounds = Eigen::AlignedBox3d(L.bounds.min() - margin, L.bounds.max() + margin);
     return L;
   }
 
@@ -414,6 +433,8 @@ class Coordinator {
     for (const ObjectLayout& o : B.objects)
       for (const ObjectLayout& p : A.objects)
         if (o.object == p.object) return true;
+    // Apart all along: nothing of one can touch the other at any instant.
+    if (A.bounded && B.bounded && !A.bounds.intersects(B.bounds)) return false;
     // From when both run until i ends: when j ends first, its robots stand (and its objects
     // rest) where it left them while i still moves — a state i was never validated in, since
     // j comes after i in plan order. When i ends first, j runs in the plan-order state.

@@ -248,7 +248,7 @@ TEST_F(Lanes, RobotsFarApartRunInParallel) {
   EXPECT_EQ(c.schedule[1].start, 0);
   EXPECT_NEAR(c.schedule[0].end, 1.5 / 0.5, 1e-12);  // swept distance / speed
   EXPECT_EQ(c.parallel_steps, 1);
-  EXPECT_GT(c.checks, 0);
+  EXPECT_EQ(c.checks, 0) << "apart all along (their bounds): no synchronised check is needed";
   EXPECT_NEAR(c.trajectory.duration(), 3, 1e-12);
   EXPECT_NEAR(sample(w(), c.trajectory, 1.5).robots[kB][1], -2.25, 1e-9);
 
@@ -268,6 +268,7 @@ TEST_F(Lanes, CrossingMotionsAreSerialised) {
   EXPECT_NEAR(c.schedule[1].start, c.schedule[0].end, 1e-12);
   EXPECT_NEAR(c.schedule[1].start, 15, 1e-12);
   EXPECT_EQ(c.parallel_steps, 0);
+  EXPECT_GT(c.checks, 0);  // their bounds meet: the instants are checked
   // b stands at its start while a crosses.
   EXPECT_EQ(sample(w(), c.trajectory, 10).robots[kB], (Config{3, -3, kPi / 2, 0}));
 }
