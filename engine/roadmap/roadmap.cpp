@@ -204,6 +204,8 @@ struct Roadmap::Impl {
   std::vector<double> kd_f, kd_g;      ///< scratch: a query's two embeddings
   double epsilon = 0;                  ///< Params::nn_epsilon
   MoverBound mover;                    ///< the composition's vertical-cylinder bound
+  /// Per node: where its base stands (the constraints' culling asks for it per edge and body).
+  std::vector<Eigen::Vector3d> base_points;
   /// Edge id -> check result, open addressing with linear probing: looked up for every edge
   /// a constrained search relaxes (a fifth of the hybrid search's time went to the chains of
   /// a node-based hash map).
@@ -686,8 +688,15 @@ struct Roadmap::Constraint {
   std::vector<double> radii;
 
   Eigen::Vector3d base_point(int n) const {
-    return world::base_pose(rm->checker_->world().robots[rm->comp_.robot], rm->nodes_[n].q)
-        .translation();
+    std::vector<Eigen::Vector3d>& bp = rm->impl_->base_points;
+    if (static_cast<std::size_t>(n) >= bp.size()) {
+      const world::Robot& robot = rm->checker_->world().robots[rm->comp_.robot];
+      const std::size_t from = bp.size();
+      bp.resize(rm->nodes_.size());
+      for (std::size_t i = from; i < bp.size(); ++i)
+        bp[i] = world::base_pose(robot, rm->nodes_[i].q).translation();
+    }
+    return bp[static_cast<std::size_t>(n)];
   }
   void add_body(const Eigen::AlignedBox3d& b) {
     bounds.push_back(b);

@@ -72,8 +72,8 @@ struct StepLayout {
   std::vector<int> robots;            ///< involved robots (moving or taking / leaving), sorted
   std::vector<Config> robot_pre;      ///< per involved robot: its configuration before the step
   std::vector<ObjectLayout> objects;  ///< handled objects, sorted by object
-  /// Holds every body of the step at every instant (robots at the dense samples, widened by
-  /// the resolution; objects where they rest), unless an object slides (`bounded` false).
+  /// Holds every body of the step at every instant (robots at every 8th dense sample, widened
+  /// by 8 resolutions; objects where they rest), unless an object slides (`bounded` false).
   Eigen::AlignedBox3d bounds;
   bool bounded = true;
 };
@@ -303,9 +303,16 @@ class Coordinator {
                        [](const Phase& a, const Phase& b) { return a.t1 < b.t1; });
       L.objects.push_back(std::move(ol));
     }
-    for (std::size_t k = 0; k < step.motions.size(); ++k)
-      for (const Config& q : L.motions[k].sample_q)
-        L.bounds.extend(world::composition_bounds(w_, step.motions[k].composition, q));
+    // Every kStride-th dense sample (and the last): between two of them no point moves more
+    // than kStride resolutions, the margin the bounds get.
+    constexpr std::size_t kStride = 8;
+    for (std::size_t k = 0; k < step.motions.size(); ++k) {
+      const std::vector<Config>& qs = L.motions[k].sample_q;
+      for (std::size_t i = 0; i < qs.size(); i += kStride)
+        L.bounds.extend(world::composition_bounds(w_, step.motions[k].composition, qs[i]));
+      if (!qs.empty())
+        L.bounds.extend(world::composition_bounds(w_, step.motions[k].composition, qs.back()));
+    }
     for (std::size_t i = 0; i < L.robots.size(); ++i)
       L.bounds.extend(world::composition_bounds(w_, Composition{L.robots[i], {}}, L.robot_pre[i]));
     for (const ObjectLayout& ol : L.objects) {
@@ -314,8 +321,7 @@ class Coordinator {
       for (const Phase& ph : ol.phases)
         world::add_bounds(w_.objects[ol.object].collision, ph.to, L.bounds);
     }
-    // Between two samples no point moves more than the resolution.
-    const Eigen::Vector3d margin = Eigen::Vector3d::Constant(opt_.resolution + 1e-9);
+    const Eigen::Vector3d margin = Eigen::Vector3d::Constant(kStride * opt_.resolution + 1e-9);
     if (!L.bounds.isEmpty())
       L.bounds = Eigen::AlignedBox3d(L.bounds.min() - margin, L.bounds.max() + margin);
     return L;
