@@ -706,6 +706,10 @@ bool Checker::object_valid(const ObjectAt& o, const std::vector<ObjectAt>& other
 }
 
 bool Checker::valid(const Query& q, CollisionReport* report) const {
+  return valid_at(q, q.q, report);
+}
+
+bool Checker::valid_at(const Query& q, const Config& at, CollisionReport* report) const {
   const Impl& m = model_.impl();
   const World& w = model_.world();
   configurations_.fetch_add(1, std::memory_order_relaxed);
@@ -714,7 +718,7 @@ bool Checker::valid(const Query& q, CollisionReport* report) const {
   rep = CollisionReport{};
   const world::Robot& robot = w.robots.at(q.composition.robot);
   if (q.check_bounds) {
-    const std::string why = world::check_bounds(robot, q.q);
+    const std::string why = world::check_bounds(robot, at);
     if (!why.empty()) {
       rep.out_of_bounds = true;
       rep.bounds_message = why;
@@ -729,7 +733,7 @@ bool Checker::valid(const Query& q, CollisionReport* report) const {
   std::vector<Moving>& others = sc.others;
   mine.clear();
   others.clear();
-  compose(m, w, q.composition, q.q, mine, &ctx.contacts);
+  compose(m, w, q.composition, at, mine, &ctx.contacts);
   // The objects' own resting contacts do not matter here: only the queried robot's parts are
   // tested against them.
   for (const ObjectAt& o : q.objects)
@@ -847,8 +851,8 @@ MotionResult Checker::motion_valid(const Query& q, const Config& a, const Config
   int n = opts.segments;
   if (n <= 0 && !opts.continuous)
     n = std::max(1, static_cast<int>(std::ceil(swept() / std::max(opts.resolution, 1e-9))));
-  Query probe = q;
   if (opts.continuous) {
+    Query probe = q;
     constexpr double kExactBelow = 0.01;  // metres
     const double bound = swept();
     // distance() covers every pair but those it leaves out and valid() still checks: the
@@ -866,8 +870,12 @@ MotionResult Checker::motion_valid(const Query& q, const Config& a, const Config
     for (const ObjectAt& o : q.objects)
       if (named(BodyRef::Kind::Object, o.object)) near.objects.push_back(o);
     near.robots.clear();
-    for (const RobotAt& o : q.robots)
-      if (named(BodyRef::Kind::Link, o.composition.robot)) near.robots.push_back(o);
+    for (const RobotAt& o : q.robots) {
+      bool keep = named(BodyRef::Kind::Link, o.composition.robot);
+      for (const world::Attachment& at : o.composition.attachments)
+        keep = keep || named(BodyRef::Kind::Object, at.object);
+      if (keep) near.robots.push_back(o);
+    }
     near.statics_only.clear();
     for (const ContactAllowance& c : q.contacts)
       for (const BodyRef& x : {c.a, c.b})
@@ -892,7 +900,7 @@ MotionResult Checker::motion_valid(const Query& q, const Config& a, const Config
       // The boxes' bound where it is far from everything (a few box tests), the exact
       // distance near it (GJK).
       double d = clearance_bound(model_.impl(), w, probe);
-      if (d < kExactBelow) d = distance(probe);
+      if (d < std::max(kExactBelow, opts.clearance)) d = distance(probe);
       if (d < opts.clearance || ++guard > 1000000) {
         res.valid = false;
         res.first_invalid = s;
@@ -906,12 +914,14 @@ MotionResult Checker::motion_valid(const Query& q, const Config& a, const Config
     }
     // Between the advancement points: self-collision and the contact pairs, on the
     // resolution's grid (box advancement; the joints' own swept distance for self-collision).
-    if (!q.self_collision || (model_.impl().self_pairs[q.composition.robot].empty() &&
-                              q.composition.attachments.empty()))
-      return res;
+    const bool own_parts =
+        q.self_collision && (!model_.impl().self_pairs[q.composition.robot].empty() ||
+                             !q.composition.attachments.empty());
+    if (!own_parts && near.objects.empty() && near.robots.empty() && !near.statics) return res;
     near.check_bounds = false;
     MotionOptions grid;
     grid.resolution = opts.resolution;
+    grid.in_order = opts.in_order;
     const MotionResult between = motion_valid(near, a, b, grid);
     res.checked += between.checked;
     if (!between.valid) {
@@ -921,17 +931,41 @@ MotionResult Checker::motion_valid(const Query& q, const Config& a, const Config
     }
     return res;
   }
+  const Impl& m = model_.impl();
+  const bool self = q.self_collision && (!m.self_pairs[q.composition.robot].empty() ||
+                                         !q.composition.attachments.empty());
+  const double sw = swept();
+  // Self-collision (what the robot carries against it too) on every stride-th sample and the
+  // last: the joints move at most one sample's swept distance between two of them.
+  int stride = n;
+  if (self) {
+    const double jsw = joints_swept();
+    if (jsw > 0) stride = std::max(1, static_cast<int>(std::min(sw / jsw, static_cast<double>(n))));
+  }
   auto check = [&](int k) {
-    probe.q = world::interpolate(r, a, b, static_cast<double>(k) / n);
     ++res.checked;
-    if (valid(probe, &res.report)) return true;
+    if (valid_at(q, world::interpolate(r, a, b, static_cast<double>(k) / n), &res.report))
+      return true;
     res.valid = false;
     res.first_invalid = static_cast<double>(k) / n;
     return false;
   };
   if (opts.in_order) {
-    for (int k = 0; k <= n; ++k)
-      if (!check(k)) return res;
+    Query world_only = q;  // the samples between two self-collision ones
+    world_only.self_collision = false;
+    for (int k = 0; k <= n; ++k) {
+      if (!self || k % stride == 0 || k == n) {
+        if (!check(k)) return res;
+        continue;
+      }
+      ++res.checked;
+      if (!valid_at(world_only, world::interpolate(r, a, b, static_cast<double>(k) / n),
+                    &res.report)) {
+        res.valid = false;
+        res.first_invalid = static_cast<double>(k) / n;
+        return res;
+      }
+    }
     return res;
   }
   // Box advancement: walk the same grid in order and skip the samples that cannot touch
@@ -942,35 +976,27 @@ MotionResult Checker::motion_valid(const Query& q, const Config& a, const Config
   // floor(g n / swept) samples touch nothing. Every other sample is checked exactly, so the
   // answer is the grid's, with far fewer exact checks — most samples of a roadmap edge are
   // far from the obstacles. Self-collision (links that can meet, carried objects) is checked
-  // exactly at every sample; bounds hold between in-bounds ends (they are boxes in the
-  // interpolated coordinates).
+  // exactly at every stride-th sample; bounds hold between in-bounds ends (they are boxes in
+  // the interpolated coordinates).
   if (q.check_bounds &&
       (!world::check_bounds(r, a).empty() || !world::check_bounds(r, b).empty())) {
     if (check(0)) check(n);  // reports the out-of-bounds end
     return res;
   }
-  const Impl& m = model_.impl();
-  const bool self = q.self_collision && (!m.self_pairs[q.composition.robot].empty() ||
-                                         !q.composition.attachments.empty());
   std::vector<Moving>& others = scratch().box_others;
   others.clear();
   for (const ObjectAt& o : q.objects)
     add_body(others, m.objects.at(o.object), o.pose, {BodyRef::Kind::Object, o.object, -1});
   for (const RobotAt& o : q.robots) compose(m, w, o.composition, o.q, others, nullptr);
-  Query self_q = q;
-  self_q.statics = false;
-  self_q.check_bounds = false;
-  self_q.objects.clear();
-  self_q.robots.clear();
-  const double sw = swept();
-  const double per_sample = sw / n;
-  // Self-collision on every stride-th sample (and the last): the joints move at most
-  // per_sample between two of them.
-  int stride = n;
+  Query self_q;  // the robot alone: its parts against each other
   if (self) {
-    const double jsw = joints_swept();
-    if (jsw > 0) stride = std::max(1, static_cast<int>(std::min(sw / jsw, static_cast<double>(n))));
+    self_q.composition = q.composition;
+    self_q.contacts = q.contacts;
+    self_q.contact_tolerance = q.contact_tolerance;
+    self_q.statics = false;
+    self_q.check_bounds = false;
   }
+  const double per_sample = sw / n;
   std::vector<Moving>& mine = scratch().box_mine;
   // Boxes' gaps of 16 samples or more already skip plenty: only nearer ones are worth their
   // separating-axis gap.
@@ -1017,9 +1043,8 @@ MotionResult Checker::motion_valid(const Query& q, const Config& a, const Config
       k = std::min({(k / stride + 1) * stride, free_until + 1, n}) - 1;
       continue;
     }
-    self_q.q = world::interpolate(r, a, b, static_cast<double>(k) / n);
     ++res.checked;
-    if (!valid(self_q, &res.report)) {
+    if (!valid_at(self_q, world::interpolate(r, a, b, static_cast<double>(k) / n), &res.report)) {
       res.valid = false;
       res.first_invalid = static_cast<double>(k) / n;
       return res;

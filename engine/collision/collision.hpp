@@ -169,8 +169,10 @@ class Checker {
   /// Checks interpolate(a, b, s) for s on a grid of the motion's swept distance
   /// (MotionOptions): the middle first, then in order, skipping the samples whose parts' boxes
   /// are too far from anything to touch it (box advancement; the answer is the grid's). The
-  /// robot's parts against each other (self-collision, what it carries) are checked on a
-  /// grid of the joints' own swept distance: the base moves them rigidly.
+  /// robot's parts against each other (self-collision, what it carries) are checked on every
+  /// k-th sample of that grid (and the last), k such that the joints move at most one
+  /// sample's swept distance between two of them: the base moves the parts rigidly. The same
+  /// grids in order (`in_order`).
   /// `q.q` is ignored; both end points are checked.
   MotionResult motion_valid(const Query& q, const Config& a, const Config& b,
                             const MotionOptions& opts = {}) const;
@@ -186,6 +188,8 @@ class Checker {
   void reset_counters();
 
  private:
+  /// valid() at configuration `at` instead of q.q.
+  bool valid_at(const Query& q, const Config& at, CollisionReport* report) const;
   const CollisionModel& model_;
   mutable std::atomic<std::uint64_t> configurations_{0}, motions_{0}, narrow_{0}, culled_{0},
       distances_{0};

@@ -744,8 +744,10 @@ struct Roadmap::Constraint {
       if (c->edges.get(e) == 2) return true;
     return false;
   }
-  bool edge_ok(int e) {
-    if (rm->cut_[e] == kCut) return false;
+  /// Valid against every body (checked and cached); a cut edge is not, unless `even_cut`
+  /// (whether the bodies block it, whatever the static world's continuous check said).
+  bool edge_ok(int e, bool even_cut = false) {
+    if (rm->cut_[e] == kCut && !even_cut) return false;
     for (std::size_t i = 0; i < caches.size(); ++i) {
       std::int8_t& state = caches[i]->edges.at(e);
       if (state == 0) {
@@ -933,7 +935,7 @@ bool Roadmap::path_clear(const std::vector<int>& path,
     if (k == 0) continue;
     bool any = false;  // some edge between the two is valid
     for (const auto& [v, e] : adj_[path[k - 1]])
-      if (v == path[k] && !any) any = c.edge_ok(e);
+      if (v == path[k] && !any) any = c.edge_ok(e, true);
     if (!any) return false;
   }
   return true;
@@ -1033,8 +1035,25 @@ std::vector<int> Roadmap::reach_random(int from, const std::vector<int>& targets
       bool gave_up = false;
       std::vector<int> path = lazy_path(from, t, c, kLazyRounds, &gave_up);
       if (!path.empty()) return path;
-      // Cut off (or too many invalid candidates): the draw among what is reachable, from the
-      // exact accessibility ∩ targets.
+      if (!gave_up) {
+        // Cut off: so is every target that no way through what is not known invalid reaches
+        // (no check needed); the draw goes on among the others.
+        std::vector<char> seen(nodes_.size(), 0);
+        std::vector<int> todo{from};
+        seen[from] = 1;
+        for (std::size_t k = 0; k < todo.size(); ++k)
+          for (const auto& [v, e] : adj_[todo[k]])
+            if (!seen[v] && !c.node_bad(v) && !c.edge_bad(e)) {
+              seen[v] = 1;
+              todo.push_back(v);
+            }
+        left.erase(
+            std::remove_if(left.begin(), left.end(), [&](int u) { return !seen[u] || u == t; }),
+            left.end());
+        continue;
+      }
+      // Too many invalid candidates: the draw among what is reachable, from the exact
+      // accessibility ∩ targets.
       std::vector<int> acc;
       bfs(from, c, [&](int u) {
         if (std::binary_search(left.begin(), left.end(), u)) acc.push_back(u);

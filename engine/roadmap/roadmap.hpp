@@ -164,8 +164,8 @@ class Roadmap {
                 const std::vector<collision::ObjectAt>& objects,
                 const std::vector<collision::RobotAt>& robots = {});
   /// Every node and edge of `path` (node ids, consecutive ones joined by an edge) is valid
-  /// under the given bodies (lazily checked and cached as for accessible(); an edge that is
-  /// cut does not count).
+  /// under the given bodies (lazily checked and cached as for accessible()): whether the
+  /// bodies stand in its way, cut edges included.
   bool path_clear(const std::vector<int>& path, const std::vector<collision::ObjectAt>& objects,
                   const std::vector<collision::RobotAt>& robots = {});
   /// The `targets` (sorted ids) reachable from `from` under the given bodies: accessible(from)
@@ -181,11 +181,12 @@ class Roadmap {
   /// target is drawn among those left, and kept when a lazy search reaches it — the shortest
   /// path through the nodes and edges not known to be invalid, only its own nodes and edges
   /// then checked (and cached, as for accessible()), repeated without whatever failed. When a
-  /// target is cut off (or its lazy search gives up after a few candidate paths), the draw is
-  /// made again from reach_all()'s list. So the distribution is that of drawing from
-  /// reach_all()'s list (but for targets whose lazy search gives up), with far fewer checks:
-  /// invalid edges are rare. The path's edges are also checked continuously against what the
-  /// roadmap itself avoids (the static world; once per edge, which is cut when it fails).
+  /// target is cut off, so is every target that no way through what is not known invalid
+  /// reaches, and the draw goes on among the others; when its lazy search gives up after a few
+  /// candidate paths, the draw is made again from reach_all()'s list. So the distribution is that
+  /// of drawing from reach_all()'s list (but for targets whose lazy search gives up), with far
+  /// fewer checks: invalid edges are rare. The path's edges are also checked continuously against
+  /// what the roadmap itself avoids (the static world; once per edge, which is cut when it fails).
   std::vector<int> reach_random(int from, const std::vector<int>& targets,
                                 const std::vector<collision::ObjectAt>& objects,
                                 const std::vector<collision::RobotAt>& robots,

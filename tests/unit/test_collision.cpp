@@ -1038,6 +1038,35 @@ TEST(CollisionMotion, BoxAdvancementGivesTheGridsAnswer) {
   EXPECT_LT(exact, every / 2);
 }
 
+TEST(CollisionMotion, ContinuousChecksContactPairsWithWhatOtherRobotsCarry) {
+  // A contact allowance (the mover's forks against the crate, as transit roadmaps give) is
+  // left out of the distances the advancement steps by; between the end points it is checked
+  // on the grid, also when the crate rides on another robot. The mover's forks pass through
+  // the crate that "fork" holds up, nothing else touching.
+  World w = forklift_world();
+  w.robots.push_back(w.robots[0]);
+  w.robots[1].name = "mover";
+  const CollisionModel m(w);
+  const Checker c(m);
+  Query q = query_for(1, {});
+  world::Composition holding{0, {}};
+  holding.grasp(w, 0);
+  q.robots = {{holding, Config{0, 0, 0, 0.5}}};
+  q.contacts = {{link_ref(1, 1), {BodyRef::Kind::Object, 0, -1}, 0.005}};
+  const Config a{1.4, -2, kPi, 0.6}, b{1.4, 2, kPi, 0.6};
+  q.q = a;
+  EXPECT_TRUE(c.valid(q));
+  q.q = Config{1.4, 0, kPi, 0.6};
+  EXPECT_FALSE(c.valid(q)) << "the forks are in the crate";
+  MotionOptions grid, continuous;
+  continuous.continuous = true;
+  EXPECT_FALSE(c.motion_valid(q, a, b, grid).valid);
+  EXPECT_FALSE(c.motion_valid(q, a, b, continuous).valid);
+  // Past the crate's end it is clear.
+  const Config a2{1.4, -2, kPi, 0.9}, b2{1.4, 2, kPi, 0.9};
+  EXPECT_TRUE(c.motion_valid(q, a2, b2, continuous).valid);
+}
+
 TEST(CollisionMotion, CarriedObjectWidensTheSweep) {
   // The forklift turning on the spot with the crate: its swept distance counts the crate's
   // reach, so more samples are checked than without it.
