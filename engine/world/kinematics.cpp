@@ -41,6 +41,7 @@ double shape_radius(const Geom& g) {
 }  // namespace
 
 void add_bounds(const std::vector<Geom>& shapes, const Pose& at, Eigen::AlignedBox3d& box) {
+  constexpr double kRound = 1.02;
   for (const Geom& g : shapes) {
     const Pose p = at * g.origin;
     auto corners = [&](const Eigen::Vector3d& half) {
@@ -52,11 +53,15 @@ void add_bounds(const std::vector<Geom>& shapes, const Pose& at, Eigen::AlignedB
         [&](const auto& s) {
           using T = std::decay_t<decltype(s)>;
           if constexpr (std::is_same_v<T, Box>) corners(0.5 * s.size);
+          // Round shapes 2 % wider: the collision model may tessellate them into meshes
+          // circumscribing them (ModelOptions::cylinders_as_meshes: 32 sides, 1 % out).
           if constexpr (std::is_same_v<T, Cylinder>)
-            corners(Eigen::Vector3d(s.radius, s.radius, 0.5 * s.length));
-          if constexpr (std::is_same_v<T, Sphere>) corners(Eigen::Vector3d::Constant(s.radius));
+            corners(Eigen::Vector3d(kRound * s.radius, kRound * s.radius, 0.5 * s.length));
+          if constexpr (std::is_same_v<T, Sphere>)
+            corners(Eigen::Vector3d::Constant(kRound * s.radius));
           if constexpr (std::is_same_v<T, Capsule>)
-            corners(Eigen::Vector3d(s.radius, s.radius, 0.5 * s.length + s.radius));
+            corners(Eigen::Vector3d(kRound * s.radius, kRound * s.radius,
+                                    0.5 * s.length + kRound * s.radius));
           if constexpr (std::is_same_v<T, Mesh>)
             for (const auto& v : s.mesh->vertices) box.extend(p * v.cwiseProduct(s.scale));
         },

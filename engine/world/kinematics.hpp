@@ -59,7 +59,7 @@ double link_radius(const Link& l);
 
 /// Extends `box` to hold the collision shapes placed in frame `at`: boxes by their corners,
 /// meshes by their vertices, cylinders, capsules and spheres by the corners of their own
-/// bounding boxes.
+/// bounding boxes, 2 % wider (what tessellates them circumscribes them).
 void add_bounds(const std::vector<Geom>& shapes, const Pose& at, Eigen::AlignedBox3d& box);
 
 }  // namespace asymov::world
