@@ -126,6 +126,11 @@ bool boxes_overlap(const Eigen::Vector3d& ha, const Pose& ta, const Eigen::Vecto
   return true;
 }
 
+/// A static body that a query's `statics_only` (empty: every static body) lets in.
+bool static_admitted(const std::vector<int>& only, int body) {
+  return only.empty() || std::find(only.begin(), only.end(), body) != only.end();
+}
+
 /// A lower bound of the distance between two boxes (half extents, world poses): the largest
 /// gap between their projections on the same 15 axes, each normalised (a projection gap on a
 /// unit axis is no larger than the distance of any two points of the boxes). 0 when no axis
@@ -355,7 +360,7 @@ struct CollisionModel::Impl {
           const StaticPart& sp = statics[order[i]];
           double d = sp.box.distance(b);
           if (d >= best || w.collision_allowed(ref, {BodyRef::Kind::Static, sp.body, -1})) continue;
-          if (only && std::find(only->begin(), only->end(), sp.body) == only->end()) continue;
+          if (only && !static_admitted(*only, sp.body)) continue;
           // Two boxes: their separating-axis gap, tighter than the boxes' when they turn.
           if (part && part->is_box && sp.part.is_box && d < refine_below)
             d = std::max(d, box_gap(part->box_half, *pose, sp.part.box_half, sp.pose));
@@ -587,9 +592,7 @@ struct Ctx {
     m.query_tree(a.box, [&](int si) {
       const auto& s = m.statics[si];
       const BodyRef sref{BodyRef::Kind::Static, s.body, -1};
-      if (statics_only &&
-          std::find(statics_only->begin(), statics_only->end(), s.body) == statics_only->end())
-        return false;
+      if (statics_only && !static_admitted(*statics_only, s.body)) return false;
       if (w.collision_allowed(a.ref, sref)) return false;
       if (!pair(*a.part, a.pose, a.ref, s.part, s.pose, sref)) return false;
       *hit = sref;
@@ -783,41 +786,49 @@ namespace {
 
 /// A lower bound of distance(q) from the parts' boxes alone (for two box shapes their
 /// separating-axis gap), over the same pairs: no self-distances, allowed or contact pairs.
-double clearance_bound(const CollisionModel::Impl& m, const World& w, const Query& q) {
+/// distance()'s bodies, in the thread's buffers: the query's robot with what it carries
+/// (`mine`), its objects and other robots (`others`); the statics stay in the model.
+void distance_bodies(const CollisionModel::Impl& m, const World& w, const Query& q) {
   Scratch& sc = scratch();
-  std::vector<Moving>& mine = sc.dist_mine;
-  std::vector<Moving>& others = sc.dist_others;
-  mine.clear();
-  others.clear();
-  compose(m, w, q.composition, q.q, mine, nullptr);
+  sc.dist_mine.clear();
+  sc.dist_others.clear();
+  compose(m, w, q.composition, q.q, sc.dist_mine, nullptr);
   for (const ObjectAt& o : q.objects)
-    add_body(others, m.objects.at(o.object), o.pose, {BodyRef::Kind::Object, o.object, -1});
-  for (const RobotAt& r : q.robots) compose(m, w, r.composition, r.q, others, nullptr);
-  auto in_contact = [&](const BodyRef& x, const BodyRef& y) {
-    for (const ContactAllowance& c : q.contacts)
-      if ((c.a == x && c.b == y) || (c.a == y && c.b == x)) return true;
-    return false;
-  };
+    add_body(sc.dist_others, m.objects.at(o.object), o.pose, {BodyRef::Kind::Object, o.object, -1});
+  for (const RobotAt& r : q.robots) compose(m, w, r.composition, r.q, sc.dist_others, nullptr);
+}
+
+/// The pairs distance() leaves out: a body against itself, allowed pairs, the query's contact
+/// pairs, and statics the query leaves out.
+bool distance_excluded(const World& w, const Query& q, const BodyRef& x, const BodyRef& y) {
+  if (y.kind == BodyRef::Kind::Static && !static_admitted(q.statics_only, y.index)) return true;
+  if (x == y || w.collision_allowed(x, y)) return true;
+  for (const ContactAllowance& c : q.contacts)
+    if ((c.a == x && c.b == y) || (c.a == y && c.b == x)) return true;
+  return false;
+}
+
+/// A lower bound of the distance of two parts from their boxes' gap: for two box shapes the
+/// larger separating-axis gap.
+double pair_bound(const Part& pa, const Pose& ta, const Part& pb, const Pose& tb, double gap) {
+  return pa.is_box && pb.is_box ? std::max(gap, box_gap(pa.box_half, ta, pb.box_half, tb)) : gap;
+}
+
+double clearance_bound(const CollisionModel::Impl& m, const World& w, const Query& q) {
+  distance_bodies(m, w, q);
+  const Scratch& sc = scratch();
   double gap = std::numeric_limits<double>::infinity();
-  for (const Moving& a : mine) {
-    for (const Moving& b : others) {
-      if (a.ref == b.ref || w.collision_allowed(a.ref, b.ref) || in_contact(a.ref, b.ref)) continue;
-      double d = a.box.distance(b.box);
-      if (d < gap && a.part->is_box && b.part->is_box)
-        d = std::max(d, box_gap(a.part->box_half, a.pose, b.part->box_half, b.pose));
-      gap = std::min(gap, d);
+  for (const Moving& a : sc.dist_mine) {
+    for (const Moving& b : sc.dist_others) {
+      if (distance_excluded(w, q, a.ref, b.ref)) continue;
+      const double d = a.box.distance(b.box);
+      gap = std::min(gap, d < gap ? pair_bound(*a.part, a.pose, *b.part, b.pose, d) : d);
     }
     if (!q.statics) continue;
     m.near_statics(a.box, gap, [&](int si, double d) {
       const auto& st = m.statics[si];
-      const BodyRef sref{BodyRef::Kind::Static, st.body, -1};
-      if (w.collision_allowed(a.ref, sref) || in_contact(a.ref, sref)) return;
-      if (!q.statics_only.empty() &&
-          std::find(q.statics_only.begin(), q.statics_only.end(), st.body) == q.statics_only.end())
-        return;
-      if (a.part->is_box && st.part.is_box)
-        d = std::max(d, box_gap(a.part->box_half, a.pose, st.part.box_half, st.pose));
-      gap = std::min(gap, d);
+      if (distance_excluded(w, q, a.ref, {BodyRef::Kind::Static, st.body, -1})) return;
+      gap = std::min(gap, pair_bound(*a.part, a.pose, st.part, st.pose, d));
     });
   }
   return gap;
@@ -879,9 +890,7 @@ MotionResult Checker::motion_valid(const Query& q, const Config& a, const Config
     near.statics_only.clear();
     for (const ContactAllowance& c : q.contacts)
       for (const BodyRef& x : {c.a, c.b})
-        if (x.kind == BodyRef::Kind::Static &&
-            (q.statics_only.empty() || std::find(q.statics_only.begin(), q.statics_only.end(),
-                                                 x.index) != q.statics_only.end()))
+        if (x.kind == BodyRef::Kind::Static && static_admitted(q.statics_only, x.index))
           near.statics_only.push_back(x.index);
     near.statics = q.statics && !near.statics_only.empty();
     double s = 0;
@@ -1013,8 +1022,7 @@ MotionResult Checker::motion_valid(const Query& q, const Config& a, const Config
       for (const Moving& pb : others) {
         if (w.collision_allowed(pa.ref, pb.ref)) continue;
         double d = pa.box.distance(pb.box);
-        if (d < gap && d < refine_below && pa.part->is_box && pb.part->is_box)
-          d = std::max(d, box_gap(pa.part->box_half, pa.pose, pb.part->box_half, pb.pose));
+        if (d < gap && d < refine_below) d = pair_bound(*pa.part, pa.pose, *pb.part, pb.pose, d);
         gap = std::min(gap, d);
       }
       if (gap <= 0) break;
@@ -1057,34 +1065,15 @@ double Checker::distance(const Query& q) const {
   distances_.fetch_add(1, std::memory_order_relaxed);
   const Impl& m = model_.impl();
   const World& w = model_.world();
-  Scratch& sc = scratch();
-  std::vector<Moving>& mine = sc.dist_mine;
-  std::vector<Moving>& others = sc.dist_others;
-  mine.clear();
-  others.clear();
-  compose(m, w, q.composition, q.q, mine, nullptr);
-  for (const ObjectAt& o : q.objects)
-    add_body(others, m.objects.at(o.object), o.pose, {BodyRef::Kind::Object, o.object, -1});
-  for (const RobotAt& r : q.robots) compose(m, w, r.composition, r.q, others, nullptr);
-  auto in_contact = [&](const BodyRef& x, const BodyRef& y) {
-    for (const ContactAllowance& c : q.contacts)
-      if ((c.a == x && c.b == y) || (c.a == y && c.b == x)) return true;
-    return false;
-  };
-  auto excluded = [&](const BodyRef& x, const BodyRef& y) {
-    if (y.kind == BodyRef::Kind::Static && !q.statics_only.empty() &&
-        std::find(q.statics_only.begin(), q.statics_only.end(), y.index) == q.statics_only.end())
-      return true;
-    return x == y || w.collision_allowed(x, y) || in_contact(x, y);
-  };
+  distance_bodies(m, w, q);
+  const std::vector<Moving>& mine = scratch().dist_mine;
+  const std::vector<Moving>& others = scratch().dist_others;
+  auto excluded = [&](const BodyRef& x, const BodyRef& y) { return distance_excluded(w, q, x, y); };
   // The parts' boxes bound their distance from below — for two boxes their separating-axis
-  // gap, tighter. First the pair of the smallest bound (the statics' tree pruned by it), whose
-  // exact distance is the first best; then the exact distance of every other pair whose bound
-  // is under the best so far: the same minimum as over every pair, mostly for one or two GJK
-  // calls and a few tree nodes.
-  auto lower = [&](const Part& pa, const Pose& ta, const Part& pb, const Pose& tb, double gap) {
-    return pa.is_box && pb.is_box ? std::max(gap, box_gap(pa.box_half, ta, pb.box_half, tb)) : gap;
-  };
+  // gap, tighter (pair_bound). First the pair of the smallest bound (the statics' tree pruned by
+  // it), whose exact distance is the first best; then the exact distance of every other pair
+  // whose bound is under the best so far: the same minimum as over every pair, mostly for one
+  // or two GJK calls and a few tree nodes.
   auto exact = [&](const Part& pa, const Pose& ta, const Part& pb, const Pose& tb,
                    double box_gap_ab) {
     for (auto solver : {fcl::GST_INDEP, fcl::GST_LIBCCD}) {
@@ -1112,14 +1101,14 @@ double Checker::distance(const Query& q) const {
       const Moving& b = others[j];
       double g = a.box.distance(b.box);
       if (g >= bound || excluded(a.ref, b.ref)) continue;
-      const double lb = lower(*a.part, a.pose, *b.part, b.pose, g);
+      const double lb = pair_bound(*a.part, a.pose, *b.part, b.pose, g);
       if (lb < bound) std::tie(bound, ca, cb, cgap) = std::make_tuple(lb, i, j, g);
     }
     if (!q.statics) continue;
     m.near_statics(a.box, bound, [&](int si, double g) {
       if (excluded(a.ref, static_ref(si))) return;
       const auto& st = m.statics[si];
-      const double lb = lower(*a.part, a.pose, st.part, st.pose, g);
+      const double lb = pair_bound(*a.part, a.pose, st.part, st.pose, g);
       if (lb < bound) std::tie(bound, ca, cb, cgap) = std::make_tuple(lb, i, ~si, g);
     });
   }
@@ -1136,7 +1125,7 @@ double Checker::distance(const Query& q) const {
       const Moving& b = others[j];
       const double g = a.box.distance(b.box);
       if ((i == ca && j == cb) || g >= best || excluded(a.ref, b.ref) ||
-          lower(*a.part, a.pose, *b.part, b.pose, g) >= best)
+          pair_bound(*a.part, a.pose, *b.part, b.pose, g) >= best)
         continue;
       best = std::min(best, exact(*a.part, a.pose, *b.part, b.pose, g));
     }
@@ -1144,7 +1133,7 @@ double Checker::distance(const Query& q) const {
     m.near_statics(a.box, best, [&](int si, double g) {
       if ((i == ca && ~si == cb) || best <= 0 || excluded(a.ref, static_ref(si))) return;
       const auto& st = m.statics[si];
-      if (lower(*a.part, a.pose, st.part, st.pose, g) >= best) return;
+      if (pair_bound(*a.part, a.pose, st.part, st.pose, g) >= best) return;
       best = std::min(best, exact(*a.part, a.pose, st.part, st.pose, g));
     });
   }

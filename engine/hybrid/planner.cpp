@@ -273,7 +273,7 @@ struct Planner::Impl {
   /// clears() answers: a pure function of the wanted path and where the body would stand (a
   /// grasp∩placement record's pose, or a roadmap node), asked again and again as the same
   /// blocked action is retried from the states that share the step.
-  mutable std::map<std::vector<std::uint64_t>, bool> clears_cache;
+  std::map<std::vector<std::uint64_t>, bool> clears_cache;
   Rng rng;
   Status status = Status::Running;
   int goal_state = -1;
