@@ -1,6 +1,5 @@
-// `asymov pddl-plan` and `asymov validate` (a symbolic plan against PDDL, or a hybrid plan file
-// against its scenario: its actions against the scenario's PDDL, its trajectories replayed
-// for collisions).
+// `asymov pddl-plan` and `asymov validate` (a symbolic plan against PDDL; a hybrid plan file
+// against its scenario, validate_hybrid, is cmd_validate.cpp's, in asymov-geometry: face.hpp).
 #include <sys/resource.h>
 
 #include <chrono>
@@ -8,37 +7,27 @@
 #include <cstdio>
 #include <memory>
 #include <string>
-#include <variant>
 #include <vector>
 
 #include "commands.hpp"
 #include "common/atomic_write.hpp"
 #include "common/budget.hpp"
 #include "common/diagnostic.hpp"
-#include "limit_flags.hpp"
+#include "ground_limit_flags.hpp"
 #include "pddl/parser.hpp"
+#include "pddl_cli.hpp"
 #include "symbolic/search.hpp"
 #include "symbolic/validate.hpp"
 #include "task/grounder.hpp"
-#include "trajectory/replay.hpp"
-#include "trajectory/trajectory.hpp"
-#include "world/scenario.hpp"
 
 namespace asymov::app {
-namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double since(Clock::time_point t) {
-  return std::chrono::duration<double>(Clock::now() - t).count();
-}
 
 int report(const Diagnostic& d) {
   std::fprintf(stderr, "%s\n", d.str().c_str());
   return static_cast<int>(d.exit_code());
 }
 
-std::string number(double v) {
+std::string plan_number(double v) {
   char buf[64];
   if (std::fabs(v - std::round(v)) < 1e-9 && std::fabs(v) < 1e15) {
     std::snprintf(buf, sizeof buf, "%.0f", v);
@@ -48,19 +37,8 @@ std::string number(double v) {
   return buf;
 }
 
-long peak_rss_kb() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return u.ru_maxrss;
-}
-
-struct Loaded {
-  std::optional<pddl::Domain> domain;
-  std::optional<pddl::Problem> problem;
-};
-
-int load(const std::string& dfile, const std::string& pfile, const pddl::ParseLimits& lim,
-         Loaded& out) {
+int load_pddl(const std::string& dfile, const std::string& pfile, const pddl::ParseLimits& lim,
+              LoadedPddl& out) {
   auto d = pddl::parse_domain_file(dfile, lim);
   if (!d.ok()) return report(d.error);
   out.domain = std::move(d.value);
@@ -68,6 +46,20 @@ int load(const std::string& dfile, const std::string& pfile, const pddl::ParseLi
   if (!p.ok()) return report(p.error);
   out.problem = std::move(p.value);
   return 0;
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+long peak_rss_kb() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_maxrss;
 }
 
 struct PlanArgs {
@@ -84,8 +76,8 @@ int run_pddl_plan(const PlanArgs& a) {
   const auto t0 = Clock::now();
   pddl::ParseLimits lim;
   lim.max_nesting = a.max_nesting;
-  Loaded in;
-  if (int rc = load(a.domain, a.problem, lim, in)) return rc;
+  LoadedPddl in;
+  if (int rc = load_pddl(a.domain, a.problem, lim, in)) return rc;
   const double t_parse = since(t0);
 
   // One budget for grounding and search: --timeout from the start, --memory-limit against
@@ -154,7 +146,7 @@ int run_pddl_plan(const PlanArgs& a) {
     std::printf("; cost model: %s\n", task.metric_description.c_str());
     const auto& r = res.stats;
     std::printf("; search: %s, heuristic %s, initial h = %s\n", symbolic::to_string(opt.algorithm),
-                symbolic::to_string(opt.heuristic), number(r.initial_h).c_str());
+                symbolic::to_string(opt.heuristic), plan_number(r.initial_h).c_str());
     std::printf("; expanded: %llu\n; generated: %llu\n; evaluated: %llu (%.0f per second)\n",
                 static_cast<unsigned long long>(r.expanded),
                 static_cast<unsigned long long>(r.generated),
@@ -162,7 +154,8 @@ int run_pddl_plan(const PlanArgs& a) {
                 r.search_seconds > 0 ? static_cast<double>(r.evaluated) / r.search_seconds : 0.0);
     if (res.status == symbolic::SearchStatus::Solved) {
       std::printf("; first plan: cost %s after %.4f s; improvement phases: %d\n",
-                  number(r.first_plan_cost).c_str(), r.first_plan_seconds, r.improvement_phases);
+                  plan_number(r.first_plan_cost).c_str(), r.first_plan_seconds,
+                  r.improvement_phases);
     }
     std::printf("; states: %llu\n; peak memory: %ld KB resident\n",
                 static_cast<unsigned long long>(r.states), peak_rss_kb());
@@ -212,8 +205,8 @@ int run_pddl_plan(const PlanArgs& a) {
         v.message.c_str(), v.error.message.c_str());
     return static_cast<int>(ExitCode::Internal);
   }
-  text += "; cost = " + number(v.has_metric ? v.metric : static_cast<double>(steps.size())) + " (" +
-          (v.has_metric ? "metric" : "plan length") + ")\n";
+  text += "; cost = " + plan_number(v.has_metric ? v.metric : static_cast<double>(steps.size())) +
+          " (" + (v.has_metric ? "metric" : "plan length") + ")\n";
   std::fputs(text.c_str(), stdout);
   print_stats();
   if (!a.plan_file.empty()) {
@@ -269,17 +262,11 @@ Runner add_pddl_plan(CLI::App& app) {
 
 namespace {
 
-struct ValidateArgs {
-  std::vector<std::string> files;
-  double resolution = 0.01;
-  bool geometry_only = false;
-};
-
 /// `validate DOMAIN PROBLEM PLAN`: an IPC plan file against the PDDL.
 int validate_symbolic(const std::string& domain, const std::string& problem,
                       const std::string& plan) {
-  Loaded in;
-  if (int rc = load(domain, problem, {}, in)) return rc;
+  LoadedPddl in;
+  if (int rc = load_pddl(domain, problem, {}, in)) return rc;
   auto pp = symbolic::parse_plan_file(plan);
   if (!pp.steps) return report(pp.error);
   const auto v = symbolic::validate_plan(*in.domain, *in.problem, *pp.steps, plan);
@@ -299,108 +286,7 @@ int validate_symbolic(const std::string& domain, const std::string& problem,
     return static_cast<int>(ExitCode::InvalidPlan);
   }
   std::printf("plan valid: %zu steps, %s = %s\n", pp.steps->size(),
-              v.has_metric ? "metric" : "plan length", number(v.metric).c_str());
-  return 0;
-}
-
-int report_all(const world::Diagnostics& ds) {
-  int rc = 0;
-  for (const Diagnostic& d : ds) {
-    std::fprintf(stderr, "%s\n", d.str().c_str());
-    const int c = static_cast<int>(d.exit_code());
-    if (rc == 0 || c == static_cast<int>(ExitCode::MissingFile)) rc = c;
-  }
-  return rc;
-}
-
-/// The hybrid plan's actions, in plan order, against the scenario's domain and problem.
-/// Returns an exit code (0: valid) and, when valid, what to print.
-int validate_actions(const world::Scenario& sc, const trajectory::PlanFile& pf,
-                     const std::string& plan, std::string& summary) {
-  if (sc.domain_file.empty() || sc.problem_file.empty()) {
-    std::fprintf(stderr,
-                 "%s: the scenario names no PDDL %s ('domain:' and 'problem:'); expected both, to "
-                 "validate the plan's actions (--geometry-only checks the trajectories alone)\n",
-                 sc.file.c_str(), sc.domain_file.empty() ? "domain" : "problem");
-    return static_cast<int>(ExitCode::BadInput);
-  }
-  Loaded in;
-  if (int rc = load(sc.domain_file, sc.problem_file, {}, in)) return rc;
-  std::vector<symbolic::PlanStep> steps;
-  for (const trajectory::PlannedAction& pa : pf.plan) {
-    auto one = symbolic::parse_plan_text(pa.action, plan);
-    if (!one.steps || one.steps->size() != 1) {
-      std::fprintf(stderr,
-                   "%s:%d:%d: expected one ground action '(name arg ...)' in 'action', "
-                   "got '%s'\n",
-                   plan.c_str(), pa.line, pa.col, pa.action.c_str());
-      return static_cast<int>(ExitCode::BadInput);
-    }
-    symbolic::PlanStep st = one.steps->front();
-    st.line = pa.line;
-    st.col = pa.col;
-    steps.push_back(std::move(st));
-  }
-  const auto v = symbolic::validate_plan(*in.domain, *in.problem, steps, plan);
-  if (!v.error.message.empty()) {
-    std::fprintf(stderr, "%s\n", v.error.str().c_str());
-    return static_cast<int>(ExitCode::InvalidPlan);
-  }
-  if (!v.valid) {
-    if (v.failed_step >= 0 && v.failed_step < static_cast<int>(steps.size())) {
-      const auto& st = steps[v.failed_step];
-      std::fprintf(stderr, "%s:%d:%d: plan invalid at %s\n", plan.c_str(), st.line, st.col,
-                   v.message.c_str());
-    } else {
-      std::fprintf(stderr, "%s: plan invalid: %s\n", plan.c_str(), v.message.c_str());
-    }
-    return static_cast<int>(ExitCode::InvalidPlan);
-  }
-  summary = "actions valid against " + in.domain->name + " / " + in.problem->name + " (" +
-            (v.has_metric ? "metric" : "plan length") + " = " + number(v.metric) + ")";
-  return 0;
-}
-
-/// `validate SCENARIO PLAN.json`: symbolic replay of the actions, then geometric replay of the
-/// trajectories (trajectory/replay.hpp) at a time step from the fastest body and --resolution.
-int validate_hybrid(const ValidateArgs& a) {
-  const std::string& scenario = a.files[0];
-  const std::string& plan = a.files[1];
-  world::MeshCache meshes;
-  auto loaded = world::load_scenario(scenario, meshes);
-  if (auto* ds = std::get_if<world::Diagnostics>(&loaded)) return report_all(*ds);
-  const world::Scenario& sc = std::get<world::Scenario>(loaded);
-  auto read = trajectory::read_plan(plan, sc.world);
-  if (auto* d = std::get_if<Diagnostic>(&read)) return report(*d);
-  const trajectory::PlanFile& pf = std::get<trajectory::PlanFile>(read);
-  if (!pf.status.empty() && pf.status != "solved") {
-    std::fprintf(stderr, "%s: the plan file's status is '%s'; expected a solved plan\n",
-                 plan.c_str(), pf.status.c_str());
-    return static_cast<int>(ExitCode::InvalidPlan);
-  }
-  std::string symbolic_summary = "actions not checked (--geometry-only)";
-  if (!a.geometry_only)
-    if (int rc = validate_actions(sc, pf, plan, symbolic_summary)) return rc;
-
-  const collision::CollisionModel model(sc.world);
-  const collision::Checker checker(model);
-  const double dt = trajectory::replay_step(sc.world, pf.trajectory, a.resolution);
-  const trajectory::ReplayResult r = trajectory::replay(checker, pf.trajectory, dt);
-  if (!r.valid) {
-    std::string during;
-    for (const trajectory::PlannedAction& pa : pf.plan)
-      if (pa.start <= r.time && r.time <= pa.end)
-        during += (during.empty() ? "" : ", ") + pa.action;
-    std::fprintf(stderr, "%s: plan invalid: collision at t = %.4f s (%s): %s\n", plan.c_str(),
-                 r.time, during.empty() ? "between actions" : ("during " + during).c_str(),
-                 r.message.c_str());
-    return static_cast<int>(ExitCode::InvalidPlan);
-  }
-  std::printf(
-      "plan valid: %zu actions; %s; trajectories collision-free over %s s (%d instants "
-      "at dt <= %.4g s, %d checks)\n",
-      pf.plan.size(), symbolic_summary.c_str(), number(pf.trajectory.duration()).c_str(),
-      r.instants, dt, r.checks);
+              v.has_metric ? "metric" : "plan length", plan_number(v.metric).c_str());
   return 0;
 }
 

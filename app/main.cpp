@@ -1,5 +1,8 @@
-// `asymov`: the one executable of aSyMov Studio. Subcommands are the contract (DESIGN.md
-// "Faces"); exit codes follow common/diagnostic.hpp.
+// `asymov`: the program of aSyMov Studio. Subcommands are the contract (DESIGN.md "Faces");
+// exit codes follow common/diagnostic.hpp. This file is the main() of each of its three
+// binaries (face.hpp), built with ASYMOV_FACE = 0 (asymov), 1 (asymov-geometry) or 2
+// (asymov-ui): each registers every command, runs those of its face and below, and hands the
+// others on to their face's binary before parsing.
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
@@ -8,13 +11,30 @@
 #include <map>
 #include <sstream>
 #include <string>
+#include <string_view>
 
 #include "commands.hpp"
 #include "common/diagnostic.hpp"
+#include "face.hpp"
 #include "git_version.hpp"  // ASYMOV_GIT_COMMIT, generated at build time (cmake/git_version.cmake)
 
 #ifndef ASYMOV_VERSION
 #define ASYMOV_VERSION "0.0.0"
+#endif
+#ifndef ASYMOV_FACE
+#error "ASYMOV_FACE: 0 (asymov), 1 (asymov-geometry) or 2 (asymov-ui); app/CMakeLists.txt"
+#endif
+
+// A command's registration where this binary runs it, nullptr where it hands the command on.
+#if ASYMOV_FACE >= 1
+#define ASYMOV_IN_GEOMETRY(add) &(add)
+#else
+#define ASYMOV_IN_GEOMETRY(add) nullptr
+#endif
+#if ASYMOV_FACE >= 2
+#define ASYMOV_IN_UI(add) &(add)
+#else
+#define ASYMOV_IN_UI(add) nullptr
 #endif
 
 namespace asymov::app {
@@ -41,10 +61,72 @@ void check_numbers(CLI::App& app) {
   for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) check_numbers(*sub);
 }
 
+namespace {
+
+constexpr Face kFace = static_cast<Face>(ASYMOV_FACE);
+
+struct Command {
+  const char* name;
+  const char* description;
+  Face face;                     ///< the binary that runs it
+  Runner (*add)(CLI::App& app);  ///< its options and runner; nullptr below its face
+};
+
+/// Every command, in the order of `asymov --help`.
+const Command kCommands[] = {
+    {"pddl-plan", "Plan a PDDL 2.1 domain + problem (symbolic only)", Face::Pddl, &add_pddl_plan},
+    {"validate", "Validate a plan against a PDDL domain + problem", Face::Pddl, &add_validate},
+    {"plan", "Motion planning with a roadmap: an OMPL.app .cfg, or one scenario robot",
+     Face::Geometry, ASYMOV_IN_GEOMETRY(add_plan)},
+    {"bench", "Reproducible benchmark tables: roadmap (vs OMPL PRM, RRTConnect)", Face::Geometry,
+     ASYMOV_IN_GEOMETRY(add_bench)},
+    {"check", "Load and validate a scenario or an OMPL.app .cfg (--path: check a path)",
+     Face::Geometry, ASYMOV_IN_GEOMETRY(add_check)},
+#ifdef ASYMOV_HAVE_UI
+    {"render", "Headless screenshot (PNG) of a scenario, optionally at time t of a plan", Face::Ui,
+     ASYMOV_IN_UI(add_render)},
+    {"export-video", "Headless MP4 video of a plan", Face::Ui, ASYMOV_IN_UI(add_export_video)},
+    {"edit", "The editor (GLFW window); --headless: scripted on EGL, with a screenshot", Face::Ui,
+     ASYMOV_IN_UI(add_edit)},
+#endif
+    {"gen-pddl", "Generate the PDDL of a basic problem from a scenario's world + links goals",
+     Face::Geometry, ASYMOV_IN_GEOMETRY(add_gen_pddl)},
+};
+
+/// The command the command line names: its first argument that is not an option (the top level
+/// has flags only), if that is a command's name.
+const Command* named_command(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    if (argv[i][0] == '-') continue;
+    for (const Command& c : kCommands)
+      if (std::string_view(argv[i]) == c.name) return &c;
+    return nullptr;
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+// What this binary hands on after parsing (commands.hpp).
+#if ASYMOV_FACE == 0
+int validate_hybrid(const ValidateArgs&) {
+  return run_in_face(Face::Geometry, "validate SCENARIO PLAN.json");
+}
+#endif
+#if ASYMOV_FACE == 1 && defined(ASYMOV_HAVE_UI)
+int run_bench_render() {
+  return run_in_face(Face::Ui, "bench render");
+}
+#endif
+
 }  // namespace asymov::app
 
 int main(int argc, char** argv) {
   using asymov::ExitCode;
+  using asymov::app::Face;
+  if (const asymov::app::Command* c = asymov::app::named_command(argc, argv);
+      c != nullptr && c->face > asymov::app::kFace)
+    return asymov::app::run_in_face(c->face, c->name);
   CLI::App app{"aSyMov Studio: hybrid task + motion + manipulation planning (PDDL 2.1 + roadmaps)",
                "asymov"};
   // "asymov X.Y.Z" (CMake's PROJECT_VERSION), then the commit built when it is known.
@@ -59,51 +141,9 @@ int main(int argc, char** argv) {
       "a\n"
       "limit, 35 bad command line); 40+ internal error.");
   std::map<CLI::App*, asymov::app::Runner> runners;
-  {
-    CLI::App* sub =
-        app.add_subcommand("pddl-plan", "Plan a PDDL 2.1 domain + problem (symbolic only)");
-    runners[sub] = asymov::app::add_pddl_plan(*sub);
-  }
-  {
-    CLI::App* sub =
-        app.add_subcommand("validate", "Validate a plan against a PDDL domain + problem");
-    runners[sub] = asymov::app::add_validate(*sub);
-  }
-  {
-    CLI::App* sub = app.add_subcommand(
-        "plan", "Motion planning with a roadmap: an OMPL.app .cfg, or one scenario robot");
-    runners[sub] = asymov::app::add_plan(*sub);
-  }
-  {
-    CLI::App* sub = app.add_subcommand(
-        "bench", "Reproducible benchmark tables: roadmap (vs OMPL PRM, RRTConnect)");
-    runners[sub] = asymov::app::add_bench(*sub);
-  }
-  {
-    CLI::App* sub = app.add_subcommand(
-        "check", "Load and validate a scenario or an OMPL.app .cfg (--path: check a path)");
-    runners[sub] = asymov::app::add_check(*sub);
-  }
-#ifdef ASYMOV_HAVE_UI
-  {
-    CLI::App* sub = app.add_subcommand(
-        "render", "Headless screenshot (PNG) of a scenario, optionally at time t of a plan");
-    runners[sub] = asymov::app::add_render(*sub);
-  }
-  {
-    CLI::App* sub = app.add_subcommand("export-video", "Headless MP4 video of a plan");
-    runners[sub] = asymov::app::add_export_video(*sub);
-  }
-  {
-    CLI::App* sub = app.add_subcommand(
-        "edit", "The editor (GLFW window); --headless: scripted on EGL, with a screenshot");
-    runners[sub] = asymov::app::add_edit(*sub);
-  }
-#endif
-  {
-    CLI::App* sub = app.add_subcommand(
-        "gen-pddl", "Generate the PDDL of a basic problem from a scenario's world + links goals");
-    runners[sub] = asymov::app::add_gen_pddl(*sub);
+  for (const asymov::app::Command& c : asymov::app::kCommands) {
+    CLI::App* sub = app.add_subcommand(c.name, c.description);
+    if (c.add != nullptr) runners[sub] = c.add(*sub);
   }
   asymov::app::check_numbers(app);
   try {
@@ -118,8 +158,10 @@ int main(int argc, char** argv) {
     }
     // No subcommand: the main job. With a display it is the editor on the bundled
     // forklifts-blocked scenario; headless it says what to run instead (README "The editor").
-#ifdef ASYMOV_HAVE_UI
+#if defined(ASYMOV_HAVE_UI) && ASYMOV_FACE == 2
     return asymov::app::run_default_editor();
+#elif defined(ASYMOV_HAVE_UI)
+    return asymov::app::run_in_face(Face::Ui, "the editor");
 #else
     std::fputs(app.help().c_str(), stdout);
     return 0;

@@ -4,7 +4,9 @@
 //     itself). An override that holds no `assets/scenarios` is an error (a warning on stderr,
 //     and no folder), never silently replaced by another one;
 //  2. installed: `<exe>/../share/asymov-studio` — /usr/bin/asymov finds
-//     /usr/share/asymov-studio/assets, wherever the prefix is;
+//     /usr/share/asymov-studio/assets, wherever the prefix is — or, for the binaries that
+//     asymov hands commands to (face.hpp), `<exe>/../../share/asymov-studio` from
+//     /usr/libexec/asymov-studio/;
 //  3. a source tree: the nearest folder above the executable with `assets/scenarios`
 //     (build/<preset>/app/asymov finds the source root, and `../shared/` beside it).
 // The executable is /proc/self/exe (symlinks resolved). No path of the build tree is compiled
@@ -43,6 +45,11 @@ inline std::string project_root() {
   if (const fs::path installed = bin.parent_path() / "share" / "asymov-studio";
       holds_assets(installed))
     return installed.string();
+  if (bin.filename() == "asymov-studio" && bin.parent_path().filename() == "libexec") {
+    if (const fs::path installed = bin.parent_path().parent_path() / "share" / "asymov-studio";
+        holds_assets(installed))
+      return installed.string();
+  }
   for (fs::path p = bin; !p.empty() && p != p.root_path(); p = p.parent_path()) {
     if (holds_assets(p)) return p.string();
   }

@@ -3,9 +3,13 @@
 # freshly bootstrapped Debian 12 where apt resolves every Depends, packaging/test-deb-fresh.sh.
 #
 # Installed layout (prefix /usr in the package):
-#   bin/asymov                                   the program (shaders embedded, ui/shaders)
+#   bin/asymov                                   the program: its PDDL commands, and the
+#                                                launcher of the two below (app/face.hpp)
+#   libexec/asymov-studio/asymov-geometry        its commands on worlds, roadmaps, hybrid plans
+#   libexec/asymov-studio/asymov-ui              render, export-video, edit (shaders embedded)
 #   share/asymov-studio/assets/                  scenarios, worlds, meshes, PDDL, links files;
-#                                                found from bin/ at run time (app/paths.hpp)
+#                                                found from bin/ and libexec/asymov-studio/
+#                                                at run time (app/paths.hpp)
 #   share/applications/asymov-studio.desktop     desktop entry (runs `asymov`: the editor)
 #   share/icons/hicolor/scalable/apps/asymov-studio.svg
 #   share/man/man1/asymov.1.gz                   generated from the CLI's --help (gen-man.sh)
@@ -17,6 +21,11 @@
 set(ASYMOV_DATA_DESTINATION share/asymov-studio)
 
 install(TARGETS asymov RUNTIME DESTINATION bin)
+# app/face.cpp looks for <exe>/../libexec/asymov-studio: the literal "libexec" too.
+install(TARGETS asymov_geometry RUNTIME DESTINATION libexec/asymov-studio)
+if(TARGET asymov_ui)
+  install(TARGETS asymov_ui RUNTIME DESTINATION libexec/asymov-studio)
+endif()
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/assets/ DESTINATION ${ASYMOV_DATA_DESTINATION}/assets)
 install(FILES asymov-studio.desktop DESTINATION share/applications)
 install(FILES asymov-studio.svg DESTINATION share/icons/hicolor/scalable/apps)
@@ -24,12 +33,14 @@ install(FILES asymov.bash-completion DESTINATION share/bash-completion/completio
         RENAME asymov)
 install(FILES copyright ${PROJECT_SOURCE_DIR}/README.md DESTINATION share/doc/asymov-studio)
 
-# The man page, from the freshly built binary's help (re-generated whenever asymov relinks).
+# The man page, from the freshly built binaries' help (re-generated whenever one relinks:
+# asymov hands each command's --help to the binary that runs it).
 set(ASYMOV_MAN_PAGE ${CMAKE_CURRENT_BINARY_DIR}/asymov.1.gz)
 add_custom_command(
   OUTPUT ${ASYMOV_MAN_PAGE}
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/gen-man.sh $<TARGET_FILE:asymov> ${ASYMOV_MAN_PAGE}
-  DEPENDS asymov ${CMAKE_CURRENT_SOURCE_DIR}/gen-man.sh
+  DEPENDS asymov asymov_geometry $<TARGET_NAME_IF_EXISTS:asymov_ui>
+          ${CMAKE_CURRENT_SOURCE_DIR}/gen-man.sh
   COMMENT "Generating the man page asymov(1) from asymov --help"
   VERBATIM)
 add_custom_target(asymov_man ALL DEPENDS ${ASYMOV_MAN_PAGE})

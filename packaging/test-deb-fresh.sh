@@ -163,8 +163,11 @@ npkg1=$(in_root dpkg-query -W -f='${Status}\n' | grep -c 'install ok installed')
 kb1=$(root_kb)
 in_root dpkg-query -W -f='${Package}\n' | sort >"$logs/packages"
 in_root dpkg-query -W -f='${Package} ${Version} ${Status}\n' asymov-studio
-missing=$(in_root ldd /usr/bin/asymov | grep 'not found' || true)
-[ -z "$missing" ] || fail "unresolved libraries in the fresh root: $missing"
+for b in /usr/bin/asymov /usr/libexec/asymov-studio/asymov-geometry \
+  /usr/libexec/asymov-studio/asymov-ui; do
+  missing=$(in_root ldd "$b" | grep 'not found' || true)
+  [ -z "$missing" ] || fail "unresolved libraries of $b in the fresh root: $missing"
+done
 
 # -- the main job, from the installed location ---------------------------------------------
 # As root in a clean environment: no DISPLAY, no ASYMOV_DATA_DIR, cwd a scratch folder.
@@ -219,7 +222,7 @@ printf '%s\n' "$libs" >"$logs/window-libraries"
 nlibs=0
 outside=()
 for l in $libs; do
-  [ "$l" = /usr/bin/asymov ] && continue
+  case $l in /usr/bin/asymov | /usr/libexec/asymov-studio/*) continue ;; esac
   r=$(in_root readlink -f "$l")
   pkg=$(in_root dpkg -S "$r" 2>/dev/null || in_root dpkg -S "${r#/usr}" 2>/dev/null || true)
   pkg=${pkg%%:*}

@@ -55,6 +55,8 @@ step "dpkg-deb -c"
 contents=$(dpkg-deb -c "$deb" | awk '{print $6}' | sed 's|^\./|/|')
 printf '%s\n' "$contents" | grep -v '/$' | grep -v '^/usr/share/asymov-studio/assets/.*/.*/' || true
 for f in /usr/bin/asymov \
+  /usr/libexec/asymov-studio/asymov-geometry \
+  /usr/libexec/asymov-studio/asymov-ui \
   /usr/share/asymov-studio/assets/README.md \
   /usr/share/asymov-studio/assets/scenarios/forklifts-blocked/scenario.yaml \
   /usr/share/asymov-studio/assets/pddl/forklifts/domain.pddl \
@@ -102,9 +104,13 @@ trap cleanup EXIT
 $SUDO env DEBIAN_FRONTEND=noninteractive apt-get install -y --reinstall --no-install-recommends "$deb"
 installed_now=1
 dpkg-query -W -f='${Package} ${Version} ${Status}\n' asymov-studio
-[ -x /usr/bin/asymov ] || fail "/usr/bin/asymov not installed"
-missing=$(ldd /usr/bin/asymov | grep 'not found' || true)
-[ -z "$missing" ] || fail "unresolved libraries: $missing"
+# asymov and the two binaries it hands commands to (app/face.hpp).
+bins="/usr/bin/asymov /usr/libexec/asymov-studio/asymov-geometry /usr/libexec/asymov-studio/asymov-ui"
+for b in $bins; do
+  [ -x "$b" ] || fail "$b not installed"
+  missing=$(ldd "$b" | grep 'not found' || true)
+  [ -z "$missing" ] || fail "unresolved libraries of $b: $missing"
+done
 
 # -- run the installed program, away from the source tree ----------------------------------
 work=$(mktemp -d /tmp/asymov-deb-test.XXXXXX)
@@ -142,7 +148,7 @@ closure=$(apt-cache depends --recurse --installed --no-recommends --no-suggests 
 libs=$(sed -n 's/.*calling init: \(.*\)$/\1/p' "$work"/ld.* | sort -u)
 nlibs=0
 for l in $libs; do
-  [ "$l" = /usr/bin/asymov ] && continue
+  case $l in /usr/bin/asymov | /usr/libexec/asymov-studio/*) continue ;; esac
   r=$(readlink -f "$l")
   pkg=$(dpkg -S "$r" 2>/dev/null || dpkg -S "${r#/usr}" 2>/dev/null || dpkg -S "/usr$r" 2>/dev/null || true)
   pkg=${pkg%%:*}
@@ -168,10 +174,12 @@ grep -q '^Exec=asymov' /usr/share/applications/asymov-studio.desktop || fail "de
 bash -c 'source /usr/share/bash-completion/completions/asymov && complete -p asymov'
 
 # No path of the source or build tree in the installed program.
-if strings /usr/bin/asymov | grep -F "$repo/" | grep -q .; then
-  strings /usr/bin/asymov | grep -F "$repo/" | head -n 5
-  fail "the installed binary names paths under $repo"
-fi
+for b in $bins; do
+  if strings "$b" | grep -F "$repo/" | grep -q .; then
+    strings "$b" | grep -F "$repo/" | head -n 5
+    fail "the installed $b names paths under $repo"
+  fi
+done
 
 cd /
 rm -rf "$work"

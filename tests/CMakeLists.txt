@@ -939,6 +939,21 @@ asymov_cli_test(fuzz.links_composition_without_robot 30
                 [=[composition-without-robot\.yaml:2:5: missing 'robot'. expected the composition's world robot$]=]
                 -- plan fuzz/cli/links-composition-without-robot.yaml)
 
+# --- asymov's three binaries (app/face.hpp, README "CLI memory"): the PDDL commands load none
+# of the other commands' libraries (the dynamic loader's log), the others are handed on, and a
+# missing binary is a clear error (tests/cli/faces_test.sh).
+set(ASYMOV_FACES_CASES pddl_libraries geometry_libraries missing_face)
+if(ASYMOV_BUILD_UI)
+  list(APPEND ASYMOV_FACES_CASES ui_libraries)
+endif()
+foreach(case IN LISTS ASYMOV_FACES_CASES)
+  add_test(NAME cli.faces.${case}
+           COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/faces_test.sh" "$<TARGET_FILE:asymov>"
+                   ${case}
+           WORKING_DIRECTORY "${ASYMOV_TEST_DATA_DIR}")
+  set_tests_properties(cli.faces.${case} PROPERTIES LABELS cli TIMEOUT 60)
+endforeach()
+
 # --- limits (README "Limits"): adversarial inputs generated at test time (tests/cli/
 # limits_test.sh), each run under `ulimit -v`, each ending with its located limit error.
 set(ASYMOV_LIMITS_CASES
