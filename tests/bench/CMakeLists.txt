@@ -20,3 +20,12 @@ endif()
 # The PDDL reader on a generated 20 MB problem: MB/s and peak RSS, optionally grounding it.
 add_executable(asymov_bench_parse parse_bench.cpp)
 target_link_libraries(asymov_bench_parse PRIVATE asymov::engine)
+
+# The CLI's peak resident memory, `asymov pddl-plan` on issue 2's six instances beside Fast
+# Downward's (README "CLI memory"). Links nothing of ours: its own resident size is the floor of
+# what it measures in its children.
+add_executable(asymov_bench_cli cli_bench.cpp)
+target_link_libraries(asymov_bench_cli PRIVATE asymov::warnings)
+target_compile_definitions(asymov_bench_cli PRIVATE ASYMOV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                    ASYMOV_CLI="$<TARGET_FILE:asymov>")
+add_dependencies(asymov_bench_cli asymov)
