@@ -1011,10 +1011,12 @@ MotionResult Checker::motion_valid(const Query& q, const Config& a, const Config
   // separating-axis gap.
   const double refine_below = 16 * per_sample;
   // The gap at sample k, or 0 once the sample is checked exactly and found valid; -1: invalid.
-  auto gap_at = [&](int k, const Config& qk) {
+  // Gaps of `cap` or more are all the same to the caller (cap: what skips every sample left),
+  // so the search for the smallest starts there and prunes every pair at least as far.
+  auto gap_at = [&](int k, const Config& qk, double cap) {
     mine.clear();
     compose(m, w, q.composition, qk, mine, nullptr);
-    double gap = std::numeric_limits<double>::infinity();
+    double gap = cap;
     for (const Moving& pa : mine) {
       if (q.statics)
         gap = m.static_gap(pa.box, pa.ref, w, gap, pa.part, &pa.pose,
@@ -1031,12 +1033,15 @@ MotionResult Checker::motion_valid(const Query& q, const Config& a, const Config
     return check(k) ? 0.0 : -1.0;
   };
   // The middle first: near an obstacle, it finds most invalid edges with one check, as
-  // bisection does.
-  if (n >= 2 && gap_at(n / 2, world::interpolate(r, a, b, static_cast<double>(n / 2) / n)) < 0)
+  // bisection does. Only whether its boxes touch anything matters there (cap: the least gap).
+  if (n >= 2 && gap_at(n / 2, world::interpolate(r, a, b, static_cast<double>(n / 2) / n),
+                       std::numeric_limits<double>::min()) < 0)
     return res;
   for (int k = 0, free_until = -1; k <= n; ++k) {
     if (k > free_until) {
-      const double gap = gap_at(k, world::interpolate(r, a, b, static_cast<double>(k) / n));
+      const double cap =
+          per_sample > 0 ? (n - k + 1) * per_sample : std::numeric_limits<double>::infinity();
+      const double gap = gap_at(k, world::interpolate(r, a, b, static_cast<double>(k) / n), cap);
       if (gap < 0) return res;
       if (gap == 0) continue;  // checked exactly
       // Samples k + j with j * per_sample < gap are strictly clear.

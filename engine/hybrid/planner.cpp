@@ -267,6 +267,14 @@ struct Planner::Impl {
   /// Per (roadmap, zone position): the nodes scanned so far and those in the zone (nodes are
   /// only ever appended, and a node's configuration never changes).
   std::map<std::pair<int, int>, std::pair<int, std::vector<int>>> zone_nodes;
+  /// Per roadmap: its nodes that are no grasp∩placement (the targets of a position that asks
+  /// nothing of them), for the node count and grasp∩placement count they were listed at.
+  struct FreeNodes {
+    int nodes = -1;
+    std::size_t gps = 0;
+    std::vector<int> list;
+  };
+  std::vector<FreeNodes> free_nodes;
   /// accessibility() answers per (state, chain step), with the roadmap version they hold for:
   /// the inspector asks for the selected state at every snapshot.
   std::map<std::pair<int, int>, std::pair<std::uint64_t, std::vector<int>>> access_cache;
@@ -781,8 +789,16 @@ struct Planner::Impl {
         } else if (!pos.grasp_links.empty()) {
           for (int pc : pos.grasp_links) gp_targets(pc, true);
         } else {
-          for (int n = 0; n < road.node_count(); ++n)
-            if (!gp_at(rm, n)) out.push_back(n);
+          if (free_nodes.size() < rms.size()) free_nodes.resize(rms.size());
+          FreeNodes& fr = free_nodes[rm];
+          if (fr.nodes != road.node_count() || fr.gps != gps.size()) {
+            fr.list.clear();
+            for (int n = 0; n < road.node_count(); ++n)
+              if (!gp_at(rm, n)) fr.list.push_back(n);
+            fr.nodes = road.node_count();
+            fr.gps = gps.size();
+          }
+          return fr.list;  // sorted, unique
         }
         break;
     }
@@ -1891,10 +1907,11 @@ struct Planner::Impl {
         }
         const int rm = rm_of(rg, e.robot);
         const std::vector<int> T = targets(rm, og.to, s.sym, s.geo, true);
-        double best = kInf;
-        for (int t : T)
-          if (rms[rm].connected(rg.node, t))
-            best = std::min(best, rms[rm].distance(rms[rm].node(rg.node).q, rms[rm].node(t).q));
+        // The nearest target it is connected to (none nearer than where it stands).
+        double best = std::binary_search(T.begin(), T.end(), rg.node) ? 0.0 : kInf;
+        for (std::size_t i = 0; i < T.size() && best > 0; ++i)
+          if (rms[rm].connected(rg.node, T[i]))
+            best = std::min(best, rms[rm].distance(rms[rm].node(rg.node).q, rms[rm].node(T[i]).q));
         if (best == kInf && placed_object_target(s, op) >= 0) {
           // Unreachable where an earlier action put the object: worth an expansion, which
           // tries another placement for it (adapt_placement).
@@ -1906,9 +1923,11 @@ struct Planner::Impl {
                                 T.empty() ? "no target node yet" : "target not connected",
                                 {}});
           touched.push_back(sid);
-          evaluated += (evaluated.empty() ? "" : ", ") + std::string("{\"action\": ") +
-                       json_str(task.ops[op].name) +
-                       ", \"status\": \"pending\", \"targets\": " + std::to_string(T.size()) + "}";
+          if (sink)
+            evaluated += (evaluated.empty() ? "" : ", ") + std::string("{\"action\": ") +
+                         json_str(task.ops[op].name) +
+                         ", \"status\": \"pending\", \"targets\": " + std::to_string(T.size()) +
+                         "}";
           continue;
         }
         o.cost = 1 + best / 10;
@@ -1937,10 +1956,11 @@ struct Planner::Impl {
       // back to where the robot was) is not worth a step.
       if (auto it = after ? seen.find(key(next, *after)) : seen.end(); it != seen.end()) {
         states[sid].tried.push_back(op);
-        evaluated += (evaluated.empty() ? "" : ", ") + std::string("{\"action\": ") +
-                     json_str(task.ops[op].name) +
-                     ", \"status\": \"duplicate\", \"same_as\": " + std::to_string(it->second) +
-                     "}";
+        if (sink)
+          evaluated += (evaluated.empty() ? "" : ", ") + std::string("{\"action\": ") +
+                       json_str(task.ops[op].name) +
+                       ", \"status\": \"duplicate\", \"same_as\": " + std::to_string(it->second) +
+                       "}";
         continue;
       }
       if (const int f = unmet_condition(op, states[sid].sym); f != kNoCondition) {
@@ -1957,9 +1977,10 @@ struct Planner::Impl {
         continue;
       }
       options.push_back(o);
-      evaluated += (evaluated.empty() ? "" : ", ") + std::string("{\"action\": ") +
-                   json_str(task.ops[op].name) + ", \"status\": " + json_str(st) +
-                   ", \"cost\": " + num(o.cost) + ", \"h\": " + num(o.h) + "}";
+      if (sink)
+        evaluated += (evaluated.empty() ? "" : ", ") + std::string("{\"action\": ") +
+                     json_str(task.ops[op].name) + ", \"status\": " + json_str(st) +
+                     ", \"cost\": " + num(o.cost) + ", \"h\": " + num(o.h) + "}";
     }
     State& s = states[sid];
     if (opt.learning) {
@@ -1967,9 +1988,10 @@ struct Planner::Impl {
       learn_opt.cost = learning_cost(s);
       learn_opt.h = s.h;
       options.push_back(learn_opt);
-      evaluated += (evaluated.empty() ? "" : ", ") +
-                   std::string("{\"action\": \"learn\", \"cost\": ") + num(learn_opt.cost) +
-                   ", \"h\": " + num(learn_opt.h) + "}";
+      if (sink)
+        evaluated += (evaluated.empty() ? "" : ", ") +
+                     std::string("{\"action\": \"learn\", \"cost\": ") + num(learn_opt.cost) +
+                     ", \"h\": " + num(learn_opt.h) + "}";
     }
     emit("\"event\": \"actions-evaluated\", \"state\": " + std::to_string(sid) +
          ", \"actions\": [" + evaluated + "]");
