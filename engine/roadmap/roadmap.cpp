@@ -206,9 +206,9 @@ struct Roadmap::Impl {
   MoverBound mover;                    ///< the composition's vertical-cylinder bound
   /// Per node: where its base stands (the constraints' culling asks for it per edge and body).
   std::vector<Eigen::Vector3d> base_points;
-  /// Edge id -> check result, open addressing with linear probing: looked up for every edge
-  /// a constrained search relaxes (a fifth of the hybrid search's time went to the chains of
-  /// a node-based hash map).
+  /// Edge (or node) id -> check result, open addressing with linear probing: looked up for
+  /// every edge a constrained search relaxes (a fifth of the hybrid search's time went to the
+  /// chains of a node-based hash map).
   class EdgeStates {
    public:
     /// The entry of `e` (0 when it was not there: unknown).
@@ -250,9 +250,13 @@ struct Roadmap::Impl {
     std::vector<std::int8_t> values_;
     std::size_t size_ = 0;
   };
+  /// What one standing body (at one pose) leaves valid: only the nodes and edges checked
+  /// against it. A body stands at many poses over a search, most never asked about again
+  /// (hanoi-p0bis: thousands of caches beside roadmaps of thousands of nodes), so nothing is
+  /// kept per node of the roadmap.
   struct BodyCache {
-    std::vector<std::int8_t> nodes;  // 0 unknown, 1 valid, 2 invalid
-    EdgeStates edges;                // the same, per edge id
+    EdgeStates nodes;  // node id -> 0 unknown, 1 valid, 2 invalid
+    EdgeStates edges;  // the same, per edge id
   };
   std::map<BodyKey, BodyCache> caches;
   // graph_distance's scratch (growth is single-threaded, like every mutation of a roadmap).
@@ -470,7 +474,6 @@ int Roadmap::insert(const Config& q, ExtendStats* s) {
     }
   }
   impl_->index(id);
-  for (auto& [key, cache] : impl_->caches) cache.nodes.push_back(0);
   return id;
 }
 
@@ -540,7 +543,6 @@ int Roadmap::add_leaf(const Config& q, int to, ExtendStats* s) {
   adj_[to].emplace_back(id, e);
   unite(to, id);
   version_ += 2;
-  for (auto& [key, cache] : impl_->caches) cache.nodes.push_back(0);
   if (s) {
     ++s->nodes_added;
     ++s->edges_added;
@@ -719,7 +721,7 @@ struct Roadmap::Constraint {
   }
   bool node_ok(int n) {
     for (std::size_t i = 0; i < caches.size(); ++i) {
-      std::int8_t& st = caches[i]->nodes[n];
+      std::int8_t& st = caches[i]->nodes.at(n);
       if (st == 0) {
         if (node_clear(n, i)) {
           st = 1;
@@ -735,7 +737,7 @@ struct Roadmap::Constraint {
   /// Known invalid (checked and cached) against one of the bodies; unknown counts as valid.
   bool node_bad(int n) const {
     for (const Impl::BodyCache* c : caches)
-      if (c->nodes[n] == 2) return true;
+      if (c->nodes.get(n) == 2) return true;
     return false;
   }
   bool edge_bad(int e) const {
@@ -822,7 +824,6 @@ Roadmap::Constraint Roadmap::constraint(const std::vector<collision::ObjectAt>& 
     for (int i = 0; i < 4; ++i)
       for (int j = 0; j < 4; ++j) put_bits(key.bits, o.pose.matrix()(i, j));
     auto& cache = impl_->caches[key];
-    cache.nodes.resize(nodes_.size(), 0);
     c.caches.push_back(&cache);
     collision::Query q = collision::query_for(comp_.robot, {});
     q.objects = {o};
@@ -839,7 +840,6 @@ Roadmap::Constraint Roadmap::constraint(const std::vector<collision::ObjectAt>& 
       for (int i = 0; i < 16; ++i) put_bits(key.bits, a.transform.matrix().data()[i]);
     }
     auto& cache = impl_->caches[key];
-    cache.nodes.resize(nodes_.size(), 0);
     c.caches.push_back(&cache);
     collision::Query q = collision::query_for(comp_.robot, {});
     q.robots = {r};
