@@ -8,7 +8,85 @@
 
 namespace asymov::symbolic {
 
-Landmarks::Landmarks(const Transitions& tr, const std::uint64_t* start, std::size_t max_facts) {
+// The greatest set of pairs that the initial state satisfies and every operator preserves
+// when applied in a state satisfying them all: for an operator adding p, q must be deleted by
+// it or be mutex with one of its preconditions (or its effect's conditions), and not be added
+// by it. By induction over any path, every reachable state satisfies the set. Numeric
+// conditions and conditional deletes are left out (fewer pairs, still sound).
+std::vector<std::uint64_t> mutex_pairs(const task::GroundTask& t) {
+  const std::size_t F = t.facts.size();
+  const std::size_t W = (F + 63) / 64;
+  std::size_t work = 0;
+  for (const auto& op : t.ops) {
+    work += op.pre.size() + op.add.size() + 1;
+    for (const auto& ce : op.cond) work += ce.cond.size() + ce.add.size() + 1;
+  }
+  if (F > 8192 || work * W > 20'000'000) return {};
+  std::vector<std::uint64_t> m(F * W, ~std::uint64_t{0});
+  auto row = [&](int f) { return m.data() + static_cast<std::size_t>(f) * W; };
+  for (std::size_t f = 0; f < F; ++f) {
+    std::uint64_t* r = row(static_cast<int>(f));
+    if (F % 64) r[W - 1] = (std::uint64_t{1} << (F % 64)) - 1;
+    StateLayout::reset(r, static_cast<int>(f));
+  }
+  for (int p : t.init) {
+    for (int q : t.init) StateLayout::reset(row(p), q);
+  }
+  std::vector<std::uint64_t> keep(W), adds(W);
+  bool changed = true;
+  // Restricts row p to `keep` (and its column with it); true if a pair went.
+  auto restrict_row = [&](int p) {
+    std::uint64_t* r = row(p);
+    bool any = false;
+    for (std::size_t w = 0; w < W; ++w) {
+      std::uint64_t gone = r[w] & ~keep[w];
+      if (!gone) continue;
+      any = true;
+      r[w] &= keep[w];
+      while (gone) {
+        const int q = static_cast<int>(w * 64) + __builtin_ctzll(gone);
+        gone &= gone - 1;
+        StateLayout::reset(row(q), p);
+      }
+    }
+    return any;
+  };
+  while (changed) {
+    changed = false;
+    for (const auto& op : t.ops) {
+      std::fill(adds.begin(), adds.end(), 0);
+      for (int a : op.add) StateLayout::set(adds.data(), a);
+      for (const auto& ce : op.cond) {
+        for (int a : ce.add) StateLayout::set(adds.data(), a);
+      }
+      auto effect = [&](const std::vector<int>* cond, const std::vector<int>* cdel,
+                        const std::vector<int>& add) {
+        if (add.empty()) return;
+        std::fill(keep.begin(), keep.end(), 0);
+        for (int d : op.del) StateLayout::set(keep.data(), d);
+        if (cdel) {
+          for (int d : *cdel) StateLayout::set(keep.data(), d);
+        }
+        auto unite = [&](const std::vector<int>& v) {
+          for (int r : v) {
+            const std::uint64_t* x = row(r);
+            for (std::size_t w = 0; w < W; ++w) keep[w] |= x[w];
+          }
+        };
+        unite(op.pre);
+        if (cond) unite(*cond);
+        for (std::size_t w = 0; w < W; ++w) keep[w] &= ~adds[w];
+        for (int p : add) changed = restrict_row(p) || changed;
+      };
+      effect(nullptr, nullptr, op.add);
+      for (const auto& ce : op.cond) effect(&ce.cond, &ce.del, ce.add);
+    }
+  }
+  return m;
+}
+
+Landmarks::Landmarks(const Transitions& tr, const std::uint64_t* start, std::size_t max_facts,
+                     bool reasonable) {
   const task::GroundTask& t = tr.task();
   const std::size_t F = t.facts.size();
   if (F == 0 || F > max_facts) return;
@@ -302,10 +380,25 @@ Landmarks::Landmarks(const Transitions& tr, const std::uint64_t* start, std::siz
   }
   lm_begin_.push_back(static_cast<std::uint32_t>(lm_facts_.size()));
   const std::size_t L = is_goal_.size();
-  const std::size_t LW = words();
+  const std::size_t LW = acc_words();
+  r_parent_begin_.assign(L + 1, 0);
+  if (reasonable) {
+    add_reasonable_orderings(t, start, num_fact_lms, lm_fact, parents, gn_parents);
+  }
   parents_.assign(L * LW, 0);
   for (std::size_t i = 0; i < L; ++i) {
     for (int p : parents[i]) StateLayout::set(parents_.data() + i * LW, p);
+  }
+  // The leaf test of preferred() also waits for reasonable predecessors, except those that
+  // come after the landmark on every path (B naturally before A, A ->r B: B is achieved first
+  // and again after A; waiting for A would make neither a leaf).
+  for (std::size_t b = 0; b < L; ++b) {
+    for (std::uint32_t k = r_parent_begin_[b]; k < r_parent_begin_[b + 1]; ++k) {
+      const int a = r_parent_[k];
+      const auto& pa = parents[static_cast<std::size_t>(a)];
+      if (std::find(pa.begin(), pa.end(), static_cast<int>(b)) == pa.end())
+        StateLayout::set(parents_.data() + b * LW, a);
+    }
   }
   gn_child_begin_.assign(L + 1, 0);
   for (std::size_t i = 0; i < L; ++i) {
@@ -337,6 +430,126 @@ Landmarks::Landmarks(const Transitions& tr, const std::uint64_t* start, std::siz
   interesting_.assign(L, 0);
 }
 
+void Landmarks::add_reasonable_orderings(const task::GroundTask& t, const std::uint64_t* start,
+                                         std::size_t num_fact_lms, const std::vector<int>& lm_fact,
+                                         const std::vector<std::vector<int>>& parents,
+                                         const std::vector<std::vector<int>>& gn_parents) {
+  const std::size_t F = t.facts.size();
+  const std::size_t FW = (F + 63) / 64;
+  const std::size_t L = is_goal_.size();
+  const std::vector<std::uint64_t> mutex = mutex_pairs(t);
+  auto is_mutex = [&](int a, int b) {
+    return !mutex.empty() && StateLayout::test(mutex.data() + static_cast<std::size_t>(a) * FW, b);
+  };
+  // Per fact landmark: the effects every operator achieving it has (sorted), adds and deletes.
+  std::vector<std::vector<int>> shared_add(num_fact_lms), shared_del(num_fact_lms);
+  std::vector<char> has_achiever(num_fact_lms, 0);
+  auto intersect = [](std::vector<int>& acc, std::vector<int> v, bool first) {
+    std::sort(v.begin(), v.end());
+    if (first) {
+      acc = std::move(v);
+      return;
+    }
+    std::vector<int> both;
+    std::set_intersection(acc.begin(), acc.end(), v.begin(), v.end(), std::back_inserter(both));
+    acc.swap(both);
+  };
+  auto achieves = [&](const std::vector<int>& add, const std::vector<int>& add2,
+                      const std::vector<int>& del2) {
+    for (const std::vector<int>* v : {&add, &add2}) {
+      for (int f : *v) {
+        const int l = lm_fact[static_cast<std::size_t>(f)];
+        if (l < 0) continue;
+        const auto i = static_cast<std::size_t>(l);
+        std::vector<int> a(add), d;
+        a.insert(a.end(), add2.begin(), add2.end());
+        d.insert(d.end(), del2.begin(), del2.end());
+        const bool first = !has_achiever[i];
+        has_achiever[i] = 1;
+        intersect(shared_add[i], std::move(a), first);
+        intersect(shared_del[i], std::move(d), first);
+      }
+    }
+  };
+  static const std::vector<int> kNone;
+  for (const auto& op : t.ops) {
+    achieves(op.add, kNone, op.del);
+    for (const auto& ce : op.cond) {
+      std::vector<int> del(op.del);
+      del.insert(del.end(), ce.del.begin(), ce.del.end());
+      achieves(kNone, ce.add, del);
+    }
+  }
+  // A interferes with B when B cannot hold while A is achieved: A and B are mutex, every
+  // achiever of A deletes B, or every achiever of A adds some E mutex with B (Hoffmann,
+  // Porteous & Sebastia 2004, as Fast Downward approximates them).
+  auto interferes = [&](std::size_t a, std::size_t b) {
+    const int fa = lm_facts_[lm_begin_[a]], fb = lm_facts_[lm_begin_[b]];
+    if (is_mutex(fa, fb)) return true;
+    if (!has_achiever[a]) return false;
+    const auto& del = shared_del[a];
+    if (std::binary_search(del.begin(), del.end(), fb)) return true;
+    for (int e : shared_add[a]) {
+      if (e != fa && e != fb && is_mutex(e, fb)) return true;
+    }
+    return false;
+  };
+  std::vector<std::vector<int>> r_parents(L);
+  std::vector<std::vector<int>> gn_children(L);
+  for (std::size_t c = 0; c < L; ++c) {
+    for (int p : gn_parents[c])
+      gn_children[static_cast<std::size_t>(p)].push_back(static_cast<int>(c));
+  }
+  std::vector<char> candidate(L, 0);
+  std::vector<int> cands, stack;
+  auto has = [](const std::vector<int>& v, std::size_t x) {
+    return std::find(v.begin(), v.end(), static_cast<int>(x)) != v.end();
+  };
+  auto order = [&](std::size_t a, std::size_t b) {
+    if (a == b || a >= num_fact_lms || StateLayout::test(start, lm_facts_[lm_begin_[a]])) return;
+    if (has(parents[b], a) || has(r_parents[a], b)) return;  // stronger, or a 2-cycle
+    if (interferes(a, b)) r_parents[b].push_back(static_cast<int>(a));
+  };
+  for (std::size_t b = 0; b < num_fact_lms; ++b) {
+    if (is_goal_[b]) {
+      for (std::size_t a = 0; a < num_fact_lms; ++a) order(a, b);
+      continue;
+    }
+    // B ->gn C, P another predecessor of C: P and its ancestors are the candidates.
+    cands.clear();
+    for (int c : gn_children[b]) {
+      for (int p : parents[static_cast<std::size_t>(c)]) {
+        if (static_cast<std::size_t>(p) == b || static_cast<std::size_t>(p) >= num_fact_lms)
+          continue;
+        stack.push_back(p);
+        while (!stack.empty()) {
+          const int x = stack.back();
+          stack.pop_back();
+          if (candidate[static_cast<std::size_t>(x)]) continue;
+          candidate[static_cast<std::size_t>(x)] = 1;
+          cands.push_back(x);
+          for (int y : parents[static_cast<std::size_t>(x)]) {
+            if (!candidate[static_cast<std::size_t>(y)]) stack.push_back(y);
+          }
+        }
+      }
+    }
+    std::sort(cands.begin(), cands.end());
+    for (int a : cands) {
+      candidate[static_cast<std::size_t>(a)] = 0;
+      order(static_cast<std::size_t>(a), b);
+    }
+  }
+  r_parent_begin_.assign(L + 1, 0);
+  r_parent_.clear();
+  for (std::size_t b = 0; b < L; ++b) {
+    std::sort(r_parents[b].begin(), r_parents[b].end());
+    r_parent_.insert(r_parent_.end(), r_parents[b].begin(), r_parents[b].end());
+    r_parent_begin_[b + 1] = static_cast<std::uint32_t>(r_parent_.size());
+  }
+  has_mutexes_ = !mutex.empty();
+}
+
 bool Landmarks::holds(std::size_t i, const std::uint64_t* s) const {
   for (std::uint32_t k = lm_begin_[i]; k < lm_begin_[i + 1]; ++k) {
     if (StateLayout::test(s, lm_facts_[k])) return true;
@@ -357,17 +570,34 @@ bool Landmarks::required_again(std::size_t i, const std::uint64_t* acc) const {
 
 void Landmarks::accept(const std::uint64_t* parent_acc, const std::uint64_t* s,
                        std::uint64_t* acc) const {
-  const std::size_t W = words();
-  for (std::size_t w = 0; w < W; ++w) acc[w] = parent_acc ? parent_acc[w] : 0;
-  for (std::size_t i = 0; i < is_goal_.size(); ++i) {
+  const std::size_t LW = acc_words();
+  const std::size_t L = is_goal_.size();
+  for (std::size_t w = 0; w < LW; ++w) acc[w] = parent_acc ? parent_acc[w] : 0;
+  for (std::size_t i = 0; i < L; ++i) {
     if (holds(i, s)) StateLayout::set(acc, static_cast<int>(i));
+  }
+  if (r_parent_.empty()) return;
+  // Pending: B has a reasonable predecessor not accepted yet, or had one and is still false
+  // (it must be achieved again after it); as Fast Downward's future landmarks.
+  std::uint64_t* pend = acc + LW;
+  const std::uint64_t* parent_pend = parent_acc ? parent_acc + LW : nullptr;
+  for (std::size_t w = 0; w < LW; ++w) pend[w] = 0;
+  for (std::size_t b = 0; b < L; ++b) {
+    const std::uint32_t k0 = r_parent_begin_[b], k1 = r_parent_begin_[b + 1];
+    if (k0 == k1) continue;
+    bool p = parent_pend && StateLayout::test(parent_pend, static_cast<int>(b)) && !holds(b, s);
+    for (std::uint32_t k = k0; k < k1 && !p; ++k) p = !StateLayout::test(acc, r_parent_[k]);
+    if (p) StateLayout::set(pend, static_cast<int>(b));
   }
 }
 
 int Landmarks::count(const std::uint64_t* s, const std::uint64_t* acc) const {
+  const std::uint64_t* pend = r_parent_.empty() ? nullptr : acc + acc_words();
   int h = 0;
   for (std::size_t i = 0; i < is_goal_.size(); ++i) {
     if (!StateLayout::test(acc, static_cast<int>(i))) {
+      ++h;
+    } else if (pend && StateLayout::test(pend, static_cast<int>(i))) {
       ++h;
     } else if (!holds(i, s) && required_again(i, acc)) {
       ++h;
@@ -381,7 +611,8 @@ void Landmarks::preferred(const task::GroundTask& t, const std::uint64_t* s,
                           std::vector<int>& out) const {
   out.clear();
   const std::size_t L = is_goal_.size();
-  const std::size_t LW = words();
+  const std::size_t LW = acc_words();
+  const std::uint64_t* pend = r_parent_.empty() ? nullptr : acc + LW;
   bool any = false;
   for (std::size_t i = 0; i < L; ++i) {
     char in = 0;
@@ -392,6 +623,12 @@ void Landmarks::preferred(const task::GroundTask& t, const std::uint64_t* s,
       for (std::size_t w = 0; w < LW && in; ++w) in = (par[w] & ~acc[w]) == 0;
     } else if (!holds(i, s)) {
       in = required_again(i, acc) ? 1 : 0;
+      if (!in && pend && StateLayout::test(pend, static_cast<int>(i))) {
+        // pending, and all its reasonable predecessors accepted: achieve it again now
+        in = 1;
+        for (std::uint32_t k = r_parent_begin_[i]; k < r_parent_begin_[i + 1] && in; ++k)
+          in = StateLayout::test(acc, r_parent_[k]) ? 1 : 0;
+      }
     }
     interesting_[i] = in;
     any = any || in;

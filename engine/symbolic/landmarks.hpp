@@ -19,7 +19,16 @@
 // accepted fact landmarks false now that are required again (goals, and p ->gn l with l not
 // accepted). Its preferred operators are the applicable ones achieving an interesting landmark:
 // one not accepted whose predecessors (natural and greedy-necessary) all are, or one required
-// again. No reasonable orderings: they need mutexes, which the ground task does not carry.
+// again.
+//
+// Optionally (SearchOptions::reasonable_orders, off by default: over the shared suite they cost
+// more expansions than they save), reasonable orderings A ->r B between fact landmarks, as Fast
+// Downward approximates Hoffmann, Porteous & Sebastia's: A interferes with B (they are mutex,
+// every achiever of A deletes B, or every one adds a fact mutex with B), and B is a goal, or
+// B ->gn C with A a predecessor (or one's ancestor) of C. Mutexes are the pairs that the
+// initial state and every operator preserve (mutex_pairs in landmarks.cpp). A landmark with a
+// reasonable predecessor not accepted yet is pending, and stays pending while false once it
+// was (it must be achieved again after it): pending landmarks count, as FD's future ones.
 #pragma once
 
 #include <cstdint>
@@ -30,16 +39,25 @@
 
 namespace asymov::symbolic {
 
+/// Pairs of facts never true together in a state reachable from the task's initial state, as
+/// a symmetric bit matrix: row f is (facts + 63) / 64 words, bit q set when {f, q} is mutex.
+/// Empty when the task is too large for it (over 8192 facts, or too much work per sweep).
+std::vector<std::uint64_t> mutex_pairs(const task::GroundTask& t);
+
 class Landmarks {
  public:
   /// Finds the landmarks for plans from `start`. Gives up (size() == 0) when the task has more
   /// than `max_facts` facts, where the label sets would cost too much memory.
-  Landmarks(const Transitions& tr, const std::uint64_t* start, std::size_t max_facts = 20000);
+  /// With `reasonable`, also reasonable orderings (see above).
+  Landmarks(const Transitions& tr, const std::uint64_t* start, std::size_t max_facts = 20000,
+            bool reasonable = false);
 
   /// Landmarks found: facts, then disjunctions of facts.
   std::size_t size() const { return is_goal_.size(); }
   std::size_t disjunctive() const { return num_disjunctive_; }
-  std::size_t words() const { return (is_goal_.size() + 63) / 64; }
+  /// Words of a state's landmark record (accept(), count(), preferred()): the accepted set,
+  /// then, with reasonable orderings, the pending set.
+  std::size_t words() const { return acc_words() * (r_parent_.empty() ? 1 : 2); }
   /// True when the goal is unreachable even in the relaxation (some goal fact unlabelled).
   bool unreachable() const { return unreachable_; }
 
@@ -53,8 +71,16 @@ class Landmarks {
                  const std::vector<int>& ops, std::vector<int>& out) const;
   /// Greedy-necessary orderings found (natural ones are all pairs p in LM(l)).
   std::size_t gn_orderings() const { return gn_child_.size(); }
+  /// Reasonable orderings found, and whether mutexes were computed for them.
+  std::size_t reasonable_orderings() const { return r_parent_.size(); }
+  bool has_mutexes() const { return has_mutexes_; }
 
  private:
+  std::size_t acc_words() const { return (is_goal_.size() + 63) / 64; }
+  void add_reasonable_orderings(const task::GroundTask& t, const std::uint64_t* start,
+                                std::size_t num_fact_lms, const std::vector<int>& lm_fact,
+                                const std::vector<std::vector<int>>& parents,
+                                const std::vector<std::vector<int>>& gn_parents);
   bool required_again(std::size_t i, const std::uint64_t* acc) const;
   bool holds(std::size_t i, const std::uint64_t* s) const;  // some fact of landmark i is true
 
@@ -67,6 +93,9 @@ class Landmarks {
   std::vector<std::uint64_t> parents_;  // per landmark: words() words, its natural predecessors
   std::vector<std::uint32_t> gn_child_begin_;  // CSR: landmark p -> landmarks l with p ->gn l
   std::vector<int> gn_child_;
+  std::vector<std::uint32_t> r_parent_begin_;  // CSR: landmark B -> A with A ->r B
+  std::vector<int> r_parent_;
+  bool has_mutexes_ = false;
   mutable std::vector<char> interesting_;  // preferred()'s scratch, per landmark
   bool unreachable_ = false;
 };

@@ -362,7 +362,7 @@ struct Searcher::Impl {
     // LAMA's second heuristic: landmark counts, in queues of their own.
     std::unique_ptr<Landmarks> lms;
     if (opt.landmarks && rh) {
-      lms = std::make_unique<Landmarks>(tr, start);
+      lms = std::make_unique<Landmarks>(tr, start, 20000, opt.reasonable_orders);
       if (lms->size() == 0) lms.reset();
     }
     if (rh) {

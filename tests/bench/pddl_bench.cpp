@@ -4,7 +4,8 @@
 // the process's CPU time (user + system: on a shared machine, steadier than wall time).
 //
 //   asymov_bench_pddl [--suite DIR] [--filter SUBSTRING] [--timeout S] [--optimal]
-//                     [--no-symmetry] [--details] [--no-landmarks] [--no-landmark-preferred]
+//                     [--no-symmetry] [--details] [--no-landmarks] [--reasonable-orders]
+//                     [--no-landmark-preferred]
 //                     [--no-improve] [--no-type-exploration] [--no-novelty]
 //                     [--helpful-achievers]
 //                     [--first-expansions N] [--improve-max N] [--improve-work W]
@@ -170,6 +171,8 @@ int main(int argc, char** argv) {
       cfg.details = true;
     else if (a == "--no-landmarks")
       cfg.opt.landmarks = false;
+    else if (a == "--reasonable-orders")
+      cfg.opt.reasonable_orders = true;
     else if (a == "--no-landmark-preferred")
       cfg.opt.landmark_preferred = false;
     else if (a == "--no-improve")
@@ -191,14 +194,15 @@ int main(int argc, char** argv) {
     else if (a == "--supporter-ties" && i + 1 < argc && std::string(argv[i + 1]) == "last")
       cfg.opt.supporter_ties = asymov::symbolic::SearchOptions::Ties::Last, ++i;
     else {
-      std::fprintf(stderr,
-                   "usage: %s [--suite DIR] [--filter SUBSTRING] [--timeout S] [--optimal] "
-                   "[--no-symmetry] [--details]\n"
-                   "       [--no-landmarks] [--no-landmark-preferred] [--no-improve] "
-                   "[--no-type-exploration] [--no-novelty] [--helpful-achievers]\n"
-                   "       [--first-expansions N] [--improve-max N] [--improve-work W]\n"
-                   "       [--supporter-ties first|last]\n",
-                   argv[0]);
+      std::fprintf(
+          stderr,
+          "usage: %s [--suite DIR] [--filter SUBSTRING] [--timeout S] [--optimal] "
+          "[--no-symmetry] [--details]\n"
+          "       [--no-landmarks] [--reasonable-orders] [--no-landmark-preferred] [--no-improve] "
+          "[--no-type-exploration] [--no-novelty] [--helpful-achievers]\n"
+          "       [--first-expansions N] [--improve-max N] [--improve-work W]\n"
+          "       [--supporter-ties first|last]\n",
+          argv[0]);
       return 35;
     }
   }

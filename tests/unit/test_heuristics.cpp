@@ -690,5 +690,68 @@ TEST(Landmarks, PreferredOperatorsAchieveInterestingLandmarks) {
   EXPECT_EQ(r2.preferred, (std::vector<std::string>{"(drop b1 rb left)", "(drop b2 rb right)"}));
 }
 
+TEST(Landmarks, MutexPairsHoldInReachableStates) {
+  // Soundness: no state on random walks has both facts of a pair; and some pairs are found
+  // (blocks: (holding x) with (handempty); gripper: the robot's two rooms).
+  for (const char* dir : {"gripper", "briefcase", "doors", "blocks", "amphibian", "lights", "roads",
+                          "fuel", "bank"}) {
+    auto t = make(dir);
+    ASSERT_TRUE(t.l) << dir;
+    const auto m = symbolic::mutex_pairs(t.l->task);
+    const std::size_t F = t.l->task.facts.size(), W = (F + 63) / 64;
+    ASSERT_EQ(m.size(), F * W) << dir;
+    for (const auto& s : walk(*t.tr, 60, 5)) {
+      for (std::size_t p = 0; p < F; ++p) {
+        if (!symbolic::StateLayout::test(s.data(), static_cast<int>(p))) continue;
+        for (std::size_t q = 0; q < F; ++q) {
+          if (symbolic::StateLayout::test(s.data(), static_cast<int>(q))) {
+            EXPECT_FALSE(symbolic::StateLayout::test(m.data() + p * W, static_cast<int>(q)))
+                << dir << ": " << t.l->task.facts[p] << " / " << t.l->task.facts[q];
+          }
+        }
+      }
+    }
+  }
+  auto fact = [](const Task& t, const std::string& name) {
+    const auto& f = t.l->task.facts;
+    return static_cast<int>(std::find(f.begin(), f.end(), name) - f.begin());
+  };
+  auto t = make("blocks");
+  const auto m = symbolic::mutex_pairs(t.l->task);
+  const std::size_t W = (t.l->task.facts.size() + 63) / 64;
+  const int holding = fact(t, "(holding a)"), empty = fact(t, "(handempty)");
+  ASSERT_LT(static_cast<std::size_t>(std::max(holding, empty)), t.l->task.facts.size());
+  EXPECT_TRUE(symbolic::StateLayout::test(m.data() + std::size_t(holding) * W, empty));
+  EXPECT_TRUE(symbolic::StateLayout::test(m.data() + std::size_t(empty) * W, holding));
+}
+
+TEST(Landmarks, ReasonableOrderingsMakeEarlyGoalsPending) {
+  // Reverse a tower (a on b on c -> c on b on a): the one achiever of (on b a), (stack b a),
+  // adds (clear b), mutex with (on c b): (on b a) ->r (on c b). Putting c on b first leaves
+  // (on c b) pending (counted) until (on b a) is accepted.
+  auto t = make("blocks");
+  ASSERT_TRUE(t.l);
+  const auto s0 = init(*t.tr);
+  symbolic::Landmarks plain(*t.tr, s0.data());
+  symbolic::Landmarks lms(*t.tr, s0.data(), 20000, true);
+  EXPECT_TRUE(lms.has_mutexes());
+  EXPECT_GE(lms.reasonable_orderings(), 1u);
+  EXPECT_EQ(plain.reasonable_orderings(), 0u);
+  EXPECT_EQ(lms.size(), plain.size());
+  EXPECT_EQ(lms.words(), 2 * plain.words());
+  const std::vector<std::string> c_on_b_first = {"(unstack a b)", "(put-down a)", "(unstack b c)",
+                                                 "(put-down b)",  "(pick-up c)",  "(stack c b)"};
+  EXPECT_EQ(lm_after(t, lms, c_on_b_first).h, lm_after(t, plain, c_on_b_first).h + 1);
+  // Along an optimal plan the orderings are respected: the same values, 0 at the goal.
+  const std::vector<std::string> optimal = {"(unstack a b)", "(put-down a)", "(unstack b c)",
+                                            "(stack b a)",   "(pick-up c)",  "(stack c b)"};
+  for (std::size_t k = 0; k <= optimal.size(); ++k) {
+    const std::vector<std::string> prefix(optimal.begin(),
+                                          optimal.begin() + static_cast<std::ptrdiff_t>(k));
+    EXPECT_EQ(lm_after(t, lms, prefix).h, lm_after(t, plain, prefix).h) << k;
+  }
+  EXPECT_EQ(lm_after(t, lms, optimal).h, 0);
+}
+
 }  // namespace
 }  // namespace asymov::test
