@@ -249,6 +249,14 @@ class Grounder {
   std::unordered_map<std::uint64_t, std::vector<int>> arg_index_;
   std::deque<int> queue_;
   const std::vector<int> empty_;
+  // Scratch buffers, reused so that grounding does not allocate per literal, effect and
+  // operator (tidybot: about a million small vectors, a third of grounding's instructions).
+  // None is used by two calls at once: fire(), ground_lits() and instantiate()'s effects do
+  // not nest.
+  std::vector<int> fire_args_, lit_args_, inst_neg_, eff_binding_, eff_args_, eff_cneg_, free_args_;
+  std::deque<std::vector<int>> trails_;  // join()'s, by depth
+  std::vector<std::uint8_t> eff_done_;
+  CondEffect eff_ce_;
   IdIndex instance_index_;  // (action, disjunct, binding) -> index in instances_ (until sorted)
   std::vector<Instance> instances_;
   bool goal_is_action_ = false;
@@ -1047,7 +1055,10 @@ class Grounder {
     }
     if (!best_list) return;
     done[best] = 1;
-    std::vector<int> trail;
+    // one trail per depth of the recursion (a deque: deeper ones do not move it)
+    const std::size_t depth = r.atoms.size() - static_cast<std::size_t>(remaining);
+    while (trails_.size() <= depth) trails_.emplace_back();
+    std::vector<int>& trail = trails_[depth];
     for (int atom : *best_list) {
       trail.clear();
       if (match(r, r.atoms[best], atom, b, trail)) join(r, b, done, remaining - 1, emit);
@@ -1076,7 +1087,7 @@ class Grounder {
     for (const auto& [x, y] : r.neq) {
       if (value(x, b) == value(y, b)) return;
     }
-    std::vector<int> args;
+    std::vector<int>& args = free_args_;
     for (const RAtom& a : r.neg_static) {
       args.clear();
       for (int t : a.args) args.push_back(value(t, b));
@@ -1158,7 +1169,8 @@ class Grounder {
     at(la.loc, la.name, la.name == kGoalAction ? prob_.file : dom_.file);
     if (r.effect >= 0) {
       const LEffect& le = la.effects[r.disjunct][r.effect];
-      std::vector<int> args;
+      std::vector<int>& args = fire_args_;
+      args.clear();
       for (int t : le.atom.args) args.push_back(value(t, b));
       intern_atom(le.atom.pred, args);
       check_facts(la);
@@ -1178,7 +1190,8 @@ class Grounder {
            8 * b.size());  // the estimate of the string set this replaced: key, node, instance
     for (const LEffect& le : la.effects[r.disjunct]) {
       if (le.kind != Effect::Kind::Add || !le.cond.empty() || !le.extra_names.empty()) continue;
-      std::vector<int> args;
+      std::vector<int>& args = fire_args_;
+      args.clear();
       for (int t : le.atom.args) args.push_back(value(t, b));
       intern_atom(le.atom.pred, args);
     }
@@ -1456,7 +1469,7 @@ class Grounder {
   /// conjunction can never hold. Negative fluent facts go to `neg`.
   bool ground_lits(const std::vector<LLit>& lits, const std::vector<int>& b, std::vector<int>& pos,
                    std::vector<int>& neg, std::vector<int>& num) {
-    std::vector<int> args;
+    std::vector<int>& args = lit_args_;
     for (const LLit& l : lits) {
       if (l.kind == LLit::Kind::Eq) {
         const bool eq = value(l.t1, b) == value(l.t2, b);
@@ -1624,32 +1637,52 @@ class Grounder {
       Operator op;
       op.schema = inst.action;
       op.is_goal_op = is_goal;
-      std::vector<int> neg;
+      std::vector<int>& neg = inst_neg_;
+      neg.clear();
+      op.pre.reserve(lc.lits.size());  // one allocation, not one per doubling
       if (!ground_lits(lc.lits, inst.binding, op.pre, neg, op.num_pre)) continue;
       ground_size_ += op.pre.size() + neg.size();
       charge(sizeof(Operator) + 8 * (op.pre.size() + neg.size()));
       for (int f : neg) op.pre.push_back(neg_mark(f));
       op.name = "(" + la.name;
-      for (int i = 0; i < la.params; ++i) op.name += " " + obj_names_[inst.binding[i]];
-      op.name += ")";
+      for (int i = 0; i < la.params; ++i) {
+        op.name += ' ';
+        op.name += obj_names_[inst.binding[i]];
+      }
+      op.name += ')';
       std::vector<NumEffect> metric_eff;
       const std::vector<LEffect>& effects = la.effects[inst.disjunct];
+      std::size_t n_add = 0, n_del = 0;
+      for (const LEffect& le : effects) {
+        n_add += le.kind == Effect::Kind::Add;
+        n_del += le.kind == Effect::Kind::Delete;
+      }
+      op.add.reserve(n_add);
+      op.del.reserve(n_del);
       for (std::size_t ei = 0; ei < effects.size(); ++ei) {
         // the effect's own variables are enumerated by a join over its condition, with the
         // operator's binding fixed
         const LEffect& le = effects[ei];
         const EffectPrep& ep = prep[inst.action][inst.disjunct][ei];
         const Rule& cr = ep.rule;
-        std::vector<int> b = inst.binding;
+        std::vector<int>& b = eff_binding_;
+        b.assign(inst.binding.begin(), inst.binding.end());
         b.resize(cr.num_vars, -1);
-        std::vector<std::uint8_t> done(cr.atoms.size(), 0);
+        std::vector<std::uint8_t>& done = eff_done_;
+        done.assign(cr.atoms.size(), 0);
         auto emit = [&](const std::vector<int>& bb) {
           if (++ground_size_ > opt_.max_ground_size) ground_size_fail();
           charge(16);
           cur_names_ = &ep.names;
           cur_binding_ = &bb;
-          CondEffect ce;
-          std::vector<int> cneg;
+          CondEffect& ce = eff_ce_;
+          ce.cond.clear();
+          ce.num_cond.clear();
+          ce.add.clear();
+          ce.del.clear();
+          ce.num.clear();
+          std::vector<int>& cneg = eff_cneg_;
+          cneg.clear();
           if (!ground_lits(le.cond, bb, ce.cond, cneg, ce.num_cond)) return;
           for (int f : cneg) ce.cond.push_back(neg_mark(f));
           if (le.kind == Effect::Kind::Numeric) {
@@ -1673,7 +1706,8 @@ class Grounder {
             ne.var = num_var(key, lhs);
             ce.num.push_back(std::move(ne));
           } else {
-            std::vector<int> args;
+            std::vector<int>& args = eff_args_;
+            args.clear();
             for (int t : le.atom.args) args.push_back(value(t, bb));
             const int atom = find_atom(le.atom.pred, args);
             if (atom < 0 || !atom_processed_[atom]) return;  // delete of a never-true fact
@@ -1684,20 +1718,24 @@ class Grounder {
             op.del.insert(op.del.end(), ce.del.begin(), ce.del.end());
             for (auto& n : ce.num) op.num.push_back(std::move(n));
           } else {
-            op.cond.push_back(std::move(ce));
+            op.cond.push_back(ce);
           }
         };
-        join(cr, b, done, static_cast<int>(cr.atoms.size()), emit);
+        if (cr.atoms.empty() && cr.eq.empty() && cr.neq.empty() && cr.neg_static.empty() &&
+            static_cast<std::size_t>(cr.num_vars) == inst.binding.size()) {
+          emit(b);  // no condition, no variable of its own: join() would emit b once
+        } else {
+          join(cr, b, done, static_cast<int>(cr.atoms.size()), emit);
+        }
         cur_names_ = &lc.var_names;
         cur_binding_ = &inst.binding;
       }
       sort_unique(op.add);
       sort_unique(op.del);
-      std::vector<int> del;
-      for (int f : op.del) {
-        if (!std::binary_search(op.add.begin(), op.add.end(), f)) del.push_back(f);
-      }
-      op.del = std::move(del);
+      op.del.erase(std::remove_if(
+                       op.del.begin(), op.del.end(),
+                       [&](int f) { return std::binary_search(op.add.begin(), op.add.end(), f); }),
+                   op.del.end());
       op.cost = is_goal ? 0 : 1;
       metric_deltas.emplace_back(static_cast<int>(task_.ops.size()), std::move(metric_eff));
       task_.ops.push_back(std::move(op));
