@@ -63,7 +63,7 @@ struct SearchOptions {
   /// Off: over the shared suite they cost more than they save (25.7 s of CPU against 20.6,
   /// both runs under the same load; probBLOCKS-17-0 34 061 expansions against 18 246, depot
   /// p06 57 208 against 22 955, probBLOCKS-8-0 2 660 against 3 861; cost sum 11 302 against
-  /// 11 380; tidybot has one: 29 landmarks on p01), and the mutexes take 0.1 s on tidybot.
+  /// 11 380; tidybot has one: 29 landmarks on p01).
   bool reasonable_orders = false;
   /// GBFS with landmarks and preferred operators: operators achieving an interesting landmark
   /// are preferred too (the union with h_FF's goes to both preferred queues, as in LAMA).
