@@ -233,6 +233,13 @@ struct Roadmap::Impl {
       }
     }
 
+    std::size_t size() const { return size_; }
+    template <class F>
+    void for_each(F&& f) const {
+      for (std::size_t i = 0; i < keys_.size(); ++i)
+        if (keys_[i] >= 0) f(keys_[i], values_[i]);
+    }
+
    private:
     std::size_t slot(int e) const {
       return (static_cast<std::uint32_t>(e) * 0x9E3779B1u) & (keys_.size() - 1);
@@ -250,12 +257,36 @@ struct Roadmap::Impl {
     std::vector<std::int8_t> values_;
     std::size_t size_ = 0;
   };
+  /// Node id -> check result: sparse while few nodes are known, an array over the roadmap's
+  /// nodes once a sixteenth of them are (the caches the searches keep asking).
+  class NodeStates {
+   public:
+    std::int8_t get(int n) const {
+      if (dense_.empty()) return sparse_.get(n);
+      return static_cast<std::size_t>(n) < dense_.size() ? dense_[static_cast<std::size_t>(n)] : 0;
+    }
+    /// The entry of node n of a roadmap of `nodes` nodes (0 when unknown).
+    std::int8_t& at(int n, std::size_t nodes) {
+      if (dense_.empty() && nodes >= 64 && sparse_.size() * 16 >= nodes) {
+        dense_.assign(nodes, 0);
+        sparse_.for_each([&](int k, std::int8_t v) { dense_[static_cast<std::size_t>(k)] = v; });
+        sparse_ = EdgeStates();
+      }
+      if (dense_.empty()) return sparse_.at(n);
+      if (static_cast<std::size_t>(n) >= dense_.size()) dense_.resize(nodes, 0);
+      return dense_[static_cast<std::size_t>(n)];
+    }
+
+   private:
+    EdgeStates sparse_;
+    std::vector<std::int8_t> dense_;
+  };
   /// What one standing body (at one pose) leaves valid: only the nodes and edges checked
   /// against it. A body stands at many poses over a search, most never asked about again
-  /// (hanoi-p0bis: thousands of caches beside roadmaps of thousands of nodes), so nothing is
-  /// kept per node of the roadmap.
+  /// (hanoi-p0bis: thousands of caches beside roadmaps of thousands of nodes), so a cache
+  /// takes nothing per node of the roadmap until it knows many of them.
   struct BodyCache {
-    EdgeStates nodes;  // node id -> 0 unknown, 1 valid, 2 invalid
+    NodeStates nodes;  // node id -> 0 unknown, 1 valid, 2 invalid
     EdgeStates edges;  // the same, per edge id
   };
   std::map<BodyKey, BodyCache> caches;
@@ -721,7 +752,7 @@ struct Roadmap::Constraint {
   }
   bool node_ok(int n) {
     for (std::size_t i = 0; i < caches.size(); ++i) {
-      std::int8_t& st = caches[i]->nodes.at(n);
+      std::int8_t& st = caches[i]->nodes.at(n, rm->nodes_.size());
       if (st == 0) {
         if (node_clear(n, i)) {
           st = 1;
