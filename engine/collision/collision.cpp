@@ -1037,12 +1037,22 @@ MotionResult Checker::motion_valid(const Query& q, const Config& a, const Config
   if (n >= 2 && gap_at(n / 2, world::interpolate(r, a, b, static_cast<double>(n / 2) / n),
                        std::numeric_limits<double>::min()) < 0)
     return res;
+  // Whether the gaps cover the motion between the samples too: no point of it moves more than
+  // |x - k| per_sample from sample k to sample position x, so the clearance at x is at least
+  // gap_k - |x - k| per_sample; `covered` is how far from 0 that keeps it over opts.clearance.
+  bool between = per_sample > 0;
+  double covered = 0;
   for (int k = 0, free_until = -1; k <= n; ++k) {
     if (k > free_until) {
       const double cap =
           per_sample > 0 ? (n - k + 1) * per_sample : std::numeric_limits<double>::infinity();
       const double gap = gap_at(k, world::interpolate(r, a, b, static_cast<double>(k) / n), cap);
       if (gap < 0) return res;
+      if (between) {
+        const double reach = (gap - opts.clearance) / per_sample;
+        between = gap > opts.clearance && (k == 0 || k - reach <= covered);
+        covered = std::max(covered, k + reach);
+      }
       if (gap == 0) continue;  // checked exactly
       // Samples k + j with j * per_sample < gap are strictly clear.
       free_until =
@@ -1063,6 +1073,7 @@ MotionResult Checker::motion_valid(const Query& q, const Config& a, const Config
       return res;
     }
   }
+  res.clear_between = between && covered >= n;
   return res;
 }
 

@@ -121,6 +121,11 @@ struct MotionResult {
   int checked = 0;           ///< configurations checked
   double first_invalid = 1;  ///< interpolation parameter of the first invalid sample found
   CollisionReport report;
+  /// Box advancement (the grid mode): every configuration of the motion, not only the
+  /// samples, is at least `clearance` away from everything the query checks but the robot's
+  /// own parts — the boxes' gaps at the samples cover the whole motion without an exact check.
+  /// The continuous check of the same motion (with that clearance or less) is then valid.
+  bool clear_between = false;
 };
 
 struct Counters {

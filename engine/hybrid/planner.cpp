@@ -2152,7 +2152,8 @@ struct Planner::Impl {
     // against the bodies.
     collision::Query bodies = q;
     bodies.statics = false;
-    collision::MotionOptions mo;
+    collision::MotionOptions grid, mo;
+    grid.resolution = opt.resolution;
     mo.resolution = opt.resolution;
     mo.continuous = true;
     const world::Robot& robot = w.robots[st.robot];
@@ -2160,8 +2161,11 @@ struct Planner::Impl {
       int bad = -1;
       double at = 0;
       for (std::size_t k = 0; k + 1 < path.size() && bad < 0; ++k) {
-        const auto r = checker.motion_valid(road.exact_between(path[k], path[k + 1]) ? bodies : q,
-                                            road.node(path[k]).q, road.node(path[k + 1]).q, mo);
+        const collision::Query& qk = road.exact_between(path[k], path[k + 1]) ? bodies : q;
+        const Config &a = road.node(path[k]).q, &b = road.node(path[k + 1]).q;
+        // Where the resolution's boxes cover the whole edge, so would the continuous check.
+        if (checker.motion_valid(qk, a, b, grid).clear_between) continue;
+        const auto r = checker.motion_valid(qk, a, b, mo);
         if (!r.valid) {
           bad = static_cast<int>(k);
           at = r.first_invalid;
@@ -2207,9 +2211,11 @@ struct Planner::Impl {
       // Keep the first and last edges (approach, lift): they enter grasps straight.
       if (i == 0 || j == n - 1) continue;
       if (failed.count({ids[i], ids[j]})) continue;
-      // The resolution's check first (most candidates fail it early), then the exact one.
-      if (!checker.motion_valid(q, path[i], path[j], mo).valid ||
-          !checker.motion_valid(q, path[i], path[j], exact).valid) {
+      // The resolution's check first (most candidates fail it early), then the exact one —
+      // unless the first one's gaps already cover the whole motion.
+      const collision::MotionResult grid = checker.motion_valid(q, path[i], path[j], mo);
+      if (!grid.valid ||
+          (!grid.clear_between && !checker.motion_valid(q, path[i], path[j], exact).valid)) {
         failed.insert({ids[i], ids[j]});
         continue;
       }

@@ -991,11 +991,17 @@ bool Roadmap::edge_exact(int e) {
   if (cut_[e] == kExact) return true;
   if (cut_[e] == kCut) return false;
   const Edge& ed = edges_[e];
-  collision::MotionOptions mo;
+  collision::MotionOptions grid, mo;
+  grid.resolution = params_.resolution;
   mo.resolution = params_.resolution;
   mo.continuous = true;
-  if (checker_->motion_valid(base_query(nodes_[ed.a].q), nodes_[ed.a].q, nodes_[ed.b].q, mo)
-          .valid) {
+  const collision::Query q = base_query(nodes_[ed.a].q);
+  // The resolution's boxes first: where their gaps cover the whole edge, so would the
+  // continuous check's clearances.
+  const collision::MotionResult coarse =
+      checker_->motion_valid(q, nodes_[ed.a].q, nodes_[ed.b].q, grid);
+  if (coarse.valid && (coarse.clear_between ||
+                       checker_->motion_valid(q, nodes_[ed.a].q, nodes_[ed.b].q, mo).valid)) {
     cut_[e] = kExact;
     return true;
   }

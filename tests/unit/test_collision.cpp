@@ -1038,6 +1038,54 @@ TEST(CollisionMotion, BoxAdvancementGivesTheGridsAnswer) {
   EXPECT_LT(exact, every / 2);
 }
 
+TEST(CollisionMotion, BoxGapsCoveringTheMotionMeanTheContinuousCheckPasses) {
+  // MotionResult::clear_between: the grid's boxes cover every configuration between the
+  // samples, so the continuous check (which callers then skip) would find the motion valid.
+  // Random motions of the forklift (alone and carrying the crate) among the wall, the crate
+  // and a second forklift; short ones in the open room are certified, and none that a
+  // continuous check refuses.
+  World w = forklift_world();
+  w.robots.push_back(w.robots[0]);
+  w.robots[1].name = "other";
+  const CollisionModel m(w);
+  const Checker c(m);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> xy(-4.5, 4.5), th(-kPi, kPi), lift(0, 1.5),
+      step(-0.6, 0.6);
+  MotionOptions grid, continuous;
+  continuous.continuous = true;
+  int certified = 0, invalid_grid = 0;
+  for (int i = 0; i < 400; ++i) {
+    Query q = query_for(0, {});
+    if (i % 2) q.composition.grasp(w, 0);
+    q.objects = {{0, translation(xy(rng), xy(rng), 0.1), -1}};
+    q.robots = {{world::Composition{1, {}}, Config{xy(rng), xy(rng), th(rng), lift(rng)}}};
+    const Config a{xy(rng), xy(rng), th(rng), lift(rng)};
+    // Short motions as often as long ones: those are the ones the boxes can cover.
+    const Config b = i % 4 < 2 ? Config{a[0] + step(rng), a[1] + step(rng), a[2] + step(rng), a[3]}
+                               : Config{xy(rng), xy(rng), th(rng), lift(rng)};
+    const MotionResult g = c.motion_valid(q, a, b, grid);
+    if (!g.valid) {
+      ++invalid_grid;
+      EXPECT_FALSE(g.clear_between);
+      continue;
+    }
+    const bool exact = c.motion_valid(q, a, b, continuous).valid;
+    if (g.clear_between) {
+      ++certified;
+      EXPECT_TRUE(exact) << "motion " << i << " certified but refused continuously";
+    }
+  }
+  EXPECT_GT(certified, 100);  // 225 of 400 when written
+  EXPECT_GT(invalid_grid, 50);
+  // Far from everything and not moving at all.
+  const Query alone = query_for(0, {});
+  EXPECT_TRUE(
+      c.motion_valid(alone, Config{0, 0, 0, 0.5}, Config{0.3, 0.2, 0.4, 0.5}, grid).clear_between);
+  EXPECT_FALSE(
+      c.motion_valid(alone, Config{0, 0, 0, 0.5}, Config{0, 0, 0, 0.5}, grid).clear_between);
+}
+
 TEST(CollisionMotion, ContinuousChecksContactPairsWithWhatOtherRobotsCarry) {
   // A contact allowance (the mover's forks against the crate, as transit roadmaps give) is
   // left out of the distances the advancement steps by; between the end points it is checked
