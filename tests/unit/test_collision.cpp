@@ -976,7 +976,9 @@ TEST(CollisionMotion, ContinuousFindsWallsOfAnyThickness) {
   const Query q = query_for(0, {});
   MotionOptions coarse;
   coarse.resolution = 0.3;  // 7 segments, none within 1 cm of x = 0
-  EXPECT_TRUE(c.motion_valid(q, a, b, coarse).valid);
+  const MotionResult stepped = c.motion_valid(q, a, b, coarse);
+  EXPECT_TRUE(stepped.valid);
+  EXPECT_FALSE(stepped.clear_between) << "the boxes' gaps do not cover the step over the foil";
   MotionOptions cont = coarse;
   cont.continuous = true;
   MotionResult r = c.motion_valid(q, a, b, cont);
@@ -987,10 +989,12 @@ TEST(CollisionMotion, ContinuousFindsWallsOfAnyThickness) {
   EXPECT_GE(r.first_invalid, 0.49475 - 0.00005 - 1e-9);
   EXPECT_TRUE(r.report.collision);
   EXPECT_EQ(r.report.b, static_ref(0));
-  // Parallel to the foil, 2 cm away: valid, in few steps (the clearance is large).
+  // Parallel to the foil, 2 cm away: valid, in few steps (the clearance is large). At a 1 cm
+  // resolution the grid's gaps (the 2 cm less the cube's half-width of 1.05 cm) cover it.
   r = c.motion_valid(q, Config{-0.03, -1, 0}, Config{-0.03, 1, 0}, cont);
   EXPECT_TRUE(r.valid);
   EXPECT_GE(r.checked, 2);
+  EXPECT_TRUE(c.motion_valid(q, Config{-0.03, -1, 0}, Config{-0.03, 1, 0}).clear_between);
   // Ending 1 cm short of the foil: valid.
   r = c.motion_valid(q, a, Config{-0.0205, 0, 0}, cont);
   EXPECT_TRUE(r.valid);
