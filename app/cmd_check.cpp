@@ -12,6 +12,7 @@
 #include "common/diagnostic.hpp"
 #include "limit_flags.hpp"
 #include "pddl/parser.hpp"
+#include "pddl_cli.hpp"
 #include "world/omplapp.hpp"
 #include "world/scenario.hpp"
 
@@ -30,17 +31,6 @@ struct CheckArgs {
   bool continuous = false;
   LimitFlags limits;  // 0: the default (README "Limits")
 };
-
-int worst(const world::Diagnostics& ds) {
-  int rc = 0;
-  for (const Diagnostic& d : ds) {
-    std::fprintf(stderr, "%s\n", d.str().c_str());
-    const int c = static_cast<int>(d.exit_code());
-    // A missing or unsupported file says more than a syntax error found because of it.
-    if (rc == 0 || c == static_cast<int>(ExitCode::MissingFile)) rc = c;
-  }
-  return rc;
-}
 
 const char* base_name(world::BaseType b) {
   switch (b) {
@@ -159,7 +149,7 @@ std::variant<std::vector<world::Config>, world::Diagnostics> read_path(const Sce
 
 int check_path(const Scenario& sc, const Checker& checker, const CheckArgs& a) {
   auto loaded = read_path(sc, a.path);
-  if (auto* ds = std::get_if<world::Diagnostics>(&loaded)) return worst(*ds);
+  if (auto* ds = std::get_if<world::Diagnostics>(&loaded)) return report_all(*ds);
   const auto& states = std::get<std::vector<world::Config>>(loaded);
   const world::World& w = sc.world;
   const world::Robot& r = w.robots.front();
@@ -203,7 +193,7 @@ int check_path(const Scenario& sc, const Checker& checker, const CheckArgs& a) {
 int run_check(const CheckArgs& a) {
   world::MeshCache meshes(mesh_limits(a.limits));
   auto loaded = world::load_scenario(a.scenario, meshes);
-  if (auto* ds = std::get_if<world::Diagnostics>(&loaded)) return worst(*ds);
+  if (auto* ds = std::get_if<world::Diagnostics>(&loaded)) return report_all(*ds);
   const Scenario& sc = std::get<Scenario>(loaded);
   summary(sc);
   if (int rc = check_pddl(sc)) return rc;

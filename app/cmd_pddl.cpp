@@ -27,6 +27,32 @@ int report(const Diagnostic& d) {
   return static_cast<int>(d.exit_code());
 }
 
+int report_all(const std::vector<Diagnostic>& ds) {
+  int rc = 0;
+  for (const Diagnostic& d : ds) {
+    const int c = report(d);
+    if (rc == 0 || c == static_cast<int>(ExitCode::MissingFile)) rc = c;
+  }
+  return rc;
+}
+
+int report_validation(const symbolic::Validation& v, const std::vector<symbolic::PlanStep>& steps,
+                      const std::string& plan) {
+  if (!v.error.message.empty()) {
+    std::fprintf(stderr, "%s\n", v.error.str().c_str());
+    return static_cast<int>(ExitCode::InvalidPlan);
+  }
+  if (v.valid) return 0;
+  if (v.failed_step >= 0 && v.failed_step < static_cast<int>(steps.size())) {
+    const auto& st = steps[static_cast<std::size_t>(v.failed_step)];
+    std::fprintf(stderr, "%s:%d:%d: plan invalid at %s\n", plan.c_str(), st.line, st.col,
+                 v.message.c_str());
+  } else {
+    std::fprintf(stderr, "%s: plan invalid: %s\n", plan.c_str(), v.message.c_str());
+  }
+  return static_cast<int>(ExitCode::InvalidPlan);
+}
+
 std::string plan_number(double v) {
   char buf[64];
   if (std::fabs(v - std::round(v)) < 1e-9 && std::fabs(v) < 1e15) {
@@ -270,21 +296,7 @@ int validate_symbolic(const std::string& domain, const std::string& problem,
   auto pp = symbolic::parse_plan_file(plan);
   if (!pp.steps) return report(pp.error);
   const auto v = symbolic::validate_plan(*in.domain, *in.problem, *pp.steps, plan);
-  if (!v.error.message.empty()) {
-    std::fprintf(stderr, "%s\n", v.error.str().c_str());
-    return static_cast<int>(ExitCode::InvalidPlan);
-  }
-  if (!v.valid) {
-    const auto& steps = *pp.steps;
-    if (v.failed_step >= 0 && v.failed_step < static_cast<int>(steps.size())) {
-      const auto& st = steps[v.failed_step];
-      std::fprintf(stderr, "%s:%d:%d: plan invalid at %s\n", plan.c_str(), st.line, st.col,
-                   v.message.c_str());
-    } else {
-      std::fprintf(stderr, "%s: plan invalid: %s\n", plan.c_str(), v.message.c_str());
-    }
-    return static_cast<int>(ExitCode::InvalidPlan);
-  }
+  if (int rc = report_validation(v, *pp.steps, plan)) return rc;
   std::printf("plan valid: %zu steps, %s = %s\n", pp.steps->size(),
               v.has_metric ? "metric" : "plan length", plan_number(v.metric).c_str());
   return 0;

@@ -20,16 +20,6 @@ namespace asymov::app {
 
 namespace {
 
-int report_all(const world::Diagnostics& ds) {
-  int rc = 0;
-  for (const Diagnostic& d : ds) {
-    std::fprintf(stderr, "%s\n", d.str().c_str());
-    const int c = static_cast<int>(d.exit_code());
-    if (rc == 0 || c == static_cast<int>(ExitCode::MissingFile)) rc = c;
-  }
-  return rc;
-}
-
 /// The hybrid plan's actions, in plan order, against the scenario's domain and problem.
 /// Returns an exit code (0: valid) and, when valid, what to print.
 int validate_actions(const world::Scenario& sc, const trajectory::PlanFile& pf,
@@ -59,20 +49,7 @@ int validate_actions(const world::Scenario& sc, const trajectory::PlanFile& pf,
     steps.push_back(std::move(st));
   }
   const auto v = symbolic::validate_plan(*in.domain, *in.problem, steps, plan);
-  if (!v.error.message.empty()) {
-    std::fprintf(stderr, "%s\n", v.error.str().c_str());
-    return static_cast<int>(ExitCode::InvalidPlan);
-  }
-  if (!v.valid) {
-    if (v.failed_step >= 0 && v.failed_step < static_cast<int>(steps.size())) {
-      const auto& st = steps[v.failed_step];
-      std::fprintf(stderr, "%s:%d:%d: plan invalid at %s\n", plan.c_str(), st.line, st.col,
-                   v.message.c_str());
-    } else {
-      std::fprintf(stderr, "%s: plan invalid: %s\n", plan.c_str(), v.message.c_str());
-    }
-    return static_cast<int>(ExitCode::InvalidPlan);
-  }
+  if (int rc = report_validation(v, steps, plan)) return rc;
   summary = "actions valid against " + in.domain->name + " / " + in.problem->name + " (" +
             (v.has_metric ? "metric" : "plan length") + " = " + plan_number(v.metric) + ")";
   return 0;

@@ -5,9 +5,11 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "common/diagnostic.hpp"
 #include "pddl/parser.hpp"
+#include "symbolic/validate.hpp"
 
 namespace asymov::app {
 
@@ -21,6 +23,13 @@ int load_pddl(const std::string& domain_file, const std::string& problem_file,
               const pddl::ParseLimits& limits, LoadedPddl& out);
 /// Prints the diagnostic (stderr) and returns its exit code.
 int report(const Diagnostic& d);
+/// Prints every diagnostic (stderr) and returns the first one's exit code, or a missing
+/// file's: a missing or unsupported file says more than a syntax error found because of it.
+int report_all(const std::vector<Diagnostic>& ds);
+/// 0 when `v` found `steps` (read from `plan`) valid; else prints where and why it fails
+/// (`plan`:line:col of the failing step) and returns the invalid-plan exit code.
+int report_validation(const symbolic::Validation& v, const std::vector<symbolic::PlanStep>& steps,
+                      const std::string& plan);
 /// A cost or metric as the plans print it: integers without a decimal point, else %.6g.
 std::string plan_number(double v);
 

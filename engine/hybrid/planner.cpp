@@ -387,6 +387,7 @@ struct Planner::Impl {
       rm_names.push_back(comp.name + " transfer");
     }
     gp_of.resize(rms.size());
+    free_nodes.resize(rms.size());
     comp_gps.resize(m.composites.size());
     init_node.assign(R, -1);
     for (int r = 0; r < R; ++r) {
@@ -789,7 +790,6 @@ struct Planner::Impl {
         } else if (!pos.grasp_links.empty()) {
           for (int pc : pos.grasp_links) gp_targets(pc, true);
         } else {
-          if (free_nodes.size() < rms.size()) free_nodes.resize(rms.size());
           FreeNodes& fr = free_nodes[rm];
           if (fr.nodes != road.node_count() || fr.gps != gps.size()) {
             fr.list.clear();
