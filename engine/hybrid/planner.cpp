@@ -183,6 +183,13 @@ void put_bits(std::vector<std::uint64_t>& k, double d) {
   k.push_back(u);
 }
 
+/// A pose's key bits: its translation, then its rotation (column-major). The translation is
+/// the matrix's fourth column, so the first twelve entries of matrix().data() leave it out.
+void put_pose(std::vector<std::uint64_t>& k, const Pose& p) {
+  for (int i = 0; i < 3; ++i) put_bits(k, p.translation()[i]);
+  for (int i = 0; i < 9; ++i) put_bits(k, p.linear().data()[i]);
+}
+
 bool same_pose(const Pose& a, const Pose& b, double tol = 1e-6) {
   return (a.translation() - b.translation()).norm() < tol &&
          (a.linear() - b.linear()).norm() < tol * 10;
@@ -661,8 +668,7 @@ struct Planner::Impl {
   /// The grasp∩placement nodes for the object resting exactly at `pose` (generated once).
   const std::vector<int>& fixed_gp(int c, const Pose& pose, const Geo& g) {
     std::vector<std::uint64_t> k{static_cast<std::uint64_t>(c)};
-    for (int i = 0; i < 3; ++i) put_bits(k, pose.translation()[i]);
-    for (int i = 0; i < 9; ++i) put_bits(k, pose.linear().data()[i]);
+    put_pose(k, pose);
     auto it = fixed_gps.find(k);
     if (it != fixed_gps.end()) return it->second;
     roadmap::ExtendStats st;
@@ -731,7 +737,7 @@ struct Planner::Impl {
       const world::Object& ob = w.objects[on];
       if (same_pose(og.pose, ob.initial)) continue;  // sampled before the search
       std::vector<std::uint64_t> k{static_cast<std::uint64_t>(c), static_cast<std::uint64_t>(sp)};
-      for (int i = 0; i < 12; ++i) put_bits(k, og.pose.matrix().data()[i]);
+      put_pose(k, og.pose);
       if (!sampled_supports.insert(std::move(k)).second) continue;
       ObjectWant one;
       one.kind = ObjectWant::Kind::Supports;
@@ -1675,8 +1681,7 @@ struct Planner::Impl {
     std::vector<std::uint64_t> ck{static_cast<std::uint64_t>(sj.op), rms[sj.rm].version()};
     for (const auto& r : sj.before.robots)
       for (double v : r.q) put_bits(ck, v);
-    for (const auto& o : sj.before.objects)
-      for (int i = 0; i < 12; ++i) put_bits(ck, o.pose.matrix().data()[i]);
+    for (const auto& o : sj.before.objects) put_pose(ck, o.pose);
     auto cit = candidate_cache.find(ck);
     if (cit == candidate_cache.end()) {
       const Outcome base = realize(sj.before, sj.sym_before, sj.op, -1, {}, Access::Full);

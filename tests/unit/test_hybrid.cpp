@@ -375,6 +375,25 @@ TEST(Paper, Problem1BothSolutionsAndTheyReplayWithoutCollision) {
   EXPECT_EQ(kinds, (std::set<std::string>{"big-box moved", "hand-over"})) << found;
 }
 
+TEST(Paper, HanoiWithStaticRoadmapsSamplesEveryNewPlaceOfAMovedDisc) {
+  // Static roadmaps: a disc's top is a support that moves with the disc, so each new place of
+  // a disc gets its own grasp∩placement samples when a position first asks for it. Those
+  // places differ in translation only (the discs keep their rotation); they were once keyed
+  // by the rotation alone, so only a disc's first new place was sampled (the goal stack needs
+  // disc-2 on disc-3 where disc-3 has moved). And the forks backed out of a stack only as far
+  // as the two largest radii, so a disc lifted off disc-3 stood touching it where the lift
+  // joins the roadmap. Both seeds ended with no plan with either defect.
+  auto p = load(asset_dir("hanoi-p0") + "/scenario.yaml");
+  ASSERT_TRUE(p);
+  for (std::uint64_t seed : {1u, 4u}) {
+    const Outcome r = plan(*p, seed, 2000, hybrid::Heuristic::Symbolic, false);
+    ASSERT_EQ(r.status, hybrid::Status::Solved) << "seed " << seed;
+    EXPECT_TRUE(mentions(r.plan, "(place forklift-1-carry-disc-2")) << "seed " << seed;
+    const auto rep = trajectory::replay(*p->checker, r.result.coordinated.trajectory, 0.05);
+    EXPECT_TRUE(rep.valid) << "seed " << seed << ": " << rep.message;
+  }
+}
+
 TEST(PostProcessing, GrazingEdgesAreCutAndThePlansReplayWithoutCollision) {
   // Roadmap edges are checked at the motion-check resolution: between two checked
   // configurations a corner can graze a table for a few millimetres. The search checks the

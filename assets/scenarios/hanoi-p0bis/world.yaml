@@ -58,6 +58,8 @@ robots:
 # on the slab (0.18 m up). Grasps put the disc on the tines, slab bottom on the tine tops,
 # anywhere from radius + 0.06 (clear of the carriage) to 0.8 m out along them. Lifting a disc
 # off a stack needs it far enough out that the larger discs below clear the mast.
+# The forks back out 1.4 m (the approach), past the two largest radii (0.65 + 0.55 m), so a
+# disc lifted off a stack clears the disc below where its lift joins the roadmap.
 objects:
   - name: disc-1
     pose: {xyz: [0, -2.0, 1.04]}
@@ -68,7 +70,7 @@ objects:
     grasps:
       - {name: forks, robots: [forklift-1, forklift-2], link: forks, pose: {xyz: [0, 0, -0.06]},
          family: {type: translation, axis: [1, 0, 0], range: [0.44, 0.8]},
-         approach: [-1.0, 0, -0.01], lift: 0.03}
+         approach: [-1.4, 0, -0.01], lift: 0.03}
     placements:
       - {supports: [peg-1, peg-2, peg-3, disc-2-top, disc-3-top, disc-4-top], rotation: fixed}
     supports:
@@ -82,7 +84,7 @@ objects:
     grasps:
       - {name: forks, robots: [forklift-1, forklift-2], link: forks, pose: {xyz: [0, 0, -0.06]},
          family: {type: translation, axis: [1, 0, 0], range: [0.51, 0.8]},
-         approach: [-1.0, 0, -0.01], lift: 0.03}
+         approach: [-1.4, 0, -0.01], lift: 0.03}
     placements:
       - {supports: [peg-1, peg-2, peg-3, disc-1-top, disc-3-top, disc-4-top], rotation: fixed}
     supports:
@@ -96,7 +98,7 @@ objects:
     grasps:
       - {name: forks, robots: [forklift-1, forklift-2], link: forks, pose: {xyz: [0, 0, -0.06]},
          family: {type: translation, axis: [1, 0, 0], range: [0.61, 0.8]},
-         approach: [-1.0, 0, -0.01], lift: 0.03}
+         approach: [-1.4, 0, -0.01], lift: 0.03}
     placements:
       - {supports: [peg-1, peg-2, peg-3, disc-1-top, disc-2-top, disc-4-top], rotation: fixed}
     supports:
@@ -110,7 +112,7 @@ objects:
     grasps:
       - {name: forks, robots: [forklift-1, forklift-2], link: forks, pose: {xyz: [0, 0, -0.06]},
          family: {type: translation, axis: [1, 0, 0], range: [0.71, 0.8]},
-         approach: [-1.0, 0, -0.01], lift: 0.03}
+         approach: [-1.4, 0, -0.01], lift: 0.03}
     placements:
       - {supports: [peg-1, peg-2, peg-3, disc-1-top, disc-2-top, disc-3-top], rotation: fixed}
     supports:
