@@ -261,6 +261,7 @@ struct Searcher::Impl {
   std::vector<std::uint64_t> buf;
   std::vector<int> ops, pref;
   std::unique_ptr<RelaxedHeuristic> hff, hff1, hadd, hmax;
+  std::unique_ptr<RelaxedHeuristic> hff_unit;  // h_FF counting every action as 1
   std::unique_ptr<LmCut> lmcut;
   std::unique_ptr<Symmetry> symmetry;
   LmCut* lc = nullptr;  // evaluates instead of the relaxed heuristic, when the search's is LM-cut
@@ -269,6 +270,15 @@ struct Searcher::Impl {
 
   explicit Impl(const Transitions& t) : tr(t), task(t.task()), W(t.layout().words()), reg(W) {
     buf.resize(W);
+  }
+
+  /// h_FF with every action counted as 1 (plan length), whatever the task's costs.
+  RelaxedHeuristic* unit_ff() {
+    lc = nullptr;
+    if (!hff_unit) {
+      hff_unit = std::make_unique<RelaxedHeuristic>(tr, RelaxedHeuristic::Kind::FF, false, true);
+    }
+    return hff_unit.get();
   }
 
   /// The relaxed heuristic of kind `k` (null for blind and for LM-cut, which then evaluates).
@@ -357,7 +367,12 @@ struct Searcher::Impl {
     SearchResult res;
     const std::uint64_t expanded0 = stats.expanded;
     reset();
-    RelaxedHeuristic* rh = heuristic(opt.heuristic, true);
+    // With landmarks (the satisficing default) on a task with constant action costs, h_FF
+    // counts actions, as lama-first's cost type "one" (SearchOptions::unit_cost_guidance).
+    const bool unit_guided = opt.unit_cost_guidance && opt.landmarks &&
+                             opt.heuristic == HeuristicKind::FF && !task.unit_cost &&
+                             task.num_vars.empty() && task.num_conditions.empty();
+    RelaxedHeuristic* rh = unit_guided ? unit_ff() : heuristic(opt.heuristic, true);
     const bool use_pref = opt.preferred && rh && rh->kind() == RelaxedHeuristic::Kind::FF;
     // LAMA's second heuristic: landmark counts, in queues of their own.
     std::unique_ptr<Landmarks> lms;

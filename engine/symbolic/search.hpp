@@ -59,6 +59,14 @@ struct SearchOptions {
   /// always take the first.
   enum class Ties { Auto, First, Last };
   Ties supporter_ties = Ties::Auto;
+  /// GBFS with landmarks, on tasks with action costs (constant: no numeric variables or
+  /// conditions): the first plan's search counts every action as 1 in h_FF (lama-first's cost
+  /// type "one"; the landmark counts already do) instead of cost + 1; plans, g and the
+  /// improvement phases keep the real costs. Over the shared suite only transport and
+  /// elevators have such costs: cost sum 11 380 -> 10 761; instructions of transport p06 4.41
+  /// -> 3.55 G, p07 5.44 -> 5.70 G, p08 6.94 -> 6.64 G (README); every other instance the
+  /// same search. Without landmarks (the hybrid planner's searches) h_FF keeps cost + 1.
+  bool unit_cost_guidance = true;
   /// GBFS with landmarks: reasonable orderings too (symbolic/landmarks.hpp), over mutexes.
   /// Off: over the shared suite they cost more than they save (25.7 s of CPU against 20.6,
   /// both runs under the same load; probBLOCKS-17-0 34 061 expansions against 18 246, depot

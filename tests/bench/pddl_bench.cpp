@@ -9,11 +9,13 @@
 //                     [--no-improve] [--no-type-exploration] [--no-novelty]
 //                     [--helpful-achievers]
 //                     [--first-expansions N] [--improve-max N] [--improve-work W]
-//                     [--supporter-ties first|last]
+//                     [--supporter-ties first|last] [--cost-guidance]
 //
 // --details adds a line per instance: the first plan's cost and time, evaluations, generated
 // and registered states, improvement phases, the initial heuristic value.
-// The last eleven change the default configuration (symbolic::SearchOptions), for comparisons.
+// --cost-guidance: the first search's h_FF counts cost + 1 per action on tasks with action
+// costs, as before SearchOptions::unit_cost_guidance.
+// The last twelve change the default configuration (symbolic::SearchOptions), for comparisons.
 //
 // --optimal runs A* with LM-cut (orbit search over object symmetries unless --no-symmetry)
 // on the instances with a listed optimum instead of the default configuration; the cost
@@ -173,6 +175,8 @@ int main(int argc, char** argv) {
       cfg.opt.landmarks = false;
     else if (a == "--reasonable-orders")
       cfg.opt.reasonable_orders = true;
+    else if (a == "--cost-guidance")
+      cfg.opt.unit_cost_guidance = false;
     else if (a == "--no-landmark-preferred")
       cfg.opt.landmark_preferred = false;
     else if (a == "--no-improve")
@@ -201,7 +205,7 @@ int main(int argc, char** argv) {
           "       [--no-landmarks] [--reasonable-orders] [--no-landmark-preferred] [--no-improve] "
           "[--no-type-exploration] [--no-novelty] [--helpful-achievers]\n"
           "       [--first-expansions N] [--improve-max N] [--improve-work W]\n"
-          "       [--supporter-ties first|last]\n",
+          "       [--supporter-ties first|last] [--cost-guidance]\n",
           argv[0]);
       return 35;
     }

@@ -324,6 +324,44 @@ TEST(Search, ImprovementNeverWorsensTheFirstPlan) {
   }
 }
 
+// roads/p01: the direct road is 1 action of cost 10, the way round 3 actions of cost 1.
+// With landmarks (the default) the first search's h_FF counts actions (lama-first's cost type
+// "one"): it goes straight; the improvement phases, under the real costs, then find the way
+// round. With cost + 1 per action (unit_cost_guidance off, or no landmarks: the hybrid
+// planner's searches) the first search goes round already.
+TEST(Search, FirstSearchCountsActionsOnCostedTasks) {
+  auto t = make("roads");
+  ASSERT_TRUE(t.l);
+  ASSERT_FALSE(t.l->task.unit_cost);
+  SearchOptions opt;
+  opt.improve = false;
+  Budget b1;
+  const SearchResult unit = t.searcher->solve(opt, b1);
+  ASSERT_EQ(unit.status, SearchStatus::Solved);
+  EXPECT_DOUBLE_EQ(unit.stats.initial_h, 1);
+  EXPECT_EQ(plan_names(t.l->task, unit.plan), (std::vector<std::string>{"(drive s g)"}));
+  EXPECT_DOUBLE_EQ(validated_cost(t, unit), 10);
+
+  const std::vector<std::string> round{"(drive s m1)", "(drive m1 m2)", "(drive m2 g)"};
+  for (bool landmarks : {true, false}) {
+    SearchOptions o = opt;
+    o.unit_cost_guidance = !landmarks;  // off, or without effect without landmarks
+    o.landmarks = landmarks;
+    Budget b;
+    const SearchResult res = t.searcher->solve(o, b);
+    ASSERT_EQ(res.status, SearchStatus::Solved);
+    EXPECT_DOUBLE_EQ(res.stats.initial_h, 6) << landmarks;  // (1 + 1) * 3
+    EXPECT_EQ(plan_names(t.l->task, res.plan), round) << landmarks;
+  }
+
+  Budget b2;
+  const SearchResult improved = t.searcher->solve({}, b2);
+  ASSERT_EQ(improved.status, SearchStatus::Solved);
+  EXPECT_DOUBLE_EQ(improved.stats.first_plan_cost, 10);
+  EXPECT_EQ(plan_names(t.l->task, improved.plan), round);
+  EXPECT_DOUBLE_EQ(validated_cost(t, improved), 3);
+}
+
 TEST(Search, StatsAreFilledIn) {
   auto t = make("gripper");
   ASSERT_TRUE(t.l);
