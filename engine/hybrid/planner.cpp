@@ -1263,32 +1263,32 @@ struct Planner::Impl {
       touched.push_back(st.id);
     }
   }
-  /// The geometric part: how many of the symbolic plan's motions the roadmaps cannot provide
-  /// yet — no node satisfies the target, or (for each robot's first motion, whose start is
-  /// known) none in its start's connected component. Roadmaps still to cross, in §5.2's words.
+  /// The geometric part: how many of the symbolic plan's motions beyond each robot's next one
+  /// have no roadmap node satisfying their target yet — the roadmaps still to build before the
+  /// plan can run, in §5.2's words. A robot's next motion (its first in the plan, before any
+  /// change of composition) is left out: whether the roadmaps provide it from where the robot
+  /// stands is what the search finds when it evaluates that motion at the state (pending until
+  /// they do), and a state whose next motion the roadmaps lack is the one to learn from, not
+  /// one to leave for an older state — counting it took problem 2 (learning) 120.5 mean steps
+  /// against the symbolic heuristic's 107.0 over seeds 1-300.
   double geo_penalty(const std::vector<int>& plan, const Packed& sym, const Geo& g) {
     double pen = 0;
-    std::vector<char> known(R, 1);
+    std::vector<char> next(R, 1);
     for (int op : plan) {
       const OpGeom& og = m.ops[op];
       if (og.kind == OpGeom::Kind::Compose || og.kind == OpGeom::Kind::Decompose) {
-        known[m.composites[og.composite].robot] = 0;
+        next[m.composites[og.composite].robot] = 0;
         continue;
       }
       if (og.kind != OpGeom::Kind::Motion) continue;
       const Entity& e = m.entities[og.entity];
       if (e.kind == Entity::Kind::Object) continue;
-      const int rm = e.kind == Entity::Kind::Composite ? R + e.composite : e.robot;
-      const std::vector<int> T = targets(rm, og.to, sym, g, false);
-      if (T.empty()) {
-        pen += 1;
-      } else if (known[e.robot] && rm_of(g.robots[e.robot], e.robot) == rm) {
-        const int n = g.robots[e.robot].node;
-        bool any = false;
-        for (int t : T) any = any || rms[rm].connected(n, t);
-        if (!any) pen += 1;
+      if (next[e.robot]) {
+        next[e.robot] = 0;
+        continue;
       }
-      known[e.robot] = 0;
+      const int rm = e.kind == Entity::Kind::Composite ? R + e.composite : e.robot;
+      if (targets(rm, og.to, sym, g, false).empty()) pen += 1;
     }
     return pen;
   }
