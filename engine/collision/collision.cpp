@@ -897,7 +897,7 @@ MotionResult Checker::motion_valid(const Query& q, const Config& a, const Config
     int guard = 0;
     while (true) {
       const bool end = s <= 0 || s >= 1;
-      probe.q = world::interpolate(r, a, b, s);
+      world::interpolate(r, a, b, s, probe.q);
       near.q = probe.q;
       ++res.checked;
       if (!valid(end ? probe : near, &res.report)) {  // self-collision, bounds, or touching
@@ -951,10 +951,16 @@ MotionResult Checker::motion_valid(const Query& q, const Config& a, const Config
     const double jsw = joints_swept();
     if (jsw > 0) stride = std::max(1, static_cast<int>(std::min(sw / jsw, static_cast<double>(n))));
   }
+  // Sample k of the grid, into a buffer reused by every sample (`gq` for the gaps, `cq` for
+  // the exact checks: a gap's sample is still in use while its exact check runs).
+  Config gq, cq;
+  auto sample = [&](int k, Config& out) -> const Config& {
+    world::interpolate(r, a, b, static_cast<double>(k) / n, out);
+    return out;
+  };
   auto check = [&](int k) {
     ++res.checked;
-    if (valid_at(q, world::interpolate(r, a, b, static_cast<double>(k) / n), &res.report))
-      return true;
+    if (valid_at(q, sample(k, cq), &res.report)) return true;
     res.valid = false;
     res.first_invalid = static_cast<double>(k) / n;
     return false;
@@ -968,8 +974,7 @@ MotionResult Checker::motion_valid(const Query& q, const Config& a, const Config
         continue;
       }
       ++res.checked;
-      if (!valid_at(world_only, world::interpolate(r, a, b, static_cast<double>(k) / n),
-                    &res.report)) {
+      if (!valid_at(world_only, sample(k, cq), &res.report)) {
         res.valid = false;
         res.first_invalid = static_cast<double>(k) / n;
         return res;
@@ -1034,8 +1039,7 @@ MotionResult Checker::motion_valid(const Query& q, const Config& a, const Config
   };
   // The middle first: near an obstacle, it finds most invalid edges with one check, as
   // bisection does. Only whether its boxes touch anything matters there (cap: the least gap).
-  if (n >= 2 && gap_at(n / 2, world::interpolate(r, a, b, static_cast<double>(n / 2) / n),
-                       std::numeric_limits<double>::min()) < 0)
+  if (n >= 2 && gap_at(n / 2, sample(n / 2, gq), std::numeric_limits<double>::min()) < 0)
     return res;
   // Whether the gaps cover the motion between the samples too: no point of it moves more than
   // |x - k| per_sample from sample k to sample position x, so the clearance at x is at least
@@ -1046,7 +1050,7 @@ MotionResult Checker::motion_valid(const Query& q, const Config& a, const Config
     if (k > free_until) {
       const double cap =
           per_sample > 0 ? (n - k + 1) * per_sample : std::numeric_limits<double>::infinity();
-      const double gap = gap_at(k, world::interpolate(r, a, b, static_cast<double>(k) / n), cap);
+      const double gap = gap_at(k, sample(k, gq), cap);
       if (gap < 0) return res;
       if (between) {
         const double reach = (gap - opts.clearance) / per_sample;
@@ -1067,7 +1071,7 @@ MotionResult Checker::motion_valid(const Query& q, const Config& a, const Config
       continue;
     }
     ++res.checked;
-    if (!valid_at(self_q, world::interpolate(r, a, b, static_cast<double>(k) / n), &res.report)) {
+    if (!valid_at(self_q, sample(k, cq), &res.report)) {
       res.valid = false;
       res.first_invalid = static_cast<double>(k) / n;
       return res;

@@ -297,6 +297,21 @@ struct Roadmap::Impl {
 
   const Config& cfg(int i) const { return i < 0 ? query : (*nodes)[i].q; }
 
+  /// A*'s heuristic toward one target, per node (-1: not computed yet), kept from one search
+  /// to the next while the target stays the same (the lazy searches' rounds, and reach_random's
+  /// draws of the same target): a node's configuration never changes once added.
+  std::vector<double> astar_h;
+  int astar_h_target = -1;
+  std::vector<double>& heuristic_to(int b, std::size_t count) {
+    if (astar_h_target != b) {
+      astar_h.assign(count, -1);
+      astar_h_target = b;
+    } else {
+      astar_h.resize(count, -1);
+    }
+    return astar_h;
+  }
+
   /// Free base: position, 2 × lever × unit quaternion (`flip`: its antipode), lever × each joint.
   /// Its Euclidean distance is at most the metric: the angle θ between two rotations is at
   /// least twice the chord between their nearer quaternions (θ = 4 asin(chord / 2)), and a
@@ -674,10 +689,14 @@ bool Roadmap::exact_between(int a, int b) const {
 }
 
 template <class NodeOk, class EdgeOk>
-std::vector<int> Roadmap::astar(int a, int b, NodeOk&& node_ok, EdgeOk&& edge_ok) const {
+std::vector<int> Roadmap::astar(int a, int b, NodeOk&& node_ok, EdgeOk&& edge_ok,
+                                std::vector<double>* h_cache) const {
   const int n = node_count();
   std::vector<double> g(n, std::numeric_limits<double>::infinity());
-  std::vector<double> h(n, -1);  // the heuristic, computed once per node reached
+  std::vector<double> h_local;
+  if (!h_cache) h_local.assign(n, -1);
+  // the heuristic, computed once per node reached (h_cache: this target's, kept between calls)
+  std::vector<double>& h = h_cache ? *h_cache : h_local;
   std::vector<int> from(n, -1);
   auto h_of = [&](int v) {
     if (h[v] < 0) h[v] = distance(nodes_[v].q, nodes_[b].q);
@@ -1027,7 +1046,8 @@ bool Roadmap::path_exact(const std::vector<int>& path, Constraint& c) {
 std::vector<int> Roadmap::exact_astar(int a, int b, Constraint& c) {
   for (int round = 0; round < kLazyRounds; ++round) {
     std::vector<int> path = astar(
-        a, b, [&](int n) { return c.node_ok(n); }, [&](int e) { return c.edge_ok(e); });
+        a, b, [&](int n) { return c.node_ok(n); }, [&](int e) { return c.edge_ok(e); },
+        &impl_->heuristic_to(b, nodes_.size()));
     if (path.empty() || path_exact(path, c)) return path;
   }
   return {};
@@ -1037,7 +1057,8 @@ std::vector<int> Roadmap::lazy_path(int a, int b, Constraint& c, int max_rounds,
   *gave_up = false;
   for (int round = 0; round < max_rounds; ++round) {
     std::vector<int> path = astar(
-        a, b, [&](int n) { return !c.node_bad(n); }, [&](int e) { return !c.edge_bad(e); });
+        a, b, [&](int n) { return !c.node_bad(n); }, [&](int e) { return !c.edge_bad(e); },
+        &impl_->heuristic_to(b, nodes_.size()));
     if (path.empty()) return path;
     bool ok = true;
     for (int v : path)

@@ -260,7 +260,8 @@ class Roadmap {
   Constraint constraint(const std::vector<collision::ObjectAt>& objects,
                         const std::vector<collision::RobotAt>& robots);
   template <class NodeOk, class EdgeOk>
-  std::vector<int> astar(int a, int b, NodeOk&& node_ok, EdgeOk&& edge_ok) const;
+  std::vector<int> astar(int a, int b, NodeOk&& node_ok, EdgeOk&& edge_ok,
+                         std::vector<double>* h_cache = nullptr) const;
   template <class Visit>
   void bfs(int from, Constraint& c, Visit&& visit) const;
   /// The shortest path a..b valid under `c`, checking only the candidates' own nodes and

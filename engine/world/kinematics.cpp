@@ -10,7 +10,10 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 double wrap(double a) {
-  a = std::fmod(a + kPi, 2 * kPi);
+  // fmod(x, 2 pi) is x itself for |x| < 2 pi (fmod is exact): skip the call there, the same
+  // result bit for bit (the metric and interpolate() call this for every motion sample).
+  const double x = a + kPi;
+  a = std::abs(x) < 2 * kPi ? x : std::fmod(x, 2 * kPi);
   if (a <= 0) a += 2 * kPi;
   return a - kPi;
 }
@@ -179,14 +182,19 @@ void normalize(const Robot& r, Config& q) {
 }
 
 Config interpolate(const Robot& r, const Config& a, const Config& b, double s) {
-  Config out(a.size());
+  Config out;
+  interpolate(r, a, b, s, out);
+  return out;
+}
+
+void interpolate(const Robot& r, const Config& a, const Config& b, double s, Config& out) {
+  out.resize(a.size());
   for (std::size_t i = 0; i < a.size(); ++i) out[i] = a[i] + s * (b[i] - a[i]);
   if (r.base == BaseType::Planar) out[2] = wrap(a[2] + s * wrap(b[2] - a[2]));
   if (r.base == BaseType::Free) {
     const Eigen::Quaterniond o = quat(a).normalized().slerp(s, quat(b).normalized());
     out[3] = o.x(), out[4] = o.y(), out[5] = o.z(), out[6] = o.w();
   }
-  return out;
 }
 
 SweptMetric::SweptMetric(const Robot& r, const std::vector<double>* link_extra) : base_(r.base) {

@@ -32,6 +32,8 @@ void normalize(const Robot& r, Config& q);
 
 /// Shortest interpolation from a to b at s ∈ [0, 1] (θ the short way round, quaternions slerp).
 Config interpolate(const Robot& r, const Config& a, const Config& b, double s);
+/// The same into `out` (resized; no allocation once it has the size).
+void interpolate(const Robot& r, const Config& a, const Config& b, double s, Config& out);
 
 /// Upper bound, in metres, on how far any point of the robot's collision geometry moves
 /// between a and b along interpolate(): translation + rotation × lever arm, summed over the
