@@ -726,6 +726,40 @@ std::vector<int> Roadmap::astar(int a, int b, NodeOk&& node_ok, EdgeOk&& edge_ok
   return path;
 }
 
+namespace {
+/// The distance between the 2-D segment p..q and the rectangle [lo, hi]: 0 where they meet,
+/// else the least over the segment's ends against the rectangle and the rectangle's corners
+/// against the segment (two disjoint convex polygons are nearest at a vertex of one of them).
+double segment_rect_distance(const Eigen::Vector2d& p, const Eigen::Vector2d& q,
+                             const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) {
+  const Eigen::Vector2d d = q - p;
+  double t0 = 0, t1 = 1;  // the part of the segment inside the slabs (Liang-Barsky)
+  for (int k = 0; k < 2 && t0 <= t1; ++k) {
+    if (d[k] == 0) {
+      if (p[k] < lo[k] || p[k] > hi[k]) t1 = -1;
+      continue;
+    }
+    double ta = (lo[k] - p[k]) / d[k], tb = (hi[k] - p[k]) / d[k];
+    if (ta > tb) std::swap(ta, tb);
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+  }
+  if (t0 <= t1) return 0;
+  auto point_rect = [&](const Eigen::Vector2d& x) {
+    return (lo - x).cwiseMax(x - hi).cwiseMax(Eigen::Vector2d::Zero()).norm();
+  };
+  const double dd = d.squaredNorm();
+  auto point_segment = [&](const Eigen::Vector2d& x) {
+    const double t = dd > 0 ? std::clamp((x - p).dot(d) / dd, 0.0, 1.0) : 0.0;
+    return (p + t * d - x).norm();
+  };
+  double best = std::min(point_rect(p), point_rect(q));
+  for (int c = 0; c < 4; ++c)
+    best = std::min(best, point_segment({c & 1 ? hi.x() : lo.x(), c & 2 ? hi.y() : lo.y()}));
+  return best;
+}
+}  // namespace
+
 /// Validity against a set of standing bodies, node by node and edge by edge, through the
 /// per-body caches (a node is valid under the set iff valid against each body alone).
 struct Roadmap::Constraint {
@@ -837,7 +871,14 @@ struct Roadmap::Constraint {
             s1 = std::min(1.0, (-B + sq) / (2 * A));
           }
         }
-        if (s1 < s0) {
+        // A planar mover whose cylinder stays clear of the body's horizontal bounds all along
+        // (the base's segment more than rho from the body's rectangle, with a micrometre for
+        // rounding): every sample of the exact check below would be clear, so the edge is
+        // valid against the body — the same answer, without the samples. (The bounding circle
+        // above is far looser for thin bodies: a door, a turned robot's box.)
+        if (s1 < s0 || (mb.planar &&
+                        segment_rect_distance(pa.head<2>(), pb.head<2>(), bounds[i].min().head<2>(),
+                                              bounds[i].max().head<2>()) > mb.rho + 1e-6)) {
           state = 1;
           continue;
         }
