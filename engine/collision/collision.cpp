@@ -341,39 +341,32 @@ struct CollisionModel::Impl {
   }
 
   /// The smallest gap between box b and the box of a static part that `ref` may touch, or
-  /// `best` when none is nearer (the tree is pruned by its nodes' boxes). With the moving
+  /// `best` when none is nearer, over the static parts `among` (every part whose box is nearer
+  /// to b than `best` must be among them: near_statics() of a box holding b). With the moving
   /// part itself (`part` at `pose`), box shapes' gaps under `refine_below` are their
   /// separating-axis gaps.
-  double static_gap(const Box3& b, const BodyRef& ref, const World& w, double best,
-                    const Part* part = nullptr, const Pose* pose = nullptr,
-                    const std::vector<int>* only = nullptr,
-                    double refine_below = std::numeric_limits<double>::infinity()) const {
-    if (tree.empty()) return best;
-    int stack[64];
-    int top = 0;
-    stack[top++] = 0;
-    while (top > 0) {
-      const Node& n = tree[stack[--top]];
-      if (n.box.distance(b) >= best) continue;
-      if (n.left < 0) {
-        for (int i = n.first; i < n.first + n.count; ++i) {
-          const StaticPart& sp = statics[order[i]];
-          double d = sp.box.distance(b);
-          if (d >= best || w.collision_allowed(ref, {BodyRef::Kind::Static, sp.body, -1})) continue;
-          if (only && !static_admitted(*only, sp.body)) continue;
-          // Two boxes: their separating-axis gap, tighter than the boxes' when they turn.
-          if (part && part->is_box && sp.part.is_box && d < refine_below)
-            d = std::max(d, box_gap(part->box_half, *pose, sp.part.box_half, sp.pose));
-          if (d >= best) continue;
-          best = d;
-          if (best <= 0) return 0;
-        }
-        continue;
-      }
-      stack[top++] = n.left;
-      stack[top++] = n.right;
-    }
+  double static_gap_among(const std::vector<int>& among, const Box3& b, const BodyRef& ref,
+                          const World& w, double best, const Part* part, const Pose* pose,
+                          const std::vector<int>* only, double refine_below) const {
+    for (int si : among)
+      if (static_leaf_gap(si, b, ref, w, best, part, pose, only, refine_below)) return 0;
     return best;
+  }
+
+  /// static_gap_among's step for static part si: lowers `best` to its gap; true once best is 0.
+  bool static_leaf_gap(int si, const Box3& b, const BodyRef& ref, const World& w, double& best,
+                       const Part* part, const Pose* pose, const std::vector<int>* only,
+                       double refine_below) const {
+    const StaticPart& sp = statics[si];
+    double d = sp.box.distance(b);
+    if (d >= best || w.collision_allowed(ref, {BodyRef::Kind::Static, sp.body, -1})) return false;
+    if (only && !static_admitted(*only, sp.body)) return false;
+    // Two boxes: their separating-axis gap, tighter than the boxes' when they turn.
+    if (part && part->is_box && sp.part.is_box && d < refine_below)
+      d = std::max(d, box_gap(part->box_half, *pose, sp.part.box_half, sp.pose));
+    if (d >= best) return false;
+    best = d;
+    return best <= 0;
   }
 
   /// Calls f(i, gap) for every static part i whose box is nearer to b than `bound` (gap: the
@@ -490,6 +483,8 @@ struct Scratch {
   std::vector<ContactAllowance> contacts;
   std::vector<int> first;
   std::vector<Moving> box_mine, box_others;    // motion_valid's box advancement
+  std::vector<int> box_statics;                // its sample's static parts within reach
+  std::vector<char> box_allowed;               // its [mine][others] allowed pairs
   std::vector<Moving> dist_mine, dist_others;  // distance()
 };
 Scratch& scratch() {
@@ -1018,20 +1013,57 @@ MotionResult Checker::motion_valid(const Query& q, const Config& a, const Config
   // The gap at sample k, or 0 once the sample is checked exactly and found valid; -1: invalid.
   // Gaps of `cap` or more are all the same to the caller (cap: what skips every sample left),
   // so the search for the smallest starts there and prunes every pair at least as far.
+  // The same minimum as over every pair, for less: boxes are compared with the union of the
+  // other side's boxes first. A box's gap to a union of boxes is at most its gap to each of
+  // them, in floating point too (the corners' min/max are exact, subtraction, max, squares,
+  // sums and sqrt are monotone), and every pair's bound is at least its boxes' gap: whatever
+  // the union test drops could not have lowered the minimum.
+  Box3 others_box{Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()),
+                  Eigen::Vector3d::Constant(-std::numeric_limits<double>::infinity())};
+  for (const Moving& pb : others) {
+    others_box.lo = others_box.lo.cwiseMin(pb.box.lo);
+    others_box.hi = others_box.hi.cwiseMax(pb.box.hi);
+  }
+  // Which pairs the world allows, once per motion (the parts come in the same order at
+  // every sample).
+  std::vector<char>& allowed = scratch().box_allowed;
+  allowed.clear();
+  std::vector<int>& near_statics = scratch().box_statics;
+  const std::vector<int>* only = q.statics_only.empty() ? nullptr : &q.statics_only;
   auto gap_at = [&](int k, const Config& qk, double cap) {
     mine.clear();
     compose(m, w, q.composition, qk, mine, nullptr);
+    if (allowed.empty() && !others.empty()) {
+      allowed.resize(mine.size() * others.size());
+      for (std::size_t i = 0; i < mine.size(); ++i)
+        for (std::size_t j = 0; j < others.size(); ++j)
+          allowed[i * others.size() + j] = w.collision_allowed(mine[i].ref, others[j].ref);
+    }
     double gap = cap;
-    for (const Moving& pa : mine) {
-      if (q.statics)
-        gap = m.static_gap(pa.box, pa.ref, w, gap, pa.part, &pa.pose,
-                           q.statics_only.empty() ? nullptr : &q.statics_only, refine_below);
-      for (const Moving& pb : others) {
-        if (w.collision_allowed(pa.ref, pb.ref)) continue;
-        double d = pa.box.distance(pb.box);
-        if (d < gap && d < refine_below) d = pair_bound(*pa.part, pa.pose, *pb.part, pb.pose, d);
-        gap = std::min(gap, d);
+    if (q.statics && !mine.empty()) {
+      // The static parts nearer than cap to the union of the moving parts' boxes: the only
+      // ones that can lower any part's gap under cap (one walk of the tree, not one a part).
+      Box3 mine_box = mine[0].box;
+      for (const Moving& pa : mine) {
+        mine_box.lo = mine_box.lo.cwiseMin(pa.box.lo);
+        mine_box.hi = mine_box.hi.cwiseMax(pa.box.hi);
       }
+      near_statics.clear();
+      m.near_statics(mine_box, cap, [&](int si, double) { near_statics.push_back(si); });
+    }
+    for (std::size_t i = 0; i < mine.size(); ++i) {
+      const Moving& pa = mine[i];
+      if (q.statics && !near_statics.empty())
+        gap = m.static_gap_among(near_statics, pa.box, pa.ref, w, gap, pa.part, &pa.pose, only,
+                                 refine_below);
+      if (!others.empty() && pa.box.distance(others_box) < gap)
+        for (std::size_t j = 0; j < others.size(); ++j) {
+          if (allowed[i * others.size() + j]) continue;
+          const Moving& pb = others[j];
+          double d = pa.box.distance(pb.box);
+          if (d < gap && d < refine_below) d = pair_bound(*pa.part, pa.pose, *pb.part, pb.pose, d);
+          gap = std::min(gap, d);
+        }
       if (gap <= 0) break;
     }
     if (gap > 0) return gap;
