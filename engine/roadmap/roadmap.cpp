@@ -772,6 +772,16 @@ struct Roadmap::Constraint {
   std::vector<Eigen::AlignedBox3d> bounds;
   std::vector<Eigen::Vector3d> centres;
   std::vector<double> radii;
+  /// Per node and edge, whether one of the caches knows it invalid (0: not looked up yet, 1:
+  /// none, 2: one): the searches ask again and again, and over the constraint's life only its
+  /// own node_ok() and edge_ok() write the caches, which keep these in step.
+  mutable std::vector<std::int8_t> node_memo, edge_memo;
+
+  static std::int8_t& memo(std::vector<std::int8_t>& m, int i, std::size_t size) {
+    if (static_cast<std::size_t>(i) >= m.size())
+      m.resize(std::max(size, static_cast<std::size_t>(i) + 1), 0);
+    return m[static_cast<std::size_t>(i)];
+  }
 
   Eigen::Vector3d base_point(int n) const {
     std::vector<Eigen::Vector3d>& bp = rm->impl_->base_points;
@@ -804,6 +814,8 @@ struct Roadmap::Constraint {
     return (p - centres[i]).norm() > radii[i] + rm->reach_;
   }
   bool node_ok(int n) {
+    // (No early answer from the memo: every cache before the one that fails is still asked,
+    // and so filled, as before: what later searches know depends on it.)
     for (std::size_t i = 0; i < caches.size(); ++i) {
       std::int8_t& st = caches[i]->nodes.at(n, rm->nodes_.size());
       if (st == 0) {
@@ -814,21 +826,32 @@ struct Roadmap::Constraint {
           st = rm->checker_->valid(probes[i]) ? 1 : 2;
         }
       }
-      if (st == 2) return false;
+      if (st == 2) {
+        memo(node_memo, n, rm->nodes_.size()) = 2;
+        return false;
+      }
     }
     return true;
   }
   /// Known invalid (checked and cached) against one of the bodies; unknown counts as valid.
   bool node_bad(int n) const {
-    for (const Impl::BodyCache* c : caches)
-      if (c->nodes.get(n) == 2) return true;
-    return false;
+    std::int8_t& known = memo(node_memo, n, rm->nodes_.size());
+    if (known == 0) {
+      known = 1;
+      for (const Impl::BodyCache* c : caches)
+        if (c->nodes.get(n) == 2) known = 2;
+    }
+    return known == 2;
   }
   bool edge_bad(int e) const {
     if (rm->cut_[e] == kCut) return true;
-    for (const Impl::BodyCache* c : caches)
-      if (c->edges.get(e) == 2) return true;
-    return false;
+    std::int8_t& known = memo(edge_memo, e, rm->edges_.size());
+    if (known == 0) {
+      known = 1;
+      for (const Impl::BodyCache* c : caches)
+        if (c->edges.get(e) == 2) known = 2;
+    }
+    return known == 2;
   }
   /// Valid against every body (checked and cached); a cut edge is not, unless `even_cut`
   /// (whether the bodies block it, whatever the static world's continuous check said).
@@ -892,7 +915,10 @@ struct Roadmap::Constraint {
             1, static_cast<int>(std::ceil(ed.length * (s1 - s0) / rm->params_.resolution)));
         state = rm->checker_->motion_valid(probes[i], a, b, mo).valid ? 1 : 2;
       }
-      if (state == 2) return false;
+      if (state == 2) {
+        memo(edge_memo, e, rm->edges_.size()) = 2;
+        return false;
+      }
     }
     return true;
   }
@@ -900,7 +926,7 @@ struct Roadmap::Constraint {
 
 Roadmap::Constraint Roadmap::constraint(const std::vector<collision::ObjectAt>& objects,
                                         const std::vector<collision::RobotAt>& robots) {
-  Constraint c{this, {}, {}, {}, {}, {}};
+  Constraint c{this, {}, {}, {}, {}, {}, {}, {}};
   const world::World& w = checker_->world();
   auto probe_for = [&](collision::Query q) {
     q.composition = comp_;
