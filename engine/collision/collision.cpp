@@ -4,7 +4,9 @@
 #include <fcl/fcl.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <cstring>
 #include <map>
 #include <sstream>
 #include <tuple>
@@ -209,6 +211,12 @@ void set_mesh(Part& p, const std::vector<Eigen::Vector3d>& v,
 }  // namespace
 
 struct CollisionModel::Impl {
+  /// Unique over the process (never 0): what per-thread caches of parts are keyed on, since a
+  /// model can come where a destroyed one was.
+  std::uint64_t uid = [] {
+    static std::atomic<std::uint64_t> next{1};
+    return next.fetch_add(1, std::memory_order_relaxed);
+  }();
   struct StaticPart {
     Part part;
     Pose pose;  ///< world pose of the part (body pose * local)
@@ -482,14 +490,50 @@ struct Scratch {
   std::vector<Pose> links, att;
   std::vector<ContactAllowance> contacts;
   std::vector<int> first;
-  std::vector<Moving> box_mine, box_others;    // motion_valid's box advancement
-  std::vector<int> box_statics;                // its sample's static parts within reach
+  std::vector<Moving> box_mine, box_others;  // motion_valid's box advancement
+  std::vector<int> box_statics;              // its sample's static parts within reach
+  // valid_at's `others` were composed from these (the model, the query's objects and robots):
+  // kept while the next query has the same bodies at the same poses, bit for bit.
+  std::uint64_t others_model = 0;  // CollisionModel::Impl::uid (0: none)
+  std::vector<ObjectAt> others_objects;
+  std::vector<RobotAt> others_robots;
   std::vector<char> box_allowed;               // its [mine][others] allowed pairs
   std::vector<Moving> dist_mine, dist_others;  // distance()
 };
 Scratch& scratch() {
   thread_local Scratch s;
   return s;
+}
+
+bool same_bits(const Pose& a, const Pose& b) {
+  return std::memcmp(a.matrix().data(), b.matrix().data(), sizeof(double) * 16) == 0;
+}
+
+/// Whether valid_at's cached `others` were composed from exactly these bodies.
+bool same_others(const Scratch& sc, std::uint64_t model, const Query& q) {
+  if (sc.others_model != model || sc.others_objects.size() != q.objects.size() ||
+      sc.others_robots.size() != q.robots.size())
+    return false;
+  for (std::size_t i = 0; i < q.objects.size(); ++i)
+    if (sc.others_objects[i].object != q.objects[i].object ||
+        !same_bits(sc.others_objects[i].pose, q.objects[i].pose))
+      return false;
+  for (std::size_t i = 0; i < q.robots.size(); ++i) {
+    const RobotAt& a = sc.others_robots[i];
+    const RobotAt& b = q.robots[i];
+    if (a.composition.robot != b.composition.robot || a.q.size() != b.q.size() ||
+        a.composition.attachments.size() != b.composition.attachments.size() ||
+        (!a.q.empty() && std::memcmp(a.q.data(), b.q.data(), sizeof(double) * a.q.size()) != 0))
+      return false;
+    for (std::size_t k = 0; k < a.composition.attachments.size(); ++k) {
+      const world::Attachment& x = a.composition.attachments[k];
+      const world::Attachment& y = b.composition.attachments[k];
+      if (x.object != y.object || x.link != y.link || x.parent_attachment != y.parent_attachment ||
+          !same_bits(x.transform, y.transform))
+        return false;
+    }
+  }
+  return true;
 }
 
 /// Parts of a composition at q (links, then attachments), and its automatic contacts.
@@ -730,13 +774,19 @@ bool Checker::valid_at(const Query& q, const Config& at, CollisionReport* report
   std::vector<Moving>& mine = sc.mine;
   std::vector<Moving>& others = sc.others;
   mine.clear();
-  others.clear();
   compose(m, w, q.composition, at, mine, &ctx.contacts);
   // The objects' own resting contacts do not matter here: only the queried robot's parts are
-  // tested against them.
-  for (const ObjectAt& o : q.objects)
-    add_body(others, m.objects.at(o.object), o.pose, {BodyRef::Kind::Object, o.object, -1});
-  for (const RobotAt& r : q.robots) compose(m, w, r.composition, r.q, others, nullptr);
+  // tested against them. The same bodies as the last query's (a roadmap's nodes checked one by
+  // one against a standing body): the same parts, already placed.
+  if (!same_others(sc, m.uid, q)) {
+    others.clear();
+    for (const ObjectAt& o : q.objects)
+      add_body(others, m.objects.at(o.object), o.pose, {BodyRef::Kind::Object, o.object, -1});
+    for (const RobotAt& r : q.robots) compose(m, w, r.composition, r.q, others, nullptr);
+    sc.others_model = m.uid;
+    sc.others_objects = q.objects;
+    sc.others_robots = q.robots;
+  }
 
   auto found = [&](const BodyRef& a, const BodyRef& b) {
     rep.collision = true;
