@@ -136,9 +136,11 @@ bool static_admitted(const std::vector<int>& only, int body) {
 /// A lower bound of the distance between two boxes (half extents, world poses): the largest
 /// gap between their projections on the same 15 axes, each normalised (a projection gap on a
 /// unit axis is no larger than the distance of any two points of the boxes). 0 when no axis
-/// separates them (they overlap or touch).
-double box_gap(const Eigen::Vector3d& ha, const Pose& ta, const Eigen::Vector3d& hb,
-               const Pose& tb) {
+/// separates them (they overlap or touch). Once an axis gives `stop` or more, the rest are
+/// left out: the answer is then some gap of at least `stop` (for callers that only need the
+/// gaps under it).
+double box_gap(const Eigen::Vector3d& ha, const Pose& ta, const Eigen::Vector3d& hb, const Pose& tb,
+               double stop = std::numeric_limits<double>::infinity()) {
   const Eigen::Matrix3d& ra = ta.linear();
   const Eigen::Matrix3d r = ra.transpose() * tb.linear();
   const Eigen::Vector3d t = ra.transpose() * (tb.translation() - ta.translation());
@@ -146,8 +148,10 @@ double box_gap(const Eigen::Vector3d& ha, const Pose& ta, const Eigen::Vector3d&
   ar.array() += 1e-12;
   double gap = 0;
   for (int i = 0; i < 3; ++i) gap = std::max(gap, std::abs(t[i]) - ha[i] - ar.row(i).dot(hb));
+  if (gap >= stop) return gap;
   for (int j = 0; j < 3; ++j)
     gap = std::max(gap, std::abs(t.dot(r.col(j))) - ar.col(j).dot(ha) - hb[j]);
+  if (gap >= stop) return gap;
   for (int i = 0; i < 3; ++i) {
     const int i1 = (i + 1) % 3, i2 = (i + 2) % 3;
     for (int j = 0; j < 3; ++j) {
@@ -353,28 +357,25 @@ struct CollisionModel::Impl {
   /// to b than `best` must be among them: near_statics() of a box holding b). With the moving
   /// part itself (`part` at `pose`), box shapes' gaps under `refine_below` are their
   /// separating-axis gaps.
+  /// pose_of(): the moving part's world pose, asked only for a separating-axis gap.
+  template <class PoseOf>
   double static_gap_among(const std::vector<int>& among, const Box3& b, const BodyRef& ref,
-                          const World& w, double best, const Part* part, const Pose* pose,
+                          const World& w, double best, const Part* part, PoseOf&& pose_of,
                           const std::vector<int>* only, double refine_below) const {
-    for (int si : among)
-      if (static_leaf_gap(si, b, ref, w, best, part, pose, only, refine_below)) return 0;
+    for (int si : among) {
+      const StaticPart& sp = statics[si];
+      double d = sp.box.distance(b);
+      if (d >= best || w.collision_allowed(ref, {BodyRef::Kind::Static, sp.body, -1})) continue;
+      if (only && !static_admitted(*only, sp.body)) continue;
+      // Two boxes: their separating-axis gap, tighter than the boxes' when they turn (only
+      // whether it reaches best matters once it does).
+      if (part && part->is_box && sp.part.is_box && d < refine_below)
+        d = std::max(d, box_gap(part->box_half, pose_of(), sp.part.box_half, sp.pose, best));
+      if (d >= best) continue;
+      best = d;
+      if (best <= 0) return 0;
+    }
     return best;
-  }
-
-  /// static_gap_among's step for static part si: lowers `best` to its gap; true once best is 0.
-  bool static_leaf_gap(int si, const Box3& b, const BodyRef& ref, const World& w, double& best,
-                       const Part* part, const Pose* pose, const std::vector<int>* only,
-                       double refine_below) const {
-    const StaticPart& sp = statics[si];
-    double d = sp.box.distance(b);
-    if (d >= best || w.collision_allowed(ref, {BodyRef::Kind::Static, sp.body, -1})) return false;
-    if (only && !static_admitted(*only, sp.body)) return false;
-    // Two boxes: their separating-axis gap, tighter than the boxes' when they turn.
-    if (part && part->is_box && sp.part.is_box && d < refine_below)
-      d = std::max(d, box_gap(part->box_half, *pose, sp.part.box_half, sp.pose));
-    if (d >= best) return false;
-    best = d;
-    return best <= 0;
   }
 
   /// Calls f(i, gap) for every static part i whose box is nearer to b than `bound` (gap: the
@@ -473,14 +474,32 @@ using Impl = CollisionModel::Impl;
 
 struct Moving {
   const Part* part;
-  Pose pose;  ///< world pose of the part
+  Pose pose;  ///< world pose of the part (when `body` is set: not yet, see place())
   Box3 box;
   BodyRef ref;
+  const Pose* body = nullptr;  ///< the body's pose, while the part is not placed yet
+  /// The part's world pose, computed on first use (the same product as add_body's).
+  const Pose& place() {
+    if (body) {
+      pose = *body * part->local;
+      body = nullptr;
+    }
+    return pose;
+  }
 };
 
 void add_body(std::vector<Moving>& out, const std::vector<Part>& parts, const Pose& body,
               BodyRef ref) {
   for (const Part& p : parts) out.push_back({&p, body * p.local, world_box(p, body), ref});
+}
+
+/// add_body with the parts' boxes only: each part's pose waits for place(), and `body` must
+/// outlive that.
+void add_boxes(std::vector<Moving>& out, const std::vector<Part>& parts, const Pose& body,
+               BodyRef ref) {
+  for (const Part& p : parts) {
+    out.push_back({&p, Pose(), world_box(p, body), ref, &body});
+  }
 }
 
 /// Per-thread buffers reused by every query of that thread (queries stay allocation-free once
@@ -537,20 +556,23 @@ bool same_others(const Scratch& sc, std::uint64_t model, const Query& q) {
 }
 
 /// Parts of a composition at q (links, then attachments), and its automatic contacts.
+/// (`boxes_only`: the parts' poses wait for Moving::place(), until the next compose().)
 void compose(const Impl& m, const World& w, const world::Composition& c, const Config& q,
-             std::vector<Moving>& out, std::vector<ContactAllowance>* contacts) {
+             std::vector<Moving>& out, std::vector<ContactAllowance>* contacts,
+             bool boxes_only = false) {
   const world::Robot& r = w.robots[c.robot];
   Scratch& sc = scratch();
   std::vector<Pose>& links = sc.links;
   world::forward_kinematics(r, q, links);
+  const auto add = boxes_only ? add_boxes : add_body;
   for (int l = 0; l < static_cast<int>(links.size()); ++l)
-    add_body(out, m.links[c.robot][l], links[l], {BodyRef::Kind::Link, c.robot, l});
+    add(out, m.links[c.robot][l], links[l], {BodyRef::Kind::Link, c.robot, l});
   std::vector<Pose>& att = sc.att;
   world::attachment_poses(c, links, att);
   for (std::size_t i = 0; i < c.attachments.size(); ++i) {
     const world::Attachment& a = c.attachments[i];
     const BodyRef obj{BodyRef::Kind::Object, a.object, -1};
-    add_body(out, m.objects[a.object], att[i], obj);
+    add(out, m.objects[a.object], att[i], obj);
     if (contacts) {
       const bool on_link = a.parent_attachment < 0;
       const BodyRef parent =
@@ -1082,7 +1104,7 @@ MotionResult Checker::motion_valid(const Query& q, const Config& a, const Config
   const std::vector<int>* only = q.statics_only.empty() ? nullptr : &q.statics_only;
   auto gap_at = [&](int k, const Config& qk, double cap) {
     mine.clear();
-    compose(m, w, q.composition, qk, mine, nullptr);
+    compose(m, w, q.composition, qk, mine, nullptr, true);
     if (allowed.empty() && !others.empty()) {
       allowed.resize(mine.size() * others.size());
       for (std::size_t i = 0; i < mine.size(); ++i)
@@ -1102,16 +1124,20 @@ MotionResult Checker::motion_valid(const Query& q, const Config& a, const Config
       m.near_statics(mine_box, cap, [&](int si, double) { near_statics.push_back(si); });
     }
     for (std::size_t i = 0; i < mine.size(); ++i) {
-      const Moving& pa = mine[i];
+      Moving& pa = mine[i];
       if (q.statics && !near_statics.empty())
-        gap = m.static_gap_among(near_statics, pa.box, pa.ref, w, gap, pa.part, &pa.pose, only,
-                                 refine_below);
+        gap = m.static_gap_among(
+            near_statics, pa.box, pa.ref, w, gap, pa.part,
+            [&]() -> const Pose& { return pa.place(); }, only, refine_below);
       if (!others.empty() && pa.box.distance(others_box) < gap)
         for (std::size_t j = 0; j < others.size(); ++j) {
           if (allowed[i * others.size() + j]) continue;
           const Moving& pb = others[j];
           double d = pa.box.distance(pb.box);
-          if (d < gap && d < refine_below) d = pair_bound(*pa.part, pa.pose, *pb.part, pb.pose, d);
+          // (The separating-axis gap only matters under the gap so far.)
+          if (d < gap && d < refine_below && pa.part->is_box && pb.part->is_box)
+            d = std::max(d,
+                         box_gap(pa.part->box_half, pa.place(), pb.part->box_half, pb.pose, gap));
           gap = std::min(gap, d);
         }
       if (gap <= 0) break;
