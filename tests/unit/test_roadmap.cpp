@@ -824,6 +824,28 @@ TEST(RoadmapAccessible, PlanarLiftRobotAmongBodiesAtEveryHeight) {
   expect_accessible(rm, 0, {other_shelf});
 }
 
+TEST(RoadmapAccessible, PlanarRobotBesideThinBodies) {
+  // Thin bodies (a door, a wall panel, turned) have bounding circles far wider than their
+  // rectangles: the edges whose cylinder misses the rectangle skip the exact check, and the
+  // accessibility stays the brute force's wherever the body stands.
+  World w;
+  w.name = "thin-room";
+  w.robots = {lift_robot("lifter")};
+  world::Object panel;
+  panel.name = "panel";
+  panel.collision.push_back(box_geom(0.05, 2.4, 1.5, translation(0, 0, 0.75)));
+  w.objects.push_back(panel);
+  const auto env = make_env(std::move(w));
+  Roadmap rm = transit(*env, 29);
+  grow_until(rm, 50, 400, [&] { return rm.node_count() >= 150 && rm.component_count() == 1; });
+  ASSERT_EQ(rm.component_count(), 1);
+  Pose turned = translation(-0.8, 0.6, 0);
+  turned.rotate(Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()));
+  for (const ObjectAt& o : {ObjectAt{0, translation(0, 0, 0), -1},
+                            ObjectAt{0, translation(1.2, -0.4, 0), -1}, ObjectAt{0, turned, -1}})
+    for (int from : {0, rm.node_count() / 2, rm.node_count() - 1}) expect_accessible(rm, from, {o});
+}
+
 // ---------------------------------------------------------------------------------------------
 // save() / load().
 
