@@ -54,13 +54,13 @@ struct Box3 {
   bool overlaps(const Box3& o) const {
     return (lo.array() <= o.hi.array()).all() && (o.lo.array() <= hi.array()).all();
   }
-  double distance(const Box3& o) const {
+  [[gnu::always_inline]] double distance(const Box3& o) const {
     const Eigen::Vector3d gap = (o.lo - hi).cwiseMax(lo - o.hi).cwiseMax(Eigen::Vector3d::Zero());
     return gap.norm();
   }
 };
 
-Box3 world_box(const Part& p, const Pose& body) {
+[[gnu::always_inline]] inline Box3 world_box(const Part& p, const Pose& body) {
   const Eigen::Vector3d c = body * p.center;
   const Eigen::Vector3d h = body.linear().cwiseAbs() * p.half;
   return {c - h, c + h};
