@@ -1008,6 +1008,9 @@ int Roadmap::reach_any(int from, const std::vector<int>& targets,
   if (!c.node_ok(from)) return -1;
   std::vector<int> prev(nodes_.size());
   std::vector<int> todo;
+  std::vector<char> is_target(nodes_.size(), 0);
+  for (int t : targets)
+    if (t >= 0 && t < node_count()) is_target[static_cast<std::size_t>(t)] = 1;
   for (int round = 0; round < kLazyRounds; ++round) {
     // Breadth-first through what is not known invalid: the candidate with the fewest edges.
     std::fill(prev.begin(), prev.end(), -2);
@@ -1016,7 +1019,7 @@ int Roadmap::reach_any(int from, const std::vector<int>& targets,
     int hit = -1;
     for (std::size_t k = 0; k < todo.size() && hit < 0; ++k) {
       const int u = todo[k];
-      if (std::binary_search(targets.begin(), targets.end(), u)) {
+      if (is_target[static_cast<std::size_t>(u)]) {
         hit = u;
         break;
       }
