@@ -833,25 +833,27 @@ struct Roadmap::Constraint {
     }
     return true;
   }
-  /// Known invalid (checked and cached) against one of the bodies; unknown counts as valid.
-  bool node_bad(int n) const {
-    std::int8_t& known = memo(node_memo, n, rm->nodes_.size());
+  /// Whether one of the caches knows entry i invalid (`get`: that entry of a cache), looked up
+  /// once and kept in `m`.
+  template <class Get>
+  bool known_bad(std::vector<std::int8_t>& m, int i, std::size_t size, Get&& get) const {
+    std::int8_t& known = memo(m, i, size);
     if (known == 0) {
       known = 1;
       for (const Impl::BodyCache* c : caches)
-        if (c->nodes.get(n) == 2) known = 2;
+        if (get(*c) == 2) known = 2;
     }
     return known == 2;
   }
+  /// Known invalid (checked and cached) against one of the bodies; unknown counts as valid.
+  bool node_bad(int n) const {
+    return known_bad(node_memo, n, rm->nodes_.size(),
+                     [n](const Impl::BodyCache& c) { return c.nodes.get(n); });
+  }
   bool edge_bad(int e) const {
     if (rm->cut_[e] == kCut) return true;
-    std::int8_t& known = memo(edge_memo, e, rm->edges_.size());
-    if (known == 0) {
-      known = 1;
-      for (const Impl::BodyCache* c : caches)
-        if (c->edges.get(e) == 2) known = 2;
-    }
-    return known == 2;
+    return known_bad(edge_memo, e, rm->edges_.size(),
+                     [e](const Impl::BodyCache& c) { return c.edges.get(e); });
   }
   /// Valid against every body (checked and cached); a cut edge is not, unless `even_cut`
   /// (whether the bodies block it, whatever the static world's continuous check said).

@@ -1004,13 +1004,19 @@ TEST(CollisionMotion, ContinuousFindsWallsOfAnyThickness) {
   EXPECT_EQ(r.first_invalid, 0);
 }
 
+/// forklift_world() with a second forklift, "other", the same as the first.
+World two_forklifts_world() {
+  World w = forklift_world();
+  w.robots.push_back(w.robots[0]);
+  w.robots[1].name = "other";
+  return w;
+}
+
 TEST(CollisionMotion, BoxAdvancementGivesTheGridsAnswer) {
   // Box advancement skips samples, never changes the answer: over random motions of the
   // forklift (alone, and carrying the crate) among the wall, the crate and a second forklift,
   // with statics on or off, it agrees with checking every sample in order, and checks fewer.
-  World w = forklift_world();
-  w.robots.push_back(w.robots[0]);
-  w.robots[1].name = "other";
+  const World w = two_forklifts_world();
   const CollisionModel m(w);
   const Checker c(m);
   std::mt19937 rng(7);
@@ -1048,9 +1054,7 @@ TEST(CollisionMotion, BoxGapsCoveringTheMotionMeanTheContinuousCheckPasses) {
   // Random motions of the forklift (alone and carrying the crate) among the wall, the crate
   // and a second forklift; short ones in the open room are certified, and none that a
   // continuous check refuses.
-  World w = forklift_world();
-  w.robots.push_back(w.robots[0]);
-  w.robots[1].name = "other";
+  const World w = two_forklifts_world();
   const CollisionModel m(w);
   const Checker c(m);
   std::mt19937 rng(11);
