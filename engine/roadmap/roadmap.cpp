@@ -31,7 +31,8 @@ namespace {
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 /// Candidate paths a lazy search tries before the exact (check-on-expansion) one takes over.
 constexpr int kLazyRounds = 8;
-// Roadmap::cut_ per edge: not checked beyond the resolution, cut, checked exactly.
+// Roadmap::cut_ per edge: not checked beyond the resolution, cut, checked exactly (or found,
+// when it was added, clear all along: Roadmap::edge_valid).
 constexpr std::uint8_t kCut = 1, kExact = 2;
 /// Roadmap size from which Params::nn_epsilon applies.
 constexpr int kApproximateFrom = 4096;
@@ -470,12 +471,17 @@ void Roadmap::set_contacts(std::vector<collision::ContactAllowance> contacts) {
   contacts_ = std::move(contacts);
 }
 
-bool Roadmap::edge_valid(const Config& a, const Config& b, ExtendStats* s) const {
+bool Roadmap::edge_valid(const Config& a, const Config& b, ExtendStats* s, bool* exact) const {
   collision::Query q = base_query(a);
   collision::MotionOptions mo;
   mo.segments = std::max(1, static_cast<int>(std::ceil(distance(a, b) / params_.resolution)));
   const collision::MotionResult r = checker_->motion_valid(q, a, b, mo);
   if (s) s->checks += static_cast<std::uint64_t>(r.checked);
+  // This is the very check edge_exact() starts with on the edge a -> b (the same query and
+  // samples: distance() is the checker's swept bound for this composition, so the resolution
+  // gives the same count); where its boxes' gaps cover the whole motion, edge_exact() would
+  // conclude at once that the continuous check passes.
+  if (exact) *exact = r.valid && r.clear_between;
   return r.valid;
 }
 
@@ -507,10 +513,11 @@ int Roadmap::insert(const Config& q, ExtendStats* s) {
         (params_.cycle_factor <= 0 ||
          graph_distance(id, u, params_.cycle_factor * len) <= params_.cycle_factor * len))
       continue;
-    if (!edge_valid(nodes_[u].q, q, s)) continue;
+    bool exact = false;
+    if (!edge_valid(nodes_[u].q, q, s, &exact)) continue;
     const int e = static_cast<int>(edges_.size());
     edges_.push_back({u, id, len});
-    cut_.push_back(0);
+    cut_.push_back(exact ? kExact : 0);
     adj_[id].emplace_back(u, e);
     adj_[u].emplace_back(id, e);
     if (s) ++s->edges_added;
@@ -575,7 +582,8 @@ int Roadmap::add_leaf(const Config& q, int to, ExtendStats* s) {
   const collision::Query query = base_query(q);
   if (s) ++s->checks;
   if (!checker_->valid(query)) return -1;
-  if (!edge_valid(nodes_[to].q, q, s)) return -1;
+  bool exact = false;
+  if (!edge_valid(nodes_[to].q, q, s, &exact)) return -1;
   const int id = static_cast<int>(nodes_.size());
   nodes_.push_back({q});
   adj_.emplace_back();
@@ -584,7 +592,7 @@ int Roadmap::add_leaf(const Config& q, int to, ExtendStats* s) {
   ++components_;
   const int e = static_cast<int>(edges_.size());
   edges_.push_back({to, id, distance(q, nodes_[to].q)});
-  cut_.push_back(0);
+  cut_.push_back(exact ? kExact : 0);
   adj_[id].emplace_back(to, e);
   adj_[to].emplace_back(id, e);
   unite(to, id);

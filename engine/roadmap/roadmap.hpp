@@ -242,7 +242,8 @@ class Roadmap {
   Params params_;
   std::vector<Node> nodes_;
   std::vector<Edge> edges_;
-  /// Per edge: 1 found invalid after it was added (cut_edge), 2 passed the continuous check.
+  /// Per edge: 1 found invalid after it was added (cut_edge), 2 passed the continuous check
+  /// (or its check when added already settled it: edge_valid).
   std::vector<std::uint8_t> cut_;
   int cut_count_ = 0;
   std::vector<std::vector<std::pair<int, int>>> adj_;  // (neighbour, edge id)
@@ -279,7 +280,9 @@ class Roadmap {
   std::vector<int> exact_astar(int a, int b, Constraint& c);
   int find(int x) const;
   bool unite(int a, int b);
-  bool edge_valid(const Config& a, const Config& b, ExtendStats* s) const;
+  /// The resolution's check of the motion a -> b against the static world; `exact` (optional):
+  /// whether it also settles the continuous check (MotionResult::clear_between).
+  bool edge_valid(const Config& a, const Config& b, ExtendStats* s, bool* exact = nullptr) const;
   int insert(const Config& q, ExtendStats* s);
   /// Roadmap distance from `from` to `to`, or +inf when it exceeds `bound` (bounded Dijkstra).
   double graph_distance(int from, int to, double bound) const;

@@ -459,6 +459,35 @@ TEST(RoadmapComponents, WallWithOpeningMergesIntoOneComponent) {
   expect_nodes_and_edges_valid(rm);
 }
 
+// An edge whose resolution check, when it was added, already covered the whole motion
+// (MotionResult::clear_between) counts as checked exactly: the continuous check passes on it,
+// and an edge near the wall is not taken as such without one.
+TEST(RoadmapExact, EdgesFoundClearAllAlongWhenAddedPassTheContinuousCheck) {
+  const auto env = make_env(room_world(true));
+  Roadmap rm = transit(*env, 5);
+  rm.extend(300);
+  ASSERT_GT(rm.edge_count(), 200);
+  const Query q = robot_query(rm);
+  collision::MotionOptions grid, exact;
+  grid.resolution = rm.params().resolution;
+  exact.resolution = rm.params().resolution;
+  exact.continuous = true;
+  int settled = 0, open = 0;
+  for (const Edge& e : rm.edges()) {
+    const world::Config &a = rm.node(e.a).q, &b = rm.node(e.b).q;
+    const bool clear = rm.checker().motion_valid(q, a, b, grid).clear_between;
+    EXPECT_EQ(rm.exact_between(e.a, e.b), clear) << e.a << "-" << e.b;
+    if (clear) {
+      EXPECT_TRUE(rm.checker().motion_valid(q, a, b, exact).valid) << e.a << "-" << e.b;
+      ++settled;
+    } else {
+      ++open;
+    }
+  }
+  EXPECT_GT(settled, 0);
+  EXPECT_GT(open, 0);  // the edges that pass near the wall or through its opening
+}
+
 TEST(RoadmapComponents, AddNodeLinksValidAndRefusesInvalidConfigurations) {
   const auto env = make_env(room_world(false));
   Roadmap rm = transit(*env, 7);
