@@ -1013,7 +1013,16 @@ struct Planner::Impl {
       // accessible, then put back those not needed — a small set whose removal gives access.
       const int nb = static_cast<int>(objects.size() + robots.size());
       std::vector<char> removed(nb, 0);
-      auto opens = [&]() {
+      // Access only grows as bodies go: a set of removed bodies inside one found closed is
+      // closed, and one holding a set found open is open (no search). With every body
+      // standing, the targets were just found cut off.
+      std::vector<std::vector<char>> closed{removed}, opened;
+      auto within = [&](const std::vector<char>& a, const std::vector<char>& b) {
+        for (int i = 0; i < nb; ++i)
+          if (a[i] && !b[i]) return false;
+        return true;
+      };
+      auto opens_search = [&]() {
         std::vector<collision::ObjectAt> o2;
         std::vector<collision::RobotAt> r2;
         for (int i = 0; i < nb; ++i) {
@@ -1024,6 +1033,15 @@ struct Planner::Impl {
             r2.push_back(robots[i - objects.size()]);
         }
         return road.reach_any(n, Tc, o2, r2) >= 0;
+      };
+      auto opens = [&]() {
+        for (const auto& c : closed)
+          if (within(removed, c)) return false;
+        for (const auto& o : opened)
+          if (within(o, removed)) return true;
+        const bool open = opens_search();
+        (open ? opened : closed).push_back(removed);
+        return open;
       };
       bool open = false;
       for (int i = 0; i < nb && !open; ++i) {
