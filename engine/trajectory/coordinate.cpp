@@ -44,8 +44,24 @@ struct MotionLayout {
   double t0 = 0, t1 = 0;
   std::vector<double> tau;         ///< per waypoint
   std::vector<double> sample_tau;  ///< dense samples (every `resolution` of swept distance)
-  std::vector<Config> sample_q;
+  /// Where each sample lies: on the path's segment sample_seg (from waypoint i to i + 1) at
+  /// fraction sample_u (exactly waypoint i + 1 where it is 1), or at the first waypoint (-1).
+  /// The configurations are made when they are used (sample()): only every 8th for the
+  /// bounds, every one once for the tracks.
+  std::vector<int> sample_seg;
+  std::vector<double> sample_u;
 };
+
+/// Dense sample k of motion m (laid out as ml) into `out`.
+const Config& sample(const World& w, const StepMotion& m, const MotionLayout& ml, std::size_t k,
+                     Config& out) {
+  const int i = ml.sample_seg[k];
+  if (i < 0) return m.path.front();
+  const std::size_t a = static_cast<std::size_t>(i);
+  if (ml.sample_u[k] == 1.0) return m.path[a + 1];
+  world::interpolate(w.robots[m.robot], m.path[a], m.path[a + 1], ml.sample_u[k], out);
+  return out;
+}
 
 struct Phase {
   enum class Kind { Carried, Jump, Slide };
@@ -106,7 +122,7 @@ Config motion_at(const World& w, const StepMotion& m, const MotionLayout& ml, do
 
 /// World pose of carried object `object` when motion m's robot is at q.
 Pose carried_pose(const World& w, const StepMotion& m, int object, const Config& q) {
-  std::vector<Pose> links, att;
+  thread_local std::vector<Pose> links, att;  // scratch: called per dense sample
   world::forward_kinematics(w.robots[m.robot], q, links);
   world::attachment_poses(m.composition, links, att);
   for (std::size_t i = 0; i < m.composition.attachments.size(); ++i)
@@ -218,19 +234,21 @@ class Coordinator {
         ml.tau.push_back(i + 1 == seg.size() ? ml.t1 : t + d * f);
       }
       ml.sample_tau.push_back(ml.t0);
-      ml.sample_q.push_back(m.path.front());
+      ml.sample_seg.push_back(-1);
+      ml.sample_u.push_back(0);
       for (std::size_t i = 0; i < seg.size(); ++i) {
         const int pieces = std::max(1, static_cast<int>(std::ceil(seg[i] / opt_.resolution)));
         for (int k = 1; k <= pieces; ++k) {
-          const double u = static_cast<double>(k) / pieces;
+          const double u = static_cast<double>(k) / pieces;  // 1 exactly at k == pieces
           ml.sample_tau.push_back(ml.tau[i] + u * (ml.tau[i + 1] - ml.tau[i]));
-          ml.sample_q.push_back(k == pieces ? m.path[i + 1]
-                                            : world::interpolate(r, m.path[i], m.path[i + 1], u));
+          ml.sample_seg.push_back(static_cast<int>(i));
+          ml.sample_u.push_back(u);
         }
       }
       if (m.path.size() == 1) {
         ml.sample_tau.push_back(ml.t1);
-        ml.sample_q.push_back(m.path.front());
+        ml.sample_seg.push_back(-1);
+        ml.sample_u.push_back(0);
       }
       t = ml.t1;
       L.motions.push_back(std::move(ml));
@@ -306,12 +324,16 @@ class Coordinator {
     // Every kStride-th dense sample (and the last): between two of them no point moves more
     // than kStride resolutions, the margin the bounds get.
     constexpr std::size_t kStride = 8;
+    Config buf;
     for (std::size_t k = 0; k < step.motions.size(); ++k) {
-      const std::vector<Config>& qs = L.motions[k].sample_q;
-      for (std::size_t i = 0; i < qs.size(); i += kStride)
-        L.bounds.extend(world::composition_bounds(w_, step.motions[k].composition, qs[i]));
-      if (!qs.empty())
-        L.bounds.extend(world::composition_bounds(w_, step.motions[k].composition, qs.back()));
+      const StepMotion& m = step.motions[k];
+      const MotionLayout& ml = L.motions[k];
+      const std::size_t count = ml.sample_tau.size();
+      for (std::size_t i = 0; i < count; i += kStride)
+        L.bounds.extend(world::composition_bounds(w_, m.composition, sample(w_, m, ml, i, buf)));
+      if (count > 0)
+        L.bounds.extend(
+            world::composition_bounds(w_, m.composition, sample(w_, m, ml, count - 1, buf)));
     }
     for (std::size_t i = 0; i < L.robots.size(); ++i)
       L.bounds.extend(world::composition_bounds(w_, Composition{L.robots[i], {}}, L.robot_pre[i]));
@@ -488,6 +510,7 @@ class Coordinator {
     const PlanStep& step = steps_[j];
     const StepLayout& L = layouts_[j];
     const double S = start_[j];
+    Config buf;  // a dense sample
     for (int r : L.robots) {
       RobotTrack& rt = tr.robots[r];
       int active = -1;
@@ -496,7 +519,7 @@ class Coordinator {
         if (step.motions[k].robot != r) continue;
         const MotionLayout& ml = L.motions[k];
         for (std::size_t m = 0; m < ml.sample_tau.size(); ++m)
-          push(rt.t, rt.q, S + ml.sample_tau[m], ml.sample_q[m]);
+          push(rt.t, rt.q, S + ml.sample_tau[m], sample(w_, step.motions[k], ml, m, buf));
       }
       const Config q_end = robot_at(j, r, L.duration, &active);
       push(rt.t, rt.q, S + L.duration, q_end);
@@ -513,7 +536,8 @@ class Coordinator {
             const StepMotion& m = step.motions[ph.motion];
             const MotionLayout& ml = L.motions[ph.motion];
             for (std::size_t k = 0; k < ml.sample_tau.size(); ++k)
-              push(ot.t, ot.pose, S + ml.sample_tau[k], carried_pose(w_, m, o, ml.sample_q[k]));
+              push(ot.t, ot.pose, S + ml.sample_tau[k],
+                   carried_pose(w_, m, o, sample(w_, m, ml, k, buf)));
             break;
           }
           case Phase::Kind::Slide:
