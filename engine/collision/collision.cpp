@@ -518,6 +518,12 @@ struct Scratch {
   std::vector<RobotAt> others_robots;
   std::vector<char> box_allowed;               // its [mine][others] allowed pairs
   std::vector<Moving> dist_mine, dist_others;  // distance()
+  // motion_valid's metric of the last composition that carried something (the robot alone
+  // uses the model's), kept while the next motion's composition is the same, bit for bit.
+  std::uint64_t metric_model = 0;  // CollisionModel::Impl::uid (0: none)
+  world::Composition metric_of;
+  world::SweptMetric metric;
+  Config held;  // motion_valid's joints-only motion
 };
 Scratch& scratch() {
   thread_local Scratch s;
@@ -526,6 +532,19 @@ Scratch& scratch() {
 
 bool same_bits(const Pose& a, const Pose& b) {
   return std::memcmp(a.matrix().data(), b.matrix().data(), sizeof(double) * 16) == 0;
+}
+
+/// Whether two compositions are the same robot carrying the same objects the same way.
+bool same_attachments(const world::Composition& a, const world::Composition& b) {
+  if (a.robot != b.robot || a.attachments.size() != b.attachments.size()) return false;
+  for (std::size_t k = 0; k < a.attachments.size(); ++k) {
+    const world::Attachment& x = a.attachments[k];
+    const world::Attachment& y = b.attachments[k];
+    if (x.object != y.object || x.link != y.link || x.parent_attachment != y.parent_attachment ||
+        !same_bits(x.transform, y.transform))
+      return false;
+  }
+  return true;
 }
 
 /// Whether valid_at's cached `others` were composed from exactly these bodies.
@@ -540,19 +559,27 @@ bool same_others(const Scratch& sc, std::uint64_t model, const Query& q) {
   for (std::size_t i = 0; i < q.robots.size(); ++i) {
     const RobotAt& a = sc.others_robots[i];
     const RobotAt& b = q.robots[i];
-    if (a.composition.robot != b.composition.robot || a.q.size() != b.q.size() ||
-        a.composition.attachments.size() != b.composition.attachments.size() ||
+    if (a.q.size() != b.q.size() || !same_attachments(a.composition, b.composition) ||
         (!a.q.empty() && std::memcmp(a.q.data(), b.q.data(), sizeof(double) * a.q.size()) != 0))
       return false;
-    for (std::size_t k = 0; k < a.composition.attachments.size(); ++k) {
-      const world::Attachment& x = a.composition.attachments[k];
-      const world::Attachment& y = b.composition.attachments[k];
-      if (x.object != y.object || x.link != y.link || x.parent_attachment != y.parent_attachment ||
-          !same_bits(x.transform, y.transform))
-        return false;
-    }
   }
   return true;
+}
+
+/// The swept-distance metric of a composition: the model's for the robot alone; with what it
+/// carries, swept_bound's levers widened by attachment_reach() (the same metric, built once
+/// per composition instead of once per call: it walks every mesh vertex of the links).
+const world::SweptMetric& composition_metric(const Impl& m, const World& w,
+                                             const world::Composition& c) {
+  if (c.attachments.empty()) return m.metrics[c.robot];
+  Scratch& sc = scratch();
+  if (sc.metric_model != m.uid || !same_attachments(sc.metric_of, c)) {
+    const std::vector<double> extra = world::attachment_reach(w, c);
+    sc.metric = world::SweptMetric(w.robots.at(c.robot), &extra);
+    sc.metric_of = c;
+    sc.metric_model = m.uid;
+  }
+  return sc.metric;
 }
 
 /// Parts of a composition at q (links, then attachments), and its automatic contacts.
@@ -911,20 +938,17 @@ MotionResult Checker::motion_valid(const Query& q, const Config& a, const Config
   MotionResult res;
   // The robot alone uses the model's metric (its link radii are computed once); a carried
   // object widens the levers, so compositions get their own.
-  auto swept_between = [&](const Config& x, const Config& y) {
-    if (q.composition.attachments.empty()) return model_.impl().metrics[q.composition.robot](x, y);
-    const std::vector<double> extra = world::attachment_reach(w, q.composition);
-    return world::swept_bound(r, x, y, &extra);
-  };
-  auto swept = [&] { return swept_between(a, b); };
+  const world::SweptMetric& metric = composition_metric(model_.impl(), w, q.composition);
+  auto swept = [&] { return metric(a, b); };
   // The robot's parts against each other (self-collision, what it carries) depend on its
   // joints alone — the base moves them rigidly —, so they are sampled at the resolution of
   // the joints' own swept distance: the motion with the base held still.
   auto joints_swept = [&] {
-    Config held = a;
+    Config& held = scratch().held;
+    held.assign(a.begin(), a.end());
     std::copy_n(b.begin(), std::min<std::size_t>(world::base_coords(r.base), b.size()),
                 held.begin());
-    return swept_between(held, b);
+    return metric(held, b);
   };
   int n = opts.segments;
   if (n <= 0 && !opts.continuous)
