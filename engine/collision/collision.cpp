@@ -352,32 +352,6 @@ struct CollisionModel::Impl {
     return id;
   }
 
-  /// The smallest gap between box b and the box of a static part that `ref` may touch, or
-  /// `best` when none is nearer, over the static parts `among` (every part whose box is nearer
-  /// to b than `best` must be among them: near_statics() of a box holding b). With the moving
-  /// part itself (`part` at `pose`), box shapes' gaps under `refine_below` are their
-  /// separating-axis gaps.
-  /// pose_of(): the moving part's world pose, asked only for a separating-axis gap.
-  template <class PoseOf>
-  double static_gap_among(const std::vector<int>& among, const Box3& b, const BodyRef& ref,
-                          const World& w, double best, const Part* part, PoseOf&& pose_of,
-                          const std::vector<int>* only, double refine_below) const {
-    for (int si : among) {
-      const StaticPart& sp = statics[si];
-      double d = sp.box.distance(b);
-      if (d >= best || w.collision_allowed(ref, {BodyRef::Kind::Static, sp.body, -1})) continue;
-      if (only && !static_admitted(*only, sp.body)) continue;
-      // Two boxes: their separating-axis gap, tighter than the boxes' when they turn (only
-      // whether it reaches best matters once it does).
-      if (part && part->is_box && sp.part.is_box && d < refine_below)
-        d = std::max(d, box_gap(part->box_half, pose_of(), sp.part.box_half, sp.pose, best));
-      if (d >= best) continue;
-      best = d;
-      if (best <= 0) return 0;
-    }
-    return best;
-  }
-
   /// Calls f(i, gap) for every static part i whose box is nearer to b than `bound` (gap: the
   /// boxes' gap), the tree pruned by `bound`, which f may lower as it goes.
   template <class F>
@@ -502,6 +476,43 @@ void add_boxes(std::vector<Moving>& out, const std::vector<Part>& parts, const P
   }
 }
 
+/// A static part (index into Impl::statics) and its box's gap to a box holding moving parts.
+struct NearStatic {
+  double gap;
+  int part;
+};
+
+/// The smallest gap between a moving part's box (for two box shapes under `refine_below`,
+/// their separating-axis gap) and the box of a static part it may touch, or `best` when none
+/// is nearer: the minimum over every pair of `mine` and `near`. `near` holds every static part
+/// whose box is nearer than `best` to a box holding all of `mine`, sorted by that gap: no
+/// part's box is nearer to a static box than the box holding it (the corners' min/max are
+/// exact; subtraction, max, squares, sums and sqrt are monotone in floating point too), so
+/// once a static's gap reaches the best so far, it and every later one are left out whole —
+/// the same minimum as over every pair.
+double static_gap(const Impl& m, const World& w, const std::vector<NearStatic>& near,
+                  std::vector<Moving>& mine, double best, const std::vector<int>* only,
+                  double refine_below) {
+  for (const NearStatic& ns : near) {
+    if (ns.gap >= best) break;
+    const Impl::StaticPart& sp = m.statics[ns.part];
+    if (only && !static_admitted(*only, sp.body)) continue;
+    const BodyRef sref{BodyRef::Kind::Static, sp.body, -1};
+    for (Moving& pa : mine) {
+      double d = sp.box.distance(pa.box);
+      if (d >= best || w.collision_allowed(pa.ref, sref)) continue;
+      // Two boxes: their separating-axis gap, tighter than the boxes' when they turn (only
+      // whether it reaches best matters once it does).
+      if (pa.part->is_box && sp.part.is_box && d < refine_below)
+        d = std::max(d, box_gap(pa.part->box_half, pa.place(), sp.part.box_half, sp.pose, best));
+      if (d >= best) continue;
+      best = d;
+      if (best <= 0) return 0;
+    }
+  }
+  return best;
+}
+
 /// Per-thread buffers reused by every query of that thread (queries stay allocation-free once
 /// warm; thread_local keeps concurrent queries apart).
 struct Scratch {
@@ -510,7 +521,7 @@ struct Scratch {
   std::vector<ContactAllowance> contacts;
   std::vector<int> first;
   std::vector<Moving> box_mine, box_others;  // motion_valid's box advancement
-  std::vector<int> box_statics;              // its sample's static parts within reach
+  std::vector<NearStatic> box_statics;       // its sample's static parts within reach
   // valid_at's `others` were composed from these (the model, the query's objects and robots):
   // kept while the next query has the same bodies at the same poses, bit for bit.
   std::uint64_t others_model = 0;  // CollisionModel::Impl::uid (0: none)
@@ -1124,7 +1135,7 @@ MotionResult Checker::motion_valid(const Query& q, const Config& a, const Config
   // every sample).
   std::vector<char>& allowed = scratch().box_allowed;
   allowed.clear();
-  std::vector<int>& near_statics = scratch().box_statics;
+  std::vector<NearStatic>& near_statics = scratch().box_statics;
   const std::vector<int>* only = q.statics_only.empty() ? nullptr : &q.statics_only;
   auto gap_at = [&](int k, const Config& qk, double cap) {
     mine.clear();
@@ -1138,21 +1149,23 @@ MotionResult Checker::motion_valid(const Query& q, const Config& a, const Config
     double gap = cap;
     if (q.statics && !mine.empty()) {
       // The static parts nearer than cap to the union of the moving parts' boxes: the only
-      // ones that can lower any part's gap under cap (one walk of the tree, not one a part).
+      // ones that can lower any part's gap under cap (one walk of the tree, not one a part),
+      // nearest first, so that the first ones leave most of the others out.
       Box3 mine_box = mine[0].box;
       for (const Moving& pa : mine) {
         mine_box.lo = mine_box.lo.cwiseMin(pa.box.lo);
         mine_box.hi = mine_box.hi.cwiseMax(pa.box.hi);
       }
       near_statics.clear();
-      m.near_statics(mine_box, cap, [&](int si, double) { near_statics.push_back(si); });
+      m.near_statics(mine_box, cap, [&](int si, double d) { near_statics.push_back({d, si}); });
+      std::sort(near_statics.begin(), near_statics.end(),
+                [](const NearStatic& x, const NearStatic& y) {
+                  return x.gap < y.gap || (x.gap == y.gap && x.part < y.part);
+                });
+      gap = static_gap(m, w, near_statics, mine, gap, only, refine_below);
     }
-    for (std::size_t i = 0; i < mine.size(); ++i) {
+    for (std::size_t i = 0; i < mine.size() && gap > 0; ++i) {
       Moving& pa = mine[i];
-      if (q.statics && !near_statics.empty())
-        gap = m.static_gap_among(
-            near_statics, pa.box, pa.ref, w, gap, pa.part,
-            [&]() -> const Pose& { return pa.place(); }, only, refine_below);
       if (!others.empty() && pa.box.distance(others_box) < gap)
         for (std::size_t j = 0; j < others.size(); ++j) {
           if (allowed[i * others.size() + j]) continue;
@@ -1164,7 +1177,6 @@ MotionResult Checker::motion_valid(const Query& q, const Config& a, const Config
                          box_gap(pa.part->box_half, pa.place(), pb.part->box_half, pb.pose, gap));
           gap = std::min(gap, d);
         }
-      if (gap <= 0) break;
     }
     if (gap > 0) return gap;
     return check(k) ? 0.0 : -1.0;
