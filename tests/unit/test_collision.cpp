@@ -29,6 +29,7 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "collision/collision.hpp"
@@ -1144,6 +1145,75 @@ TEST(CollisionMotion, CarriedObjectWidensTheSweep) {
   EXPECT_GT(n1, n0);
   EXPECT_EQ(r1.checked, n1 + 1);
   EXPECT_EQ(r0.checked, n0 + 1);
+}
+
+TEST(CollisionMotion, CarryingMetricKeptPerCompositionGivesTheSameResults) {
+  // motion_valid keeps the swept metric of the last carrying composition per thread: motions
+  // of alternating compositions (alone, the crate on the forks, the crate 2 cm lower, which
+  // widens the levers differently) give exactly the results of a fresh thread, whose caches
+  // are empty, checking each motion alone.
+  const World w = forklift_world();
+  const CollisionModel m(w);
+  const Checker c(m);
+  std::mt19937 rng(13);
+  std::uniform_real_distribution<double> xy(-1.5, 1.5), th(-kPi, kPi), lift(0, 1.5);
+  auto random_q = [&] { return Config{xy(rng), xy(rng), th(rng), lift(rng)}; };
+  int invalid = 0;
+  for (int i = 0; i < 60; ++i) {
+    Query q = query_for(0, {});
+    if (i % 3 == 1) q.composition.grasp(w, 0);
+    if (i % 3 == 2) q.composition.grasp(w, 1);
+    const Config a = random_q(), b = random_q();
+    const MotionResult warm = c.motion_valid(q, a, b);
+    MotionResult fresh;
+    std::thread([&] { fresh = c.motion_valid(q, a, b); }).join();
+    EXPECT_EQ(warm.valid, fresh.valid) << i;
+    EXPECT_EQ(warm.checked, fresh.checked) << i;
+    EXPECT_EQ(warm.first_invalid, fresh.first_invalid) << i;
+    EXPECT_EQ(warm.clear_between, fresh.clear_between) << i;
+    invalid += !warm.valid;
+  }
+  EXPECT_GT(invalid, 5);  // the wall is within reach: both answers are exercised
+  EXPECT_LT(invalid, 55);
+}
+
+TEST(CollisionMotion, BoxAdvancementAmongManyStaticsGivesTheGridsAnswer) {
+  // The static parts near a sample are walked nearest first and dropped whole once their gap
+  // to the union of the moving boxes reaches the best so far: among 40 scattered boxes (turned
+  // about z, some tilted), the forklift alone and carrying the crate gets the answer of
+  // checking every sample in order.
+  World w = forklift_world();
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> pos(-4.5, 4.5), size(0.1, 0.4), th(-kPi, kPi),
+      tilt(-0.4, 0.4), lift(0, 1.5);
+  for (int i = 0; i < 40; ++i) {
+    Pose p = translation(pos(rng), pos(rng), size(rng));
+    p.rotate(Eigen::AngleAxisd(th(rng), Eigen::Vector3d::UnitZ()));
+    if (i % 4 == 0) p.rotate(Eigen::AngleAxisd(tilt(rng), Eigen::Vector3d::UnitX()));
+    std::string name = "box ";  // (not "s" + to_string(i): GCC 12 warns, -Wrestrict)
+    name += std::to_string(i);
+    w.statics.push_back(body(name, p, {geom(Box{{size(rng), size(rng), size(rng)}})}));
+  }
+  const CollisionModel m(w);
+  const Checker c(m);
+  MotionOptions all;
+  all.in_order = true;
+  int agree = 0, invalid = 0;
+  for (int i = 0; i < 200; ++i) {
+    Query q = query_for(0, {});
+    if (i % 2) q.composition.grasp(w, 0);
+    const Config a{pos(rng), pos(rng), th(rng), lift(rng)};
+    // Short motions as often as long ones, so that valid ones come up among the boxes.
+    const Config b =
+        i % 4 < 2 ? Config{a[0] + 0.3 * tilt(rng), a[1] + 0.3 * tilt(rng), a[2] + tilt(rng), a[3]}
+                  : Config{pos(rng), pos(rng), th(rng), lift(rng)};
+    const MotionResult fast = c.motion_valid(q, a, b), full = c.motion_valid(q, a, b, all);
+    agree += fast.valid == full.valid;
+    invalid += !full.valid;
+  }
+  EXPECT_EQ(agree, 200);
+  EXPECT_GT(invalid, 20);
+  EXPECT_LT(invalid, 180);
 }
 
 // ----------------------------------------------------------------------- distances
