@@ -26,6 +26,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace asymov::trajectory {
@@ -38,6 +39,8 @@ using collision::Query;
 using collision::RobotAt;
 using world::Composition;
 using world::World;
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
 /// A motion on its step's clock, with the dense samples that go into the tracks.
 struct MotionLayout {
@@ -92,6 +95,9 @@ struct StepLayout {
   /// by 8 resolutions; objects where they rest), unless an object slides (`bounded` false).
   Eigen::AlignedBox3d bounds;
   bool bounded = true;
+  /// Holds the step's objects wherever they rest during it (before, and after each phase):
+  /// where one is not carried it stands at one of those poses.
+  Eigen::AlignedBox3d rest_bounds;
 };
 
 /// The plan-order state between steps.
@@ -339,10 +345,11 @@ class Coordinator {
       L.bounds.extend(world::composition_bounds(w_, Composition{L.robots[i], {}}, L.robot_pre[i]));
     for (const ObjectLayout& ol : L.objects) {
       L.bounded = L.bounded && !ol.slides;
-      world::add_bounds(w_.objects[ol.object].collision, ol.pre, L.bounds);
+      world::add_bounds(w_.objects[ol.object].collision, ol.pre, L.rest_bounds);
       for (const Phase& ph : ol.phases)
-        world::add_bounds(w_.objects[ol.object].collision, ph.to, L.bounds);
+        world::add_bounds(w_.objects[ol.object].collision, ph.to, L.rest_bounds);
     }
+    L.bounds.extend(L.rest_bounds);
     const Eigen::Vector3d margin = Eigen::Vector3d::Constant(kStride * opt_.resolution + 1e-9);
     if (!L.bounds.isEmpty())
       L.bounds = Eigen::AlignedBox3d(L.bounds.min() - margin, L.bounds.max() + margin);
@@ -429,6 +436,14 @@ class Coordinator {
     return s;
   }
 
+  /// Holds every body of side `s` of a step laid out as L: its robots (with what their
+  /// motions carry) where they are, its objects anywhere they rest during the step.
+  Eigen::AlignedBox3d side_box(const StepLayout& L, const Side& s) const {
+    Eigen::AlignedBox3d box = L.rest_bounds;
+    for (const RobotAt& r : s.robots) box.extend(world::composition_bounds(w_, r.composition, r.q));
+    return box;
+  }
+
   /// Robot `a` (with what its motion carries) against `objects` and `robots`.
   bool robot_touches(const RobotAt& a, const std::vector<ObjectAt>& objects,
                      const std::vector<RobotAt>& robots, int& checks) const {
@@ -470,10 +485,25 @@ class Coordinator {
     const double hi = end_[i];
     if (hi < lo) return false;
     const int n = std::max(1, static_cast<int>(std::ceil((hi - lo) / dt_)));
+    // Time advancement, as the box advancement of a motion check: no point of a step's bodies
+    // moves faster than `speed` (a motion's swept distance over its duration; objects not
+    // carried rest at the poses of rest_bounds, none slides when both are bounded), so from an
+    // instant where the two sides' boxes are g apart, nothing touches for g / (2 speed) — the
+    // instants of the grid before then need no check: the answer is the grid's.
+    const bool advance = A.bounded && B.bounded;
+    double clear_until = -kInfinity;
     for (int k = 0; k <= n; ++k) {
       const double t = k == n ? hi : lo + (hi - lo) * k / n;
+      if (t < clear_until) continue;
       const Side a = side(i, t - start_[i]);
       const Side b = side(j, t - s);
+      if (advance) {
+        const double gap = side_box(A, a).exteriorDistance(side_box(B, b));
+        if (gap > 0) {
+          clear_until = t + gap / (2 * opt_.speed);
+          continue;
+        }
+      }
       // Robots of each against everything of the other (robot pairs once); sliding objects
       // against the other's objects.
       for (const RobotAt& r : b.robots)

@@ -273,6 +273,29 @@ TEST_F(Lanes, CrossingMotionsAreSerialised) {
   EXPECT_EQ(sample(w(), c.trajectory, 10).robots[kB], (Config{3, -3, kPi / 2, 0}));
 }
 
+// The two start 8.5 m apart and meet only after 12 s: the instants before they can touch are
+// skipped (time advancement on the bodies' boxes), the meeting is still found.
+TEST_F(Lanes, RobotsThatMeetLateAreSerialisedWithoutCheckingTheInstantsBefore) {
+  const auto steps = std::vector<PlanStep>{
+      step("(goto a)", {motion(kA, {{-3, 3, 0, 0.61}, {-3, -4.5, 0, 0.61}})}),
+      step("(goto b)", {motion(kB, {{3, -3, kPi / 2, 0}, {-4.5, -3, kPi / 2, 0}})})};
+  const Coordinated c = coordinate(checker(), steps);
+  EXPECT_NEAR(c.schedule[1].start, c.schedule[0].end, 1e-12);
+  const CoordinationOptions o;
+  const int instants = static_cast<int>(std::ceil(c.schedule[0].end / (o.resolution / o.speed)));
+  EXPECT_GT(c.checks, 0);
+  EXPECT_LT(c.checks, instants / 2) << "the first 12 s hold no instant where they can touch";
+  // From farther away, and so later at the crossing, or nearer and sooner: whether they run
+  // together or not, the coordinated trajectory holds no collision.
+  for (double x : {3.5, 4.0, 4.5, 5.0, 2.0, 1.0}) {
+    auto other = steps;
+    other[1].motions[0].path.front() = {x, -3, kPi / 2, 0};
+    const Coordinated o2 = coordinate(checker(), other);
+    const ReplayResult r = replay(checker(), o2.trajectory, replay_step(w(), o2.trajectory, 0.01));
+    EXPECT_TRUE(r.valid) << "b from x = " << x << ": " << r.message << " at t = " << r.time;
+  }
+}
+
 TEST_F(Lanes, AStepThatEndsOnAnEarlierStepsWayWaitsForIt) {
   // b comes later in plan order, is clear of a while both move, but stops where a passes
   // afterwards: it may not start before a is through.
