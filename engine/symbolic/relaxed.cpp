@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <functional>
 
 namespace asymov::symbolic {
@@ -65,21 +66,43 @@ RelaxedHeuristic::RelaxedHeuristic(const Transitions& tr, Kind kind, bool cost_p
   add_rop(-1, task_.goal, task_.goal_num, nullptr, nullptr, {}, nullptr);
   prune_irrelevant();
 
-  // CSR: node -> relaxed ops.
+  // Watch lists: each relaxed op with preconditions watches one of them, first its first;
+  // a node's list can hold at most the ops it is a precondition of.
   std::vector<std::uint32_t> count(num_nodes_ + 1, 0);
   for (const ROp& r : rops_) {
     for (std::uint32_t i = r.pre_begin; i < r.pre_end; ++i) ++count[pre_[i] + 1];
   }
   for (int n = 0; n < num_nodes_; ++n) count[n + 1] += count[n];
-  pre_of_begin_ = count;
-  pre_of_.assign(count[num_nodes_], 0);
-  std::vector<std::uint32_t> fill = count;
+  watchers_begin_ = count;
+  watchers_.assign(count[num_nodes_], 0);
+  watchers_size_.assign(num_nodes_, 0);
+  rec_begin_.resize(rops_.size());
+  std::uint32_t max_pre = 0;
   for (std::size_t ri = 0; ri < rops_.size(); ++ri) {
     const ROp& r = rops_[ri];
-    if (r.pre_begin == r.pre_end) no_pre_rops_.push_back(static_cast<int>(ri));
-    for (std::uint32_t i = r.pre_begin; i < r.pre_end; ++i)
-      pre_of_[fill[pre_[i]]++] = static_cast<int>(ri);
+    const auto o = static_cast<std::uint32_t>(rec_.size());
+    rec_begin_[ri] = o;
+    const std::uint32_t np = r.pre_end - r.pre_begin;
+    max_pre = std::max(max_pre, np);
+    rec_.resize(o + kHead);
+    rec_[o + kPos] = 0;
+    rec_[o + kNumPre] = np;
+    rec_[o + kNumAdd] = r.add_end - r.add_begin;
+    rec_[o + kId] = static_cast<std::uint32_t>(ri);
+    rec_.insert(rec_.end(), pre_.begin() + r.pre_begin, pre_.begin() + r.pre_end);
+    rec_.insert(rec_.end(), add_.begin() + r.add_begin, add_.begin() + r.add_end);
+    if (np == 0) {
+      no_pre_rops_.push_back(static_cast<int>(ri));
+      continue;
+    }
+    const int n = pre_[r.pre_begin];
+    watchers_[watchers_begin_[n] + watchers_size_[n]++] = o;
   }
+  std::vector<int>().swap(add_);  // the records hold the adds now
+  pre_costs_.reserve(max_pre);
+  settled_.assign(num_nodes_, 0);
+  event_.assign(num_nodes_, 0);
+  positive_.assign(num_nodes_, 0);
   // CSR: numeric variable -> conditions reading it.
   const std::size_t nv = task_.num_vars.size();
   std::vector<std::vector<int>> by_var(nv);
@@ -126,16 +149,13 @@ RelaxedHeuristic::RelaxedHeuristic(const Transitions& tr, Kind kind, bool cost_p
     if (plus_one_ && !op.is_goal_op && !unit_) c += 1;
     op_cost_[o] = c;
   }
-  hot_.assign(rops_.size(), Hot{0.0, 0, 0});
-  cold_.resize(rops_.size() + 1);
   for (std::size_t r = 0; r < rops_.size(); ++r) {
     const ROp& ro = rops_[r];
-    cold_[r] = Cold{op_cost(ro.op), ro.add_begin, ro.pre_end - ro.pre_begin};
+    set_rec_cost(static_cast<int>(r), op_cost(ro.op));
     if (ro.op >= 0 && !task_.ops[ro.op].cost_is_const)
       var_cost_rops_.push_back(static_cast<int>(r));
     if (ro.num) any_num_effects_ = true;
   }
-  cold_.back() = Cold{0.0, static_cast<std::uint32_t>(add_.size()), 0};
   buckets_on_ = var_cost_ops_.empty();
   for (double c : op_cost_) {
     if (!(c >= 0 && c < 1e9 && c == std::floor(c))) buckets_on_ = false;
@@ -237,19 +257,66 @@ void RelaxedHeuristic::push(double c, int node) {
   std::push_heap(heap_.begin(), heap_.end(), std::greater<>());
 }
 
+void RelaxedHeuristic::set_rec_cost(int r, double c) {
+  std::memcpy(&rec_[rec_begin_[r] + kCost], &c, sizeof c);
+}
+
 void RelaxedHeuristic::settle(double c, int node) {
-  if (c > cost_[node]) return;  // stale
+  if (c > cost_[node] || settled_[node] == epoch_) return;  // stale
+  settled_[node] = epoch_;
+  next_event();
+  // Every op watching `node` either moves its watch to a precondition not settled yet or, when
+  // there is none, fires now: `node` was its last precondition to settle, the moment its
+  // unsatisfied count would have reached zero. Watches stay valid across evaluations (no node
+  // is settled when one starts), so they need no reset, and an op whose watched precondition
+  // stays costly is not touched again while its cheap ones settle. The scan adds up (or takes
+  // the max of) the costs of the settled preconditions it passes, for the op's firing cost.
   const bool is_max = kind_ == Kind::Max;
-  const std::uint32_t end = pre_of_begin_[node + 1];
-  for (std::uint32_t i = pre_of_begin_[node]; i < end; ++i) {
-    const int r = pre_of_[i];
-    Hot& h = touch(r);
-    h.acc = is_max ? std::max(h.acc, c) : h.acc + c;
-    if (--h.unsat == 0) {
-      fire(r);
-      if (goal_reached_) return;
+  const std::uint32_t b = watchers_begin_[node], n = watchers_size_[node];
+  std::uint32_t keep = 0;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const std::uint32_t o = watchers_[b + i];
+    std::uint32_t* rec = &rec_[o];
+    const std::uint32_t pos = rec[kPos], np = rec[kNumPre];
+    const std::uint32_t* pre = rec + kHead;
+    double acc = c;
+    std::uint32_t j = pos + 1;
+    for (; j < np; ++j) {
+      const std::uint32_t m = pre[j];
+      if (settled_[m] != epoch_) break;
+      acc = is_max ? std::max(acc, cost_[m]) : acc + cost_[m];
     }
+    if (j == np) {
+      for (j = 0; j < pos; ++j) {
+        const std::uint32_t m = pre[j];
+        if (settled_[m] != epoch_) break;
+        acc = is_max ? std::max(acc, cost_[m]) : acc + cost_[m];
+      }
+      if (j == pos) {
+        watchers_[b + keep++] = o;
+        fire(o, acc);
+        if (goal_reached_) {  // the rest keep their watches
+          for (++i; i < n; ++i) watchers_[b + keep++] = watchers_[b + i];
+          break;
+        }
+        continue;
+      }
+    }
+    rec[kPos] = j;
+    const std::uint32_t q = pre[j];
+    watchers_[watchers_begin_[q] + watchers_size_[q]++] = o;
   }
+  watchers_size_[node] = keep;
+}
+
+double RelaxedHeuristic::settle_order_sum(const std::uint32_t* rec) {
+  // the sum as the preconditions settled, cost ascending: how a running sum would add them
+  pre_costs_.clear();
+  for (std::uint32_t j = 0; j < rec[kNumPre]; ++j) pre_costs_.push_back(cost_[rec[kHead + j]]);
+  std::sort(pre_costs_.begin(), pre_costs_.end());
+  double acc = 0;
+  for (double v : pre_costs_) acc += v;
+  return acc;
 }
 
 void RelaxedHeuristic::sort_nodes(std::vector<int>& b) {
@@ -467,24 +534,48 @@ void RelaxedHeuristic::widen(int r, double c) {
   }
 }
 
-void RelaxedHeuristic::fire(int r) {
+void RelaxedHeuristic::fire(std::uint32_t o, double acc) {
+  const std::uint32_t* rec = &rec_[o];
+  const int r = static_cast<int>(rec[kId]);
   if (r == goal_rop_) {
     goal_reached_ = true;
     return;
   }
-  // acc holds the max (h_max) or sum (h_add) of the precondition costs, accumulated as each
-  // precondition was popped: no second pass over the preconditions here
-  const Cold& ro = cold_[r];
-  const double c = touch(r).acc + ro.cost;
-  const std::uint32_t add_end = cold_[static_cast<std::size_t>(r) + 1].add_begin;
-  for (std::uint32_t i = ro.add_begin; i < add_end; ++i) {
-    const int f = add_[i];
+  // Sums of integers below 2^53 are exact in any order; other sums are redone in the order a
+  // running sum would have added the costs.
+  if (kind_ != Kind::Max && !(buckets_on_ && acc < 0x1p53) && rec[kNumPre] > 1)
+    acc = settle_order_sum(rec);
+  double cost;
+  std::memcpy(&cost, rec + kCost, sizeof cost);
+  const double c = acc + cost;
+  const std::uint32_t* add = rec + kHead + rec[kNumPre];
+  const std::uint32_t nadd = rec[kNumAdd];
+  // The ops whose last precondition is the same node fire in the list's order, not in id
+  // order: a tie within one such event goes as if they had fired in id order (the first to
+  // fire, or with ties_last_ the last one of positive cost, else the first), across events to
+  // the earlier one (to the later one of positive cost with ties_last_).
+  const bool positive = cost > 0;
+  for (std::uint32_t i = 0; i < nadd; ++i) {
+    const auto f = static_cast<int>(add[i]);
     if (c < cost_[f]) {
       cost_[f] = c;
       supporter_[f] = r;
+      event_[f] = event_id_;
+      positive_[f] = positive;
       push(c, f);
-    } else if (ties_last_ && c == cost_[f] && ro.cost > 0) {
-      supporter_[f] = r;  // its preconditions cost less than c: no cycle
+    } else if (c == cost_[f]) {
+      if (event_[f] == event_id_) {
+        if (!ties_last_ || !positive) {
+          if (!(ties_last_ && positive_[f]) && r < supporter_[f]) supporter_[f] = r;
+        } else if (!positive_[f] || r > supporter_[f]) {
+          supporter_[f] = r;
+          positive_[f] = 1;
+        }
+      } else if (ties_last_ && positive) {
+        supporter_[f] = r;  // its preconditions cost less than c: no cycle
+        event_[f] = event_id_;
+        positive_[f] = 1;
+      }
     }
   }
   if (any_num_effects_ && rops_[r].num) {
@@ -499,16 +590,18 @@ double RelaxedHeuristic::evaluate(const std::uint64_t* s) {
   const StateLayout& lay = tr_.layout();
   std::fill(cost_.begin(), cost_.end(), kInfinity);
   std::fill(supporter_.begin(), supporter_.end(), -1);
-  if (++hot_epoch_ == 0) {  // wrapped: no record may look current
-    for (Hot& h : hot_) h.epoch = 0;
-    hot_epoch_ = 1;
+  if (++epoch_ == 0) {  // wrapped: no mark may look current
+    std::fill(settled_.begin(), settled_.end(), 0);
+    std::fill(mark_node_.begin(), mark_node_.end(), 0);
+    std::fill(mark_op_.begin(), mark_op_.end(), 0);
+    epoch_ = 1;
   }
   for (int o : var_cost_ops_) {
     double c = unit_ ? 1 : tr_.cost(s, o);
     if (plus_one_ && !unit_) c += 1;
     op_cost_[o] = c;
   }
-  for (int r : var_cost_rops_) cold_[r].cost = op_cost_[rops_[r].op];
+  for (int r : var_cost_rops_) set_rec_cost(r, op_cost_[rops_[r].op]);
   heap_.clear();
   top_bucket_ = 0;
   in_bucket_ = false;
@@ -539,7 +632,8 @@ double RelaxedHeuristic::evaluate(const std::uint64_t* s) {
       }
     }
   }
-  for (int r : no_pre_rops_) fire(r);
+  next_event();  // they fire as if in one settle, in id order
+  for (int r : no_pre_rops_) fire(rec_begin_[r], 0);
   if (buckets_on_) explore_buckets();
   while (!heap_.empty() && !goal_reached_) {
     std::pop_heap(heap_.begin(), heap_.end(), std::greater<>());
@@ -563,11 +657,6 @@ double RelaxedHeuristic::evaluate(const std::uint64_t* s) {
     return h;
   }
   // h_FF: the relaxed plan of best supporters.
-  if (++epoch_ == 0) {
-    std::fill(mark_node_.begin(), mark_node_.end(), 0);
-    std::fill(mark_op_.begin(), mark_op_.end(), 0);
-    epoch_ = 1;
-  }
   double h = 0;
   stack_.clear();
   for (std::uint32_t i = g.pre_begin; i < g.pre_end; ++i) stack_.push_back(pre_[i]);

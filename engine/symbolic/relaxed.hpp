@@ -11,6 +11,7 @@
 // satisfies it. Repeated evaluation is allocation-free: every buffer is sized once and reset.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <limits>
 #include <vector>
@@ -59,7 +60,7 @@ class RelaxedHeuristic {
     const std::vector<task::NumEffect>* num;  // may be null
   };
   void prune_irrelevant();
-  void fire(int r);
+  void fire(std::uint32_t rec, double acc);
   void push(double c, int node);
   void settle(double c, int node);
   void explore_buckets();
@@ -78,8 +79,6 @@ class RelaxedHeuristic {
   int num_facts_, num_nodes_, goal_rop_;
   std::vector<ROp> rops_;
   std::vector<int> pre_, add_;
-  std::vector<std::uint32_t> pre_of_begin_;  // CSR: node -> relaxed ops it is a precondition of
-  std::vector<int> pre_of_;
   std::vector<std::uint32_t> cond_of_var_begin_;  // CSR: numeric var -> condition nodes
   std::vector<int> cond_of_var_;
   std::vector<int> no_pre_rops_;
@@ -94,32 +93,31 @@ class RelaxedHeuristic {
   // per evaluation
   std::vector<double> cost_;    // per node
   std::vector<int> supporter_;  // per node: relaxed op
-  // Per relaxed op, what settling a precondition updates, in one 16-byte record (a cache
-  // line holds four: on tasks with tens of thousands of operators the records stay in L2),
-  // reset lazily when first touched in an evaluation (its epoch is stale); and, read only
-  // then and when it fires, its cost, add range and precondition count. One sentinel cold
-  // record at the end: a record's adds end where the next one's begin.
-  struct Hot {
-    double acc;  // max (h_max) or sum (h_add) of the popped precondition costs
-    int unsat;   // preconditions not popped yet
-    std::uint32_t epoch;
-  };
-  struct Cold {
-    double cost;  // the operator's cost in this evaluation (0 for the goal)
-    std::uint32_t add_begin, npre;
-  };
-  Hot& touch(int r) {
-    Hot& h = hot_[r];
-    if (h.epoch != hot_epoch_) {
-      h.epoch = hot_epoch_;
-      h.unsat = static_cast<int>(cold_[r].npre);
-      h.acc = 0;
+  // Per relaxed op, one record in rec_ (at rec_begin_[r]) read when it is visited and when it
+  // fires: the index of the precondition it watches (of a node not settled yet in this
+  // evaluation, or its last one to settle), its precondition and add counts, its id, its cost
+  // in this evaluation (0 for the goal), then its preconditions and adds.
+  static constexpr std::uint32_t kPos = 0, kNumPre = 1, kNumAdd = 2, kId = 3, kCost = 4, kHead = 6;
+  void set_rec_cost(int r, double c);
+  double settle_order_sum(const std::uint32_t* rec);
+  std::vector<std::uint32_t> rec_;
+  std::vector<std::uint32_t> rec_begin_;
+  std::vector<std::uint32_t> watchers_begin_;  // per node: its watch list (record offsets)
+  std::vector<std::uint32_t> watchers_size_;
+  std::vector<std::uint32_t> watchers_;
+  std::vector<std::uint32_t> settled_;  // per node: epoch_ of the evaluation that settled it
+  std::vector<double> pre_costs_;       // settle_order_sum's scratch
+  // per fact: the settle (event_id_) in which its supporter fired, and whether that one has
+  // a positive cost
+  std::vector<std::uint32_t> event_;
+  std::vector<std::uint8_t> positive_;
+  std::uint32_t event_id_ = 0;
+  void next_event() {
+    if (++event_id_ == 0) {  // wrapped: no fact's event may look current
+      std::fill(event_.begin(), event_.end(), 0);
+      event_id_ = 1;
     }
-    return h;
   }
-  std::vector<Hot> hot_;
-  std::vector<Cold> cold_;
-  std::uint32_t hot_epoch_ = 0;
   std::vector<double> op_cost_;               // per operator, in this state
   std::vector<Interval> iv_;                  // per numeric var
   std::vector<std::pair<double, int>> heap_;  // the queue (or, with buckets, keys beyond them)

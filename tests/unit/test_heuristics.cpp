@@ -472,6 +472,182 @@ TEST(Heuristics, MaxAndAddAgreeWithAFixpointOnLargeBuckets) {
   }
 }
 
+/// h_FF by the definition its exploration must match, step by step (STRIPS and conditional
+/// effects, constant costs): relaxed operators in id order (each operator's unconditional
+/// part, then its conditional effects, then the goal); nodes settle in (cost, node) order,
+/// and when a node settles, the operators whose last precondition it was fire in id order; a
+/// fact's supporter is the first to reach its cost (with `ties_last`, the last one of positive
+/// cost); the exploration stops when the goal fires. Returns h, the relaxed plan's operators
+/// (sorted) and the preferred operators.
+struct RefFF {
+  double h = kInfinity;
+  std::vector<int> plan, preferred;
+};
+RefFF reference_ff(const Transitions& tr, const std::uint64_t* s, bool ties_last, bool plus_one,
+                   bool unit) {
+  const task::GroundTask& t = tr.task();
+  struct ROp {
+    int op;
+    std::vector<int> pre, add;
+    double cost;
+  };
+  std::vector<ROp> rops;
+  auto op_cost = [&](const task::Operator& op) {
+    double c = unit ? (op.is_goal_op ? 0 : 1) : op.cost;
+    if (plus_one && !op.is_goal_op && !unit) c += 1;
+    return c;
+  };
+  auto add_rop = [&](int o, std::vector<int> pre, const std::vector<int>& adds, double cost) {
+    std::sort(pre.begin(), pre.end());
+    pre.erase(std::unique(pre.begin(), pre.end()), pre.end());
+    ROp r{o, pre, {}, cost};
+    for (int f : adds) {
+      if (!std::binary_search(pre.begin(), pre.end(), f)) r.add.push_back(f);
+    }
+    if (o < 0 || !r.add.empty()) rops.push_back(r);
+  };
+  for (std::size_t o = 0; o < t.ops.size(); ++o) {
+    const auto& op = t.ops[o];
+    if (!op.add.empty()) add_rop(static_cast<int>(o), op.pre, op.add, op_cost(op));
+    for (const auto& ce : op.cond) {
+      std::vector<int> pre = op.pre;
+      pre.insert(pre.end(), ce.cond.begin(), ce.cond.end());
+      if (!ce.add.empty()) add_rop(static_cast<int>(o), pre, ce.add, op_cost(op));
+    }
+  }
+  const int goal = static_cast<int>(rops.size());
+  add_rop(-1, t.goal, {}, 0);
+  const std::size_t F = t.facts.size();
+  std::vector<double> cost(F, kInfinity);
+  std::vector<int> sup(F, -1);
+  std::vector<char> settled(F, 0);
+  for (std::size_t f = 0; f < F; ++f)
+    if (symbolic::StateLayout::test(s, static_cast<int>(f))) cost[f] = 0;
+  bool reached = false;
+  auto fire = [&](int r) {
+    if (r == goal) {
+      reached = true;
+      return;
+    }
+    std::vector<double> pc;
+    for (int f : rops[r].pre) pc.push_back(cost[f]);
+    std::sort(pc.begin(), pc.end());  // the order they settled in
+    double c = 0;
+    for (double v : pc) c += v;
+    c += rops[r].cost;
+    for (int f : rops[r].add) {
+      if (c < cost[f]) {
+        cost[f] = c;
+        sup[f] = r;
+      } else if (ties_last && c == cost[f] && rops[r].cost > 0) {
+        sup[f] = r;
+      }
+    }
+  };
+  for (std::size_t r = 0; r < rops.size() && !reached; ++r) {
+    if (rops[r].pre.empty()) fire(static_cast<int>(r));
+  }
+  while (!reached) {
+    int n = -1;
+    for (std::size_t f = 0; f < F; ++f) {
+      if (!settled[f] && cost[f] < kInfinity && (n < 0 || cost[f] < cost[n]))
+        n = static_cast<int>(f);
+    }
+    if (n < 0) break;
+    settled[n] = 1;
+    for (std::size_t r = 0; r < rops.size() && !reached; ++r) {
+      const auto& pre = rops[r].pre;
+      if (!std::binary_search(pre.begin(), pre.end(), n)) continue;
+      if (std::all_of(pre.begin(), pre.end(), [&](int f) { return settled[f] != 0; }))
+        fire(static_cast<int>(r));
+    }
+  }
+  RefFF out;
+  if (!reached) return out;
+  out.h = 0;
+  std::vector<char> seen(F, 0), used(t.ops.size(), 0);
+  std::vector<int> stack(t.goal.begin(), t.goal.end());
+  while (!stack.empty()) {
+    const int f = stack.back();
+    stack.pop_back();
+    if (seen[f] || cost[f] == 0) continue;
+    seen[f] = 1;
+    const ROp& r = rops[sup[f]];
+    if (!used[r.op]) {
+      used[r.op] = 1;
+      out.h += op_cost(t.ops[r.op]);
+      out.plan.push_back(r.op);
+      if (tr.applicable(s, r.op)) out.preferred.push_back(r.op);
+    }
+    stack.insert(stack.end(), r.pre.begin(), r.pre.end());
+  }
+  std::sort(out.plan.begin(), out.plan.end());
+  std::sort(out.preferred.begin(), out.preferred.end());
+  return out;
+}
+
+TEST(Heuristics, RelaxedPlansFollowTheSettleOrderAcrossEvaluations) {
+  // The exploration keeps state between evaluations (each relaxed operator watches one
+  // precondition) and fires the operators of one settle in an order of its own: values,
+  // relaxed plans and preferred operators must still be the definition's, in every state of a
+  // walk, visited forwards and then backwards by the same heuristic.
+  struct Case {
+    std::unique_ptr<Loaded> l;
+    const char* name;
+  };
+  // `one` and `two` reach g at the same cost 4 when y settles; `two` comes to watch y first
+  // (its other precondition q settles before one's p), so it fires first, though `one` has
+  // the lower id: `one` must support g (h = 3), or with ties_last `two` (h = 4).
+  const std::string tie_domain = R"((define (domain tie) (:requirements :strips :action-costs)
+    (:predicates (q) (p) (y) (g)) (:functions (total-cost))
+    (:action a :precondition (q) :effect (and (p) (increase (total-cost) 1)))
+    (:action b :precondition (p) :effect (and (y) (increase (total-cost) 1)))
+    (:action one :precondition (and (p) (y)) :effect (and (g) (increase (total-cost) 1)))
+    (:action two :precondition (and (q) (y)) :effect (and (g) (increase (total-cost) 2)))))";
+  const std::string tie_problem = R"((define (problem tie) (:domain tie) (:init (q)
+    (= (total-cost) 0)) (:goal (g)) (:metric minimize (total-cost))))";
+  {
+    auto l = load_text(tie_domain, tie_problem, "tie");
+    ASSERT_TRUE(l);
+    Transitions tr(l->task);
+    const auto s = init(tr);
+    for (bool ties_last : {false, true}) {
+      RelaxedHeuristic ff(tr, HK::FF);
+      ff.set_supporter_ties_last(ties_last);
+      EXPECT_EQ(ff.evaluate(s.data()), ties_last ? 4 : 3);
+      EXPECT_EQ(ff.evaluate(s.data()), ties_last ? 4 : 3);
+    }
+  }
+  std::vector<Case> cases;
+  cases.push_back({load_text(tie_domain, tie_problem, "tie"), "tie"});
+  cases.push_back({corridor(12, 8), "corridor 8"});
+  cases.push_back({corridor(6, 30), "corridor 30"});
+  for (const char* dir : {"gripper", "briefcase", "doors", "blocks", "lights", "roads"})
+    cases.push_back({load_dir(dir, "p01.pddl"), dir});
+  for (const auto& c : cases) {
+    ASSERT_TRUE(c.l) << c.name;
+    Transitions tr(c.l->task);
+    auto states = walk(tr, 60, 13);
+    const std::size_t n = states.size();
+    for (std::size_t i = n; i-- > 0;) states.push_back(states[i]);
+    for (bool ties_last : {false, true}) {
+      for (int costs = 0; costs < 3; ++costs) {
+        const bool plus_one = costs == 1, unit = costs == 2;
+        RelaxedHeuristic ff(tr, HK::FF, plus_one, unit);
+        ff.set_supporter_ties_last(ties_last);
+        for (const auto& s : states) {
+          const RefFF ref = reference_ff(tr, s.data(), ties_last, plus_one, unit);
+          EXPECT_EQ(ff.evaluate(s.data()), ref.h) << c.name;
+          std::vector<int> plan = ff.relaxed_plan();
+          std::sort(plan.begin(), plan.end());
+          EXPECT_EQ(plan, ref.plan) << c.name << " ties_last " << ties_last << " costs " << costs;
+          EXPECT_EQ(ff.preferred(), ref.preferred) << c.name;
+        }
+      }
+    }
+  }
+}
+
 TEST(Transitions, ApplicableOperatorsAreExactlyThoseWhosePreconditionsHold) {
   auto l = corridor(10, 50);
   ASSERT_TRUE(l);
