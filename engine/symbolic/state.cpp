@@ -66,7 +66,6 @@ Transitions::Transitions(const task::GroundTask& t) : task_(t), layout_(t) {
     for (int f : op.pre) ++uses[f];
   }
   std::vector<int> key(O, -1);
-  std::vector<std::uint32_t> count(F + 1, 0);
   pre_begin_.reserve(O + 1);
   pre_begin_.push_back(0);
   has_num_pre_.assign(O, 0);
@@ -98,16 +97,62 @@ Transitions::Transitions(const task::GroundTask& t) : task_(t), layout_(t) {
       if (uses[f] < uses[best]) best = f;
     }
     key[o] = best;
-    ++count[best + 1];
+  }
+  index_by(key);
+  // Then under the precondition least often true along a short seeded random walk (a
+  // precondition shared by few operators can still hold in most states: tidybot's ops keyed
+  // that way made applicable_ops test 2 757 operators for 3 applicable ones). The applicable
+  // set and its order do not depend on the key.
+  std::vector<std::uint32_t> seen(F, 0);
+  std::vector<std::uint64_t> s, next;
+  initial_state(s);
+  next.resize(s.size());
+  Scratch scratch;
+  std::vector<int> ops;
+  std::uint64_t rng = 0x9e3779b97f4a7c15ull;
+  const std::size_t steps = std::clamp<std::size_t>(4'000'000 / (O + 1), 16, 256);
+  for (std::size_t step = 0; step < steps; ++step) {
+    for (std::size_t w = 0; w < layout_.fact_words(); ++w) {
+      for (std::uint64_t bits = s[w]; bits; bits &= bits - 1)
+        ++seen[w * 64 + static_cast<std::size_t>(__builtin_ctzll(bits))];
+    }
+    ops.clear();
+    applicable_ops(s.data(), ops);
+    if (ops.empty()) {
+      initial_state(s);
+      continue;
+    }
+    rng ^= rng << 13;
+    rng ^= rng >> 7;
+    rng ^= rng << 17;
+    apply(s.data(), ops[rng % ops.size()], next.data(), scratch);
+    s.swap(next);
+  }
+  for (std::size_t o = 0; o < O; ++o) {
+    if (key[o] < 0) continue;
+    int best = key[o];
+    for (int f : t.ops[o].pre) {
+      if (seen[f] < seen[best] || (seen[f] == seen[best] && uses[f] < uses[best])) best = f;
+    }
+    if (2 * seen[best] < seen[key[o]]) key[o] = best;  // clearly rarer, not by noise
+  }
+  index_by(key);
+  goal_mask_.assign(layout_.fact_words(), 0);
+  for (int f : t.goal) StateLayout::set(goal_mask_.data(), f);
+}
+
+void Transitions::index_by(const std::vector<int>& key) {
+  const std::size_t F = task_.facts.size();
+  std::vector<std::uint32_t> count(F + 1, 0);
+  for (int f : key) {
+    if (f >= 0) ++count[f + 1];
   }
   for (std::size_t f = 0; f < F; ++f) count[f + 1] += count[f];
   by_fact_begin_ = count;
   by_fact_.assign(count[F], 0);
-  for (std::size_t o = 0; o < O; ++o) {
+  for (std::size_t o = 0; o < key.size(); ++o) {
     if (key[o] >= 0) by_fact_[count[key[o]]++] = static_cast<int>(o);
   }
-  goal_mask_.assign(layout_.fact_words(), 0);
-  for (int f : t.goal) StateLayout::set(goal_mask_.data(), f);
 }
 
 void Transitions::initial_state(std::vector<std::uint64_t>& out) const {

@@ -99,6 +99,7 @@ class Transitions {
     return true;
   }
   bool numeric_hold(const std::uint64_t* s, int op) const;
+  void index_by(const std::vector<int>& key);  // by_fact_: op o under fact key[o] (-1: none)
 
   const task::GroundTask& task_;
   StateLayout layout_;
@@ -108,7 +109,7 @@ class Transitions {
   std::vector<std::uint32_t> pre_word_;
   std::vector<std::uint64_t> pre_mask_;
   std::vector<std::uint8_t> has_num_pre_;
-  // CSR: ops indexed by their rarest precondition
+  // CSR: ops indexed by their rarest precondition (see the constructor)
   std::vector<std::uint32_t> by_fact_begin_;
   std::vector<int> by_fact_;
   std::vector<int> no_fact_pre_;
