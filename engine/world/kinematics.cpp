@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <sstream>
 
 namespace asymov::world {
@@ -78,7 +79,41 @@ double link_radius(const Link& l) {
   return r;
 }
 
+namespace {
+/// Whether p is the identity bit for bit (every entry +0 or 1).
+bool is_identity(const Pose& p) {
+  static const Pose kIdentity = Pose::Identity();
+  return std::memcmp(p.matrix().data(), kIdentity.matrix().data(), sizeof(double) * 16) == 0;
+}
+}  // namespace
+
 Pose base_pose(const Robot& r, const Config& q) {
+  if (r.base == BaseType::Planar && is_identity(r.base_origin)) {
+    // What the general case below computes from the identity, spelled out (forward
+    // kinematics runs at every motion sample): translate() adds I * (x, y, 0) and rotate()
+    // multiplies I by AngleAxis(θ, z).toRotationMatrix(), Eigen's formula with the axis
+    // (0, 0, 1). Products of I add only exact zeros to each entry, so they give the entries
+    // back, zeros as +0; so does 0 + x here. test_kinematics compares the two bit for bit.
+    const double s = std::sin(q[2]), c = std::cos(q[2]);
+    const double c1 = 1.0 - c;  // (1 - c) * axis.z
+    Pose p;
+    Eigen::Matrix4d& m = p.matrix();
+    m(0, 0) = 0.0 + c;
+    m(1, 0) = 0.0 + s;
+    m(2, 0) = 0.0;
+    m(0, 1) = 0.0 - s;
+    m(1, 1) = 0.0 + c;
+    m(2, 1) = 0.0;
+    m(0, 2) = 0.0;
+    m(1, 2) = 0.0;
+    m(2, 2) = c1 + c;
+    m(0, 3) = 0.0 + q[0];
+    m(1, 3) = 0.0 + q[1];
+    m(2, 3) = 0.0;
+    m(3, 0) = m(3, 1) = m(3, 2) = 0.0;
+    m(3, 3) = 1.0;
+    return p;
+  }
   Pose p = r.base_origin;
   if (r.base == BaseType::Planar) {
     p.translate(Eigen::Vector3d(q[0], q[1], 0));

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <random>
 #include <string>
@@ -161,6 +162,32 @@ TEST(Kinematics, BasePosePlanar) {
   EXPECT_NEAR((p.translation() - Eigen::Vector3d(1, 0, 2)).norm(), 0, kEps);
   expect_pose_near(p, translation(1, 0, 2) * rot(kPi / 2, Eigen::Vector3d::UnitX()) *
                           rot(0.5, Eigen::Vector3d::UnitZ()));
+}
+
+TEST(Kinematics, BasePosePlanarAtTheIdentityIsTheGeneralProductBitForBit) {
+  // base_pose spells out the planar base on an identity base_origin (it runs at every motion
+  // sample): bit for bit what translate() and rotate() of the identity give, over random and
+  // special coordinates (signed zeros, multiples of π, huge and tiny angles).
+  const Robot r = chain_robot();
+  ASSERT_TRUE(r.base_origin.matrix() == Pose::Identity().matrix());
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-6, 6), wide(-1e6, 1e6);
+  const double special[] = {0.0,    -0.0,    kPi,    -kPi,  kPi / 2, -kPi / 2, 2 * kPi,
+                            1e-300, -1e-300, 5e-324, 1e300, 1e16,    -3.0,     0.5};
+  std::vector<Config> qs;
+  for (double x : special)
+    for (double t : special) qs.push_back({x, -x, t, 0, 0, 0});
+  for (int i = 0; i < 20000; ++i)
+    qs.push_back({u(rng), u(rng), i % 5 ? u(rng) : wide(rng), 0, 0, 0});
+  int differ = 0;
+  for (const Config& q : qs) {
+    Pose general = Pose::Identity();
+    general.translate(Eigen::Vector3d(q[0], q[1], 0));
+    general.rotate(Eigen::AngleAxisd(q[2], Eigen::Vector3d::UnitZ()));
+    const Pose fast = base_pose(r, q);
+    differ += std::memcmp(general.matrix().data(), fast.matrix().data(), sizeof(double) * 16) != 0;
+  }
+  EXPECT_EQ(differ, 0);
 }
 
 TEST(Kinematics, BasePoseFree) {
