@@ -1,6 +1,8 @@
 // The only translation unit that includes FCL (its headers are heavy; DESIGN.md asks for few).
 #include "collision/collision.hpp"
 
+#include "collision/box3.hpp"
+
 #include <fcl/fcl.h>
 
 #include <algorithm>
@@ -49,16 +51,7 @@ struct Part {
   Eigen::Vector3d half = Eigen::Vector3d::Zero();
 };
 
-struct Box3 {
-  Eigen::Vector3d lo, hi;
-  bool overlaps(const Box3& o) const {
-    return (lo.array() <= o.hi.array()).all() && (o.lo.array() <= hi.array()).all();
-  }
-  [[gnu::always_inline]] double distance(const Box3& o) const {
-    const Eigen::Vector3d gap = (o.lo - hi).cwiseMax(lo - o.hi).cwiseMax(Eigen::Vector3d::Zero());
-    return gap.norm();
-  }
-};
+using detail::Box3;
 
 [[gnu::always_inline]] inline Box3 world_box(const Part& p, const Pose& body) {
   const Eigen::Vector3d c = body * p.center;
@@ -677,23 +670,23 @@ struct Ctx {
   }
 
   /// AABB cull, then pair(): does moving part a touch moving part b?
-  bool moving(const Moving& a, const Moving& b) {
+  bool moving(Moving& a, Moving& b) {
     if (!a.box.overlaps(b.box)) {
       ++culled;
       return false;
     }
-    return pair(*a.part, a.pose, a.ref, *b.part, b.pose, b.ref);
+    return pair(*a.part, a.place(), a.ref, *b.part, b.place(), b.ref);
   }
 
   /// Does moving part a touch a static body? The first one found goes to *hit.
-  bool statics(const Moving& a, BodyRef* hit) {
+  bool statics(Moving& a, BodyRef* hit) {
     bool found = false;
     m.query_tree(a.box, [&](int si) {
       const auto& s = m.statics[si];
       const BodyRef sref{BodyRef::Kind::Static, s.body, -1};
       if (statics_only && !static_admitted(*statics_only, s.body)) return false;
       if (w.collision_allowed(a.ref, sref)) return false;
-      if (!pair(*a.part, a.pose, a.ref, s.part, s.pose, sref)) return false;
+      if (!pair(*a.part, a.place(), a.ref, s.part, s.pose, sref)) return false;
       *hit = sref;
       found = true;
       return true;
@@ -787,7 +780,7 @@ bool Checker::object_valid(const ObjectAt& o, const std::vector<ObjectAt>& other
     if (x.object != o.object)
       add_body(rest, m.objects.at(x.object), x.pose, {BodyRef::Kind::Object, x.object, -1});
   bool ok = true;
-  for (const Moving& a : mine) {
+  for (Moving& a : mine) {
     BodyRef other;
     bool hit = ctx.statics(a, &other);
     for (std::size_t k = 0; !hit && k < rest.size(); ++k)
@@ -833,8 +826,6 @@ bool Checker::valid_at(const Query& q, const Config& at, CollisionReport* report
   if (!q.statics_only.empty()) ctx.statics_only = &q.statics_only;
   std::vector<Moving>& mine = sc.mine;
   std::vector<Moving>& others = sc.others;
-  mine.clear();
-  compose(m, w, q.composition, at, mine, &ctx.contacts);
   // The objects' own resting contacts do not matter here: only the queried robot's parts are
   // tested against them. The same bodies as the last query's (a roadmap's nodes checked one by
   // one against a standing body): the same parts, already placed.
@@ -847,6 +838,10 @@ bool Checker::valid_at(const Query& q, const Config& at, CollisionReport* report
     sc.others_objects = q.objects;
     sc.others_robots = q.robots;
   }
+  // The robot's parts are placed only where a narrow phase needs their poses (their boxes
+  // cull most pairs); composed after `others`, whose compose() reuses the link poses.
+  mine.clear();
+  compose(m, w, q.composition, at, mine, &ctx.contacts, true);
 
   auto found = [&](const BodyRef& a, const BodyRef& b) {
     rep.collision = true;
@@ -876,10 +871,10 @@ bool Checker::valid_at(const Query& q, const Config& at, CollisionReport* report
         if (ctx.moving(mine[j], mine[i])) return found(mine[i].ref, mine[j].ref);
       }
   }
-  for (const Moving& a : mine) {
+  for (Moving& a : mine) {
     BodyRef other;
     if (q.statics && ctx.statics(a, &other)) return found(a.ref, other);
-    for (const Moving& b : others)
+    for (Moving& b : others)
       if (!w.collision_allowed(a.ref, b.ref) && ctx.moving(a, b)) return found(a.ref, b.ref);
   }
   narrow_.fetch_add(ctx.narrow, std::memory_order_relaxed);
@@ -1328,11 +1323,11 @@ bool Checker::attachment_valid(const world::Composition& c, CollisionReport* rep
     ctx.contacts.push_back(
         {parent, {BodyRef::Kind::Object, a.object, -1}, tol, pp.linear().col(2)});
   }
-  for (const Moving& x : parts) {
+  for (Moving& x : parts) {
     if (x.ref.kind != BodyRef::Kind::Object) continue;
     for (const ContactAllowance& ca : ctx.contacts) {
       if (!(ca.b == x.ref)) continue;
-      for (const Moving& y : parts)
+      for (Moving& y : parts)
         if (y.ref == ca.a && ctx.moving(y, x)) {
           rep.collision = true;
           rep.a = x.ref;

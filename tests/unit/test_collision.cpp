@@ -24,6 +24,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <memory>
 #include <random>
@@ -32,6 +33,7 @@
 #include <thread>
 #include <vector>
 
+#include "collision/box3.hpp"
 #include "collision/collision.hpp"
 #include "world/composition.hpp"
 #include "world/kinematics.hpp"
@@ -1214,6 +1216,33 @@ TEST(CollisionMotion, BoxAdvancementAmongManyStaticsGivesTheGridsAnswer) {
   EXPECT_EQ(agree, 200);
   EXPECT_GT(invalid, 20);
   EXPECT_LT(invalid, 180);
+}
+
+TEST(CollisionBoxes, GapIsEigensNormBitForBit) {
+  // Box3::distance spells out (o.lo - hi).cwiseMax(lo - o.hi).cwiseMax(0).norm(): the same
+  // double, bit for bit, for boxes apart, touching, overlapping and sharing coordinates (the
+  // other order of the squares' sum, x + (y + z), differs on a few per cent of such boxes).
+  std::mt19937 rng(19);
+  std::uniform_real_distribution<double> pos(-5, 5), size(0, 2);
+  std::uniform_int_distribution<int> pick(0, 3);
+  int differ = 0, apart = 0;
+  for (int i = 0; i < 200000; ++i) {
+    detail::Box3 a, b;
+    for (int k = 0; k < 3; ++k) {
+      a.lo[k] = pos(rng);
+      a.hi[k] = a.lo[k] + size(rng);
+      b.lo[k] = pick(rng) == 0 ? a.hi[k] : pos(rng);  // touching faces, now and then
+      b.hi[k] = pick(rng) == 0 ? b.lo[k] : b.lo[k] + size(rng);
+      if (i % 7 == 0) b.lo[k] = -0.0, a.hi[k] = 0.0;
+    }
+    const Eigen::Vector3d gap =
+        (b.lo - a.hi).cwiseMax(a.lo - b.hi).cwiseMax(Eigen::Vector3d::Zero());
+    const double eigen = gap.norm(), ours = a.distance(b);
+    differ += std::memcmp(&eigen, &ours, sizeof(double)) != 0;
+    apart += ours > 0;
+  }
+  EXPECT_EQ(differ, 0);
+  EXPECT_GT(apart, 100000);
 }
 
 // ----------------------------------------------------------------------- distances
