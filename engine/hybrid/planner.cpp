@@ -2183,8 +2183,13 @@ struct Planner::Impl {
     for (int round = 0; round < 32; ++round) {
       int bad = -1;
       double at = 0;
+      // Edges the search found clear of every standing body with a margin (each body alone)
+      // need nothing more where the static world's continuous check passed too.
+      const std::vector<char> settled = road.bodies_settled(path, q.objects, q.robots);
       for (std::size_t k = 0; k + 1 < path.size() && bad < 0; ++k) {
-        const collision::Query& qk = road.exact_between(path[k], path[k + 1]) ? bodies : q;
+        const bool exact = road.exact_between(path[k], path[k + 1]);
+        if (exact && settled[k]) continue;
+        const collision::Query& qk = exact ? bodies : q;
         const Config &a = road.node(path[k]).q, &b = road.node(path[k + 1]).q;
         // Where the resolution's boxes cover the whole edge, so would the continuous check.
         if (checker.motion_valid(qk, a, b, grid).clear_between) continue;

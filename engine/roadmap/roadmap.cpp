@@ -34,6 +34,9 @@ constexpr int kLazyRounds = 8;
 // Roadmap::cut_ per edge: not checked beyond the resolution, cut, checked exactly (or found,
 // when it was added, clear all along: Roadmap::edge_valid).
 constexpr std::uint8_t kCut = 1, kExact = 2;
+/// The continuous check's least clearance (MotionOptions::clearance), which a body's edge
+/// state 3 exceeds all along (Impl::BodyCache).
+const double kClearance = collision::MotionOptions{}.clearance;
 /// Roadmap size from which Params::nn_epsilon applies.
 constexpr int kApproximateFrom = 4096;
 constexpr double kPi = 3.14159265358979323846;
@@ -288,7 +291,9 @@ struct Roadmap::Impl {
   /// takes nothing per node of the roadmap until it knows many of them.
   struct BodyCache {
     NodeStates nodes;  // node id -> 0 unknown, 1 valid, 2 invalid
-    EdgeStates edges;  // the same, per edge id
+    /// The same per edge id, and 3: valid, and clear of the body by more than the continuous
+    /// check's clearance all along the motion (its bound, or its check's boxes, say so).
+    EdgeStates edges;
   };
   std::map<BodyKey, BodyCache> caches;
   // graph_distance's scratch (growth is single-threaded, like every mutation of a roadmap).
@@ -878,9 +883,14 @@ struct Roadmap::Constraint {
         // A planar mover: the base moves in the horizontal plane, so its cylinder misses a
         // body above or below it all along, and otherwise the part of the edge within rho of
         // the body's horizontal bounding circle is the one to check.
+        // (3 where the margin also exceeds the continuous check's clearance.)
+        const double c = kClearance;
         if (mb.planar &&
             (pa.z() + mb.zhi < bounds[i].min().z() || pa.z() + mb.zlo > bounds[i].max().z())) {
-          state = 1;
+          state =
+              pa.z() + mb.zhi + c < bounds[i].min().z() || pa.z() + mb.zlo - c > bounds[i].max().z()
+                  ? 3
+                  : 1;
           continue;
         }
         Eigen::Vector3d d = pb - pa, f = pa - centres[i];
@@ -909,11 +919,19 @@ struct Roadmap::Constraint {
         // rounding): every sample of the exact check below would be clear, so the edge is
         // valid against the body — the same answer, without the samples. (The bounding circle
         // above is far looser for thin bodies: a door, a turned robot's box.)
-        if (s1 < s0 || (mb.planar &&
-                        segment_rect_distance(pa.head<2>(), pb.head<2>(), bounds[i].min().head<2>(),
-                                              bounds[i].max().head<2>()) > mb.rho + 1e-6)) {
-          state = 1;
+        if (s1 < s0) {
+          // Nearest approach of the base to the bound's centre, against its radius.
+          const double s_near = A < 1e-12 ? 0.0 : std::clamp(-B / (2 * A), 0.0, 1.0);
+          state = (f + s_near * d).norm() > r + c ? 3 : 1;
           continue;
+        }
+        if (mb.planar) {
+          const double gap = segment_rect_distance(
+              pa.head<2>(), pb.head<2>(), bounds[i].min().head<2>(), bounds[i].max().head<2>());
+          if (gap > mb.rho + 1e-6) {
+            state = gap > mb.rho + c ? 3 : 1;
+            continue;
+          }
         }
         const world::Robot& robot = rm->checker_->world().robots[rm->comp_.robot];
         const Config& qa = rm->nodes_[ed.a].q;
@@ -923,7 +941,10 @@ struct Roadmap::Constraint {
         collision::MotionOptions mo;
         mo.segments = std::max(
             1, static_cast<int>(std::ceil(ed.length * (s1 - s0) / rm->params_.resolution)));
-        state = rm->checker_->motion_valid(probes[i], a, b, mo).valid ? 1 : 2;
+        const collision::MotionResult res = rm->checker_->motion_valid(probes[i], a, b, mo);
+        // Outside [s0, s1] the body is beyond the bound's reach; inside, the boxes' gaps
+        // (clear_between) cover every configuration by more than the clearance.
+        state = !res.valid ? 2 : res.clear_between ? 3 : 1;
       }
       if (state == 2) {
         memo(edge_memo, e, rm->edges_.size()) = 2;
@@ -1054,6 +1075,23 @@ int Roadmap::reach_any(int from, const std::vector<int>& targets,
     return true;
   });
   return found;
+}
+
+std::vector<char> Roadmap::bodies_settled(const std::vector<int>& path,
+                                          const std::vector<collision::ObjectAt>& objects,
+                                          const std::vector<collision::RobotAt>& robots) {
+  std::vector<char> out(path.size() > 1 ? path.size() - 1 : 0, 0);
+  Constraint c = constraint(objects, robots);
+  for (std::size_t k = 0; k + 1 < path.size(); ++k) {
+    if (path[k] < 0 || path[k] >= node_count()) continue;
+    for (const auto& [v, e] : adj_[path[k]]) {
+      if (v != path[k + 1] || out[k]) continue;
+      bool all = true;
+      for (const Impl::BodyCache* bc : c.caches) all = all && bc->edges.get(e) == 3;
+      out[k] = all;
+    }
+  }
+  return out;
 }
 
 bool Roadmap::path_clear(const std::vector<int>& path,

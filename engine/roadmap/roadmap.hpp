@@ -168,6 +168,13 @@ class Roadmap {
   /// bodies stand in its way, cut edges included.
   bool path_clear(const std::vector<int>& path, const std::vector<collision::ObjectAt>& objects,
                   const std::vector<collision::RobotAt>& robots = {});
+  /// Per motion path[k] -> path[k + 1]: whether the checks made so far against the given
+  /// bodies (each body alone, at the resolution or by its bound) show every configuration of
+  /// it clear of each of them by more than the continuous check's clearance — that check
+  /// against them would pass. False where anything is unknown.
+  std::vector<char> bodies_settled(const std::vector<int>& path,
+                                   const std::vector<collision::ObjectAt>& objects,
+                                   const std::vector<collision::RobotAt>& robots = {});
   /// The `targets` (sorted ids) reachable from `from` under the given bodies: accessible(from)
   /// ∩ targets, found by the same breadth-first walk, which stops once every target is found
   /// (the same answer with fewer edge checks when the targets are near).

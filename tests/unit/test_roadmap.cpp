@@ -718,6 +718,57 @@ int count_right(const Roadmap& rm, const std::vector<int>& ids) {
       std::count_if(ids.begin(), ids.end(), [&](int u) { return rm.node(u).q[0] > 0; }));
 }
 
+// What the constrained searches found about each body settles the continuous check against
+// the bodies only where it passes: every motion bodies_settled() reports passes it.
+TEST(RoadmapAccessible, MotionsSettledAgainstTheBodiesPassTheContinuousCheck) {
+  const auto env = make_env(room_world(true));
+  Roadmap rm = transit(*env, 19);
+  grow_until(rm, 50, 200, [&] { return rm.node_count() >= 100 && rm.component_count() == 1; });
+  const std::vector<ObjectAt> objects{{0, translation(-1.0, 0.6, 0), -1},
+                                      {1, translation(1.0, -0.6, 0), -1}};
+  const std::vector<RobotAt> robots{{world::Composition{1, {}}, {0.9, 0.7, kPi / 2}}};
+  // The searches' checks against each body (every node and edge reachable from node 0).
+  const std::vector<int> reached = rm.accessible(0, objects, robots);
+  ASSERT_GT(reached.size(), 20u);
+  Query q = robot_query(rm, objects, robots);
+  q.statics = false;
+  collision::MotionOptions exact;
+  exact.resolution = rm.params().resolution;
+  exact.continuous = true;
+  int settled = 0, open = 0;
+  for (const Edge& e : rm.edges()) {
+    if (!std::binary_search(reached.begin(), reached.end(), e.a)) continue;
+    const std::vector<char> s = rm.bodies_settled({e.a, e.b}, objects, robots);
+    ASSERT_EQ(s.size(), 1u);
+    if (!s[0]) {
+      ++open;
+      continue;
+    }
+    ++settled;
+    EXPECT_TRUE(rm.checker().motion_valid(q, rm.node(e.a).q, rm.node(e.b).q, exact).valid)
+        << e.a << "-" << e.b;
+  }
+  EXPECT_GT(settled, 0);
+  EXPECT_GT(open, 0);  // beside the bodies, or never checked
+  EXPECT_EQ(rm.bodies_settled({0}, objects, robots).size(), 0u);
+
+  // At a coarse resolution a motion can pass through a box between two checked
+  // configurations: valid at the resolution, not settled — the continuous check finds it.
+  Roadmap coarse(*env->checker, world::Composition{0, {}}, RoadType::Transit, params_with(3, 0.9));
+  ASSERT_EQ(coarse.add_node({-1.2, -0.9, 0}), 0);
+  ASSERT_EQ(coarse.add_node({-1.2, 0.9, 0}), 1);
+  ASSERT_EQ(coarse.edge_count(), 1);
+  const std::vector<ObjectAt> in_the_way{{0, translation(-1.2, 0, 0), -1}};
+  EXPECT_EQ(coarse.accessible(0, in_the_way), (std::vector<int>{0, 1}));
+  const Query qc = robot_query(coarse, in_the_way);
+  EXPECT_FALSE(coarse.checker().motion_valid(qc, coarse.node(0).q, coarse.node(1).q, exact).valid);
+  EXPECT_EQ(coarse.bodies_settled({0, 1}, in_the_way), (std::vector<char>{0}));
+  // Far from it, the same motion is settled by the bodies' bounds alone.
+  const std::vector<ObjectAt> far{{0, translation(1.5, 0, 0), -1}};
+  EXPECT_EQ(coarse.accessible(0, far), (std::vector<int>{0, 1}));
+  EXPECT_EQ(coarse.bodies_settled({0, 1}, far), (std::vector<char>{1}));
+}
+
 TEST(RoadmapAccessible, MatchesBruteForceUnderMovableBodies) {
   const auto env = make_env(room_world(true));
   Roadmap rm = transit(*env, 19);
