@@ -1136,10 +1136,19 @@ MotionResult Checker::motion_valid(const Query& q, const Config& a, const Config
     mine.clear();
     compose(m, w, q.composition, qk, mine, nullptr, true);
     if (allowed.empty() && !others.empty()) {
-      allowed.resize(mine.size() * others.size());
-      for (std::size_t i = 0; i < mine.size(); ++i)
-        for (std::size_t j = 0; j < others.size(); ++j)
-          allowed[i * others.size() + j] = w.collision_allowed(mine[i].ref, others[j].ref);
+      // Once per pair of bodies: a body's parts come one after another.
+      const std::size_t no = others.size();
+      allowed.resize(mine.size() * no);
+      for (std::size_t i = 0; i < mine.size(); ++i) {
+        if (i > 0 && mine[i].ref == mine[i - 1].ref) {
+          std::copy_n(allowed.begin() + (i - 1) * no, no, allowed.begin() + i * no);
+          continue;
+        }
+        for (std::size_t j = 0; j < no; ++j)
+          allowed[i * no + j] = j > 0 && others[j].ref == others[j - 1].ref
+                                    ? allowed[i * no + j - 1]
+                                    : w.collision_allowed(mine[i].ref, others[j].ref);
+      }
     }
     double gap = cap;
     if (q.statics && !mine.empty()) {
