@@ -2,6 +2,7 @@
 #include "collision/collision.hpp"
 
 #include "collision/box3.hpp"
+#include "world/pose_product.hpp"
 
 #include <fcl/fcl.h>
 
@@ -448,7 +449,7 @@ struct Moving {
   /// The part's world pose, computed on first use (the same product as add_body's).
   const Pose& place() {
     if (body) {
-      pose = *body * part->local;
+      pose = world::pose_product(*body, part->local);
       body = nullptr;
     }
     return pose;
@@ -457,7 +458,8 @@ struct Moving {
 
 void add_body(std::vector<Moving>& out, const std::vector<Part>& parts, const Pose& body,
               BodyRef ref) {
-  for (const Part& p : parts) out.push_back({&p, body * p.local, world_box(p, body), ref});
+  for (const Part& p : parts)
+    out.push_back({&p, world::pose_product(body, p.local), world_box(p, body), ref});
 }
 
 /// add_body with the parts' boxes only: each part's pose waits for place(), and `body` must

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "world/pose_product.hpp"
+
 namespace asymov::world {
 
 namespace {
@@ -55,7 +57,7 @@ void attachment_poses(const Composition& c, const std::vector<Pose>& link_poses,
   for (std::size_t i = 0; i < c.attachments.size(); ++i) {
     const Attachment& a = c.attachments[i];
     const Pose& parent = a.parent_attachment >= 0 ? out[a.parent_attachment] : link_poses[a.link];
-    out[i] = parent * a.transform;
+    out[i] = pose_product(parent, a.transform);
   }
 }
 

@@ -5,6 +5,8 @@
 #include <cstring>
 #include <sstream>
 
+#include "world/pose_product.hpp"
+
 namespace asymov::world {
 
 namespace {
@@ -130,7 +132,7 @@ void forward_kinematics(const Robot& r, const Config& q, std::vector<Pose>& out)
   out[0] = base_pose(r, q);
   std::size_t k = static_cast<std::size_t>(base_coords(r.base));
   for (const Joint& j : r.joints) {
-    Pose p = out[j.parent] * j.origin;
+    Pose p = pose_product(out[j.parent], j.origin);
     if (j.type == JointType::Revolute) {
       p.rotate(Eigen::AngleAxisd(q[k++], j.axis));
     } else if (j.type == JointType::Prismatic) {

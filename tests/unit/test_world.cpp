@@ -13,6 +13,7 @@
 
 #include "world/composition.hpp"
 #include "world/kinematics.hpp"
+#include "world/pose_product.hpp"
 #include "world/world.hpp"
 
 namespace asymov::world {
@@ -186,6 +187,28 @@ TEST(Kinematics, BasePosePlanarAtTheIdentityIsTheGeneralProductBitForBit) {
     general.rotate(Eigen::AngleAxisd(q[2], Eigen::Vector3d::UnitZ()));
     const Pose fast = base_pose(r, q);
     differ += std::memcmp(general.matrix().data(), fast.matrix().data(), sizeof(double) * 16) != 0;
+  }
+  EXPECT_EQ(differ, 0);
+}
+
+TEST(Kinematics, PoseProductIsEigensBitForBit) {
+  // pose_product(a, b) spells out Eigen's a * b for the kinematic loops: the same 16 doubles
+  // over random rigid poses (turned about any axis, or not at all, translated or not).
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-5, 5), ang(-4, 4);
+  auto random_pose = [&](int i) {
+    Pose p = Pose::Identity();
+    if (i % 5 != 0) p.translate(Eigen::Vector3d(u(rng), u(rng), u(rng)));
+    if (i % 3 == 1) p.rotate(Eigen::AngleAxisd(ang(rng), Eigen::Vector3d::UnitZ()));
+    if (i % 3 == 2)
+      p.rotate(Eigen::AngleAxisd(ang(rng), Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized()));
+    return p;
+  };
+  int differ = 0;
+  for (int i = 0; i < 50000; ++i) {
+    const Pose a = random_pose(i), b = random_pose(i / 7);
+    const Pose eigen = a * b, ours = pose_product(a, b);
+    differ += std::memcmp(eigen.matrix().data(), ours.matrix().data(), sizeof(double) * 16) != 0;
   }
   EXPECT_EQ(differ, 0);
 }
