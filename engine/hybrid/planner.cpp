@@ -1259,7 +1259,9 @@ struct Planner::Impl {
         mirror(o.add, o.del);
         for (task::CondEffect& ce : o.cond) mirror(ce.add, ce.del);
       }
-    lt->tr = std::make_unique<symbolic::Transitions>(lt->task);
+    // (Built again with every new condition: without the applicability walk, which costs more
+    // than it saves on these small tasks.)
+    lt->tr = std::make_unique<symbolic::Transitions>(lt->task, false);
     lt->searcher = std::make_unique<symbolic::Searcher>(*lt->tr);
     lt->relaxed = std::make_unique<symbolic::RelaxedHeuristic>(
         *lt->tr, symbolic::RelaxedHeuristic::Kind::FF, false, true);

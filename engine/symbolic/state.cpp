@@ -58,7 +58,7 @@ std::pair<StateId, bool> StateRegistry::insert(const std::uint64_t* s) {
   return {id, true};
 }
 
-Transitions::Transitions(const task::GroundTask& t) : task_(t), layout_(t) {
+Transitions::Transitions(const task::GroundTask& t, bool walk_index) : task_(t), layout_(t) {
   // Index each operator under its rarest precondition (fewest operators share it so far).
   const std::size_t F = t.facts.size(), O = t.ops.size();
   std::vector<std::size_t> uses(F, 0);
@@ -99,6 +99,14 @@ Transitions::Transitions(const task::GroundTask& t) : task_(t), layout_(t) {
     key[o] = best;
   }
   index_by(key);
+  if (walk_index) walk_and_index(key, uses);
+  goal_mask_.assign(layout_.fact_words(), 0);
+  for (int f : t.goal) StateLayout::set(goal_mask_.data(), f);
+}
+
+void Transitions::walk_and_index(std::vector<int>& key, const std::vector<std::size_t>& uses) {
+  const task::GroundTask& t = task_;
+  const std::size_t F = t.facts.size(), O = t.ops.size();
   // Then under the precondition least often true along a short seeded random walk (a
   // precondition shared by few operators can still hold in most states: tidybot's ops keyed
   // that way made applicable_ops test 2 757 operators for 3 applicable ones). The applicable
@@ -137,8 +145,6 @@ Transitions::Transitions(const task::GroundTask& t) : task_(t), layout_(t) {
     if (2 * seen[best] < seen[key[o]]) key[o] = best;  // clearly rarer, not by noise
   }
   index_by(key);
-  goal_mask_.assign(layout_.fact_words(), 0);
-  for (int f : t.goal) StateLayout::set(goal_mask_.data(), f);
 }
 
 void Transitions::index_by(const std::vector<int>& key) {

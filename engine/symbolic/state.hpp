@@ -70,7 +70,11 @@ class StateRegistry {
 /// may serve many searches.
 class Transitions {
  public:
-  explicit Transitions(const task::GroundTask& t);
+  /// `walk_index` false: operators stay indexed under their rarest precondition, without the
+  /// seeded walk that finds the one least often true (the same successors in the same order;
+  /// for tasks built again and again, such as the hybrid planner's learned-condition tasks,
+  /// where the walk costs more than it saves).
+  explicit Transitions(const task::GroundTask& t, bool walk_index = true);
   const task::GroundTask& task() const { return task_; }
   const StateLayout& layout() const { return layout_; }
 
@@ -99,7 +103,11 @@ class Transitions {
     return true;
   }
   bool numeric_hold(const std::uint64_t* s, int op) const;
-  void index_by(const std::vector<int>& key);  // by_fact_: op o under fact key[o] (-1: none)
+  void index_by(const std::vector<int>& key);
+  /// The walk of the constructor's `walk_index` (key: each operator's precondition so far).
+  void walk_and_index(
+      std::vector<int>& key,
+      const std::vector<std::size_t>& uses);  // by_fact_: op o under fact key[o] (-1: none)
 
   const task::GroundTask& task_;
   StateLayout layout_;

@@ -323,6 +323,30 @@ TEST(Heuristics, MaxAtMostAddAtMostOnDeleteFreeTasks) {
   }
 }
 
+// Indexed with or without the applicability walk, the same operators are applicable, in the
+// same order, in every state (and they are exactly those whose preconditions hold).
+TEST(Transitions, ApplicableOpsAreTheSameWithOrWithoutTheWalkIndex) {
+  for (const char* dir : {"gripper", "briefcase", "doors", "blocks", "lights", "roads", "trap"}) {
+    auto t = make(dir, std::string(dir) == "trap" ? "p03.pddl" : "p01.pddl");
+    ASSERT_TRUE(t.l);
+    const Transitions plain(t.l->task, false);
+    std::vector<int> a, b;
+    for (const auto& s : walk(*t.tr, 60, 9)) {
+      a.clear();
+      b.clear();
+      t.tr->applicable_ops(s.data(), a);
+      plain.applicable_ops(s.data(), b);
+      EXPECT_EQ(a, b) << dir;
+      std::vector<int> every;
+      for (int o = 0; o < static_cast<int>(t.l->task.ops.size()); ++o)
+        if (plain.applicable(s.data(), o)) every.push_back(o);
+      std::vector<int> sorted = b;
+      std::sort(sorted.begin(), sorted.end());
+      EXPECT_EQ(sorted, every) << dir;
+    }
+  }
+}
+
 TEST(Heuristics, MaxIsAdmissibleAlongOptimalPlans) {
   for (const char* dir : {"gripper", "briefcase", "doors", "blocks", "amphibian", "lights", "roads",
                           "fuel", "bank"}) {
