@@ -282,6 +282,15 @@ struct Planner::Impl {
     std::vector<int> list;
   };
   std::vector<FreeNodes> free_nodes;
+  /// The preview's nearest connected free node (a motion to a position whose targets are
+  /// FreeNodes::list), per (roadmap, node), with the roadmap version and grasp∩placement count
+  /// it holds for: a robot standing at a grasp∩placement node scans every free node.
+  struct NearestFree {
+    std::uint64_t version = 0;
+    std::size_t gps = 0;
+    double distance = 0;
+  };
+  std::map<std::pair<int, int>, NearestFree> nearest_free;
   /// accessibility() answers per (state, chain step), with the roadmap version they hold for:
   /// the inspector asks for the selected state at every snapshot.
   std::map<std::pair<int, int>, std::pair<std::uint64_t, std::vector<int>>> access_cache;
@@ -1934,9 +1943,24 @@ struct Planner::Impl {
         const std::vector<int> T = targets(rm, og.to, s.sym, s.geo, true);
         // The nearest target it is connected to (none nearer than where it stands).
         double best = std::binary_search(T.begin(), T.end(), rg.node) ? 0.0 : kInf;
-        for (std::size_t i = 0; i < T.size() && best > 0; ++i)
+        const Position& pos = m.positions[og.to];
+        const bool free_list =
+            (pos.spec == Position::Spec::Supports || pos.spec == Position::Spec::Any) &&
+            pos.road != RoadType::GraspPlacement && pos.grasp_links.empty();
+        NearestFree* nf = nullptr;
+        bool scan = true;
+        if (best > 0 && free_list) {  // T is free_nodes[rm].list (targets())
+          nf = &nearest_free[{rm, rg.node}];
+          if (nf->version == rms[rm].version() + 1 && nf->gps == gps.size()) {
+            best = nf->distance;
+            nf = nullptr;
+            scan = false;
+          }
+        }
+        for (std::size_t i = 0; scan && i < T.size() && best > 0; ++i)
           if (rms[rm].connected(rg.node, T[i]))
             best = std::min(best, rms[rm].distance(rms[rm].node(rg.node).q, rms[rm].node(T[i]).q));
+        if (nf) *nf = {rms[rm].version() + 1, gps.size(), best};  // (version 0: never filled)
         if (best == kInf && placed_object_target(s, op) >= 0) {
           // Unreachable where an earlier action put the object: worth an expansion, which
           // tries another placement for it (adapt_placement).
