@@ -139,8 +139,9 @@ struct GP {
   Config q;
   int transit_node = -1, transfer_node = -1;
   /// The support its pose rests on for the last object poses it was asked with (every
-  /// state evaluating its actions asks with the same poses).
-  mutable std::vector<Pose> memo_poses;
+  /// state evaluating its actions asks with the same poses): those poses' id (Impl::poses_id;
+  /// 0: none yet).
+  mutable std::uint64_t memo_poses = 0;
   mutable int memo_support = -1;
 };
 
@@ -566,16 +567,31 @@ struct Planner::Impl {
     if (pos.grasp_links.empty()) out.push_back(ObjectWant{});
     return out;
   }
+  /// An id of the objects' poses in g: the same as the last call's when they are the same
+  /// poses, a new one otherwise (ids are never reused).
+  mutable std::vector<Pose> id_poses;
+  mutable std::uint64_t id_current = 0;
+  std::uint64_t poses_id(const Geo& g) const {
+    bool same = id_current > 0 && id_poses.size() == g.objects.size();
+    for (std::size_t i = 0; same && i < g.objects.size(); ++i)
+      same = id_poses[i].matrix() == g.objects[i].pose.matrix();
+    if (!same) {
+      id_poses = object_poses(g);
+      ++id_current;
+    }
+    return id_current;
+  }
   bool satisfies(const GP& gp, const ObjectWant& wnt, const Geo& g) const {
+    return satisfies(gp, wnt, g, wnt.kind == ObjectWant::Kind::AtPose ? 0 : poses_id(g));
+  }
+  /// `id`: poses_id(g).
+  bool satisfies(const GP& gp, const ObjectWant& wnt, const Geo& g, std::uint64_t id) const {
     const int object = m.composites[gp.comp].object;
     if (wnt.kind == ObjectWant::Kind::AtPose) return same_pose(gp.pose, wnt.pose, 1e-5);
     // It must rest on a support where that support is now (a disc on a disc that moved does
     // not rest any more).
-    bool same = gp.memo_poses.size() == g.objects.size();
-    for (std::size_t i = 0; same && i < g.objects.size(); ++i)
-      same = gp.memo_poses[i].matrix() == g.objects[i].pose.matrix();
-    if (!same) {
-      gp.memo_poses = object_poses(g);
+    if (gp.memo_poses != id) {
+      gp.memo_poses = id;
       gp.memo_support = support_of(object, gp.pose, g);
     }
     const int s = gp.memo_support;
@@ -777,9 +793,10 @@ struct Planner::Impl {
         if (wnt.kind == ObjectWant::Kind::AtPose && generate) fixed_gp(c, wnt.pose, g);
         if (wnt.kind == ObjectWant::Kind::Supports && generate && !opt.learning)
           sample_moved_supports(c, wnt, g);
+        const std::uint64_t poses = wnt.kind == ObjectWant::Kind::AtPose ? 0 : poses_id(g);
         for (int id : comp_gps[c]) {
           const GP& gp = gps[id];
-          if (satisfies(gp, wnt, g))
+          if (satisfies(gp, wnt, g, poses))
             out.push_back(transit_side ? gp.transit_node : gp.transfer_node);
         }
       }
