@@ -269,15 +269,15 @@ struct Roadmap::Impl {
       if (dense_.empty()) return sparse_.get(n);
       return static_cast<std::size_t>(n) < dense_.size() ? dense_[static_cast<std::size_t>(n)] : 0;
     }
-    /// The entry of node n of a roadmap of `nodes` nodes (0 when unknown).
-    std::int8_t& at(int n, std::size_t nodes) {
-      if (dense_.empty() && nodes >= 64 && sparse_.size() * 16 >= nodes) {
-        dense_.assign(nodes, 0);
+    /// The entry of node n of a roadmap of `count` nodes (0 when unknown).
+    std::int8_t& at(int n, std::size_t count) {
+      if (dense_.empty() && count >= 64 && sparse_.size() * 16 >= count) {
+        dense_.assign(count, 0);
         sparse_.for_each([&](int k, std::int8_t v) { dense_[static_cast<std::size_t>(k)] = v; });
         sparse_ = EdgeStates();
       }
       if (dense_.empty()) return sparse_.at(n);
-      if (static_cast<std::size_t>(n) >= dense_.size()) dense_.resize(nodes, 0);
+      if (static_cast<std::size_t>(n) >= dense_.size()) dense_.resize(count, 0);
       return dense_[static_cast<std::size_t>(n)];
     }
 
