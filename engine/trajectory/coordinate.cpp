@@ -91,8 +91,10 @@ struct StepLayout {
   std::vector<int> robots;            ///< involved robots (moving or taking / leaving), sorted
   std::vector<Config> robot_pre;      ///< per involved robot: its configuration before the step
   std::vector<ObjectLayout> objects;  ///< handled objects, sorted by object
-  /// Holds every body of the step at every instant (robots at every 8th dense sample, widened
-  /// by 8 resolutions; objects where they rest), unless an object slides (`bounded` false).
+  /// Holds every body of the step at every instant (robots at every 32nd dense sample, widened
+  /// by 32 resolutions; objects where they rest), unless an object slides (`bounded` false).
+  /// Only an early answer for steps apart all along: where two steps' bounds meet, their
+  /// instants decide.
   Eigen::AlignedBox3d bounds;
   bool bounded = true;
   /// Holds the step's objects wherever they rest during it (before, and after each phase):
@@ -328,8 +330,10 @@ class Coordinator {
       L.objects.push_back(std::move(ol));
     }
     // Every kStride-th dense sample (and the last): between two of them no point moves more
-    // than kStride resolutions, the margin the bounds get.
-    constexpr std::size_t kStride = 8;
+    // than kStride resolutions, the margin the bounds get. (Every 8th before the time
+    // advancement made the instants of steps apart cheap: 1-2 % more instructions on problems
+    // 1 and 2; every 64th costs the same as every 32nd.)
+    constexpr std::size_t kStride = 32;
     Config buf;
     for (std::size_t k = 0; k < step.motions.size(); ++k) {
       const StepMotion& m = step.motions[k];

@@ -80,7 +80,7 @@ std::vector<double> attachment_reach(const World& w, const Composition& c) {
 
 Eigen::AlignedBox3d composition_bounds(const World& w, const Composition& c, const Config& q) {
   const Robot& r = w.robots.at(c.robot);
-  std::vector<Pose> links, att;
+  thread_local std::vector<Pose> links, att;  // scratch: called per motion sample
   forward_kinematics(r, q, links);
   attachment_poses(c, links, att);
   Eigen::AlignedBox3d box;
