@@ -34,8 +34,9 @@ constexpr int kLazyRounds = 8;
 // Roadmap::cut_ per edge: not checked beyond the resolution, cut, checked exactly (or found,
 // when it was added, clear all along: Roadmap::edge_valid).
 constexpr std::uint8_t kCut = 1, kExact = 2;
-/// The continuous check's least clearance (MotionOptions::clearance), which a body's edge
-/// state 3 exceeds all along (Impl::BodyCache).
+/// A body cache's edge state (Impl::BodyCache): valid, and clear of the body by more than the
+/// continuous check's least clearance (MotionOptions::clearance) all along.
+constexpr std::int8_t kSettled = 3;
 const double kClearance = collision::MotionOptions{}.clearance;
 /// Roadmap size from which Params::nn_epsilon applies.
 constexpr int kApproximateFrom = 4096;
@@ -291,8 +292,9 @@ struct Roadmap::Impl {
   /// takes nothing per node of the roadmap until it knows many of them.
   struct BodyCache {
     NodeStates nodes;  // node id -> 0 unknown, 1 valid, 2 invalid
-    /// The same per edge id, and 3: valid, and clear of the body by more than the continuous
-    /// check's clearance all along the motion (its bound, or its check's boxes, say so).
+    /// The same per edge id, and kSettled: valid, and clear of the body by more than the
+    /// continuous check's clearance all along the motion (its bound, or its check's boxes,
+    /// say so).
     EdgeStates edges;
   };
   std::map<BodyKey, BodyCache> caches;
@@ -883,13 +885,13 @@ struct Roadmap::Constraint {
         // A planar mover: the base moves in the horizontal plane, so its cylinder misses a
         // body above or below it all along, and otherwise the part of the edge within rho of
         // the body's horizontal bounding circle is the one to check.
-        // (3 where the margin also exceeds the continuous check's clearance.)
+        // (kSettled where the margin also exceeds the continuous check's clearance.)
         const double c = kClearance;
         if (mb.planar &&
             (pa.z() + mb.zhi < bounds[i].min().z() || pa.z() + mb.zlo > bounds[i].max().z())) {
           state =
               pa.z() + mb.zhi + c < bounds[i].min().z() || pa.z() + mb.zlo - c > bounds[i].max().z()
-                  ? 3
+                  ? kSettled
                   : 1;
           continue;
         }
@@ -922,14 +924,14 @@ struct Roadmap::Constraint {
         if (s1 < s0) {
           // Nearest approach of the base to the bound's centre, against its radius.
           const double s_near = A < 1e-12 ? 0.0 : std::clamp(-B / (2 * A), 0.0, 1.0);
-          state = (f + s_near * d).norm() > r + c ? 3 : 1;
+          state = (f + s_near * d).norm() > r + c ? kSettled : 1;
           continue;
         }
         if (mb.planar) {
           const double gap = segment_rect_distance(
               pa.head<2>(), pb.head<2>(), bounds[i].min().head<2>(), bounds[i].max().head<2>());
           if (gap > mb.rho + 1e-6) {
-            state = gap > mb.rho + c ? 3 : 1;
+            state = gap > mb.rho + c ? kSettled : 1;
             continue;
           }
         }
@@ -944,7 +946,7 @@ struct Roadmap::Constraint {
         const collision::MotionResult res = rm->checker_->motion_valid(probes[i], a, b, mo);
         // Outside [s0, s1] the body is beyond the bound's reach; inside, the boxes' gaps
         // (clear_between) cover every configuration by more than the clearance.
-        state = !res.valid ? 2 : res.clear_between ? 3 : 1;
+        state = !res.valid ? 2 : res.clear_between ? kSettled : 1;
       }
       if (state == 2) {
         memo(edge_memo, e, rm->edges_.size()) = 2;
@@ -1087,7 +1089,7 @@ std::vector<char> Roadmap::bodies_settled(const std::vector<int>& path,
     for (const auto& [v, e] : adj_[path[k]]) {
       if (v != path[k + 1] || out[k]) continue;
       bool all = true;
-      for (const Impl::BodyCache* bc : c.caches) all = all && bc->edges.get(e) == 3;
+      for (const Impl::BodyCache* bc : c.caches) all = all && bc->edges.get(e) == kSettled;
       out[k] = all;
     }
   }

@@ -49,7 +49,7 @@ struct MotionLayout {
   std::vector<double> sample_tau;  ///< dense samples (every `resolution` of swept distance)
   /// Where each sample lies: on the path's segment sample_seg (from waypoint i to i + 1) at
   /// fraction sample_u (exactly waypoint i + 1 where it is 1), or at the first waypoint (-1).
-  /// The configurations are made when they are used (sample()): only every 8th for the
+  /// The configurations are made when they are used (sample()): only every 32nd for the
   /// bounds, every one once for the tracks.
   std::vector<int> sample_seg;
   std::vector<double> sample_u;
