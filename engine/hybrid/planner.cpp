@@ -1188,6 +1188,7 @@ struct Planner::Impl {
     so.improve = false;
     so.landmarks = false;
     so.type_exploration = false;
+    so.keep_evaluations = true;  // sibling states' searches meet the same states
     Budget b;
     b.set_work_limit(20000);
     const symbolic::SearchResult r = search.solve_from(sym, so, b);

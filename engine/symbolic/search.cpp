@@ -267,9 +267,46 @@ struct Searcher::Impl {
   LmCut* lc = nullptr;  // evaluates instead of the relaxed heuristic, when the search's is LM-cut
   SearchStats stats;
   std::uint64_t peak = 0;
+  /// SearchOptions::keep_evaluations: the states evaluated so far by `kept_by` (with its
+  /// supporter ties), each one's h in kept_h and helpful actions kept_pref[kept_begin[id] ..
+  /// kept_begin[id + 1]).
+  StateRegistry kept;
+  const RelaxedHeuristic* kept_by = nullptr;
+  bool kept_ties_last = false;
+  std::vector<double> kept_h;
+  std::vector<std::uint32_t> kept_begin{0};
+  std::vector<int> kept_pref;
 
-  explicit Impl(const Transitions& t) : tr(t), task(t.task()), W(t.layout().words()), reg(W) {
+  explicit Impl(const Transitions& t)
+      : tr(t), task(t.task()), W(t.layout().words()), reg(W), kept(W) {
     buf.resize(W);
+  }
+
+  void forget_kept() {
+    kept.clear();
+    kept_h.clear();
+    kept_begin.assign(1, 0);
+    kept_pref.clear();
+  }
+  std::size_t kept_bytes() const {
+    return kept.bytes() + kept_h.capacity() * sizeof(double) +
+           kept_begin.capacity() * sizeof(std::uint32_t) + kept_pref.capacity() * sizeof(int);
+  }
+  /// evaluate(rh, s) through the kept evaluations; `pref_out` gets the state's helpful actions.
+  double evaluate_kept(RelaxedHeuristic* rh, const std::uint64_t* s, std::size_t max_kept,
+                       std::vector<int>& pref_out) {
+    if (kept.size() >= max_kept) forget_kept();
+    const auto [id, fresh] = kept.insert(s);
+    if (!fresh) {
+      pref_out.assign(kept_pref.begin() + kept_begin[id], kept_pref.begin() + kept_begin[id + 1]);
+      return kept_h[id];
+    }
+    const double v = evaluate(rh, s);
+    kept_h.push_back(v);
+    kept_pref.insert(kept_pref.end(), rh->preferred().begin(), rh->preferred().end());
+    kept_begin.push_back(static_cast<std::uint32_t>(kept_pref.size()));
+    pref_out.assign(rh->preferred().begin(), rh->preferred().end());
+    return v;
   }
 
   /// h_FF with every action counted as 1 (plan length), whatever the task's costs.
@@ -389,10 +426,23 @@ struct Searcher::Impl {
     std::vector<std::uint64_t> acc;
     std::vector<int> lpref, merged;
     std::vector<double> hl;
+    // The kept evaluations (SearchOptions::keep_evaluations), and the helpful actions of the
+    // state evaluated last (which is the next one expanded).
+    const bool keep = opt.keep_evaluations && rh && !lms && !opt.helpful_achievers;
+    if (keep &&
+        (kept_by != rh || kept_ties_last != (opt.supporter_ties == SearchOptions::Ties::Last))) {
+      forget_kept();
+      kept_by = rh;
+      kept_ties_last = opt.supporter_ties == SearchOptions::Ties::Last;
+    }
+    std::vector<int> last_pref;
+    auto eval = [&](const std::uint64_t* s) {
+      return keep ? evaluate_kept(rh, s, opt.kept_evaluations_max, last_pref) : evaluate(rh, s);
+    };
     bool fresh;
     const StateId s0 = add_state(start, fresh);
     g[s0] = 0;
-    h[s0] = evaluate(rh, start);
+    h[s0] = eval(start);
     stats.initial_h = h[s0];
     if (h[s0] == kInfinity) {
       res.status = SearchStatus::Unsolvable;
@@ -432,6 +482,8 @@ struct Searcher::Impl {
           }
           if (helpful) pref.push_back(o);
         }
+      } else if (use_pref && keep) {
+        pref.assign(last_pref.begin(), last_pref.end());
       } else if (use_pref) {
         pref.assign(rh->preferred().begin(), rh->preferred().end());
       }
@@ -471,7 +523,8 @@ struct Searcher::Impl {
                                       open[3].bytes() + open[4].bytes() +
                                       pool.capacity() * sizeof(int) + novelty.bytes() +
                                       novel.capacity() + typed.size() * 2 * sizeof(QueueItem);
-      const Budget::Stop stop = budget.check(1, bytes(0, 0) + queue_bytes + acc.capacity() * 8);
+      const Budget::Stop stop = budget.check(
+          1, bytes(0, 0) + queue_bytes + acc.capacity() * 8 + (keep ? kept_bytes() : 0));
       if (stop != Budget::Stop::None) {
         res.status = from_stop(stop);
         return res;
@@ -500,7 +553,7 @@ struct Searcher::Impl {
       g[id] = ng;
       parent[id] = e.parent;
       pop[id] = e.op;
-      h[id] = evaluate(rh, buf.data());
+      h[id] = eval(buf.data());
       if (lms) {
         acc.resize((std::size_t{id} + 1) * LW);
         lms->accept(acc.data() + std::size_t{e.parent} * LW, buf.data(),

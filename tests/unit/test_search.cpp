@@ -598,6 +598,58 @@ TEST(Search, SolveFromEveryStateOfAnOptimalPlan) {
   }
 }
 
+// SearchOptions::keep_evaluations: one Searcher planning from many nearby states (as the
+// hybrid planner's symbolic estimates do: each successor of a state, then their successors)
+// finds the same plans as fresh searches, with fewer evaluations; also when the kept states
+// are forgotten after every few.
+TEST(Search, KeptEvaluationsGiveTheSamePlansWithFewerEvaluations) {
+  for (const auto& [dir, problem] : {std::pair{"gripper", "p02.pddl"}, {"blocks", "p01.pddl"}}) {
+    SCOPED_TRACE(dir);
+    auto t = make(dir, problem);
+    ASSERT_TRUE(t.l);
+    SearchOptions plain;  // the hybrid planner's estimates
+    plain.improve = false;
+    plain.landmarks = false;
+    plain.type_exploration = false;
+    SearchOptions kept = plain, capped = plain;
+    kept.keep_evaluations = true;
+    capped.keep_evaluations = true;
+    capped.kept_evaluations_max = 7;
+    // Start states: the initial state, its successors, and theirs.
+    std::vector<std::vector<std::uint64_t>> starts;
+    std::vector<std::uint64_t> s0;
+    t.tr->initial_state(s0);
+    starts.push_back(s0);
+    Transitions::Scratch scratch;
+    for (std::size_t k = 0; k < starts.size() && starts.size() < 40; ++k) {
+      std::vector<int> ops;
+      t.tr->applicable_ops(starts[k].data(), ops);
+      for (int o : ops) {
+        std::vector<std::uint64_t> next(starts[k].size());
+        t.tr->apply(starts[k].data(), o, next.data(), scratch);
+        starts.push_back(next);
+      }
+    }
+    Searcher keeper(*t.tr), capper(*t.tr);
+    std::uint64_t evals_plain = 0, evals_kept = 0;
+    for (const auto& s : starts) {
+      Searcher fresh(*t.tr);
+      Budget b1, b2, b3;
+      const SearchResult a = fresh.solve_from(s.data(), plain, b1);
+      const SearchResult b = keeper.solve_from(s.data(), kept, b2);
+      const SearchResult c = capper.solve_from(s.data(), capped, b3);
+      ASSERT_EQ(a.status, SearchStatus::Solved);
+      EXPECT_EQ(b.status, a.status);
+      EXPECT_EQ(b.plan, a.plan);
+      EXPECT_EQ(c.plan, a.plan);
+      EXPECT_EQ(b.stats.expanded, a.stats.expanded);
+      evals_plain += a.stats.evaluated;
+      evals_kept += b.stats.evaluated;
+    }
+    EXPECT_LT(evals_kept, evals_plain / 2) << starts.size() << " starts";
+  }
+}
+
 // Orbit search (symbolic/symmetry.hpp): A* with and without it proves the same optimum on
 // every test task, and the plans mapped back from representatives are real plans of that
 // cost (validated against the PDDL).
