@@ -1292,6 +1292,33 @@ struct Planner::Impl {
     lt->searcher = std::make_unique<symbolic::Searcher>(*lt->tr);
     lt->relaxed = std::make_unique<symbolic::RelaxedHeuristic>(
         *lt->tr, symbolic::RelaxedHeuristic::Kind::FF, false, true);
+    // The evaluations kept by the estimates so far (of the learned task before, else of the
+    // domain's) still hold for the states whose relaxed plan runs no operator with a learned
+    // condition: the new task only adds preconditions to those.
+    {
+      std::vector<char> conditioned(task.ops.size(), 0);
+      for (const auto& [o, c] : learned) conditioned[static_cast<std::size_t>(o)] = 1;
+      const symbolic::Searcher& old = learned_task ? *learned_task->searcher : searcher;
+      const std::size_t dom_words = tr.layout().fact_words();
+      const std::size_t old_words =
+          learned_task ? learned_task->tr->layout().fact_words() : dom_words;
+      const std::size_t values = tr.layout().words() - dom_words;
+      const std::size_t new_words = lt->tr->layout().words();
+      const std::size_t F = task.facts.size();
+      Packed dom(tr.layout().words()), buf;
+      lt->searcher->adopt_kept(
+          old, [&](const std::uint64_t* s, const std::vector<int>& plan, std::uint64_t* out) {
+            for (int o : plan)
+              if (conditioned[static_cast<std::size_t>(o)]) return false;
+            // The domain's facts (the old task's negated ones come after them), then values.
+            std::copy(s, s + dom_words, dom.begin());
+            if (F % 64) dom[dom_words - 1] &= (std::uint64_t{1} << (F % 64)) - 1;
+            std::copy(s + old_words, s + old_words + values, dom.begin() + dom_words);
+            const std::uint64_t* st = lt->state(dom, dom_words, buf);
+            std::copy(st, st + new_words, out);
+            return true;
+          });
+    }
     learned_task = std::move(lt);
     // A new condition of `op` changes only the estimates whose plan runs `op`: every other
     // plan is still one of the new task. Those are estimated again.

@@ -267,15 +267,16 @@ struct Searcher::Impl {
   LmCut* lc = nullptr;  // evaluates instead of the relaxed heuristic, when the search's is LM-cut
   SearchStats stats;
   std::uint64_t peak = 0;
-  /// SearchOptions::keep_evaluations: the states evaluated so far by `kept_by` (with its
-  /// supporter ties), each one's h in kept_h and helpful actions kept_pref[kept_begin[id] ..
-  /// kept_begin[id + 1]).
+  /// SearchOptions::keep_evaluations: the states evaluated so far by the relaxed heuristic
+  /// kept_slot names (slot(); with its supporter ties), each one's h in kept_h, helpful
+  /// actions kept_pref[kept_begin[id] .. kept_begin[id + 1]) and relaxed plan
+  /// kept_plan[kept_plan_begin[id] .. kept_plan_begin[id + 1]) (for adopt_kept()).
   StateRegistry kept;
-  const RelaxedHeuristic* kept_by = nullptr;
+  int kept_slot = -1;
   bool kept_ties_last = false;
   std::vector<double> kept_h;
-  std::vector<std::uint32_t> kept_begin{0};
-  std::vector<int> kept_pref;
+  std::vector<std::uint32_t> kept_begin{0}, kept_plan_begin{0};
+  std::vector<int> kept_pref, kept_plan;
 
   explicit Impl(const Transitions& t)
       : tr(t), task(t.task()), W(t.layout().words()), reg(W), kept(W) {
@@ -286,11 +287,30 @@ struct Searcher::Impl {
     kept.clear();
     kept_h.clear();
     kept_begin.assign(1, 0);
+    kept_plan_begin.assign(1, 0);
     kept_pref.clear();
+    kept_plan.clear();
   }
   std::size_t kept_bytes() const {
     return kept.bytes() + kept_h.capacity() * sizeof(double) +
-           kept_begin.capacity() * sizeof(std::uint32_t) + kept_pref.capacity() * sizeof(int);
+           (kept_begin.capacity() + kept_plan_begin.capacity()) * sizeof(std::uint32_t) +
+           (kept_pref.capacity() + kept_plan.capacity()) * sizeof(int);
+  }
+  void keep_evaluation(double value, const std::vector<int>& preferred,
+                       const std::vector<int>& plan) {
+    kept_h.push_back(value);
+    kept_pref.insert(kept_pref.end(), preferred.begin(), preferred.end());
+    kept_begin.push_back(static_cast<std::uint32_t>(kept_pref.size()));
+    kept_plan.insert(kept_plan.end(), plan.begin(), plan.end());
+    kept_plan_begin.push_back(static_cast<std::uint32_t>(kept_plan.size()));
+  }
+  /// Which of the relaxed heuristics `rh` is (the same in every Searcher of tasks with the
+  /// same cost model).
+  int slot(const RelaxedHeuristic* rh) const {
+    const RelaxedHeuristic* all[] = {hff.get(), hff1.get(), hadd.get(), hmax.get(), hff_unit.get()};
+    for (int k = 0; k < 5; ++k)
+      if (all[k] == rh) return k;
+    return -1;
   }
   /// evaluate(rh, s) through the kept evaluations; `pref_out` gets the state's helpful actions.
   double evaluate_kept(RelaxedHeuristic* rh, const std::uint64_t* s, std::size_t max_kept,
@@ -302,9 +322,7 @@ struct Searcher::Impl {
       return kept_h[id];
     }
     const double v = evaluate(rh, s);
-    kept_h.push_back(v);
-    kept_pref.insert(kept_pref.end(), rh->preferred().begin(), rh->preferred().end());
-    kept_begin.push_back(static_cast<std::uint32_t>(kept_pref.size()));
+    keep_evaluation(v, rh->preferred(), rh->relaxed_plan());
     pref_out.assign(rh->preferred().begin(), rh->preferred().end());
     return v;
   }
@@ -429,10 +447,10 @@ struct Searcher::Impl {
     // The kept evaluations (SearchOptions::keep_evaluations), and the helpful actions of the
     // state evaluated last (which is the next one expanded).
     const bool keep = opt.keep_evaluations && rh && !lms && !opt.helpful_achievers;
-    if (keep &&
-        (kept_by != rh || kept_ties_last != (opt.supporter_ties == SearchOptions::Ties::Last))) {
+    if (keep && (kept_slot != slot(rh) ||
+                 kept_ties_last != (opt.supporter_ties == SearchOptions::Ties::Last))) {
       forget_kept();
-      kept_by = rh;
+      kept_slot = slot(rh);
       kept_ties_last = opt.supporter_ties == SearchOptions::Ties::Last;
     }
     std::vector<int> last_pref;
@@ -921,6 +939,32 @@ struct Searcher::Impl {
 
 Searcher::Searcher(const Transitions& tr) : impl_(std::make_unique<Impl>(tr)) {}
 Searcher::~Searcher() = default;
+
+void Searcher::adopt_kept(const Searcher& from,
+                          const std::function<bool(const std::uint64_t*, const std::vector<int>&,
+                                                   std::uint64_t*)>& carry) {
+  Impl& to = *impl_;
+  const Impl& fr = *from.impl_;
+  to.forget_kept();
+  to.kept_slot = fr.kept_slot;
+  to.kept_ties_last = fr.kept_ties_last;
+  std::vector<std::uint64_t> out(to.W);
+  std::vector<int> plan, pref;
+  for (StateId id = 0; id < fr.kept.size(); ++id) {
+    plan.assign(fr.kept_plan.begin() + fr.kept_plan_begin[id],
+                fr.kept_plan.begin() + fr.kept_plan_begin[id + 1]);
+    std::fill(out.begin(), out.end(), 0);
+    if (!carry(fr.kept.get(id), plan, out.data())) continue;
+    if (!to.kept.insert(out.data()).second) continue;
+    pref.assign(fr.kept_pref.begin() + fr.kept_begin[id],
+                fr.kept_pref.begin() + fr.kept_begin[id + 1]);
+    to.keep_evaluation(fr.kept_h[id], pref, plan);
+  }
+}
+
+std::size_t Searcher::kept_evaluations() const {
+  return impl_->kept.size();
+}
 
 SearchResult Searcher::solve(const SearchOptions& opt, Budget& budget) {
   std::vector<std::uint64_t> s0;

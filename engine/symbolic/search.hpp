@@ -12,6 +12,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -166,6 +167,20 @@ class Searcher {
   /// Greedy action elimination: removes operators whose removal (with the steps that then become
   /// inapplicable) still reaches the goal at a lower cost.
   std::vector<int> eliminate_redundant(const std::uint64_t* start, std::vector<int> plan) const;
+
+  /// SearchOptions::keep_evaluations across tasks: the evaluations `from` keeps (of another
+  /// task, with the same operators and cost model) taken over by this Searcher where the
+  /// caller knows them to hold here. `carry(state, relaxed_plan, out)` gets each kept state of
+  /// `from` and the operators of its relaxed plan; it writes the state in this task's layout
+  /// into `out` and returns true when the state's h_FF value and helpful actions are the same
+  /// in this task — for a task that only adds preconditions to some operators, where none of
+  /// them is in that relaxed plan (a relaxed plan avoiding them is still the one of best
+  /// supporters, and an unreachable goal stays unreachable). Replaces what this one kept.
+  void adopt_kept(const Searcher& from,
+                  const std::function<bool(const std::uint64_t*, const std::vector<int>&,
+                                           std::uint64_t*)>& carry);
+  /// How many evaluations this Searcher keeps (SearchOptions::keep_evaluations).
+  std::size_t kept_evaluations() const;
 
  private:
   struct Impl;

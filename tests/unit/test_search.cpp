@@ -3,6 +3,7 @@
 // runs with the right status; planning from a non-initial state.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstdint>
 #include <string>
@@ -647,6 +648,78 @@ TEST(Search, KeptEvaluationsGiveTheSamePlansWithFewerEvaluations) {
       evals_kept += b.stats.evaluated;
     }
     EXPECT_LT(evals_kept, evals_plain / 2) << starts.size() << " starts";
+  }
+}
+
+// Searcher::adopt_kept: the evaluations kept for a task carried over to the same task with a
+// precondition added to one operator, for the states whose relaxed plan does not run it — the
+// hybrid planner's learned conditions. Searches there give the same plans as fresh ones.
+TEST(Search, AdoptedEvaluationsGiveTheSamePlansInATaskWithAnAddedPrecondition) {
+  for (const auto& [dir, problem] : {std::pair{"gripper", "p02.pddl"}, {"blocks", "p01.pddl"}}) {
+    SCOPED_TRACE(dir);
+    auto t = make(dir, problem);
+    ASSERT_TRUE(t.l);
+    SearchOptions plain;
+    plain.improve = false;
+    plain.landmarks = false;
+    plain.type_exploration = false;
+    SearchOptions kept = plain;
+    kept.keep_evaluations = true;
+    std::vector<std::vector<std::uint64_t>> starts;
+    std::vector<std::uint64_t> s0;
+    t.tr->initial_state(s0);
+    starts.push_back(s0);
+    Transitions::Scratch scratch;
+    for (std::size_t k = 0; k < starts.size() && starts.size() < 40; ++k) {
+      std::vector<int> ops;
+      t.tr->applicable_ops(starts[k].data(), ops);
+      for (int o : ops) {
+        std::vector<std::uint64_t> next(starts[k].size());
+        t.tr->apply(starts[k].data(), o, next.data(), scratch);
+        starts.push_back(next);
+      }
+    }
+    Searcher first(*t.tr);
+    Budget b0;
+    const SearchResult plan0 = first.solve_from(s0.data(), kept, b0);
+    ASSERT_EQ(plan0.status, SearchStatus::Solved);
+    for (const auto& s : starts) {
+      Budget b;
+      first.solve_from(s.data(), kept, b);
+    }
+    // The plan's first operator needs a goal fact too.
+    task::GroundTask changed = t.l->task;
+    const int x = plan0.plan.front();
+    changed.ops[static_cast<std::size_t>(x)].pre.push_back(changed.goal.front());
+    Transitions tr2(changed);
+    Searcher adopted(tr2);
+    std::size_t carried = 0, refused = 0;
+    adopted.adopt_kept(
+        first, [&](const std::uint64_t* s, const std::vector<int>& rplan, std::uint64_t* out) {
+          if (std::find(rplan.begin(), rplan.end(), x) != rplan.end()) {
+            ++refused;
+            return false;
+          }
+          std::copy(s, s + tr2.layout().words(), out);
+          ++carried;
+          return true;
+        });
+    EXPECT_GT(carried, 0u);
+    EXPECT_GT(refused, 0u);
+    EXPECT_EQ(adopted.kept_evaluations(), carried);
+    std::uint64_t evals_fresh = 0, evals_adopted = 0;
+    for (const auto& s : starts) {
+      Searcher fresh(tr2);
+      Budget b1, b2;
+      const SearchResult a = fresh.solve_from(s.data(), plain, b1);
+      const SearchResult b = adopted.solve_from(s.data(), kept, b2);
+      EXPECT_EQ(b.status, a.status);
+      EXPECT_EQ(b.plan, a.plan);
+      EXPECT_EQ(b.stats.expanded, a.stats.expanded);
+      evals_fresh += a.stats.evaluated;
+      evals_adopted += b.stats.evaluated;
+    }
+    EXPECT_LT(evals_adopted, evals_fresh);
   }
 }
 
