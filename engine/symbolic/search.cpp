@@ -270,8 +270,14 @@ struct Searcher::Impl {
   /// SearchOptions::keep_evaluations: the states evaluated so far by the relaxed heuristic
   /// kept_slot names (slot(); with its supporter ties), each one's h in kept_h, helpful
   /// actions kept_pref[kept_begin[id] .. kept_begin[id + 1]) and relaxed plan
-  /// kept_plan[kept_plan_begin[id] .. kept_plan_begin[id + 1]) (for adopt_kept()).
+  /// kept_plan[kept_plan_begin[id] .. kept_plan_begin[id + 1]) (for adopt_kept()), and its
+  /// applicable operators once expanded, kept_ops[kept_ops_at[id].first ..
+  /// kept_ops_at[id].second) (kUnknown: not yet). kept_last: the state evaluated last.
   StateRegistry kept;
+  static constexpr std::uint32_t kUnknown = ~std::uint32_t{0};
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> kept_ops_at;
+  std::vector<int> kept_ops;
+  StateId kept_last = 0;
   int kept_slot = -1;
   bool kept_ties_last = false;
   std::vector<double> kept_h;
@@ -290,11 +296,14 @@ struct Searcher::Impl {
     kept_plan_begin.assign(1, 0);
     kept_pref.clear();
     kept_plan.clear();
+    kept_ops_at.clear();
+    kept_ops.clear();
   }
   std::size_t kept_bytes() const {
     return kept.bytes() + kept_h.capacity() * sizeof(double) +
            (kept_begin.capacity() + kept_plan_begin.capacity()) * sizeof(std::uint32_t) +
-           (kept_pref.capacity() + kept_plan.capacity()) * sizeof(int);
+           (kept_pref.capacity() + kept_plan.capacity() + kept_ops.capacity()) * sizeof(int) +
+           kept_ops_at.capacity() * sizeof(kept_ops_at[0]);
   }
   void keep_evaluation(double value, const std::vector<int>& preferred,
                        const std::vector<int>& plan) {
@@ -303,6 +312,20 @@ struct Searcher::Impl {
     kept_begin.push_back(static_cast<std::uint32_t>(kept_pref.size()));
     kept_plan.insert(kept_plan.end(), plan.begin(), plan.end());
     kept_plan_begin.push_back(static_cast<std::uint32_t>(kept_plan.size()));
+    kept_ops_at.emplace_back(0, kUnknown);
+  }
+  /// The operators applicable in kept state `id` (found once).
+  void kept_applicable(StateId id, std::vector<int>& out) {
+    auto& at = kept_ops_at[id];
+    if (at.second == kUnknown) {
+      out.clear();
+      tr.applicable_ops(kept.get(id), out);
+      at = {static_cast<std::uint32_t>(kept_ops.size()),
+            static_cast<std::uint32_t>(kept_ops.size() + out.size())};
+      kept_ops.insert(kept_ops.end(), out.begin(), out.end());
+      return;
+    }
+    out.assign(kept_ops.begin() + at.first, kept_ops.begin() + at.second);
   }
   /// Which of the relaxed heuristics `rh` is (the same in every Searcher of tasks with the
   /// same cost model).
@@ -317,6 +340,7 @@ struct Searcher::Impl {
                        std::vector<int>& pref_out) {
     if (kept.size() >= max_kept) forget_kept();
     const auto [id, fresh] = kept.insert(s);
+    kept_last = id;
     if (!fresh) {
       pref_out.assign(kept_pref.begin() + kept_begin[id], kept_pref.begin() + kept_begin[id + 1]);
       return kept_h[id];
@@ -486,8 +510,12 @@ struct Searcher::Impl {
     auto expand = [&](StateId id) {
       status[id] = kClosed;
       ++stats.expanded;
-      ops.clear();
-      tr.applicable_ops(reg.get(id), ops);
+      if (keep) {
+        kept_applicable(kept_last, ops);  // id is the state evaluated last
+      } else {
+        ops.clear();
+        tr.applicable_ops(reg.get(id), ops);
+      }
       if (use_pref && opt.helpful_achievers) {
         // FF's helpful actions: applicable operators adding a relaxed-plan subgoal
         pref.clear();
