@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 #include <limits>
 #include <map>
 #include <numeric>
@@ -268,6 +269,14 @@ struct Planner::Impl {
     }
     std::unique_ptr<symbolic::Transitions> tr;
     std::unique_ptr<symbolic::Searcher> searcher;
+    /// h_FF of the learned task, made when first asked for (the searches' own fallback when
+    /// cut short, and the relaxed heuristic's estimate).
+    symbolic::RelaxedHeuristic& relaxed_h() {
+      if (!relaxed)
+        relaxed = std::make_unique<symbolic::RelaxedHeuristic>(
+            *tr, symbolic::RelaxedHeuristic::Kind::FF, false, true);
+      return *relaxed;
+    }
     std::unique_ptr<symbolic::RelaxedHeuristic> relaxed;
   };
   std::unique_ptr<LearnedTask> learned_task;
@@ -1164,18 +1173,23 @@ struct Planner::Impl {
     SymInfo info;
     if (learned_task) {
       Packed buf;
-      info = estimate(learned_task->state(sym, tr.layout().fact_words(), buf),
-                      *learned_task->searcher, *learned_task->relaxed);
+      info =
+          estimate(learned_task->state(sym, tr.layout().fact_words(), buf), *learned_task->searcher,
+                   [this]() -> symbolic::RelaxedHeuristic& { return learned_task->relaxed_h(); });
     }
     // The learned conditions are guesses from what blocked one motion: where they leave no
     // plan, the domain's own estimate stands.
-    if (info.length == kInf) info = estimate(sym.data(), searcher, relaxed);
+    if (info.length == kInf)
+      info = estimate(sym.data(), searcher,
+                      [this]() -> symbolic::RelaxedHeuristic& { return relaxed; });
     return sym_cache.emplace(sym, std::move(info)).first->second;
   }
+  /// `relaxed_of()`: the task's h_FF (made on demand: a search seldom falls back on it).
   SymInfo estimate(const std::uint64_t* sym, symbolic::Searcher& search,
-                   symbolic::RelaxedHeuristic& rel) {
+                   const std::function<symbolic::RelaxedHeuristic&()>& relaxed_of) {
     SymInfo info;
     if (opt.heuristic == Heuristic::Relaxed) {
+      symbolic::RelaxedHeuristic& rel = relaxed_of();
       const double h = rel.evaluate(sym);
       if (h < kInf) {
         info.length = h;
@@ -1197,6 +1211,7 @@ struct Planner::Impl {
       info.plan = r.plan;
     } else if (r.status != symbolic::SearchStatus::Unsolvable &&
                r.status != symbolic::SearchStatus::Exhausted) {
+      symbolic::RelaxedHeuristic& rel = relaxed_of();
       info.length = rel.evaluate(sym);  // search cut short: fall back
       if (info.length < kInf) info.plan = rel.relaxed_plan();
     }
@@ -1290,8 +1305,6 @@ struct Planner::Impl {
     // than it saves on these small tasks.)
     lt->tr = std::make_unique<symbolic::Transitions>(lt->task, false);
     lt->searcher = std::make_unique<symbolic::Searcher>(*lt->tr);
-    lt->relaxed = std::make_unique<symbolic::RelaxedHeuristic>(
-        *lt->tr, symbolic::RelaxedHeuristic::Kind::FF, false, true);
     // The evaluations kept by the estimates so far (of the learned task before, else of the
     // domain's) still hold for the states whose relaxed plan runs no operator with a learned
     // condition: the new task only adds preconditions to those.
