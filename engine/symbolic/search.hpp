@@ -103,12 +103,13 @@ struct SearchOptions {
   bool symmetry = true;
   /// Memory limit for the search's own structures (bytes; 0 = none).
   std::uint64_t memory_limit = 0;
-  /// GBFS without landmarks or FF's achiever-helpful actions: each state's h_FF value and
-  /// helpful actions are kept between the searches of this Searcher, so a state evaluated by
-  /// an earlier search is not evaluated again — the same values, so the same searches and
-  /// plans. For callers that search again and again from nearby states: the hybrid planner's
-  /// symbolic estimates (Hanoi P0bis, static roadmaps, its first 40 steps: 92 254 evaluations
-  /// of 2 979 states). At most kept_evaluations_max states (then forgotten, all at once).
+  /// GBFS without landmarks or FF's achiever-helpful actions: each state's h_FF value,
+  /// helpful actions and (once expanded) applicable operators are kept between the searches
+  /// of this Searcher, so a state evaluated by an earlier search is not evaluated again — the
+  /// same values, so the same searches and plans. For callers that search again and again from
+  /// nearby states: the hybrid planner's symbolic estimates (Hanoi P0bis, static roadmaps, its
+  /// first 40 steps: 92 254 evaluations of 2 979 states). At most kept_evaluations_max states (then
+  /// forgotten, all at once).
   bool keep_evaluations = false;
   std::size_t kept_evaluations_max = 200'000;
 };
