@@ -599,6 +599,25 @@ TEST(Search, SolveFromEveryStateOfAnOptimalPlan) {
   }
 }
 
+/// Start states for searches from nearby states: the initial state (first), its successors,
+/// and theirs, until at least `at_least` of them.
+std::vector<std::vector<std::uint64_t>> nearby_states(const Transitions& tr,
+                                                      std::size_t at_least = 40) {
+  std::vector<std::vector<std::uint64_t>> starts(1);
+  tr.initial_state(starts[0]);
+  Transitions::Scratch scratch;
+  for (std::size_t k = 0; k < starts.size() && starts.size() < at_least; ++k) {
+    std::vector<int> ops;
+    tr.applicable_ops(starts[k].data(), ops);
+    for (int o : ops) {
+      std::vector<std::uint64_t> next(starts[k].size());
+      tr.apply(starts[k].data(), o, next.data(), scratch);
+      starts.push_back(next);
+    }
+  }
+  return starts;
+}
+
 // SearchOptions::keep_evaluations: one Searcher planning from many nearby states (as the
 // hybrid planner's symbolic estimates do: each successor of a state, then their successors)
 // finds the same plans as fresh searches, with fewer evaluations; also when the kept states
@@ -616,21 +635,7 @@ TEST(Search, KeptEvaluationsGiveTheSamePlansWithFewerEvaluations) {
     kept.keep_evaluations = true;
     capped.keep_evaluations = true;
     capped.kept_evaluations_max = 7;
-    // Start states: the initial state, its successors, and theirs.
-    std::vector<std::vector<std::uint64_t>> starts;
-    std::vector<std::uint64_t> s0;
-    t.tr->initial_state(s0);
-    starts.push_back(s0);
-    Transitions::Scratch scratch;
-    for (std::size_t k = 0; k < starts.size() && starts.size() < 40; ++k) {
-      std::vector<int> ops;
-      t.tr->applicable_ops(starts[k].data(), ops);
-      for (int o : ops) {
-        std::vector<std::uint64_t> next(starts[k].size());
-        t.tr->apply(starts[k].data(), o, next.data(), scratch);
-        starts.push_back(next);
-      }
-    }
+    const auto starts = nearby_states(*t.tr);
     Searcher keeper(*t.tr), capper(*t.tr);
     std::uint64_t evals_plain = 0, evals_kept = 0;
     for (const auto& s : starts) {
@@ -665,20 +670,8 @@ TEST(Search, AdoptedEvaluationsGiveTheSamePlansInATaskWithAnAddedPrecondition) {
     plain.type_exploration = false;
     SearchOptions kept = plain;
     kept.keep_evaluations = true;
-    std::vector<std::vector<std::uint64_t>> starts;
-    std::vector<std::uint64_t> s0;
-    t.tr->initial_state(s0);
-    starts.push_back(s0);
-    Transitions::Scratch scratch;
-    for (std::size_t k = 0; k < starts.size() && starts.size() < 40; ++k) {
-      std::vector<int> ops;
-      t.tr->applicable_ops(starts[k].data(), ops);
-      for (int o : ops) {
-        std::vector<std::uint64_t> next(starts[k].size());
-        t.tr->apply(starts[k].data(), o, next.data(), scratch);
-        starts.push_back(next);
-      }
-    }
+    const auto starts = nearby_states(*t.tr);
+    const std::vector<std::uint64_t>& s0 = starts.front();
     Searcher first(*t.tr);
     Budget b0;
     const SearchResult plan0 = first.solve_from(s0.data(), kept, b0);
