@@ -296,6 +296,9 @@ struct Roadmap::Impl {
     /// continuous check's clearance all along the motion (its bound, or its check's boxes,
     /// say so).
     EdgeStates edges;
+    /// The nodes and edges found invalid (2) above, in the order found: a constraint marks
+    /// them in its memo at once instead of asking every cache about every entry it visits.
+    std::vector<int> bad_nodes, bad_edges;
   };
   std::map<BodyKey, BodyCache> caches;
   // graph_distance's scratch (growth is single-threaded, like every mutation of a roadmap).
@@ -789,8 +792,11 @@ struct Roadmap::Constraint {
   std::vector<double> radii;
   /// Per node and edge, whether one of the caches knows it invalid (0: not looked up yet, 1:
   /// none, 2: one): the searches ask again and again, and over the constraint's life only its
-  /// own node_ok() and edge_ok() write the caches, which keep these in step.
+  /// own node_ok() and edge_ok() write the caches, which keep these in step. Filled whole from
+  /// the caches' lists of what they found invalid when a search first asks (node_bad(),
+  /// edge_bad()); entries past the roadmap's size then are looked up one by one.
   mutable std::vector<std::int8_t> node_memo, edge_memo;
+  mutable bool node_memo_full = false, edge_memo_full = false;
 
   static std::int8_t& memo(std::vector<std::int8_t>& m, int i, std::size_t size) {
     if (static_cast<std::size_t>(i) >= m.size())
@@ -839,6 +845,7 @@ struct Roadmap::Constraint {
         } else {
           probes[i].q = rm->nodes_[n].q;
           st = rm->checker_->valid(probes[i]) ? 1 : 2;
+          if (st == 2) caches[i]->bad_nodes.push_back(n);
         }
       }
       if (st == 2) {
@@ -860,13 +867,31 @@ struct Roadmap::Constraint {
     }
     return known == 2;
   }
+  /// The memo `m` over `size` entries from the caches' invalid lists (`list`): 2 where one
+  /// of them found the entry invalid, else 1 — what known_bad() would find entry by entry.
+  template <class List>
+  void fill_memo(std::vector<std::int8_t>& m, std::size_t size, List&& list) const {
+    m.assign(size, 1);
+    for (const Impl::BodyCache* c : caches)
+      for (int i : list(*c)) m[static_cast<std::size_t>(i)] = 2;
+  }
   /// Known invalid (checked and cached) against one of the bodies; unknown counts as valid.
   bool node_bad(int n) const {
+    if (!node_memo_full) {
+      fill_memo(node_memo, rm->nodes_.size(),
+                [](const Impl::BodyCache& c) -> const std::vector<int>& { return c.bad_nodes; });
+      node_memo_full = true;
+    }
     return known_bad(node_memo, n, rm->nodes_.size(),
                      [n](const Impl::BodyCache& c) { return c.nodes.get(n); });
   }
   bool edge_bad(int e) const {
     if (rm->cut_[e] == kCut) return true;
+    if (!edge_memo_full) {
+      fill_memo(edge_memo, rm->edges_.size(),
+                [](const Impl::BodyCache& c) -> const std::vector<int>& { return c.bad_edges; });
+      edge_memo_full = true;
+    }
     return known_bad(edge_memo, e, rm->edges_.size(),
                      [e](const Impl::BodyCache& c) { return c.edges.get(e); });
   }
@@ -947,6 +972,7 @@ struct Roadmap::Constraint {
         // Outside [s0, s1] the body is beyond the bound's reach; inside, the boxes' gaps
         // (clear_between) cover every configuration by more than the clearance.
         state = !res.valid ? 2 : res.clear_between ? kSettled : 1;
+        if (state == 2) caches[i]->bad_edges.push_back(e);
       }
       if (state == 2) {
         memo(edge_memo, e, rm->edges_.size()) = 2;
@@ -959,7 +985,7 @@ struct Roadmap::Constraint {
 
 Roadmap::Constraint Roadmap::constraint(const std::vector<collision::ObjectAt>& objects,
                                         const std::vector<collision::RobotAt>& robots) {
-  Constraint c{this, {}, {}, {}, {}, {}, {}, {}};
+  Constraint c{this, {}, {}, {}, {}, {}, {}, {}, false, false};
   const world::World& w = checker_->world();
   auto probe_for = [&](collision::Query q) {
     q.composition = comp_;
