@@ -709,24 +709,35 @@ bool Roadmap::exact_between(int a, int b) const {
 template <class NodeOk, class EdgeOk>
 std::vector<int> Roadmap::astar(int a, int b, NodeOk&& node_ok, EdgeOk&& edge_ok,
                                 std::vector<double>* h_cache) const {
-  const int n = node_count();
-  std::vector<double> g(n, std::numeric_limits<double>::infinity());
-  std::vector<double> h_local;
+  const auto n = static_cast<std::size_t>(node_count());
+  // The search's arrays and its binary heap (the operations of a std::priority_queue with
+  // std::greater, so the same order) are kept per thread between calls: on roadmaps of
+  // thousands of nodes, many searches are short. (No search runs inside another.)
+  thread_local std::vector<double> g, h_local;
+  thread_local std::vector<int> from;
+  using Item = std::pair<double, int>;
+  thread_local std::vector<Item> open;
+  g.assign(n, std::numeric_limits<double>::infinity());
   if (!h_cache) h_local.assign(n, -1);
   // the heuristic, computed once per node reached (h_cache: this target's, kept between calls)
   std::vector<double>& h = h_cache ? *h_cache : h_local;
-  std::vector<int> from(n, -1);
+  from.assign(n, -1);
   auto h_of = [&](int v) {
     if (h[v] < 0) h[v] = distance(nodes_[v].q, nodes_[b].q);
     return h[v];
   };
-  using Item = std::pair<double, int>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
+  const std::greater<> later;
+  const auto push = [&](double f, int v) {
+    open.emplace_back(f, v);
+    std::push_heap(open.begin(), open.end(), later);
+  };
+  open.clear();
   g[a] = 0;
-  open.emplace(h_of(a), a);
+  push(h_of(a), a);
   while (!open.empty()) {
-    const auto [f, u] = open.top();
-    open.pop();
+    const auto [f, u] = open.front();
+    std::pop_heap(open.begin(), open.end(), later);
+    open.pop_back();
     if (u == b) break;
     if (f > g[u] + h[u] + 1e-12) continue;  // stale entry
     for (const auto& [v, e] : adj_[u]) {
@@ -734,7 +745,7 @@ std::vector<int> Roadmap::astar(int a, int b, NodeOk&& node_ok, EdgeOk&& edge_ok
       if (ng >= g[v] || !node_ok(v) || !edge_ok(e)) continue;
       g[v] = ng;
       from[v] = u;
-      open.emplace(ng + h_of(v), v);
+      push(ng + h_of(v), v);
     }
   }
   if (from[b] < 0 && a != b) return {};
