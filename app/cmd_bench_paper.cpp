@@ -8,7 +8,12 @@
 // Beyond one machine: `--shard I/N` runs every N-th run (scenario x setting x seed, in order)
 // and `--jsonl FILE` writes one JSON line per run; `asymov bench merge FILE...` reads the
 // shards' lines back and prints the tables one unsharded run would (README "Benchmarks").
+//
+// Each run is made in a child process of its own (fork), so that no run starts from what the
+// one before left (the heap of a long Hanoi P0bis run made the next one about a fifth slower),
+// and each run's peak memory is its own. Where fork fails, the run is made in this process.
 #include <sys/resource.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -152,6 +157,117 @@ void print_tables(const std::vector<Record>& records) {
   std::fflush(stdout);
 }
 
+/// The fields of a JSON line (to_json's) into `r`; false when one is missing or of the wrong
+/// type (`why` then says which).
+bool record_from_json(const nlohmann::json& j, Record& r, std::string& why) {
+  try {
+    r.scenario = j.at("scenario").get<std::string>();
+    r.setting = j.at("setting").get<std::string>();
+    r.seed = j.at("seed").get<int>();
+    r.status = j.at("status").get<std::string>();
+    r.steps = j.at("steps").get<int>();
+    r.time_s = j.at("time_s").get<double>();
+    r.cpu_s = j.at("cpu_s").get<double>();
+    r.solution = j.value("solution", std::string());
+    r.runs = j.at("runs").get<int>();
+    r.max_steps = j.at("max_steps").get<int>();
+    r.timeout = j.at("timeout_s").get<double>();
+  } catch (const nlohmann::json::exception& e) {
+    why = e.what();
+    return false;
+  }
+  return true;
+}
+
+/// One run of the sweep: a planner for `st` with `seed` on `p`, search and post-processing.
+Record run_one(const hybrid::Problem& p, const std::string& name, const Setting& st, int seed,
+               const PaperArgs& a) {
+  hybrid::PlannerOptions opt;
+  opt.seed = static_cast<std::uint64_t>(seed);
+  opt.heuristic = st.h;
+  opt.learning = st.learning;
+  opt.strategy = p.scenario.planner.strategy == "uniform" ? hybrid::Strategy::Uniform
+                                                          : hybrid::Strategy::PlanGuided;
+  hybrid::Planner planner(p.task, p.model, *p.checker, opt);
+  Budget budget;
+  budget.set_timeout(a.timeout);
+  planner.prepare(&budget);
+  const auto t0 = std::chrono::steady_clock::now();
+  const double c0 = cpu_seconds();
+  const hybrid::Status s = planner.run(a.max_steps, &budget);
+  const hybrid::PlanResult res = planner.post_process();
+  Record r;
+  r.scenario = name;
+  r.setting = st.label;
+  r.seed = seed;
+  r.status = hybrid::to_string(s);
+  r.steps = planner.counters().steps;
+  r.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.cpu_s = cpu_seconds() - c0;
+  if (s == hybrid::Status::Solved) r.solution = solution_kind(name, planner.plan_actions());
+  r.runs = a.runs;
+  r.max_steps = a.max_steps;
+  r.timeout = a.timeout;
+  return r;
+}
+
+/// run_one() in a child process: its record comes back as a JSON line through a pipe, and
+/// `peak_kb` gets the child's peak resident memory. A child that dies or says nothing gives a
+/// record with status "crashed" (its signal or exit code in `solution`).
+Record run_isolated(const hybrid::Problem& p, const std::string& name, const Setting& st, int seed,
+                    const PaperArgs& a, long& peak_kb) {
+  int fds[2];
+  if (pipe(fds) != 0) return run_one(p, name, st, seed, a);
+  std::fflush(stdout);
+  std::fflush(stderr);
+  const pid_t pid = fork();
+  if (pid < 0) {
+    close(fds[0]);
+    close(fds[1]);
+    return run_one(p, name, st, seed, a);
+  }
+  if (pid == 0) {
+    close(fds[0]);
+    const std::string line = to_json(run_one(p, name, st, seed, a), "").dump() + "\n";
+    std::size_t off = 0;
+    while (off < line.size()) {
+      const ssize_t n = write(fds[1], line.data() + off, line.size() - off);
+      if (n <= 0) break;
+      off += static_cast<std::size_t>(n);
+    }
+    close(fds[1]);
+    _exit(off == line.size() ? 0 : 1);
+  }
+  close(fds[1]);
+  std::string out;
+  char buf[4096];
+  for (ssize_t n; (n = read(fds[0], buf, sizeof buf)) != 0;) {
+    if (n < 0) break;
+    out.append(buf, static_cast<std::size_t>(n));
+  }
+  close(fds[0]);
+  int status = 0;
+  rusage ru{};
+  while (wait4(pid, &status, 0, &ru) < 0) {
+  }
+  peak_kb = std::max(peak_kb, ru.ru_maxrss);
+  Record r;
+  std::string why;
+  const nlohmann::json j = nlohmann::json::parse(out, nullptr, false);
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 0 && j.is_object() && record_from_json(j, r, why))
+    return r;
+  r.scenario = name;
+  r.setting = st.label;
+  r.seed = seed;
+  r.status = "crashed";
+  r.solution = WIFSIGNALED(status) ? "signal " + std::to_string(WTERMSIG(status))
+                                   : "exit " + std::to_string(WEXITSTATUS(status));
+  r.runs = a.runs;
+  r.max_steps = a.max_steps;
+  r.timeout = a.timeout;
+  return r;
+}
+
 std::string host_name() {
   char h[256] = "";
   if (gethostname(h, sizeof h - 1) != 0) return "?";
@@ -179,7 +295,8 @@ int run_bench_paper(const PaperArgs& a) {
   std::vector<Record> records;
   std::string lines;
   std::string err;
-  int index = 0;  // position in the whole sweep (scenario x setting x seed)
+  long run_peak_kb = 0;  // the largest child's (a run made in this process counts in its own)
+  int index = 0;         // position in the whole sweep (scenario x setting x seed)
   for (const std::string& name : names) {
     const std::string file = name.find('/') != std::string::npos
                                  ? name
@@ -199,32 +316,7 @@ int run_bench_paper(const PaperArgs& a) {
     }
     const hybrid::Problem& p = *std::get<std::unique_ptr<hybrid::Problem>>(loaded);
     for (const auto& [st, seed] : mine) {
-      hybrid::PlannerOptions opt;
-      opt.seed = static_cast<std::uint64_t>(seed);
-      opt.heuristic = st->h;
-      opt.learning = st->learning;
-      opt.strategy = p.scenario.planner.strategy == "uniform" ? hybrid::Strategy::Uniform
-                                                              : hybrid::Strategy::PlanGuided;
-      hybrid::Planner planner(p.task, p.model, *p.checker, opt);
-      Budget budget;
-      budget.set_timeout(a.timeout);
-      planner.prepare(&budget);
-      const auto t0 = std::chrono::steady_clock::now();
-      const double c0 = cpu_seconds();
-      const hybrid::Status s = planner.run(a.max_steps, &budget);
-      const hybrid::PlanResult res = planner.post_process();
-      Record r;
-      r.scenario = name;
-      r.setting = st->label;
-      r.seed = seed;
-      r.status = hybrid::to_string(s);
-      r.steps = planner.counters().steps;
-      r.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      r.cpu_s = cpu_seconds() - c0;
-      if (s == hybrid::Status::Solved) r.solution = solution_kind(name, planner.plan_actions());
-      r.runs = a.runs;
-      r.max_steps = a.max_steps;
-      r.timeout = a.timeout;
+      const Record r = run_isolated(p, name, *st, seed, a, run_peak_kb);
       std::fprintf(stderr, "  %s / %s / seed %d: %s, %d steps, %.3f s\n", name.c_str(), st->label,
                    seed, r.status.c_str(), r.steps, r.time_s);
       records.push_back(r);
@@ -241,7 +333,8 @@ int run_bench_paper(const PaperArgs& a) {
   print_tables(records);
   rusage ru{};
   getrusage(RUSAGE_SELF, &ru);
-  std::printf("\npeak resident memory of the benchmark process: %.1f MB\n",
+  std::printf("\npeak resident memory of a run: %.1f MB (the benchmark process: %.1f MB)\n",
+              static_cast<double>(std::max(run_peak_kb, ru.ru_maxrss)) / 1024.0,
               static_cast<double>(ru.ru_maxrss) / 1024.0);
   return 0;
 }
@@ -277,21 +370,10 @@ int run_bench_merge(const std::vector<std::string>& files) {
         return static_cast<int>(ExitCode::BadInput);
       }
       Record r;
-      try {
-        r.scenario = j.at("scenario").get<std::string>();
-        r.setting = j.at("setting").get<std::string>();
-        r.seed = j.at("seed").get<int>();
-        r.status = j.at("status").get<std::string>();
-        r.steps = j.at("steps").get<int>();
-        r.time_s = j.at("time_s").get<double>();
-        r.cpu_s = j.at("cpu_s").get<double>();
-        r.solution = j.value("solution", std::string());
-        r.runs = j.at("runs").get<int>();
-        r.max_steps = j.at("max_steps").get<int>();
-        r.timeout = j.at("timeout_s").get<double>();
-      } catch (const nlohmann::json::exception& e) {
+      std::string why;
+      if (!record_from_json(j, r, why)) {
         std::fprintf(stderr, "%sa field is missing or of the wrong type (%s)\n", at.c_str(),
-                     e.what());
+                     why.c_str());
         return static_cast<int>(ExitCode::BadInput);
       }
       const auto key = std::make_tuple(r.scenario, r.setting, r.seed);
