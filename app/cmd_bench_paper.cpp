@@ -17,6 +17,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
 #include <ctime>
@@ -213,7 +214,7 @@ Record run_one(const hybrid::Problem& p, const std::string& name, const Setting&
 
 /// run_one() in a child process: its record comes back as a JSON line through a pipe, and
 /// `peak_kb` gets the child's peak resident memory. A child that dies or says nothing gives a
-/// record with status "crashed" (its signal or exit code in `solution`).
+/// record with status "crashed: signal N" or "crashed: exit N".
 Record run_isolated(const hybrid::Problem& p, const std::string& name, const Setting& st, int seed,
                     const PaperArgs& a, long& peak_kb) {
   int fds[2];
@@ -242,13 +243,14 @@ Record run_isolated(const hybrid::Problem& p, const std::string& name, const Set
   std::string out;
   char buf[4096];
   for (ssize_t n; (n = read(fds[0], buf, sizeof buf)) != 0;) {
+    if (n < 0 && errno == EINTR) continue;
     if (n < 0) break;
     out.append(buf, static_cast<std::size_t>(n));
   }
   close(fds[0]);
   int status = 0;
   rusage ru{};
-  while (wait4(pid, &status, 0, &ru) < 0) {
+  while (wait4(pid, &status, 0, &ru) < 0 && errno == EINTR) {
   }
   peak_kb = std::max(peak_kb, ru.ru_maxrss);
   Record r;
@@ -259,9 +261,8 @@ Record run_isolated(const hybrid::Problem& p, const std::string& name, const Set
   r.scenario = name;
   r.setting = st.label;
   r.seed = seed;
-  r.status = "crashed";
-  r.solution = WIFSIGNALED(status) ? "signal " + std::to_string(WTERMSIG(status))
-                                   : "exit " + std::to_string(WEXITSTATUS(status));
+  r.status = WIFSIGNALED(status) ? "crashed: signal " + std::to_string(WTERMSIG(status))
+                                 : "crashed: exit " + std::to_string(WEXITSTATUS(status));
   r.runs = a.runs;
   r.max_steps = a.max_steps;
   r.timeout = a.timeout;

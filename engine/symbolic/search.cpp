@@ -529,7 +529,7 @@ struct Searcher::Impl {
           if (helpful) pref.push_back(o);
         }
       } else if (use_pref && keep) {
-        pref.assign(last_pref.begin(), last_pref.end());
+        pref.swap(last_pref);  // the next evaluation writes last_pref afresh
       } else if (use_pref) {
         pref.assign(rh->preferred().begin(), rh->preferred().end());
       }
