@@ -1625,6 +1625,8 @@ struct Planner::Impl {
       }
       counters.nodes += static_cast<std::uint64_t>(st.nodes_added);
     }
+    // The roadmaps' index for constrained A* (landmark distances), part of building them.
+    for (auto& rm : rms) rm.index_for_search();
     roadmap_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     states[0].h = heuristic(states[0].sym, states[0].geo);
     touched.push_back(0);

@@ -194,6 +194,38 @@ MoverBound mover_bound(const world::World& w, const world::Composition& c) {
 
 }  // namespace
 
+/// ALT lower bounds (Goldberg & Harrelson's A*, landmarks, triangle inequality) for the
+/// roadmap's searches: the roadmap distance from a few landmark nodes to every node, over every
+/// edge ever added (cut ones too, so a bound for any search that takes fewer). For a landmark
+/// L, |d(L, v) - d(L, t)| <= d(v, t); the largest of these and the metric is still admissible
+/// and consistent, so A* returns the same shortest paths and expands fewer nodes (hanoi-p0bis:
+/// about 150 nodes popped per node of the path found with the metric alone, the transit
+/// roadmaps' walls and pegs in between). Edges are only ever added, and an added edge only
+/// shortens distances: the distances are caught up by a Dijkstra that propagates the decreases
+/// from the new edges' ends. Landmarks are picked farthest-first in the largest component and
+/// picked again when the roadmap has doubled since.
+struct Roadmap::Landmarks {
+  static constexpr int kMax = 8;
+  static constexpr std::size_t kMinNodes = 256;  ///< below: the metric alone
+  int k = 0;                                     ///< landmarks in use
+  std::vector<double> dist;                      ///< node-major: dist[v * k + i]
+  std::size_t edges_seen = 0, nodes_at_build = 0, builds = 0;
+  std::vector<std::pair<double, int>> open;  ///< Dijkstra's heap (scratch)
+  /// Changes whenever the bounds may: cached heuristic values are kept only while it holds.
+  std::size_t stamp() const { return edges_seen ^ (builds << 40); }
+
+  /// max over the landmarks of |d(L, v) - d(L, t)|, shrunk by a relative 1e-12 so that the
+  /// rounding of the distances' sums never makes it exceed d(v, t).
+  double bound(int v, int t) const {
+    const double* dv = &dist[static_cast<std::size_t>(v) * static_cast<std::size_t>(k)];
+    const double* dt = &dist[static_cast<std::size_t>(t) * static_cast<std::size_t>(k)];
+    double best = 0;
+    for (int i = 0; i < k; ++i)
+      if (dv[i] != kInfinity && dt[i] != kInfinity) best = std::max(best, std::abs(dv[i] - dt[i]));
+    return best * (1 - 1e-12);
+  }
+};
+
 struct Roadmap::Impl {
   ompl::RNG rng;
   ompl::RNG shortcut_rng;
@@ -305,18 +337,22 @@ struct Roadmap::Impl {
   std::vector<double> gd_dist;
   std::vector<int> gd_touched;
   std::vector<std::pair<double, int>> gd_open;
+  Landmarks lm;
 
   const Config& cfg(int i) const { return i < 0 ? query : (*nodes)[i].q; }
 
   /// A*'s heuristic toward one target, per node (-1: not computed yet), kept from one search
   /// to the next while the target stays the same (the lazy searches' rounds, and reach_random's
-  /// draws of the same target): a node's configuration never changes once added.
+  /// draws of the same target): a node's configuration never changes once added, and the
+  /// landmark bounds only while no edge is added (`stamp`: the landmarks' edge count).
   std::vector<double> astar_h;
   int astar_h_target = -1;
-  std::vector<double>& heuristic_to(int b, std::size_t count) {
-    if (astar_h_target != b) {
+  std::size_t astar_h_stamp = 0;
+  std::vector<double>& heuristic_to(int b, std::size_t count, std::size_t stamp) {
+    if (astar_h_target != b || astar_h_stamp != stamp) {
       astar_h.assign(count, -1);
       astar_h_target = b;
+      astar_h_stamp = stamp;
     } else {
       astar_h.resize(count, -1);
     }
@@ -706,9 +742,104 @@ bool Roadmap::exact_between(int a, int b) const {
   return false;
 }
 
+const Roadmap::Landmarks* Roadmap::landmarks() {
+  Landmarks& L = impl_->lm;
+  const std::size_t n = nodes_.size();
+  if (n < Landmarks::kMinNodes) return nullptr;
+  const auto later = [](const std::pair<double, int>& x, const std::pair<double, int>& y) {
+    return x.first > y.first;
+  };
+  // Dijkstra for landmark i from the nodes already in L.open (their distances set): every
+  // distance it lowers is propagated.
+  const auto settle = [&](int i) {
+    const std::size_t k = static_cast<std::size_t>(L.k);
+    std::make_heap(L.open.begin(), L.open.end(), later);
+    while (!L.open.empty()) {
+      std::pop_heap(L.open.begin(), L.open.end(), later);
+      const auto [d, u] = L.open.back();
+      L.open.pop_back();
+      if (d > L.dist[static_cast<std::size_t>(u) * k + static_cast<std::size_t>(i)]) continue;
+      for (const auto& [v, e] : adj_[u]) {
+        double& dv = L.dist[static_cast<std::size_t>(v) * k + static_cast<std::size_t>(i)];
+        const double nd = d + edges_[e].length;
+        if (nd >= dv) continue;
+        dv = nd;
+        L.open.push_back({nd, v});
+        std::push_heap(L.open.begin(), L.open.end(), later);
+      }
+    }
+  };
+  if (L.k == 0 || n >= 2 * L.nodes_at_build) {
+    // Farthest first within the largest component: each landmark is the node whose nearest
+    // landmark so far is farthest (the first: the farthest from the component's first node).
+    std::vector<int> size(n, 0);
+    int root = -1;
+    for (std::size_t v = 0; v < n; ++v) {
+      const int r = find(static_cast<int>(v));
+      if (++size[static_cast<std::size_t>(r)] >
+          (root < 0 ? 0 : size[static_cast<std::size_t>(root)]))
+        root = r;
+    }
+    int first = -1;
+    for (std::size_t v = 0; v < n && first < 0; ++v)
+      if (find(static_cast<int>(v)) == root) first = static_cast<int>(v);
+    L.k = Landmarks::kMax;
+    const std::size_t k = static_cast<std::size_t>(L.k);
+    L.dist.assign(n * k, kInfinity);
+    std::vector<double> nearest(n, kInfinity);
+    int from = first;
+    for (int i = -1; i < L.k; ++i) {
+      // i = -1: a scratch pass from `first` (into column 0) that only picks the first landmark.
+      const std::size_t col = static_cast<std::size_t>(std::max(i, 0));
+      for (std::size_t v = 0; v < n; ++v) L.dist[v * k + col] = kInfinity;
+      L.dist[static_cast<std::size_t>(from) * k + col] = 0;
+      L.open.assign(1, {0.0, from});
+      settle(static_cast<int>(col));
+      int far = -1;
+      for (std::size_t v = 0; v < n; ++v) {
+        const double d = L.dist[v * k + col];
+        if (d == kInfinity) continue;
+        if (i >= 0) nearest[v] = std::min(nearest[v], d);
+        const double score = i >= 0 ? nearest[v] : d;
+        if (far < 0 || score > (i >= 0 ? nearest[static_cast<std::size_t>(far)]
+                                       : L.dist[static_cast<std::size_t>(far) * k + col]))
+          far = static_cast<int>(v);
+      }
+      from = far;
+    }
+    L.nodes_at_build = n;
+    L.edges_seen = edges_.size();
+    ++L.builds;
+    return &L;
+  }
+  if (L.edges_seen == edges_.size()) return &L;
+  // Catch up: new nodes start unreachable; each new edge lowers what it can, and Dijkstra
+  // carries the decreases on.
+  const std::size_t k = static_cast<std::size_t>(L.k);
+  L.dist.resize(n * k, kInfinity);
+  for (int i = 0; i < L.k; ++i) {
+    L.open.clear();
+    for (std::size_t e = L.edges_seen; e < edges_.size(); ++e) {
+      const Edge& ed = edges_[e];
+      double& da = L.dist[static_cast<std::size_t>(ed.a) * k + static_cast<std::size_t>(i)];
+      double& db = L.dist[static_cast<std::size_t>(ed.b) * k + static_cast<std::size_t>(i)];
+      if (da + ed.length < db) {
+        db = da + ed.length;
+        L.open.push_back({db, ed.b});
+      } else if (db + ed.length < da) {
+        da = db + ed.length;
+        L.open.push_back({da, ed.a});
+      }
+    }
+    settle(i);
+  }
+  L.edges_seen = edges_.size();
+  return &L;
+}
+
 template <class NodeOk, class EdgeOk>
 std::vector<int> Roadmap::astar(int a, int b, NodeOk&& node_ok, EdgeOk&& edge_ok,
-                                std::vector<double>* h_cache) const {
+                                std::vector<double>* h_cache, const Landmarks* lm) const {
   const auto n = static_cast<std::size_t>(node_count());
   // The search's arrays and its binary heap (the operations of a std::priority_queue with
   // std::greater, so the same order) are kept per thread between calls: on roadmaps of
@@ -723,7 +854,10 @@ std::vector<int> Roadmap::astar(int a, int b, NodeOk&& node_ok, EdgeOk&& edge_ok
   std::vector<double>& h = h_cache ? *h_cache : h_local;
   from.assign(n, -1);
   auto h_of = [&](int v) {
-    if (h[v] < 0) h[v] = distance(nodes_[v].q, nodes_[b].q);
+    if (h[v] < 0) {
+      h[v] = distance(nodes_[v].q, nodes_[b].q);
+      if (lm) h[v] = std::max(h[v], lm->bound(v, b));
+    }
     return h[v];
   };
   const std::greater<> later;
@@ -1202,9 +1336,10 @@ bool Roadmap::path_exact(const std::vector<int>& path, Constraint& c) {
 
 std::vector<int> Roadmap::exact_astar(int a, int b, Constraint& c) {
   for (int round = 0; round < kLazyRounds; ++round) {
+    const Landmarks* lm = landmarks();
     std::vector<int> path = astar(
         a, b, [&](int n) { return c.node_ok(n); }, [&](int e) { return c.edge_ok(e); },
-        &impl_->heuristic_to(b, nodes_.size()));
+        &impl_->heuristic_to(b, nodes_.size(), impl_->lm.stamp()), lm);
     if (path.empty() || path_exact(path, c)) return path;
   }
   return {};
@@ -1213,9 +1348,10 @@ std::vector<int> Roadmap::exact_astar(int a, int b, Constraint& c) {
 std::vector<int> Roadmap::lazy_path(int a, int b, Constraint& c, int max_rounds, bool* gave_up) {
   *gave_up = false;
   for (int round = 0; round < max_rounds; ++round) {
+    const Landmarks* lm = landmarks();
     std::vector<int> path = astar(
         a, b, [&](int n) { return !c.node_bad(n); }, [&](int e) { return !c.edge_bad(e); },
-        &impl_->heuristic_to(b, nodes_.size()));
+        &impl_->heuristic_to(b, nodes_.size(), impl_->lm.stamp()), lm);
     if (path.empty()) return path;
     bool ok = true;
     for (int v : path)
@@ -1329,6 +1465,7 @@ std::size_t Roadmap::memory_bytes() const {
   b += edges_.capacity() * sizeof(Edge);
   for (const auto& a : adj_) b += sizeof(a) + a.capacity() * sizeof(a[0]);
   b += parent_.capacity() * sizeof(int);
+  b += impl_->lm.dist.capacity() * sizeof(double);
   if (impl_->kd)
     b += impl_->kd->memory_bytes();
   else

@@ -146,6 +146,11 @@ class Roadmap {
   /// Shortest path (A* on edge lengths, swept-distance heuristic), node ids a..b; empty when
   /// not connected.
   std::vector<int> shortest_path(int a, int b) const;
+  /// Computes what the searches among bodies (shortest_path with objects or robots,
+  /// reach_random) use to expand fewer nodes — the landmark distances behind their A*'s bounds
+  /// — now rather than on first use (a static roadmap, before the search). The same paths
+  /// either way; growth after it is caught up when they next search.
+  void index_for_search() { landmarks(); }
 
   /// The accessibility list (§4.3): nodes reachable from `from` when the given objects (and
   /// robots) stand where they are, node and edge validity against them checked lazily and
@@ -267,9 +272,16 @@ class Roadmap {
   struct Constraint;
   Constraint constraint(const std::vector<collision::ObjectAt>& objects,
                         const std::vector<collision::RobotAt>& robots);
+  struct Landmarks;
+  /// A* from a to b; `h_cache` (optional): the heuristic toward b per node, kept between calls;
+  /// `lm` (optional): landmark distances that tighten it (same paths, fewer expansions).
   template <class NodeOk, class EdgeOk>
   std::vector<int> astar(int a, int b, NodeOk&& node_ok, EdgeOk&& edge_ok,
-                         std::vector<double>* h_cache = nullptr) const;
+                         std::vector<double>* h_cache = nullptr,
+                         const Landmarks* lm = nullptr) const;
+  /// The landmarks brought up to date with the edges added since they were last used (built
+  /// on first use, rebuilt when the roadmap has doubled); nullptr on a small roadmap.
+  const Landmarks* landmarks();
   template <class Visit>
   void bfs(int from, Constraint& c, Visit&& visit) const;
   /// The shortest path a..b valid under `c`, checking only the candidates' own nodes and

@@ -1271,23 +1271,24 @@ std::string roadmap_file(const Roadmap& metric, const world::Robot& robot,
   return file + body;
 }
 
-/// A roadmap with cycles, as only load() can make one (extend() grows forests): 150 nodes valid
-/// in the room with the opening, each linked to those of its 4 nearest (by distance()) it has
-/// a valid motion to, then two more nodes linked only to each other. Written to `dir`, loaded.
-Roadmap cyclic_roadmap(const Env& env, const fs::path& dir) {
+/// A roadmap with cycles, as only load() can make one (extend() grows forests): `count` nodes
+/// valid in the room with the opening, each linked to those of its 4 nearest (by distance()) it
+/// has a valid motion to, then two more nodes linked only to each other. Written to `dir`,
+/// loaded.
+Roadmap cyclic_roadmap(const Env& env, const fs::path& dir, int count = 150) {
   const Roadmap metric = transit(env, 1);
   std::mt19937 gen(61);
   std::uniform_real_distribution<double> ux(-2, 2), uy(-1, 1), ut(-kPi, kPi);
   Query q = robot_query(metric);
   std::vector<world::Config> nodes;
-  while (nodes.size() < 150) {
+  while (nodes.size() < static_cast<std::size_t>(count)) {
     q.q = {ux(gen), uy(gen), ut(gen)};
     if (env.checker->valid(q)) nodes.push_back(q.q);
   }
   std::set<std::pair<int, int>> edge_set;
-  for (int i = 0; i < 150; ++i) {
+  for (int i = 0; i < count; ++i) {
     std::vector<std::pair<double, int>> by;
-    for (int j = 0; j < 150; ++j)
+    for (int j = 0; j < count; ++j)
       if (j != i) by.emplace_back(metric.distance(nodes[i], nodes[j]), j);
     std::sort(by.begin(), by.end());
     for (int k = 0; k < 4; ++k) {
@@ -1297,7 +1298,7 @@ Roadmap cyclic_roadmap(const Env& env, const fs::path& dir) {
   }
   nodes.push_back({1.5, 0.5, 0});
   nodes.push_back({1.6, 0.6, 0.1});
-  edge_set.insert({150, 151});
+  edge_set.insert({count, count + 1});
   const std::vector<std::pair<int, int>> edges(edge_set.begin(), edge_set.end());
   const fs::path file = dir / "cycles.roadmap";
   write_bytes(file, roadmap_file(metric, env.w.robots[0], nodes, edges));
@@ -1339,6 +1340,45 @@ TEST(RoadmapShortestPath, OnAGraphWithCyclesMatchesDijkstra) {
   EXPECT_TRUE(rm.shortest_path(150, 0).empty());
   std::printf("cycles: %d edges on %d nodes, %d components; %d paths checked, %d pairs apart\n",
               rm.edge_count(), rm.node_count(), rm.component_count(), checked, disconnected);
+}
+
+// The searches among bodies bound A* by landmark distances too (index_for_search(), or on
+// first use), caught up as edges are added and picked again once the roadmap has doubled. On a
+// roadmap with cycles (many ways between two nodes), their paths stay as short as Dijkstra's
+// over the same valid nodes and edges (or are empty exactly where it finds none) through growth
+// that adds a few nodes, then doubles the roadmap.
+TEST(RoadmapShortestPath, AmongBodiesStaysShortestAsTheRoadmapGrows) {
+  const auto env = make_env(room_world(true));
+  TempDir dir;
+  ASSERT_FALSE(dir.path.empty());
+  Roadmap rm = cyclic_roadmap(*env, dir.path, 400);
+  ASSERT_EQ(rm.node_count(), 402);
+  const ObjectAt box{0, translation(-1.0, 0.2, 0), -1};
+  rm.index_for_search();
+  int found = 0, none = 0, detours = 0;
+  for (int round = 0; round < 4; ++round) {
+    const Validity valid = validity(rm, robot_query(rm, {box}));
+    const int n = rm.node_count();
+    for (int i = 0; i < 50; ++i) {
+      const int a = (i * 7919 + round) % n, b = (i * 104729 + 17 * round + 5) % n;
+      const double best = dijkstra(rm, a, b, &valid);
+      const std::vector<int> p = rm.shortest_path(a, b, {box}, {});
+      if (!std::isfinite(best)) {
+        EXPECT_TRUE(p.empty()) << "round " << round << ": " << a << " -> " << b;
+        ++none;
+        continue;
+      }
+      expect_path_of_length(rm, p, a, b, best);
+      ++found;
+      if (best > dijkstra(rm, a, b) + 1e-9) ++detours;
+    }
+    rm.extend(round < 2 ? 5 : 420);  // a few edges to catch up with, then a doubling
+  }
+  std::printf("grown to %d nodes: %d paths checked (%d round the box), %d pairs cut off\n",
+              rm.node_count(), found, detours, none);
+  EXPECT_GT(found, 150);
+  EXPECT_GT(detours, 0);
+  EXPECT_GT(rm.node_count(), 2 * 402);
 }
 
 // shortest_path() under movable bodies: Dijkstra over the nodes and edges valid against them;
