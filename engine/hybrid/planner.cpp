@@ -1824,8 +1824,8 @@ struct Planner::Impl {
       }
       ++counters.reinstantiations;
       emit("\"event\": \"reinstantiated\", \"body\": " +
-           json_str(b.kind == 0 ? w.objects[b.index].name : w.robots[b.index].name) +
-           ", \"at_step\": " + std::to_string(j) +
+           json_str(b.kind == 0 ? w.objects[b.index].name : w.robots[b.index].name) + ", \"as\": " +
+           (off_the_way ? "\"blocker\"" : "\"placement\"") + ", \"at_step\": " + std::to_string(j) +
            ", \"action\": " + json_str(task.ops[h.chain[j].op].name) +
            ", \"revalidated\": " + std::to_string(h.chain.size() - static_cast<std::size_t>(j)));
       rev.geo = std::move(g);
@@ -1835,8 +1835,8 @@ struct Planner::Impl {
       return true;
     }
     emit("\"event\": \"reinstantiation-failed\", \"body\": " +
-         json_str(b.kind == 0 ? w.objects[b.index].name : w.robots[b.index].name) +
-         ", \"at_step\": " + std::to_string(j) +
+         json_str(b.kind == 0 ? w.objects[b.index].name : w.robots[b.index].name) + ", \"as\": " +
+         (off_the_way ? "\"blocker\"" : "\"placement\"") + ", \"at_step\": " + std::to_string(j) +
          ", \"candidates\": " + std::to_string(cands.size()) +
          ", \"off_the_way\": " + std::to_string(cands.size() - static_cast<std::size_t>(filtered)) +
          ", \"history_invalid\": " + std::to_string(fail_chain) +
@@ -1850,9 +1850,15 @@ struct Planner::Impl {
              Outcome& oc) {
     History h{s.chain, s.geo, s.sym};
     std::vector<Blocker> todo = blockers;
+    // The object the motion goes to grasp, where an earlier step placed it, is no body to move
+    // out of the way: its grasps, the motion's targets, move with it. Another placement of it
+    // is adapt_placement's (hanoi-p0bis: a disc named among the bodies blocking the way to its
+    // own grasp; moved as a blocker, each candidate re-validated the history for nothing).
+    const int target_object = placed_object_target(s, op);
     for (int round = 0; round < 4 && !todo.empty(); ++round) {
       bool progress = false;
       for (std::size_t i = 0; i < todo.size() && !progress; ++i) {
+        if (todo[i].kind == 0 && todo[i].index == target_object) continue;
         std::vector<Blocker> ignore = todo;
         ignore.erase(ignore.begin() + static_cast<long>(i));
         Outcome r;

@@ -310,6 +310,55 @@ TEST(Semantics, ABodyAFactRemovesTeachesTheHeuristicThatFact) {
   EXPECT_TRUE(mentions(run.plan, "(open-door"));
 }
 
+TEST(Semantics, TheObjectAMotionGoesToGraspIsPlacedElsewhereNotMovedAsABlocker) {
+  // Problem 2, static roadmaps, no heuristic: the way to the flat-box's grasp, where an
+  // earlier step put it, is found blocked with the flat-box itself among the blocking bodies
+  // (it stands where its grasp cannot be approached). Moved out of the way as a blocker, it
+  // would take the grasps the motion goes to with it; it is given another placement instead
+  // (`as: placement`). So no body is re-instantiated both as a blocker and as a placement for
+  // one failed validation. (The blocker attempts re-validated the history for 12 candidates
+  // each: on Hanoi P0bis, with static roadmaps, seed 6 took 1 801 steps and 190 s, sampling
+  // grasps on every place of a disc it tried, its transit roadmaps grown 40-fold.)
+  auto p = load(asset_dir("forklifts-door") + "/scenario.yaml");
+  ASSERT_TRUE(p);
+  const auto text = [](const std::string& e, const std::string& key) {
+    const auto at = e.find("\"" + key + "\": \"");
+    if (at == std::string::npos) return std::string();
+    const auto from = at + key.size() + 5;
+    return e.substr(from, e.find('"', from) - from);
+  };
+  int placements = 0, blockers = 0;
+  for (std::uint64_t seed : {1u, 2u}) {
+    hybrid::PlannerOptions o;
+    o.seed = seed;
+    o.heuristic = hybrid::Heuristic::None;
+    o.learning = false;
+    hybrid::Planner planner(p->task, p->model, *p->checker, o);
+    std::vector<std::string> events;
+    planner.set_event_sink([&](const std::string& e) { events.push_back(e); });
+    ASSERT_EQ(planner.run(4000), hybrid::Status::Solved) << "seed " << seed;
+    std::set<std::string> as_blocker, as_placement;  // since the last failed validation
+    for (const auto& e : events) {
+      if (e.find("\"event\": \"validation-failed\"") != std::string::npos) {
+        as_blocker.clear();
+        as_placement.clear();
+        continue;
+      }
+      if (e.find("\"event\": \"reinstantiat") == std::string::npos) continue;
+      const std::string body = text(e, "body"), as = text(e, "as");
+      ASSERT_TRUE(as == "blocker" || as == "placement") << e;
+      (as == "blocker" ? as_blocker : as_placement).insert(body);
+      (as == "blocker" ? blockers : placements) += 1;
+      EXPECT_FALSE(as_blocker.count(body) && as_placement.count(body))
+          << "seed " << seed << ": " << body
+          << " moved as a blocker of the way to its grasp: " << e;
+    }
+  }
+  std::printf("%d placements and %d blockers re-instantiated\n", placements, blockers);
+  EXPECT_GT(placements, 0);
+  EXPECT_GT(blockers, 0);
+}
+
 TEST(Semantics, ABodyThatCannotBeMovedOffTheWayMustLeaveFirst) {
   // Problem 1, static roadmaps: the big-box blocks the passage and no other placement of it (it
   // has not moved) clears the way. The motion learns "not (on big-box big-box-init)" in the

@@ -13,6 +13,14 @@ std::string str(const nlohmann::json& e, const char* key) {
   return it->dump();
 }
 
+/// Why a body was re-instantiated (traces before the `as` field say nothing).
+std::string as_what(const nlohmann::json& e) {
+  const std::string as = str(e, "as");
+  if (as == "blocker") return " out of the way";
+  if (as == "placement") return " to another placement";
+  return "";
+}
+
 std::string state(const nlohmann::json& e, const char* key = "state") {
   return "state " + str(e, key);
 }
@@ -73,11 +81,11 @@ std::string describe_event(const nlohmann::json& e) {
   } else if (ev == "validation-failed") {
     l.text = state(e) + ": " + str(e, "action") + " failed validation: " + str(e, "reason");
   } else if (ev == "reinstantiated") {
-    l.text = "re-instantiated " + str(e, "body") + " at step " + str(e, "at_step") + " (" +
-             str(e, "action") + "), " + str(e, "revalidated") + " motions re-validated";
+    l.text = "re-instantiated " + str(e, "body") + as_what(e) + " at step " + str(e, "at_step") +
+             " (" + str(e, "action") + "), " + str(e, "revalidated") + " motions re-validated";
   } else if (ev == "reinstantiation-failed") {
-    l.text = "re-instantiating " + str(e, "body") + " at step " + str(e, "at_step") + " failed (" +
-             str(e, "candidates") + " candidates)";
+    l.text = "re-instantiating " + str(e, "body") + as_what(e) + " at step " + str(e, "at_step") +
+             " failed (" + str(e, "candidates") + " candidates)";
   } else if (ev == "duplicate") {
     l.text =
         state(e) + ": " + str(e, "action") + " reaches a known state (" + str(e, "same_as") + ")";
