@@ -758,6 +758,42 @@ struct Planner::Impl {
     return added;
   }
 
+  /// Set while re-instantiation re-validates histories for its candidates: no placements are
+  /// sampled on a moved support then (follow_support() keeps the history's own).
+  bool revalidating = false;
+  /// Re-validating a history (§4.3): a later motion to a placement on an object that the
+  /// re-instantiation moved (a disc put on the disc now placed elsewhere) goes to the same place
+  /// relative to it — the placement moves with its support — instead of to placements sampled
+  /// there anew (60 for each new place of a support, all kept in the roadmaps: on Hanoi P0bis,
+  /// with static roadmaps, the candidates tried grew the transit roadmaps 30-fold). The node of
+  /// `old`'s roadmap to force: `old.target` where its support did not move; -1 where no
+  /// grasp reaches the moved placement (the motion then takes any target it can reach).
+  int follow_support(const Step& old, const Geo& g) {
+    if (old.kind != OpGeom::Kind::Motion || old.rm < 0) return old.target;
+    const GP* gp = gp_at(old.rm, old.target);
+    if (!gp || gp->support < 0) return old.target;
+    const int on = w.supports[gp->support].object;
+    if (on < 0) return old.target;
+    const ObjectGeo &was = old.before.objects[on], &now = g.objects[on];
+    if (was.carrier >= 0 || was.absent || now.carrier >= 0 || now.absent ||
+        same_pose(was.pose, now.pose))
+      return old.target;
+    const Pose pose = now.pose * was.pose.inverse() * gp->pose;
+    const Config q = gp->q;  // fixed_gp() may move the GPs
+    const int comp = gp->comp;
+    const bool transfer = old.rm == R + comp;
+    int best = -1;
+    double bd = kInf;
+    for (int id : fixed_gp(comp, pose, g)) {  // the same grasp: the configuration nearest
+      const double d = rms[old.rm].distance(gps[id].q, q);
+      if (d < bd) {
+        bd = d;
+        best = transfer ? gps[id].transfer_node : gps[id].transit_node;
+      }
+    }
+    return best;
+  }
+
   /// Static roadmaps, no learning: a support on top of an object moves with it (a disc's top
   /// in the Hanoi worlds), so the placements sampled before the search do not cover it where
   /// the object has been put since. Each new pose of a supporting object gets the same fixed
@@ -800,7 +836,7 @@ struct Planner::Impl {
       const int c = m.entities[m.positions[pc].entity].composite;
       for (const ObjectWant& wnt : wants(pc, sym, g)) {
         if (wnt.kind == ObjectWant::Kind::AtPose && generate) fixed_gp(c, wnt.pose, g);
-        if (wnt.kind == ObjectWant::Kind::Supports && generate && !opt.learning)
+        if (wnt.kind == ObjectWant::Kind::Supports && generate && !opt.learning && !revalidating)
           sample_moved_supports(c, wnt, g);
         const std::uint64_t poses = wnt.kind == ObjectWant::Kind::AtPose ? 0 : poses_id(g);
         for (int id : comp_gps[c]) {
@@ -1787,6 +1823,11 @@ struct Planner::Impl {
     const WantedPath wp = off_the_way ? wanted_path(h, op) : WantedPath{};
     const Step& sj2 = h.chain[j];
     int tried = 0, filtered = 0;
+    struct Revalidating {
+      bool& flag;
+      ~Revalidating() { flag = false; }
+    } revalidating_now{revalidating};
+    revalidating = true;
     for (int t : cands) {
       if (tried >= opt.reinstantiation_candidates) break;
       if (!wp.nodes.empty() && !clears(wp, b, sj2, t)) {
@@ -1801,8 +1842,8 @@ struct Planner::Impl {
       bool ok = true;
       for (std::size_t i = static_cast<std::size_t>(j); i < h.chain.size() && ok; ++i) {
         const Step& old = h.chain[i];
-        Outcome r = realize(g, sym, old.op, static_cast<int>(i) == j ? t : old.target, {},
-                            static_cast<int>(i) != j ? Access::Probe : Access::Draw);
+        Outcome r = realize(g, sym, old.op, static_cast<int>(i) == j ? t : follow_support(old, g),
+                            {}, static_cast<int>(i) != j ? Access::Probe : Access::Draw);
         if (r.kind != Outcome::Kind::Ok || (static_cast<int>(i) == j && r.step.target != t)) {
           ok = false;
           break;

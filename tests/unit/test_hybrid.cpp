@@ -443,6 +443,34 @@ TEST(Paper, HanoiWithStaticRoadmapsSamplesEveryNewPlaceOfAMovedDisc) {
   }
 }
 
+TEST(Paper, HanoiReinstantiationKeepsPlacementsOnAMovedDiscWithoutSamplingThere) {
+  // Static roadmaps: re-instantiating a disc on which a later step put another re-validates
+  // that later placement at the same place relative to the moved disc, instead of sampling 60
+  // placements on each candidate place tried, all kept in the roadmaps. Hanoi P0bis seed 5 grew
+  // its transit roadmaps from 5 617 nodes to 167 309 that way and took 2 614 steps and 122 s;
+  // its roadmaps now stay within a few times their static size.
+  auto p = load(asset_dir("hanoi-p0bis") + "/scenario.yaml");
+  ASSERT_TRUE(p);
+  hybrid::PlannerOptions o;
+  o.seed = 5;
+  o.heuristic = hybrid::Heuristic::Symbolic;
+  o.learning = false;
+  hybrid::Planner planner(p->task, p->model, *p->checker, o);
+  planner.prepare();
+  std::vector<int> built;
+  for (const auto& rm : planner.roadmaps()) built.push_back(rm.node_count());
+  ASSERT_EQ(planner.run(2400), hybrid::Status::Solved);
+  const auto names = planner.roadmap_names();
+  for (std::size_t i = 0; i < built.size(); ++i) {
+    EXPECT_LT(planner.roadmaps()[i].node_count(), 3 * built[i]) << names[i];
+    std::printf("%s: %d -> %d nodes\n", names[i].c_str(), built[i],
+                planner.roadmaps()[i].node_count());
+  }
+  const auto rep =
+      trajectory::replay(*p->checker, planner.post_process().coordinated.trajectory, 0.05);
+  EXPECT_TRUE(rep.valid) << rep.message;
+}
+
 TEST(PostProcessing, GrazingEdgesAreCutAndThePlansReplayWithoutCollision) {
   // Roadmap edges are checked at the motion-check resolution: between two checked
   // configurations a corner can graze a table for a few millimetres. The search checks the
