@@ -1211,17 +1211,20 @@ int Roadmap::reach_any(int from, const std::vector<int>& targets,
   Constraint c = constraint(objects, robots);
   if (!c.node_ok(from)) return -1;
   std::vector<int> prev(nodes_.size());
-  std::vector<int> todo;
+  // The breadth-first queue: each node enters it at most once a round, so it is written by
+  // index into an array of the roadmap's size.
+  std::vector<int> todo(nodes_.size());
   std::vector<char> is_target(nodes_.size(), 0);
   for (int t : targets)
     if (t >= 0 && t < node_count()) is_target[static_cast<std::size_t>(t)] = 1;
   for (int round = 0; round < kLazyRounds; ++round) {
     // Breadth-first through what is not known invalid: the candidate with the fewest edges.
     std::fill(prev.begin(), prev.end(), -2);
-    todo.assign(1, from);
+    todo[0] = from;
+    std::size_t tail = 1;
     prev[from] = -1;
     int hit = -1;
-    for (std::size_t k = 0; k < todo.size() && hit < 0; ++k) {
+    for (std::size_t k = 0; k < tail && hit < 0; ++k) {
       const int u = todo[k];
       if (is_target[static_cast<std::size_t>(u)]) {
         hit = u;
@@ -1230,7 +1233,7 @@ int Roadmap::reach_any(int from, const std::vector<int>& targets,
       for (const auto& [v, e] : adj_[u])
         if (prev[v] == -2 && !c.node_bad(v) && !c.edge_bad(e)) {
           prev[v] = u;
-          todo.push_back(v);
+          todo[tail++] = v;
         }
     }
     if (hit < 0) return -1;  // every way is known to be cut
