@@ -1021,7 +1021,23 @@ struct Roadmap::Constraint {
       for (int i : list(*c)) m[static_cast<std::size_t>(i)] = 2;
   }
   /// Known invalid (checked and cached) against one of the bodies; unknown counts as valid.
+  /// (The memo's answer inline, the searches ask for every node and edge they relax.)
   bool node_bad(int n) const {
+    if (node_memo_full && static_cast<std::size_t>(n) < node_memo.size()) {
+      const std::int8_t known = node_memo[static_cast<std::size_t>(n)];
+      if (known != 0) return known == 2;
+    }
+    return node_bad_lookup(n);
+  }
+  bool edge_bad(int e) const {
+    if (rm->cut_[e] == kCut) return true;
+    if (edge_memo_full && static_cast<std::size_t>(e) < edge_memo.size()) {
+      const std::int8_t known = edge_memo[static_cast<std::size_t>(e)];
+      if (known != 0) return known == 2;
+    }
+    return edge_bad_lookup(e);
+  }
+  bool node_bad_lookup(int n) const {
     if (!node_memo_full) {
       fill_memo(node_memo, rm->nodes_.size(),
                 [](const Impl::BodyCache& c) -> const std::vector<int>& { return c.bad_nodes; });
@@ -1030,8 +1046,7 @@ struct Roadmap::Constraint {
     return known_bad(node_memo, n, rm->nodes_.size(),
                      [n](const Impl::BodyCache& c) { return c.nodes.get(n); });
   }
-  bool edge_bad(int e) const {
-    if (rm->cut_[e] == kCut) return true;
+  bool edge_bad_lookup(int e) const {
     if (!edge_memo_full) {
       fill_memo(edge_memo, rm->edges_.size(),
                 [](const Impl::BodyCache& c) -> const std::vector<int>& { return c.bad_edges; });
