@@ -180,6 +180,18 @@ bool record_from_json(const nlohmann::json& j, Record& r, std::string& why) {
   return true;
 }
 
+/// A run's record before it runs: which run, and the sweep's limits.
+Record record_of(const std::string& name, const Setting& st, int seed, const PaperArgs& a) {
+  Record r;
+  r.scenario = name;
+  r.setting = st.label;
+  r.seed = seed;
+  r.runs = a.runs;
+  r.max_steps = a.max_steps;
+  r.timeout = a.timeout;
+  return r;
+}
+
 /// One run of the sweep: a planner for `st` with `seed` on `p`, search and post-processing.
 Record run_one(const hybrid::Problem& p, const std::string& name, const Setting& st, int seed,
                const PaperArgs& a) {
@@ -196,19 +208,13 @@ Record run_one(const hybrid::Problem& p, const std::string& name, const Setting&
   const auto t0 = std::chrono::steady_clock::now();
   const double c0 = cpu_seconds();
   const hybrid::Status s = planner.run(a.max_steps, &budget);
-  const hybrid::PlanResult res = planner.post_process();
-  Record r;
-  r.scenario = name;
-  r.setting = st.label;
-  r.seed = seed;
+  planner.post_process();  // timed with the search (time_s); its result is not kept
+  Record r = record_of(name, st, seed, a);
   r.status = hybrid::to_string(s);
   r.steps = planner.counters().steps;
   r.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.cpu_s = cpu_seconds() - c0;
   if (s == hybrid::Status::Solved) r.solution = solution_kind(name, planner.plan_actions());
-  r.runs = a.runs;
-  r.max_steps = a.max_steps;
-  r.timeout = a.timeout;
   return r;
 }
 
@@ -258,14 +264,9 @@ Record run_isolated(const hybrid::Problem& p, const std::string& name, const Set
   const nlohmann::json j = nlohmann::json::parse(out, nullptr, false);
   if (WIFEXITED(status) && WEXITSTATUS(status) == 0 && j.is_object() && record_from_json(j, r, why))
     return r;
-  r.scenario = name;
-  r.setting = st.label;
-  r.seed = seed;
+  r = record_of(name, st, seed, a);
   r.status = WIFSIGNALED(status) ? "crashed: signal " + std::to_string(WTERMSIG(status))
                                  : "crashed: exit " + std::to_string(WEXITSTATUS(status));
-  r.runs = a.runs;
-  r.max_steps = a.max_steps;
-  r.timeout = a.timeout;
   return r;
 }
 
