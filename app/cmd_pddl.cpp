@@ -178,6 +178,8 @@ int run_pddl_plan(const PlanArgs& a) {
                 static_cast<unsigned long long>(r.generated),
                 static_cast<unsigned long long>(r.evaluated),
                 r.search_seconds > 0 ? static_cast<double>(r.evaluated) / r.search_seconds : 0.0);
+    if (r.lookaheads > 0)
+      std::printf("; lookahead states: %llu\n", static_cast<unsigned long long>(r.lookaheads));
     if (res.status == symbolic::SearchStatus::Solved) {
       std::printf("; first plan: cost %s after %.4f s; improvement phases: %d\n",
                   plan_number(r.first_plan_cost).c_str(), r.first_plan_seconds,

@@ -194,7 +194,7 @@ set(G_P01 gripper/p01.pddl)
 set(COST5 [=[^. cost = 5 \(plan length\)$]=])
 
 # --- plans found and checked
-asymov_cli_test(pddl_plan.gripper_ok --stdout [=[^\(pick b1 ra left\)$]=] 0 "${COST5}"
+asymov_cli_test(pddl_plan.gripper_ok --stdout [=[^\(pick b1 ra (left|right)\)$]=] 0 "${COST5}"
                 -- pddl-plan ${G_DOM} ${G_P01})
 asymov_cli_test(pddl_plan.gripper_p02_ok 0 [=[^. cost = 10 \(plan length\)]=]
                 -- pddl-plan ${G_DOM} gripper/p02.pddl)

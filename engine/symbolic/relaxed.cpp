@@ -647,6 +647,7 @@ double RelaxedHeuristic::evaluate(const std::uint64_t* s) {
   }
   preferred_.clear();
   plan_ops_.clear();
+  plan_level_.clear();
   if (!goal_reached_) return kInfinity;
   const ROp& g = rops_[goal_rop_];
   if (kind_ == Kind::Max || kind_ == Kind::Add) {
@@ -671,6 +672,7 @@ double RelaxedHeuristic::evaluate(const std::uint64_t* s) {
       mark_op_[ro.op] = epoch_;
       h += op_cost(ro.op);
       plan_ops_.push_back(ro.op);
+      plan_level_.push_back(cost_[n]);  // when it fires (its conditional effects may differ)
     }
     for (std::uint32_t i = ro.pre_begin; i < ro.pre_end; ++i) stack_.push_back(pre_[i]);
   }
@@ -679,6 +681,19 @@ double RelaxedHeuristic::evaluate(const std::uint64_t* s) {
   }
   std::sort(preferred_.begin(), preferred_.end());
   return h;
+}
+
+std::vector<int> RelaxedHeuristic::relaxed_plan_by_cost() const {
+  std::vector<std::size_t> idx(plan_ops_.size());
+  for (std::size_t i = 0; i < idx.size(); ++i) idx[i] = i;
+  std::sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) {
+    return plan_level_[a] < plan_level_[b] ||
+           (plan_level_[a] == plan_level_[b] && plan_ops_[a] < plan_ops_[b]);
+  });
+  std::vector<int> out;
+  out.reserve(idx.size());
+  for (std::size_t i : idx) out.push_back(plan_ops_[i]);
+  return out;
 }
 
 }  // namespace asymov::symbolic

@@ -38,6 +38,10 @@ class RelaxedHeuristic {
   const std::vector<int>& preferred() const { return preferred_; }
   /// After evaluate() with Kind::FF: the operators of the relaxed plan.
   const std::vector<int>& relaxed_plan() const { return plan_ops_; }
+  /// After evaluate() with Kind::FF: the relaxed plan's operators in order of the cost at which
+  /// they fire in the exploration, ties by id — after the operators whose effects they need,
+  /// but for ties among zero-cost ones (the order YAHSP's lookahead applies them in).
+  std::vector<int> relaxed_plan_by_cost() const;
   /// After evaluate() with Kind::FF: whether `fact` is a subgoal of the relaxed plan (false in
   /// the evaluated state and needed by the plan). FF's helpful actions add such facts.
   bool is_subgoal(int fact) const { return mark_node_[fact] == epoch_; }
@@ -134,6 +138,8 @@ class RelaxedHeuristic {
   std::vector<std::uint32_t> mark_node_, mark_op_;
   std::uint32_t epoch_ = 0;
   std::vector<int> stack_, preferred_, plan_ops_;
+  std::vector<double>
+      plan_level_;  // per plan_ops_ entry: the cost of the fact it was first chosen for
   const std::uint64_t* state_ = nullptr;
   bool goal_reached_ = false;
   std::uint64_t evaluations_ = 0;

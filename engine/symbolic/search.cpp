@@ -256,6 +256,10 @@ struct Searcher::Impl {
   std::vector<double> g, h;
   std::vector<StateId> parent;
   std::vector<int> pop;
+  /// Lazy GBFS with lookahead: the operators that led to each lookahead state; such a state's
+  /// pop is kMacro - (its index here).
+  std::vector<std::vector<int>> macros;
+  static constexpr int kMacro = -2;
   std::vector<std::uint8_t> status;
   Transitions::Scratch scratch;
   std::vector<std::uint64_t> buf;
@@ -433,7 +437,12 @@ struct Searcher::Impl {
   std::vector<int> extract(StateId id) const {
     std::vector<int> plan;
     while (parent[id] != kNoState) {
-      plan.push_back(pop[id]);
+      if (pop[id] <= kMacro) {  // a lookahead's operators, last first
+        const std::vector<int>& seq = macros[static_cast<std::size_t>(kMacro - pop[id])];
+        plan.insert(plan.end(), seq.rbegin(), seq.rend());
+      } else {
+        plan.push_back(pop[id]);
+      }
       id = parent[id];
     }
     std::reverse(plan.begin(), plan.end());
@@ -441,16 +450,25 @@ struct Searcher::Impl {
   }
 
   // ----------------------------------------------------------------------------- lazy GBFS
+  /// Whether lazy GBFS counts actions in h_FF for costs (SearchOptions::unit_cost_guidance).
+  bool unit_cost_guided(const SearchOptions& opt) const {
+    return opt.unit_cost_guidance && opt.landmarks && opt.heuristic == HeuristicKind::FF &&
+           !task.unit_cost && task.num_vars.empty() && task.num_conditions.empty();
+  }
+
+  /// With `probe_per_step` > 0: YAHSP's lookahead from every expanded state (Vidal 2004: the
+  /// relaxed plan's operators applied, in order of cost, wherever they are applicable, and the
+  /// state they lead to evaluated and expanded as a successor), for at most probe_per_step
+  /// expansions per operator of the start's relaxed plan (max_expansions is then ignored).
   SearchResult lazy_gbfs(const std::uint64_t* start, const SearchOptions& opt, Budget& budget,
-                         std::uint64_t max_expansions = ~std::uint64_t{0}) {
+                         std::uint64_t max_expansions = ~std::uint64_t{0},
+                         double probe_per_step = 0) {
     SearchResult res;
     const std::uint64_t expanded0 = stats.expanded;
     reset();
     // With landmarks (the satisficing default) on a task with constant action costs, h_FF
     // counts actions, as lama-first's cost type "one" (SearchOptions::unit_cost_guidance).
-    const bool unit_guided = opt.unit_cost_guidance && opt.landmarks &&
-                             opt.heuristic == HeuristicKind::FF && !task.unit_cost &&
-                             task.num_vars.empty() && task.num_conditions.empty();
+    const bool unit_guided = unit_cost_guided(opt);
     RelaxedHeuristic* rh = unit_guided ? unit_ff() : heuristic(opt.heuristic, true);
     const bool use_pref = opt.preferred && rh && rh->kind() == RelaxedHeuristic::Kind::FF;
     // LAMA's second heuristic: landmark counts, in queues of their own.
@@ -490,6 +508,14 @@ struct Searcher::Impl {
       res.status = SearchStatus::Unsolvable;
       return res;
     }
+    const bool lookahead = probe_per_step > 0 && use_pref && !keep && !opt.helpful_achievers;
+    if (lookahead)
+      max_expansions = static_cast<std::uint64_t>(
+          std::ceil(probe_per_step *
+                    static_cast<double>(std::max<std::size_t>(rh->relaxed_plan().size(), 1))));
+    macros.clear();
+    std::vector<std::uint64_t> ahead(lookahead ? W : 0);
+    std::vector<int> ahead_ops;
     if (lms) {
       acc.resize(LW);
       lms->accept(nullptr, start, acc.data());
@@ -559,11 +585,79 @@ struct Searcher::Impl {
         if (lms) open[3].push_run(hl[id], id, b1, p1);
       }
     };
+    // A state just registered (g, parent and pop set): evaluated, then closed as a goal (true:
+    // `res` holds the plan), as a dead end, or expanded.
+    auto admit = [&](StateId id, const std::uint64_t* s) {
+      h[id] = eval(s);
+      if (lms) {
+        acc.resize((std::size_t{id} + 1) * LW);
+        lms->accept(acc.data() + std::size_t{parent[id]} * LW, s,
+                    acc.data() + std::size_t{id} * LW);
+        hl.push_back(lms->count(s, acc.data() + std::size_t{id} * LW));
+      }
+      if (use_novelty) novel.push_back(h[id] != kInfinity && novelty.novel(s, h[id]));
+      if (h[id] == kInfinity) {
+        status[id] = kDead;
+        return false;
+      }
+      if (tr.is_goal(s)) {
+        res.status = SearchStatus::Solved;
+        res.plan = extract(id);
+        res.cost = g[id];
+        return true;
+      }
+      bool progress = false;
+      if (h[id] < best_h) {
+        best_h = h[id];
+        progress = true;
+      }
+      if (lms && hl[id] < best_l) {
+        best_l = hl[id];
+        progress = true;
+      }
+      if (progress && use_pref) {
+        prio[1] -= 1000;  // boost the preferred queues on progress
+        prio[3] -= 1000;
+      }
+      expand(id);
+      return false;
+    };
+    // YAHSP's lookahead from `id`, just expanded (its relaxed plan is the heuristic's last):
+    // the state it leads to is admitted as a successor. True: `res` holds the plan.
+    auto look_ahead = [&](StateId id) {
+      ahead_ops = rh->relaxed_plan_by_cost();
+      std::copy_n(reg.get(id), W, ahead.begin());
+      std::vector<int> seq;
+      double cost = 0;
+      for (bool applied = true; applied;) {
+        applied = false;
+        for (int& o : ahead_ops) {
+          if (o < 0 || !tr.applicable(ahead.data(), o)) continue;
+          cost += tr.cost(ahead.data(), o);
+          tr.apply(ahead.data(), o, buf.data(), scratch);
+          std::copy_n(buf.data(), W, ahead.begin());
+          seq.push_back(o);
+          o = -1;
+          applied = true;
+        }
+      }
+      if (seq.size() < 2) return false;  // a successor the queues hold already
+      bool is_new;
+      const StateId la = add_state(ahead.data(), is_new);
+      if (!is_new) return false;
+      ++stats.lookaheads;
+      g[la] = g[id] + cost;
+      parent[la] = id;
+      pop[la] = kMacro - static_cast<int>(macros.size());
+      macros.push_back(std::move(seq));
+      return admit(la, ahead.data());
+    };
     if (tr.is_goal(start)) {
       res.status = SearchStatus::Solved;
       return res;
     }
     expand(s0);
+    if (lookahead && look_ahead(s0)) return res;
     while (true) {
       const std::size_t queue_bytes = open[0].bytes() + open[1].bytes() + open[2].bytes() +
                                       open[3].bytes() + open[4].bytes() +
@@ -599,38 +693,8 @@ struct Searcher::Impl {
       g[id] = ng;
       parent[id] = e.parent;
       pop[id] = e.op;
-      h[id] = eval(buf.data());
-      if (lms) {
-        acc.resize((std::size_t{id} + 1) * LW);
-        lms->accept(acc.data() + std::size_t{e.parent} * LW, buf.data(),
-                    acc.data() + std::size_t{id} * LW);
-        hl.push_back(lms->count(buf.data(), acc.data() + std::size_t{id} * LW));
-      }
-      if (use_novelty) novel.push_back(h[id] != kInfinity && novelty.novel(buf.data(), h[id]));
-      if (h[id] == kInfinity) {
-        status[id] = kDead;
-        continue;
-      }
-      if (tr.is_goal(buf.data())) {
-        res.status = SearchStatus::Solved;
-        res.plan = extract(id);
-        res.cost = ng;
-        return res;
-      }
-      bool progress = false;
-      if (h[id] < best_h) {
-        best_h = h[id];
-        progress = true;
-      }
-      if (lms && hl[id] < best_l) {
-        best_l = hl[id];
-        progress = true;
-      }
-      if (progress && use_pref) {
-        prio[1] -= 1000;  // boost the preferred queues on progress
-        prio[3] -= 1000;
-      }
-      expand(id);
+      if (admit(id, buf.data())) return res;
+      if (lookahead && status[id] == kClosed && look_ahead(id)) return res;
     }
   }
 
@@ -896,7 +960,17 @@ struct Searcher::Impl {
           // relaxed plan's applicable operators are preferred (few, sharp); then, with no
           // limit, every applicable achiever of a relaxed-plan subgoal (FF's wider helpful
           // actions, which escape plateaus such as depot's).
-          res = lazy_gbfs(start, opt, budget, opt.first_expansions);
+          res = SearchResult{};
+          res.status = SearchStatus::StepLimit;
+          if (opt.lookahead_probe > 0 && opt.landmarks && !unit_cost_guided(opt)) {
+            // (A lookahead applies every relaxed-plan operator it can, some of them for
+            // nothing: its plans lose their needless steps at once.)
+            res = lazy_gbfs(start, opt, budget, 0, opt.lookahead_probe);
+            if (res.status == SearchStatus::Solved)
+              res.plan = eliminate(start, std::move(res.plan));
+          }
+          if (res.status == SearchStatus::StepLimit && budget.stopped() == Budget::Stop::None)
+            res = lazy_gbfs(start, opt, budget, opt.first_expansions);
           if (res.status == SearchStatus::StepLimit && budget.stopped() == Budget::Stop::None) {
             SearchOptions o2 = opt;
             o2.helpful_achievers = true;

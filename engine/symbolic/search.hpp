@@ -80,6 +80,17 @@ struct SearchOptions {
   /// GBFS portfolio: expansions the first configuration (relaxed-plan helpful actions) gets
   /// before the search restarts preferring all achievers (0: no restart).
   std::uint64_t first_expansions = 30'000;
+  /// GBFS portfolio with landmarks, before the configurations above: a probe with YAHSP's
+  /// lookahead (Vidal 2004) from every expanded state — the relaxed plan's operators applied
+  /// in order of cost wherever they are applicable, and the state they lead to evaluated and
+  /// expanded beside the successors — for lookahead_probe expansions per operator of the
+  /// start's relaxed plan (0: no probe). Where the relaxed plans lead the way it finds a plan
+  /// in a few expansions per step (tidybot p01: 11 594 -> 520 expansions, rovers p35 10 332 ->
+  /// 44, satellite p20 6 242 -> 69); where they mislead (depot's stacks) it takes longer than
+  /// the search without it, and the probe's budget bounds the loss. Not on tasks whose h_FF
+  /// counts actions for costs (unit_cost_guidance): the lookahead is blind to costs
+  /// (transport's plans cost a third more with it).
+  double lookahead_probe = 20;
   /// After the first plan of GBFS / EHC: improve it by weighted A* phases (weights 5, 3, 2,
   /// 1.5, 1) pruned by the best cost, sharing one budget of evaluations, and by action
   /// elimination. A* results are already optimal (with an admissible heuristic).
@@ -130,6 +141,7 @@ const char* to_string(HeuristicKind h);
 
 struct SearchStats {
   std::uint64_t expanded = 0;
+  std::uint64_t lookaheads = 0;  ///< lazy GBFS: lookahead states evaluated
   std::uint64_t generated = 0;
   std::uint64_t evaluated = 0;
   std::uint64_t reopened = 0;

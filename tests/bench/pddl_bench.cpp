@@ -7,15 +7,15 @@
 //                     [--no-symmetry] [--details] [--no-landmarks] [--reasonable-orders]
 //                     [--no-landmark-preferred]
 //                     [--no-improve] [--no-type-exploration] [--no-novelty]
-//                     [--helpful-achievers]
+//                     [--no-lookahead] [--helpful-achievers]
 //                     [--first-expansions N] [--improve-max N] [--improve-work W]
 //                     [--supporter-ties first|last] [--cost-guidance]
 //
 // --details adds a line per instance: the first plan's cost and time, evaluations, generated
-// and registered states, improvement phases, the initial heuristic value.
+// and registered states, lookahead states, improvement phases, the initial heuristic value.
 // --cost-guidance: the first search's h_FF counts cost + 1 per action on tasks with action
 // costs, as before SearchOptions::unit_cost_guidance.
-// The last twelve change the default configuration (symbolic::SearchOptions), for comparisons.
+// The last thirteen change the default configuration (symbolic::SearchOptions), for comparisons.
 //
 // --optimal runs A* with LM-cut (orbit search over object symmetries unless --no-symmetry)
 // on the instances with a listed optimum instead of the default configuration; the cost
@@ -130,11 +130,12 @@ int run_one(const std::string& suite, const Entry& e, double timeout, const Conf
   if (cfg.details) {
     std::printf(
         "  first plan: cost %.0f at %.4f s; evaluated %llu, generated %llu, states %llu, "
-        "improvement phases %d, initial h %.0f\n",
+        "lookaheads %llu, improvement phases %d, initial h %.0f\n",
         r.stats.first_plan_cost, r.stats.first_plan_seconds,
         static_cast<unsigned long long>(r.stats.evaluated),
         static_cast<unsigned long long>(r.stats.generated),
-        static_cast<unsigned long long>(r.stats.states), r.stats.improvement_phases,
+        static_cast<unsigned long long>(r.stats.states),
+        static_cast<unsigned long long>(r.stats.lookaheads), r.stats.improvement_phases,
         r.stats.initial_h);
   }
   std::fflush(stdout);
@@ -185,6 +186,8 @@ int main(int argc, char** argv) {
       cfg.opt.type_exploration = false;
     else if (a == "--no-novelty")
       cfg.opt.novelty = false;
+    else if (a == "--no-lookahead")
+      cfg.opt.lookahead_probe = 0;
     else if (a == "--helpful-achievers")
       cfg.opt.helpful_achievers = true;
     else if (a == "--first-expansions" && i + 1 < argc)
@@ -203,7 +206,7 @@ int main(int argc, char** argv) {
           "usage: %s [--suite DIR] [--filter SUBSTRING] [--timeout S] [--optimal] "
           "[--no-symmetry] [--details]\n"
           "       [--no-landmarks] [--reasonable-orders] [--no-landmark-preferred] [--no-improve] "
-          "[--no-type-exploration] [--no-novelty] [--helpful-achievers]\n"
+          "[--no-type-exploration] [--no-novelty] [--no-lookahead] [--helpful-achievers]\n"
           "       [--first-expansions N] [--improve-max N] [--improve-work W]\n"
           "       [--supporter-ties first|last] [--cost-guidance]\n",
           argv[0]);

@@ -363,6 +363,63 @@ TEST(Search, FirstSearchCountsActionsOnCostedTasks) {
   EXPECT_DOUBLE_EQ(validated_cost(t, improved), 3);
 }
 
+// gripper/p02: four balls to carry across. The default search's lookahead probe applies most
+// of a relaxed plan at once (pick two, move, drop two, ...), so it needs fewer expansions than
+// the plan has steps — a search without it expands every state on its plan but the goal.
+TEST(Search, LookaheadProbeSolvesInFewerExpansionsThanSteps) {
+  auto t = make("gripper", "p02.pddl");
+  ASSERT_TRUE(t.l);
+  SearchOptions opt;
+  opt.improve = false;
+  Budget b1;
+  const SearchResult ahead = t.searcher->solve(opt, b1);
+  ASSERT_EQ(ahead.status, SearchStatus::Solved);
+  EXPECT_GT(ahead.stats.lookaheads, 0u);
+  EXPECT_LT(ahead.stats.expanded, ahead.plan.size());
+  EXPECT_GT(validated_cost(t, ahead), 0);
+
+  opt.lookahead_probe = 0;
+  Budget b2;
+  const SearchResult plain = t.searcher->solve(opt, b2);
+  ASSERT_EQ(plain.status, SearchStatus::Solved);
+  EXPECT_EQ(plain.stats.lookaheads, 0u);
+  EXPECT_GE(plain.stats.expanded, plain.plan.size());
+  EXPECT_GT(validated_cost(t, plain), 0);
+}
+
+// A probe whose budget runs out leaves the task to the search without lookahead: the same
+// plan as with no probe at all, found after the probe's expansions. Budget 0.1 expansions per
+// relaxed-plan step: one on gripper/p02 (the start and its lookahead state), not enough.
+TEST(Search, LookaheadProbeOutOfBudgetFallsBackToTheSearchWithout) {
+  auto t = make("gripper", "p02.pddl");
+  ASSERT_TRUE(t.l);
+  SearchOptions opt;
+  opt.improve = false;
+  opt.lookahead_probe = 0.1;
+  Budget b1;
+  const SearchResult probed = t.searcher->solve(opt, b1);
+  ASSERT_EQ(probed.status, SearchStatus::Solved);
+  opt.lookahead_probe = 0;
+  Budget b2;
+  const SearchResult plain = t.searcher->solve(opt, b2);
+  ASSERT_EQ(plain.status, SearchStatus::Solved);
+  EXPECT_EQ(probed.plan, plain.plan);
+  EXPECT_GT(probed.stats.expanded, plain.stats.expanded);
+  EXPECT_GT(probed.stats.lookaheads, 0u);
+}
+
+// The lookahead follows relaxed plans, blind to action costs: tasks whose first search counts
+// actions for costs (roads/p01) get no probe.
+TEST(Search, NoLookaheadProbeOnCostedTasks) {
+  auto t = make("roads");
+  ASSERT_TRUE(t.l);
+  Budget budget;
+  const SearchResult res = t.searcher->solve({}, budget);
+  ASSERT_EQ(res.status, SearchStatus::Solved);
+  EXPECT_EQ(res.stats.lookaheads, 0u);
+  EXPECT_DOUBLE_EQ(validated_cost(t, res), 3);
+}
+
 TEST(Search, StatsAreFilledIn) {
   auto t = make("gripper");
   ASSERT_TRUE(t.l);
