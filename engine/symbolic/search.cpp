@@ -260,6 +260,10 @@ struct Searcher::Impl {
   /// pop is kMacro - (its index here).
   std::vector<std::vector<int>> macros;
   static constexpr int kMacro = -2;
+  /// Lazy GBFS's landmarks, of the start state landmarks_start.
+  std::unique_ptr<Landmarks> landmarks;
+  std::vector<std::uint64_t> landmarks_start;
+  bool landmarks_reasonable = false;
   std::vector<std::uint8_t> status;
   Transitions::Scratch scratch;
   std::vector<std::uint64_t> buf;
@@ -472,10 +476,16 @@ struct Searcher::Impl {
     RelaxedHeuristic* rh = unit_guided ? unit_ff() : heuristic(opt.heuristic, true);
     const bool use_pref = opt.preferred && rh && rh->kind() == RelaxedHeuristic::Kind::FF;
     // LAMA's second heuristic: landmark counts, in queues of their own.
-    std::unique_ptr<Landmarks> lms;
+    const Landmarks* lms = nullptr;
     if (opt.landmarks && rh) {
-      lms = std::make_unique<Landmarks>(tr, start, 20000, opt.reasonable_orders);
-      if (lms->size() == 0) lms.reset();
+      // Found once per start (the portfolio's searches share them).
+      if (!landmarks || landmarks_reasonable != opt.reasonable_orders ||
+          !std::equal(start, start + W, landmarks_start.begin())) {
+        landmarks = std::make_unique<Landmarks>(tr, start, 20000, opt.reasonable_orders);
+        landmarks_start.assign(start, start + W);
+        landmarks_reasonable = opt.reasonable_orders;
+      }
+      if (landmarks->size() > 0) lms = landmarks.get();
     }
     if (rh) {
       const bool last = opt.supporter_ties == SearchOptions::Ties::Last ||
@@ -962,7 +972,8 @@ struct Searcher::Impl {
           // actions, which escape plateaus such as depot's).
           res = SearchResult{};
           res.status = SearchStatus::StepLimit;
-          if (opt.lookahead_probe > 0 && opt.landmarks && !unit_cost_guided(opt)) {
+          if (opt.lookahead_probe > 0 && opt.landmarks && opt.preferred &&
+              opt.heuristic == HeuristicKind::FF && !unit_cost_guided(opt)) {
             // (A lookahead applies every relaxed-plan operator it can, some of them for
             // nothing: its plans lose their needless steps at once.)
             res = lazy_gbfs(start, opt, budget, 0, opt.lookahead_probe);
