@@ -966,10 +966,11 @@ struct Searcher::Impl {
     switch (opt.algorithm) {
       case Algorithm::Gbfs:
         if (opt.first_expansions > 0 && !opt.helpful_achievers) {
-          // A two-configuration portfolio, both with landmark and h_FF queues: first the
-          // relaxed plan's applicable operators are preferred (few, sharp); then, with no
-          // limit, every applicable achiever of a relaxed-plan subgoal (FF's wider helpful
-          // actions, which escape plateaus such as depot's).
+          // A portfolio, all with landmark and h_FF queues: a short probe with lookahead
+          // (SearchOptions::lookahead_probe); then the relaxed plan's applicable operators are
+          // preferred (few, sharp); then, with no limit, every applicable achiever of a
+          // relaxed-plan subgoal (FF's wider helpful actions, which escape plateaus such as
+          // depot's). Each starts afresh but for the landmarks.
           res = SearchResult{};
           res.status = SearchStatus::StepLimit;
           if (opt.lookahead_probe > 0 && opt.landmarks && opt.preferred &&

@@ -78,7 +78,8 @@ struct SearchOptions {
   /// are preferred too (the union with h_FF's goes to both preferred queues, as in LAMA).
   bool landmark_preferred = true;
   /// GBFS portfolio: expansions the first configuration (relaxed-plan helpful actions) gets
-  /// before the search restarts preferring all achievers (0: no restart).
+  /// before the search restarts preferring all achievers (0: no portfolio, one search
+  /// without restart or lookahead probe).
   std::uint64_t first_expansions = 30'000;
   /// GBFS portfolio with landmarks, before the configurations above: a probe with YAHSP's
   /// lookahead (Vidal 2004) from every expanded state — the relaxed plan's operators applied
