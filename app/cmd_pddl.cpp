@@ -93,7 +93,7 @@ struct PlanArgs {
   double timeout = 0, weight = 3;
   std::uint64_t memory_mb = 8192;
   bool stats = false, no_improve = false, no_preferred = false;
-  bool no_symmetry = false;
+  bool no_symmetry = false, no_lookahead = false;
   int max_nesting = 256;
   LimitFlags limits;
 };
@@ -149,6 +149,7 @@ int run_pddl_plan(const PlanArgs& a) {
   opt.improve = !a.no_improve;
   opt.preferred = !a.no_preferred;
   opt.symmetry = !a.no_symmetry;
+  if (a.no_lookahead) opt.lookahead_probe = 0;
 
   symbolic::Transitions tr(task);
   symbolic::Searcher searcher(tr);
@@ -283,6 +284,8 @@ Runner add_pddl_plan(CLI::App& app) {
   app.add_flag("--stats", a->stats, "print sizes, times, expansions and memory as ';' comments");
   app.add_flag("--no-improve", a->no_improve, "stop at the first plan (no anytime improvement)");
   app.add_flag("--no-preferred", a->no_preferred, "do not use helpful actions");
+  app.add_flag("--no-lookahead", a->no_lookahead,
+               "gbfs: no lookahead probe before the searches (README \"Lookahead probe\")");
   app.add_flag("--no-symmetry", a->no_symmetry,
                "astar: do not prune object symmetries (orbit search)");
   return [a] { return run_pddl_plan(*a); };

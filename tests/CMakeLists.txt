@@ -198,6 +198,12 @@ asymov_cli_test(pddl_plan.gripper_ok --stdout [=[^\(pick b1 ra (left|right)\)$]=
                 -- pddl-plan ${G_DOM} ${G_P01})
 asymov_cli_test(pddl_plan.gripper_p02_ok 0 [=[^. cost = 10 \(plan length\)]=]
                 -- pddl-plan ${G_DOM} gripper/p02.pddl)
+# The default search's lookahead probe reports its states; --no-lookahead makes none.
+asymov_cli_test(pddl_plan.lookahead_states_reported 0 [=[^. lookahead states: [1-9]]=]
+                -- pddl-plan ${G_DOM} gripper/p02.pddl --stats)
+asymov_cli_test(pddl_plan.no_lookahead --no-match [=[lookahead states]=]
+                --validate ${G_DOM} gripper/p02.pddl @TMP@/plan 0 [=[^. cost = 10 \(plan length\)]=]
+                -- pddl-plan ${G_DOM} gripper/p02.pddl --stats --no-lookahead --plan @TMP@/plan)
 asymov_cli_test(pddl_plan.goal_already_true --no-match [=[^\(]=] 0 [=[^. cost = 0 \(plan length\)]=]
                 -- pddl-plan ${G_DOM} gripper/at-goal.pddl)
 asymov_cli_test(pddl_plan.briefcase_conditional_forall --stdout [=[\(move-briefcase home office\)]=]
