@@ -1821,6 +1821,11 @@ struct Planner::Impl {
     // The way the action wants to go (its roadmap path as if alone): a candidate that leaves
     // the body on it cannot help, and is skipped before any history is re-validated.
     const WantedPath wp = off_the_way ? wanted_path(h, op) : WantedPath{};
+    // The trace events' body, what it is re-instantiated as, and the step.
+    const std::string which =
+        "\"body\": " + json_str(b.kind == 0 ? w.objects[b.index].name : w.robots[b.index].name) +
+        ", \"as\": " + (off_the_way ? "\"blocker\"" : "\"placement\"") +
+        ", \"at_step\": " + std::to_string(j);
     const Step& sj2 = h.chain[j];
     int tried = 0, filtered = 0;
     struct Revalidating {
@@ -1864,9 +1869,7 @@ struct Planner::Impl {
         continue;
       }
       ++counters.reinstantiations;
-      emit("\"event\": \"reinstantiated\", \"body\": " +
-           json_str(b.kind == 0 ? w.objects[b.index].name : w.robots[b.index].name) + ", \"as\": " +
-           (off_the_way ? "\"blocker\"" : "\"placement\"") + ", \"at_step\": " + std::to_string(j) +
+      emit("\"event\": \"reinstantiated\", " + which +
            ", \"action\": " + json_str(task.ops[h.chain[j].op].name) +
            ", \"revalidated\": " + std::to_string(h.chain.size() - static_cast<std::size_t>(j)));
       rev.geo = std::move(g);
@@ -1875,9 +1878,7 @@ struct Planner::Impl {
       oc = std::move(r);
       return true;
     }
-    emit("\"event\": \"reinstantiation-failed\", \"body\": " +
-         json_str(b.kind == 0 ? w.objects[b.index].name : w.robots[b.index].name) + ", \"as\": " +
-         (off_the_way ? "\"blocker\"" : "\"placement\"") + ", \"at_step\": " + std::to_string(j) +
+    emit("\"event\": \"reinstantiation-failed\", " + which +
          ", \"candidates\": " + std::to_string(cands.size()) +
          ", \"off_the_way\": " + std::to_string(cands.size() - static_cast<std::size_t>(filtered)) +
          ", \"history_invalid\": " + std::to_string(fail_chain) +

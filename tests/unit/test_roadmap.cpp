@@ -651,6 +651,29 @@ void expect_path_of_length(const Roadmap& rm, const std::vector<int>& p, int a, 
   EXPECT_EQ(distinct.size(), p.size()) << "path visits a node twice";
 }
 
+/// Paths among bodies checked against Dijkstra over what is valid (`valid`): how many were
+/// found, how many pairs were cut off, and how many paths went round the bodies.
+struct PathTally {
+  int found = 0, none = 0, detours = 0;
+  /// shortest_path(a, b) under `objects` and `robots`: empty exactly when Dijkstra finds none,
+  /// else as long as Dijkstra's. Returns the path.
+  std::vector<int> check(Roadmap& rm, int a, int b, const std::vector<ObjectAt>& objects,
+                         const std::vector<RobotAt>& robots, const Validity& valid,
+                         const std::string& where) {
+    const double best = dijkstra(rm, a, b, &valid);
+    std::vector<int> p = rm.shortest_path(a, b, objects, robots);
+    if (!std::isfinite(best)) {
+      EXPECT_TRUE(p.empty()) << where << ": " << a << " -> " << b;
+      ++none;
+      return p;
+    }
+    expect_path_of_length(rm, p, a, b, best);
+    ++found;
+    if (best > dijkstra(rm, a, b) + 1e-9) ++detours;
+    return p;
+  }
+};
+
 void expect_shortest(const Roadmap& rm, int a, int b) {
   expect_path_of_length(rm, rm.shortest_path(a, b), a, b, dijkstra(rm, a, b));
 }
@@ -1355,29 +1378,20 @@ TEST(RoadmapShortestPath, AmongBodiesStaysShortestAsTheRoadmapGrows) {
   ASSERT_EQ(rm.node_count(), 402);
   const ObjectAt box{0, translation(-1.0, 0.2, 0), -1};
   rm.index_for_search();
-  int found = 0, none = 0, detours = 0;
+  PathTally tally;
   for (int round = 0; round < 4; ++round) {
     const Validity valid = validity(rm, robot_query(rm, {box}));
     const int n = rm.node_count();
     for (int i = 0; i < 50; ++i) {
       const int a = (i * 7919 + round) % n, b = (i * 104729 + 17 * round + 5) % n;
-      const double best = dijkstra(rm, a, b, &valid);
-      const std::vector<int> p = rm.shortest_path(a, b, {box}, {});
-      if (!std::isfinite(best)) {
-        EXPECT_TRUE(p.empty()) << "round " << round << ": " << a << " -> " << b;
-        ++none;
-        continue;
-      }
-      expect_path_of_length(rm, p, a, b, best);
-      ++found;
-      if (best > dijkstra(rm, a, b) + 1e-9) ++detours;
+      tally.check(rm, a, b, {box}, {}, valid, "round " + std::to_string(round));
     }
     rm.extend(round < 2 ? 5 : 420);  // a few edges to catch up with, then a doubling
   }
   std::printf("grown to %d nodes: %d paths checked (%d round the box), %d pairs cut off\n",
-              rm.node_count(), found, detours, none);
-  EXPECT_GT(found, 150);
-  EXPECT_GT(detours, 0);
+              rm.node_count(), tally.found, tally.detours, tally.none);
+  EXPECT_GT(tally.found, 150);
+  EXPECT_GT(tally.detours, 0);
   EXPECT_GT(rm.node_count(), 2 * 402);
 }
 
@@ -1402,7 +1416,7 @@ TEST(RoadmapShortestPath, UnderMovableBodiesMatchesDijkstraOverValidNodesAndEdge
                                 {{a_elsewhere, b_elsewhere}, {}},
                                 {{}, {other}},
                                 {{b_elsewhere}, {other}}};
-  int found = 0, none = 0, detours = 0;
+  PathTally tally;
   for (std::size_t ci = 0; ci < cases.size(); ++ci) {
     const Case& c = cases[ci];
     const Validity valid = validity(rm, robot_query(rm, c.objects, c.robots));
@@ -1410,17 +1424,9 @@ TEST(RoadmapShortestPath, UnderMovableBodiesMatchesDijkstraOverValidNodesAndEdge
       EXPECT_EQ(rm.accessible(a, c.objects, c.robots), brute_accessible(rm, a, c.objects, c.robots))
           << "case " << ci << " from " << a;
       for (int b = 5; b < 152; b += 17) {
-        const double best = dijkstra(rm, a, b, &valid);
-        const std::vector<int> p = rm.shortest_path(a, b, c.objects, c.robots);
+        const std::vector<int> p =
+            tally.check(rm, a, b, c.objects, c.robots, valid, "case " + std::to_string(ci));
         EXPECT_EQ(rm.shortest_path(a, b, c.objects, c.robots), p) << "cached, case " << ci;
-        if (!std::isfinite(best)) {
-          EXPECT_TRUE(p.empty()) << "case " << ci << ": " << a << " -> " << b;
-          ++none;
-          continue;
-        }
-        expect_path_of_length(rm, p, a, b, best);
-        ++found;
-        if (best > dijkstra(rm, a, b) + 1e-9) ++detours;
       }
       // reach_random: a target drawn among the reachable ones, with its shortest valid path;
       // empty exactly when none is reachable; over draws, more than one target comes.
@@ -1452,11 +1458,11 @@ TEST(RoadmapShortestPath, UnderMovableBodiesMatchesDijkstraOverValidNodesAndEdge
       }
     }
   }
-  std::printf("constrained: %d paths, %d longer than free, %d pairs cut off\n", found, detours,
-              none);
-  EXPECT_GT(found, 50);
-  EXPECT_GT(detours, 0) << "no body ever made a path longer";
-  EXPECT_GT(none, 0) << "no body ever cut a pair off";
+  std::printf("constrained: %d paths, %d longer than free, %d pairs cut off\n", tally.found,
+              tally.detours, tally.none);
+  EXPECT_GT(tally.found, 50);
+  EXPECT_GT(tally.detours, 0) << "no body ever made a path longer";
+  EXPECT_GT(tally.none, 0) << "no body ever cut a pair off";
   // Through the opening with a box in it: no path from one side to the other.
   int left = -1, right = -1;
   for (int u = 0; u < 150; ++u) (rm.node(u).q[0] < 0 ? left : right) = u;

@@ -363,24 +363,28 @@ TEST(Search, FirstSearchCountsActionsOnCostedTasks) {
   EXPECT_DOUBLE_EQ(validated_cost(t, improved), 3);
 }
 
+/// The default search's first plan (no improvement) with lookahead probe `probe`.
+SearchResult first_plan(const Task& t, double probe) {
+  SearchOptions opt;
+  opt.improve = false;
+  opt.lookahead_probe = probe;
+  Budget budget;
+  return t.searcher->solve(opt, budget);
+}
+
 // gripper/p02: four balls to carry across. The default search's lookahead probe applies most
 // of a relaxed plan at once (pick two, move, drop two, ...), so it needs fewer expansions than
 // the plan has steps — a search without it expands every state on its plan but the goal.
 TEST(Search, LookaheadProbeSolvesInFewerExpansionsThanSteps) {
   auto t = make("gripper", "p02.pddl");
   ASSERT_TRUE(t.l);
-  SearchOptions opt;
-  opt.improve = false;
-  Budget b1;
-  const SearchResult ahead = t.searcher->solve(opt, b1);
+  const SearchResult ahead = first_plan(t, SearchOptions{}.lookahead_probe);
   ASSERT_EQ(ahead.status, SearchStatus::Solved);
   EXPECT_GT(ahead.stats.lookaheads, 0u);
   EXPECT_LT(ahead.stats.expanded, ahead.plan.size());
   EXPECT_GT(validated_cost(t, ahead), 0);
 
-  opt.lookahead_probe = 0;
-  Budget b2;
-  const SearchResult plain = t.searcher->solve(opt, b2);
+  const SearchResult plain = first_plan(t, 0);
   ASSERT_EQ(plain.status, SearchStatus::Solved);
   EXPECT_EQ(plain.stats.lookaheads, 0u);
   EXPECT_GE(plain.stats.expanded, plain.plan.size());
@@ -393,15 +397,9 @@ TEST(Search, LookaheadProbeSolvesInFewerExpansionsThanSteps) {
 TEST(Search, LookaheadProbeOutOfBudgetFallsBackToTheSearchWithout) {
   auto t = make("gripper", "p02.pddl");
   ASSERT_TRUE(t.l);
-  SearchOptions opt;
-  opt.improve = false;
-  opt.lookahead_probe = 0.1;
-  Budget b1;
-  const SearchResult probed = t.searcher->solve(opt, b1);
+  const SearchResult probed = first_plan(t, 0.1);
   ASSERT_EQ(probed.status, SearchStatus::Solved);
-  opt.lookahead_probe = 0;
-  Budget b2;
-  const SearchResult plain = t.searcher->solve(opt, b2);
+  const SearchResult plain = first_plan(t, 0);
   ASSERT_EQ(plain.status, SearchStatus::Solved);
   EXPECT_EQ(probed.plan, plain.plan);
   EXPECT_GT(probed.stats.expanded, plain.stats.expanded);
