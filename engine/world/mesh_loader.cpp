@@ -366,6 +366,8 @@ void read_reply(int fd, const std::string& path, const MeshLimits& lim,
       if (h.message_bytes > msg.size() ||
           !read_all(fd, msg.data(), msg.size(), deadline, timed_out))
         broken = "the mesh importer's message was cut off";
+      else if (msg.empty())
+        broken = "the mesh importer sent an error without a message";
       else
         result =
             io_error(path, msg, static_cast<Diagnostic::Kind>(std::min<std::uint32_t>(h.kind, 3)));

@@ -192,13 +192,15 @@ namespace {
 
 /// The importer process's reply (mesh_loader.cpp's Header, then vertices and triangles), as
 /// bytes in a pipe, decoded by the parent's side.
+/// `status` 1: an error reply, with no message (vertices and triangles then ignored).
 Diagnostic reply_error(const std::vector<Eigen::Vector3d>& v,
                        const std::vector<std::array<std::uint32_t, 3>>& t,
-                       std::size_t cut = std::string::npos) {
+                       std::size_t cut = std::string::npos, std::uint32_t status = 0) {
   struct {
     std::uint32_t magic = 0x4d534831, status = 0, kind = 0, pad = 0;
     std::uint64_t vertices, triangles, message_bytes = 0;
   } h;
+  h.status = status;
   h.vertices = v.size();
   h.triangles = t.size();
   std::string bytes(reinterpret_cast<const char*>(&h), sizeof h);
@@ -218,7 +220,8 @@ Diagnostic reply_error(const std::vector<Eigen::Vector3d>& v,
 
 // What the parent accepts from the importer process holds the same promises as an import in
 // process (found while writing fuzz_mesh_file: a reply with no triangles, or a vertex at 1e300,
-// was accepted, and an OMPL.app robot of no vertices is centred on 0 / 0).
+// was accepted, and an OMPL.app robot of no vertices is centred on 0 / 0; later, an error reply
+// without a message).
 TEST(MeshLimits, TheImportersReplyIsChecked) {
   const std::vector<Eigen::Vector3d> v{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
   EXPECT_EQ(reply_error(v, {{0, 1, 2}}).message, "loaded");
@@ -229,6 +232,9 @@ TEST(MeshLimits, TheImportersReplyIsChecked) {
             "the mesh importer sent a triangle with a vertex out of range");
   EXPECT_EQ(reply_error(v, {{0, 1, 2}}, 50).message, "the mesh importer's triangles were cut off");
   EXPECT_EQ(reply_error(v, {{0, 1, 2}}, 10).message, "the mesh importer stopped without a result");
+  // (fuzz_mesh_file: an error reply with no message gave a diagnostic with none.)
+  EXPECT_EQ(reply_error({}, {}, std::string::npos, 1).message,
+            "the mesh importer sent an error without a message");
 }
 
 // All the meshes of one world together: the error is at the shape that passes the limit,
