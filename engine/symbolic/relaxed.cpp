@@ -165,6 +165,7 @@ RelaxedHeuristic::RelaxedHeuristic(const Transitions& tr, Kind kind, bool cost_p
   mark_node_.assign(num_nodes_, 0);
   mark_op_.assign(task_.ops.size(), 0);
   heap_.reserve(1024);
+  fast_ = buckets_on_ && kind_ != Kind::Max && !any_num_effects_;
 }
 
 void RelaxedHeuristic::prune_irrelevant() {
@@ -240,7 +241,7 @@ double RelaxedHeuristic::op_cost(int op) const {
   return op < 0 ? 0 : op_cost_[op];
 }
 
-void RelaxedHeuristic::push(double c, int node) {
+inline void RelaxedHeuristic::push(double c, int node) {
   if (buckets_on_ && c < static_cast<double>(kMaxBuckets)) {
     const auto k = static_cast<std::size_t>(c);
     if (in_bucket_ && k <= cur_bucket_) {
@@ -261,6 +262,82 @@ void RelaxedHeuristic::set_rec_cost(int r, double c) {
   std::memcpy(&rec_[rec_begin_[r] + kCost], &c, sizeof c);
 }
 
+void RelaxedHeuristic::tie(int f, int r, bool positive) {
+  if (event_[f] == event_id_) {
+    if (!ties_last_ || !positive) {
+      if (!(ties_last_ && positive_[f]) && r < supporter_[f]) supporter_[f] = r;
+    } else if (!positive_[f] || r > supporter_[f]) {
+      supporter_[f] = r;
+      positive_[f] = 1;
+    }
+  } else if (ties_last_ && positive) {
+    supporter_[f] = r;  // its preconditions cost less than c: no cycle
+    event_[f] = event_id_;
+    positive_[f] = 1;
+  }
+}
+
+[[gnu::always_inline]] inline void RelaxedHeuristic::push_bucket(double c, int node) {
+  // push() with buckets on
+  if (c < static_cast<double>(kMaxBuckets)) {
+    const auto k = static_cast<std::size_t>(c);
+    if (!(in_bucket_ && k <= cur_bucket_) && k < buckets_.size()) {
+      buckets_[k].push_back(node);
+      if (k >= top_bucket_) top_bucket_ = k + 1;
+      return;
+    }
+  }
+  push(c, node);
+}
+
+template <bool kFast>
+[[gnu::always_inline]] inline void RelaxedHeuristic::fire(std::uint32_t o, double acc) {
+  const std::uint32_t* rec = &rec_[o];
+  const int r = static_cast<int>(rec[kId]);
+  if (r == goal_rop_) {
+    goal_reached_ = true;
+    return;
+  }
+  // Sums of integers below 2^53 are exact in any order; other sums are redone in the order a
+  // running sum would have added the costs.
+  if (kFast ? !(acc < 0x1p53) && rec[kNumPre] > 1
+            : kind_ != Kind::Max && !(buckets_on_ && acc < 0x1p53) && rec[kNumPre] > 1)
+    acc = settle_order_sum(rec);
+  double cost;
+  std::memcpy(&cost, rec + kCost, sizeof cost);
+  const double c = acc + cost;
+  const std::uint32_t* add = rec + kHead + rec[kNumPre];
+  const std::uint32_t nadd = rec[kNumAdd];
+  // The ops whose last precondition is the same node fire in the list's order, not in id
+  // order: a tie within one such event goes as if they had fired in id order (the first to
+  // fire, or with ties_last_ the last one of positive cost, else the first), across events to
+  // the earlier one (to the later one of positive cost with ties_last_). Ties are rare: they
+  // are settled out of line.
+  const bool positive = cost > 0;
+  for (std::uint32_t i = 0; i < nadd; ++i) {
+    const auto f = static_cast<int>(add[i]);
+    const double cf = cost_[f];
+    if (c < cf) {
+      cost_[f] = c;
+      supporter_[f] = r;
+      event_[f] = event_id_;
+      positive_[f] = positive;
+      if (kFast) {
+        push_bucket(c, f);
+      } else {
+        push(c, f);
+      }
+    } else if (c == cf) {
+      tie(f, r, positive);
+    }
+  }
+  if (!kFast && any_num_effects_ && rops_[r].num) {
+    fired_[r] = 1;
+    push(c, num_nodes_ + r);  // numeric effects take effect at cost c
+  }
+}
+
+template <bool kFast>
 void RelaxedHeuristic::settle(double c, int node) {
   if (c > cost_[node] || settled_[node] == epoch_) return;  // stale
   settled_[node] = epoch_;
@@ -271,7 +348,7 @@ void RelaxedHeuristic::settle(double c, int node) {
   // is settled when one starts), so they need no reset, and an op whose watched precondition
   // stays costly is not touched again while its cheap ones settle. The scan adds up (or takes
   // the max of) the costs of the settled preconditions it passes, for the op's firing cost.
-  const bool is_max = kind_ == Kind::Max;
+  const bool is_max = !kFast && kind_ == Kind::Max;
   const std::uint32_t b = watchers_begin_[node], n = watchers_size_[node];
   std::uint32_t keep = 0;
   for (std::uint32_t i = 0; i < n; ++i) {
@@ -294,7 +371,7 @@ void RelaxedHeuristic::settle(double c, int node) {
       }
       if (j == pos) {
         watchers_[b + keep++] = o;
-        fire(o, acc);
+        fire<kFast>(o, acc);
         if (goal_reached_) {  // the rest keep their watches
           for (++i; i < n; ++i) watchers_[b + keep++] = watchers_[b + i];
           break;
@@ -352,6 +429,7 @@ void RelaxedHeuristic::sort_nodes(std::vector<int>& b) {
   b.resize(k);
 }
 
+template <bool kFast>
 void RelaxedHeuristic::explore_buckets() {
   for (cur_bucket_ = 0; cur_bucket_ < top_bucket_ && !goal_reached_; ++cur_bucket_) {
     if (buckets_[cur_bucket_].empty()) continue;
@@ -373,10 +451,10 @@ void RelaxedHeuristic::explore_buckets() {
       } else {
         break;
       }
-      if (node >= num_nodes_) {
+      if (!kFast && node >= num_nodes_) {
         widen(node - num_nodes_, c);  // numeric effects of a fired relaxed op (see fire)
       } else {
-        settle(c, node);
+        settle<kFast>(c, node);
       }
     }
     in_bucket_ = false;
@@ -534,56 +612,6 @@ void RelaxedHeuristic::widen(int r, double c) {
   }
 }
 
-void RelaxedHeuristic::fire(std::uint32_t o, double acc) {
-  const std::uint32_t* rec = &rec_[o];
-  const int r = static_cast<int>(rec[kId]);
-  if (r == goal_rop_) {
-    goal_reached_ = true;
-    return;
-  }
-  // Sums of integers below 2^53 are exact in any order; other sums are redone in the order a
-  // running sum would have added the costs.
-  if (kind_ != Kind::Max && !(buckets_on_ && acc < 0x1p53) && rec[kNumPre] > 1)
-    acc = settle_order_sum(rec);
-  double cost;
-  std::memcpy(&cost, rec + kCost, sizeof cost);
-  const double c = acc + cost;
-  const std::uint32_t* add = rec + kHead + rec[kNumPre];
-  const std::uint32_t nadd = rec[kNumAdd];
-  // The ops whose last precondition is the same node fire in the list's order, not in id
-  // order: a tie within one such event goes as if they had fired in id order (the first to
-  // fire, or with ties_last_ the last one of positive cost, else the first), across events to
-  // the earlier one (to the later one of positive cost with ties_last_).
-  const bool positive = cost > 0;
-  for (std::uint32_t i = 0; i < nadd; ++i) {
-    const auto f = static_cast<int>(add[i]);
-    if (c < cost_[f]) {
-      cost_[f] = c;
-      supporter_[f] = r;
-      event_[f] = event_id_;
-      positive_[f] = positive;
-      push(c, f);
-    } else if (c == cost_[f]) {
-      if (event_[f] == event_id_) {
-        if (!ties_last_ || !positive) {
-          if (!(ties_last_ && positive_[f]) && r < supporter_[f]) supporter_[f] = r;
-        } else if (!positive_[f] || r > supporter_[f]) {
-          supporter_[f] = r;
-          positive_[f] = 1;
-        }
-      } else if (ties_last_ && positive) {
-        supporter_[f] = r;  // its preconditions cost less than c: no cycle
-        event_[f] = event_id_;
-        positive_[f] = 1;
-      }
-    }
-  }
-  if (any_num_effects_ && rops_[r].num) {
-    fired_[r] = 1;
-    push(c, num_nodes_ + r);  // numeric effects take effect at cost c
-  }
-}
-
 double RelaxedHeuristic::evaluate(const std::uint64_t* s) {
   ++evaluations_;
   state_ = s;
@@ -633,8 +661,12 @@ double RelaxedHeuristic::evaluate(const std::uint64_t* s) {
     }
   }
   next_event();  // they fire as if in one settle, in id order
-  for (int r : no_pre_rops_) fire(rec_begin_[r], 0);
-  if (buckets_on_) explore_buckets();
+  for (int r : no_pre_rops_) fire<false>(rec_begin_[r], 0);
+  if (fast_) {
+    explore_buckets<true>();
+  } else if (buckets_on_) {
+    explore_buckets<false>();
+  }
   while (!heap_.empty() && !goal_reached_) {
     std::pop_heap(heap_.begin(), heap_.end(), std::greater<>());
     const auto [c, node] = heap_.back();
@@ -643,7 +675,7 @@ double RelaxedHeuristic::evaluate(const std::uint64_t* s) {
       widen(node - num_nodes_, c);
       continue;
     }
-    settle(c, node);
+    settle<false>(c, node);
   }
   preferred_.clear();
   plan_ops_.clear();

@@ -64,9 +64,16 @@ class RelaxedHeuristic {
     const std::vector<task::NumEffect>* num;  // may be null
   };
   void prune_irrelevant();
+  // kFast: the specialisation for h_add / h_FF with bucketed costs and no numeric effects
+  // (fast_), the common case; both give the same values and supporters.
+  template <bool kFast>
   void fire(std::uint32_t rec, double acc);
   void push(double c, int node);
+  void push_bucket(double c, int node);
+  void tie(int fact, int r, bool positive);
+  template <bool kFast>
   void settle(double c, int node);
+  template <bool kFast>
   void explore_buckets();
   void sort_nodes(std::vector<int>& bucket);
   Interval eval_interval(const task::NumExpr& e) const;
@@ -130,6 +137,7 @@ class RelaxedHeuristic {
   // supporters.
   static constexpr std::size_t kMaxBuckets = std::size_t{1} << 18;
   bool buckets_on_ = false;
+  bool fast_ = false;  // buckets_on_, not h_max, no numeric effects
   std::vector<std::vector<int>> buckets_;
   std::vector<int> extra_;                // min-heap: nodes pushed at the cost being settled
   std::vector<std::uint64_t> node_bits_;  // sort_nodes' scratch, all zero between calls
