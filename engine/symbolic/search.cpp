@@ -967,22 +967,25 @@ struct Searcher::Impl {
       case Algorithm::Gbfs:
         if (opt.first_expansions > 0 && !opt.helpful_achievers) {
           // A portfolio, all with landmark and h_FF queues: a short probe with lookahead
-          // (SearchOptions::lookahead_probe); then the relaxed plan's applicable operators are
-          // preferred (few, sharp); then, with no limit, every applicable achiever of a
-          // relaxed-plan subgoal (FF's wider helpful actions, which escape plateaus such as
-          // depot's). Each starts afresh but for the landmarks.
+          // (SearchOptions::lookahead_probe) or, where there is none, the relaxed plan's
+          // applicable operators preferred (few, sharp) for a while; then, with no limit, every
+          // applicable achiever of a relaxed-plan subgoal (FF's wider helpful actions, which
+          // escape plateaus such as depot's). Each starts afresh but for the landmarks.
           res = SearchResult{};
           res.status = SearchStatus::StepLimit;
           if (opt.lookahead_probe > 0 && opt.landmarks && opt.preferred &&
               opt.heuristic == HeuristicKind::FF && !unit_cost_guided(opt)) {
             // (A lookahead applies every relaxed-plan operator it can, some of them for
-            // nothing: its plans lose their needless steps at once.)
+            // nothing: its plans lose their needless steps at once.) The probe follows the
+            // relaxed plans already: when it runs out they mislead, and following them without
+            // the lookahead does no better (depot p19 10 549 expansions after it, 1 258 with
+            // the helpful achievers at once).
             res = lazy_gbfs(start, opt, budget, 0, opt.lookahead_probe);
             if (res.status == SearchStatus::Solved)
               res.plan = eliminate(start, std::move(res.plan));
-          }
-          if (res.status == SearchStatus::StepLimit && budget.stopped() == Budget::Stop::None)
+          } else if (budget.stopped() == Budget::Stop::None) {
             res = lazy_gbfs(start, opt, budget, opt.first_expansions);
+          }
           if (res.status == SearchStatus::StepLimit && budget.stopped() == Budget::Stop::None) {
             SearchOptions o2 = opt;
             o2.helpful_achievers = true;

@@ -79,7 +79,8 @@ struct SearchOptions {
   bool landmark_preferred = true;
   /// GBFS portfolio: expansions the first configuration (relaxed-plan helpful actions) gets
   /// before the search restarts preferring all achievers (0: no portfolio, one search
-  /// without restart or lookahead probe).
+  /// without restart or lookahead probe). Where the lookahead probe runs, it takes that
+  /// configuration's place.
   std::uint64_t first_expansions = 30'000;
   /// GBFS portfolio with landmarks, before the configurations above: a probe with YAHSP's
   /// lookahead (Vidal 2004) from every expanded state — the relaxed plan's operators applied
@@ -88,7 +89,9 @@ struct SearchOptions {
   /// start's relaxed plan (0: no probe). Where the relaxed plans lead the way it finds a plan
   /// in a few expansions per step (tidybot p01: 11 594 -> 520 expansions, rovers p35 10 332 ->
   /// 44, satellite p20 6 242 -> 69); where they mislead (depot's stacks) it takes longer than
-  /// the search without it, and the probe's budget bounds the loss. Not on tasks whose h_FF
+  /// the search without it, and the probe's budget bounds the loss; the search preferring
+  /// all achievers follows it (depot p19: 1 258 expansions after it, where the relaxed
+  /// plan's applicable operators alone take 10 549). Not on tasks whose h_FF
   /// counts actions for costs (unit_cost_guidance): the lookahead is blind to costs
   /// (transport's plans cost a third more with it).
   double lookahead_probe = 20;

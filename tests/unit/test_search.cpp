@@ -391,18 +391,27 @@ TEST(Search, LookaheadProbeSolvesInFewerExpansionsThanSteps) {
   EXPECT_GT(validated_cost(t, plain), 0);
 }
 
-// A probe whose budget runs out leaves the task to the search without lookahead: the same
-// plan as with no probe at all, found after the probe's expansions. Budget 0.1 expansions per
-// relaxed-plan step: one on gripper/p02 (the start and its lookahead state), not enough.
-TEST(Search, LookaheadProbeOutOfBudgetFallsBackToTheSearchWithout) {
+// A probe whose budget runs out leaves the task to the search with FF's helpful actions
+// (every applicable achiever of a relaxed-plan subgoal; SearchOptions::helpful_achievers): the
+// same plan as that search alone, found after the probe's expansions — not the search that
+// prefers the relaxed plan's applicable operators, which the probe has just done better.
+// Budget 0.1 expansions per relaxed-plan step: one on gripper/p02 (the start and its
+// lookahead state), not enough. (SuiteProbe.OutOfBudgetGoesToTheHelpfulActionsSearch checks
+// the same on depot p19, where the two fallbacks find different plans.)
+TEST(Search, LookaheadProbeOutOfBudgetFallsBackToTheHelpfulActionsSearch) {
   auto t = make("gripper", "p02.pddl");
   ASSERT_TRUE(t.l);
   const SearchResult probed = first_plan(t, 0.1);
   ASSERT_EQ(probed.status, SearchStatus::Solved);
-  const SearchResult plain = first_plan(t, 0);
-  ASSERT_EQ(plain.status, SearchStatus::Solved);
-  EXPECT_EQ(probed.plan, plain.plan);
-  EXPECT_GT(probed.stats.expanded, plain.stats.expanded);
+  SearchOptions opt;
+  opt.improve = false;
+  opt.helpful_achievers = true;
+  Budget budget;
+  const SearchResult helpful = t.searcher->solve(opt, budget);
+  ASSERT_EQ(helpful.status, SearchStatus::Solved);
+  EXPECT_EQ(helpful.stats.lookaheads, 0u);
+  EXPECT_EQ(probed.plan, helpful.plan);
+  EXPECT_GT(probed.stats.expanded, helpful.stats.expanded);
   EXPECT_GT(probed.stats.lookaheads, 0u);
 }
 

@@ -344,6 +344,40 @@ INSTANTIATE_TEST_SUITE_P(Ipc, SuiteOptimal, ::testing::ValuesIn(small_optimal_in
 INSTANTIATE_TEST_SUITE_P(Ipc, SuiteOptimalLmCut, ::testing::ValuesIn(lmcut_optimal_instances()),
                          instance_name);
 
+// ------------------------------------------------------------------ the portfolio
+
+// depot p19: the default search's lookahead probe runs out (the relaxed plans put crates down
+// on the wrong stacks); what follows is the search with FF's helpful actions from scratch, so
+// the first plan is that search's alone. The search preferring the relaxed plan's applicable
+// operators, which used to follow the probe, finds another plan there (10 549 expansions
+// against 1 258).
+TEST(SuiteProbe, OutOfBudgetGoesToTheHelpfulActionsSearch) {
+  const Instance* depot = nullptr;
+  for (const auto& i : instances()) {
+    if (i.dir == "depot" && i.problem == "p19.pddl") depot = &i;
+  }
+  if (!depot) GTEST_SKIP() << skip_message();
+  auto s = load(*depot);
+  ASSERT_TRUE(s);
+  symbolic::Transitions tr(s->task);
+  symbolic::Searcher searcher(tr);
+  symbolic::SearchOptions opt;
+  opt.improve = false;
+  Budget b1;
+  b1.set_work_limit(kDefaultSearchWork);
+  const symbolic::SearchResult probed = searcher.solve(opt, b1);
+  ASSERT_EQ(probed.status, symbolic::SearchStatus::Solved);
+  EXPECT_GT(probed.stats.lookaheads, 0u);
+  opt.helpful_achievers = true;
+  Budget b2;
+  b2.set_work_limit(kDefaultSearchWork);
+  const symbolic::SearchResult helpful = searcher.solve(opt, b2);
+  ASSERT_EQ(helpful.status, symbolic::SearchStatus::Solved);
+  EXPECT_EQ(probed.plan, helpful.plan);
+  EXPECT_GT(probed.stats.expanded, helpful.stats.expanded);
+  EXPECT_TRUE(validate(*s, probed.plan).has_value());
+}
+
 // ----------------------------------------------------------------------------- tally
 
 TEST(SuiteTally, CostsVersusReference) {
