@@ -197,8 +197,8 @@ std::string check_bounds(const Robot& r, const Config& q) {
     return os.str();
   }
   std::size_t k = static_cast<std::size_t>(base_coords(r.base));
-  for (int ji : r.movable_joints()) {
-    const Joint& j = r.joints[ji];
+  for (const Joint& j : r.joints) {  // the movable ones, in order, without a list of them
+    if (j.type == JointType::Fixed) continue;
     if (q[k] < j.lower - tol || q[k] > j.upper + tol) {
       std::ostringstream os;
       os << "joint '" << j.name << "' of robot '" << r.name << "' = " << q[k]

@@ -123,7 +123,12 @@ struct Robot {
       if (joints[j].type != JointType::Fixed) m.push_back(j);
     return m;
   }
-  int dof() const { return base_coords(base) + static_cast<int>(movable_joints().size()); }
+  /// (Counted without building movable_joints(): every collision query checks it.)
+  int dof() const {
+    int n = base_coords(base);
+    for (const Joint& j : joints) n += j.type != JointType::Fixed ? 1 : 0;
+    return n;
+  }
   int link_index(const std::string& n) const {
     for (int i = 0; i < static_cast<int>(links.size()); ++i)
       if (links[i].name == n) return i;
