@@ -395,24 +395,34 @@ TEST(Search, LookaheadProbeSolvesInFewerExpansionsThanSteps) {
 // (every applicable achiever of a relaxed-plan subgoal; SearchOptions::helpful_achievers): the
 // same plan as that search alone, found after the probe's expansions — not the search that
 // prefers the relaxed plan's applicable operators, which the probe has just done better.
-// Budget 0.1 expansions per relaxed-plan step: one on gripper/p02 (the start and its
-// lookahead state), not enough. (SuiteProbe.OutOfBudgetGoesToTheHelpfulActionsSearch checks
-// the same on depot p19, where the two fallbacks find different plans.)
+// Budget 0.1 expansions per relaxed-plan step: one (the start and its lookahead state), not
+// enough. On bank/p01 the two fallbacks find different plans (4 steps each); on gripper/p02
+// the probe's lookahead states are counted. (SuiteProbe.OutOfBudgetGoesToTheHelpfulActionsSearch
+// checks the same on depot p19.)
 TEST(Search, LookaheadProbeOutOfBudgetFallsBackToTheHelpfulActionsSearch) {
-  auto t = make("gripper", "p02.pddl");
-  ASSERT_TRUE(t.l);
-  const SearchResult probed = first_plan(t, 0.1);
-  ASSERT_EQ(probed.status, SearchStatus::Solved);
-  SearchOptions opt;
-  opt.improve = false;
-  opt.helpful_achievers = true;
-  Budget budget;
-  const SearchResult helpful = t.searcher->solve(opt, budget);
-  ASSERT_EQ(helpful.status, SearchStatus::Solved);
-  EXPECT_EQ(helpful.stats.lookaheads, 0u);
-  EXPECT_EQ(probed.plan, helpful.plan);
-  EXPECT_GT(probed.stats.expanded, helpful.stats.expanded);
-  EXPECT_GT(probed.stats.lookaheads, 0u);
+  for (const auto& [dir, problem] : {std::pair{"bank", "p01.pddl"}, {"gripper", "p02.pddl"}}) {
+    SCOPED_TRACE(std::string(dir) + "/" + problem);
+    auto t = make(dir, problem);
+    ASSERT_TRUE(t.l);
+    const SearchResult probed = first_plan(t, 0.1);
+    ASSERT_EQ(probed.status, SearchStatus::Solved);
+    SearchOptions opt;
+    opt.improve = false;
+    opt.helpful_achievers = true;
+    Budget budget;
+    const SearchResult helpful = t.searcher->solve(opt, budget);
+    ASSERT_EQ(helpful.status, SearchStatus::Solved);
+    EXPECT_EQ(helpful.stats.lookaheads, 0u);
+    EXPECT_EQ(probed.plan, helpful.plan);
+    EXPECT_GT(probed.stats.expanded, helpful.stats.expanded);
+    EXPECT_GT(validated_cost(t, probed), 0);
+    if (std::string(dir) == "bank") {
+      const SearchResult preferring_relaxed_plan = first_plan(t, 0);
+      EXPECT_NE(preferring_relaxed_plan.plan, helpful.plan);
+    } else {
+      EXPECT_GT(probed.stats.lookaheads, 0u);
+    }
+  }
 }
 
 // The lookahead follows relaxed plans, blind to action costs: tasks whose first search counts
