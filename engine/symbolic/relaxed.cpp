@@ -241,17 +241,31 @@ double RelaxedHeuristic::op_cost(int op) const {
   return op < 0 ? 0 : op_cost_[op];
 }
 
-inline void RelaxedHeuristic::push(double c, int node) {
-  if (buckets_on_ && c < static_cast<double>(kMaxBuckets)) {
-    const auto k = static_cast<std::size_t>(c);
-    if (in_bucket_ && k <= cur_bucket_) {
-      extra_.push_back(node);
-      std::push_heap(extra_.begin(), extra_.end(), std::greater<>());
-      return;
-    }
-    if (k >= buckets_.size()) buckets_.resize(k + 1);
+void RelaxedHeuristic::push_to_bucket(std::size_t k, int node) {
+  if (in_bucket_ && k <= cur_bucket_) {
+    extra_.push_back(node);
+    std::push_heap(extra_.begin(), extra_.end(), std::greater<>());
+    return;
+  }
+  if (k >= buckets_.size()) buckets_.resize(k + 1);
+  buckets_[k].push_back(node);
+  if (k >= top_bucket_) top_bucket_ = k + 1;
+}
+
+[[gnu::always_inline]] inline void RelaxedHeuristic::push_bucket(double c, int node) {
+  // (buckets_on_, c below kMaxBuckets) The common case inline, the rest in push_to_bucket.
+  const auto k = static_cast<std::size_t>(c);
+  if (!(in_bucket_ && k <= cur_bucket_) && k < buckets_.size()) {
     buckets_[k].push_back(node);
     if (k >= top_bucket_) top_bucket_ = k + 1;
+    return;
+  }
+  push_to_bucket(k, node);
+}
+
+inline void RelaxedHeuristic::push(double c, int node) {
+  if (buckets_on_ && c < static_cast<double>(kMaxBuckets)) {
+    push_bucket(c, node);
     return;
   }
   heap_.emplace_back(c, node);
@@ -275,19 +289,6 @@ void RelaxedHeuristic::tie(int f, int r, bool positive) {
     event_[f] = event_id_;
     positive_[f] = 1;
   }
-}
-
-[[gnu::always_inline]] inline void RelaxedHeuristic::push_bucket(double c, int node) {
-  // push() with buckets on
-  if (c < static_cast<double>(kMaxBuckets)) {
-    const auto k = static_cast<std::size_t>(c);
-    if (!(in_bucket_ && k <= cur_bucket_) && k < buckets_.size()) {
-      buckets_[k].push_back(node);
-      if (k >= top_bucket_) top_bucket_ = k + 1;
-      return;
-    }
-  }
-  push(c, node);
 }
 
 template <bool kFast>
@@ -322,7 +323,7 @@ template <bool kFast>
       supporter_[f] = r;
       event_[f] = event_id_;
       positive_[f] = positive;
-      if (kFast) {
+      if (kFast && c < static_cast<double>(kMaxBuckets)) {
         push_bucket(c, f);
       } else {
         push(c, f);

@@ -69,7 +69,8 @@ class RelaxedHeuristic {
   template <bool kFast>
   void fire(std::uint32_t rec, double acc);
   void push(double c, int node);
-  void push_bucket(double c, int node);
+  void push_bucket(double c, int node);  // push() where the cost has a bucket
+  void push_to_bucket(std::size_t k, int node);
   void tie(int fact, int r, bool positive);
   template <bool kFast>
   void settle(double c, int node);

@@ -983,7 +983,7 @@ struct Searcher::Impl {
             res = lazy_gbfs(start, opt, budget, 0, opt.lookahead_probe);
             if (res.status == SearchStatus::Solved)
               res.plan = eliminate(start, std::move(res.plan));
-          } else if (budget.stopped() == Budget::Stop::None) {
+          } else {
             res = lazy_gbfs(start, opt, budget, opt.first_expansions);
           }
           if (res.status == SearchStatus::StepLimit && budget.stopped() == Budget::Stop::None) {
