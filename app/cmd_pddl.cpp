@@ -2,6 +2,7 @@
 // against its scenario, validate_hybrid, is cmd_validate.cpp's, in asymov-geometry: face.hpp).
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -93,8 +94,8 @@ struct PlanArgs {
   double timeout = 0, weight = 3;
   std::uint64_t memory_mb = 8192;
   bool stats = false, no_improve = false, no_preferred = false;
-  bool no_symmetry = false, no_lookahead = false;
-  int max_nesting = 256;
+  bool no_symmetry = false, no_lookahead = false, no_race = false;
+  int max_nesting = 256, threads = 0;
   LimitFlags limits;
 };
 
@@ -150,6 +151,8 @@ int run_pddl_plan(const PlanArgs& a) {
   opt.preferred = !a.no_preferred;
   opt.symmetry = !a.no_symmetry;
   if (a.no_lookahead) opt.lookahead_probe = 0;
+  opt.race = !a.no_race;
+  opt.threads = a.threads;
 
   symbolic::Transitions tr(task);
   symbolic::Searcher searcher(tr);
@@ -181,6 +184,21 @@ int run_pddl_plan(const PlanArgs& a) {
                 r.search_seconds > 0 ? static_cast<double>(r.evaluated) / r.search_seconds : 0.0);
     if (r.lookaheads > 0)
       std::printf("; lookahead states: %llu\n", static_cast<unsigned long long>(r.lookaheads));
+    if (r.raced && res.status == symbolic::SearchStatus::Solved) {
+      const auto lag = static_cast<unsigned long long>(opt.race_after);
+      const auto at = static_cast<unsigned long long>(r.race_expansions);
+      if (r.race_second_won)
+        std::printf(
+            "; race: the second configuration's plan (first-achiever ties; started "
+            "after the first's %llu expansions, found after %llu of its own); the "
+            "first had none after %llu\n",
+            lag, at, lag + at);
+      else
+        std::printf(
+            "; race: the first configuration's plan, found after %llu expansions; the "
+            "second (first-achiever ties, started after %llu) had none after %llu\n",
+            at, lag, at - std::min(at, lag));
+    }
     if (res.status == symbolic::SearchStatus::Solved) {
       std::printf("; first plan: cost %s after %.4f s; improvement phases: %d\n",
                   plan_number(r.first_plan_cost).c_str(), r.first_plan_seconds,
@@ -286,6 +304,14 @@ Runner add_pddl_plan(CLI::App& app) {
   app.add_flag("--no-preferred", a->no_preferred, "do not use helpful actions");
   app.add_flag("--no-lookahead", a->no_lookahead,
                "gbfs: no lookahead probe before the searches (README \"Lookahead probe\")");
+  app.add_flag("--no-race", a->no_race,
+               "gbfs: no second configuration racing the first for the first plan (README "
+               "\"Race\"; another plan where the second would have won)");
+  app.add_option("--threads", a->threads,
+                 "gbfs race: 1 = one configuration after the other, 2 = side by side; 0 = two "
+                 "where the hardware runs two at once (the same plan in every case)")
+      ->check(CLI::Range(0, 2))
+      ->capture_default_str();
   app.add_flag("--no-symmetry", a->no_symmetry,
                "astar: do not prune object symmetries (orbit search)");
   return [a] { return run_pddl_plan(*a); };

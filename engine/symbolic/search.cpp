@@ -4,12 +4,18 @@
 #include "symbolic/symmetry.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <functional>
 #include <iterator>
+#include <limits>
 #include <random>
+#include <system_error>
+#include <thread>
 #include <unordered_map>
+#include <utility>
 
 namespace asymov::symbolic {
 
@@ -275,6 +281,13 @@ struct Searcher::Impl {
   LmCut* lc = nullptr;  // evaluates instead of the relaxed heuristic, when the search's is LM-cut
   SearchStats stats;
   std::uint64_t peak = 0;
+  /// SearchOptions::race: lazy_gbfs stops (outpaced) once it has expanded more states than
+  /// this, the fewest the other configuration needed for a plan so far.
+  const std::atomic<std::uint64_t>* race_bound = nullptr;
+  bool outpaced = false;
+  /// ... and calls race_start (once) when it has expanded race_start_at states.
+  std::function<void()> race_start;
+  std::uint64_t race_start_at = 0;
   /// SearchOptions::keep_evaluations: the states evaluated so far by the relaxed heuristic
   /// kept_slot names (slot(); with its supporter ties), each one's h in kept_h, helpful
   /// actions kept_pref[kept_begin[id] .. kept_begin[id + 1]) and relaxed plan
@@ -683,6 +696,12 @@ struct Searcher::Impl {
         res.status = SearchStatus::StepLimit;
         return res;
       }
+      if (race_start && stats.expanded >= race_start_at) std::exchange(race_start, nullptr)();
+      if (race_bound && stats.expanded > race_bound->load(std::memory_order_relaxed)) {
+        outpaced = true;
+        res.status = SearchStatus::StepLimit;
+        return res;
+      }
       // Alternate between the non-empty queues: the one popped least often goes next (the
       // preferred queues' counts drop by 1000 whenever a heuristic improves).
       int q = -1;
@@ -954,6 +973,133 @@ struct Searcher::Impl {
     return plan;
   }
 
+  /// The GBFS portfolio starts with the lookahead probe.
+  bool probing(const SearchOptions& opt) const {
+    return opt.lookahead_probe > 0 && opt.landmarks && opt.preferred &&
+           opt.heuristic == HeuristicKind::FF && !unit_cost_guided(opt);
+  }
+
+  /// The GBFS portfolio's first plan, all with landmark and h_FF queues: a short probe with
+  /// lookahead (SearchOptions::lookahead_probe) or, where there is none, the relaxed plan's
+  /// applicable operators preferred (few, sharp) for a while; then, with no limit, every
+  /// applicable achiever of a relaxed-plan subgoal (FF's wider helpful actions, which escape
+  /// plateaus such as depot's). Each starts afresh but for the landmarks.
+  SearchResult portfolio(const std::uint64_t* start, const SearchOptions& opt, Budget& budget) {
+    SearchResult res;
+    outpaced = false;
+    if (probing(opt)) {
+      // (A lookahead applies every relaxed-plan operator it can, some of them for nothing:
+      // its plans lose their needless steps at once.) The probe follows the relaxed plans
+      // already: when it runs out they mislead, and following them without the lookahead
+      // does no better (depot p19 10 549 expansions after it, 1 258 with the helpful
+      // achievers at once).
+      res = lazy_gbfs(start, opt, budget, 0, opt.lookahead_probe);
+      if (res.status == SearchStatus::Solved) res.plan = eliminate(start, std::move(res.plan));
+    } else {
+      res = lazy_gbfs(start, opt, budget, opt.first_expansions);
+    }
+    if (res.status == SearchStatus::StepLimit && !outpaced &&
+        budget.stopped() == Budget::Stop::None) {
+      SearchOptions o2 = opt;
+      o2.helpful_achievers = true;
+      res = lazy_gbfs(start, o2, budget);
+    }
+    return res;
+  }
+
+  /// SearchOptions::race: this Impl runs the portfolio as configured and, once it has expanded
+  /// opt.race_after states without a plan, a second one runs the same portfolio with the first
+  /// achiever's ties, as if started then: the second's plan is kept when race_after plus its
+  /// expansions are fewer than the first's (the first is kept on a tie), and its
+  /// configuration's counts become this one's. Neither stops before it has expanded more than
+  /// it could to win, so the outcome does not depend on the threads' speed; with one thread
+  /// the second runs after the first, up to where it could still win. The memory limit is
+  /// shared out: each gets half.
+  SearchResult race(const std::uint64_t* start, const SearchOptions& opt, Budget& budget) {
+    constexpr std::uint64_t kNone = std::numeric_limits<std::uint64_t>::max();
+    auto lower = [](std::atomic<std::uint64_t>& a, std::uint64_t v) {
+      std::uint64_t cur = a.load();
+      while (v < cur && !a.compare_exchange_weak(cur, v)) {
+      }
+    };
+    Impl other(tr);
+    SearchOptions second = opt;
+    second.supporter_ties = SearchOptions::Ties::First;
+    const std::uint64_t lag = opt.race_after;
+    const std::uint64_t limit = budget.memory_limit();
+    if (limit != kNone) budget.set_memory_limit_bytes(limit / 2);
+    Budget budget2 = budget;  // the same deadline and cancel flag, counters of its own
+    // Each stops once past what could still win: the first past lag + the second's count at
+    // its plan, the second past the first's count at its plan - lag.
+    std::atomic<std::uint64_t> bound_first{kNone}, bound_second{kNone};
+    SearchResult mine, theirs;
+    std::uint64_t mine_at = 0, theirs_at = 0;
+    const bool two = opt.threads == 0 ? std::thread::hardware_concurrency() >= 2 : opt.threads >= 2;
+    bool started = false;
+    std::thread t;
+    std::exception_ptr failed;
+    auto run_second = [&] {
+      other.race_bound = &bound_second;
+      theirs = other.portfolio(start, second, budget2);
+      other.race_bound = nullptr;
+      if (theirs.status != SearchStatus::Solved) return;
+      theirs_at = other.stats.expanded;
+      lower(bound_first, lag + theirs_at);
+    };
+    race_start_at = lag;
+    race_start = [&] {
+      started = true;
+      if (!two) return;
+      try {
+        t = std::thread([&] {
+          try {
+            run_second();
+          } catch (...) {
+            failed = std::current_exception();
+            bound_first.store(0);  // stops the first too
+          }
+        });
+      } catch (const std::system_error&) {
+        // no thread to be had: the second runs after the first
+      }
+    };
+    race_bound = &bound_first;
+    try {
+      mine = portfolio(start, opt, budget);
+    } catch (...) {
+      race_bound = nullptr;
+      race_start = nullptr;
+      bound_second.store(0);
+      if (t.joinable()) t.join();
+      throw;
+    }
+    race_bound = nullptr;
+    race_start = nullptr;
+    if (mine.status == SearchStatus::Solved) {
+      mine_at = stats.expanded;  // at least lag where the second started
+      if (started) lower(bound_second, mine_at - std::min(mine_at, lag));
+    }
+    if (t.joinable()) {
+      t.join();
+    } else if (started) {
+      run_second();  // one thread
+    }
+    if (failed) std::rethrow_exception(failed);
+    if (limit != kNone) budget.set_memory_limit_bytes(limit);
+    const bool first_ok = mine.status == SearchStatus::Solved;
+    const bool second_won = started && theirs.status == SearchStatus::Solved &&
+                            (!first_ok || lag + theirs_at < mine_at);
+    peak = std::max(peak, other.peak);
+    if (second_won) {
+      stats = other.stats;
+      mine = std::move(theirs);
+    }
+    stats.raced = started;
+    stats.race_second_won = second_won;
+    stats.race_expansions = second_won ? theirs_at : first_ok ? mine_at : 0;
+    return mine;
+  }
+
   SearchResult run(const std::uint64_t* start, const SearchOptions& opt, Budget& budget) {
     stats = SearchStats{};
     peak = 0;
@@ -966,31 +1112,9 @@ struct Searcher::Impl {
     switch (opt.algorithm) {
       case Algorithm::Gbfs:
         if (opt.first_expansions > 0 && !opt.helpful_achievers) {
-          // A portfolio, all with landmark and h_FF queues: a short probe with lookahead
-          // (SearchOptions::lookahead_probe) or, where there is none, the relaxed plan's
-          // applicable operators preferred (few, sharp) for a while; then, with no limit, every
-          // applicable achiever of a relaxed-plan subgoal (FF's wider helpful actions, which
-          // escape plateaus such as depot's). Each starts afresh but for the landmarks.
-          res = SearchResult{};
-          res.status = SearchStatus::StepLimit;
-          if (opt.lookahead_probe > 0 && opt.landmarks && opt.preferred &&
-              opt.heuristic == HeuristicKind::FF && !unit_cost_guided(opt)) {
-            // (A lookahead applies every relaxed-plan operator it can, some of them for
-            // nothing: its plans lose their needless steps at once.) The probe follows the
-            // relaxed plans already: when it runs out they mislead, and following them without
-            // the lookahead does no better (depot p19 10 549 expansions after it, 1 258 with
-            // the helpful achievers at once).
-            res = lazy_gbfs(start, opt, budget, 0, opt.lookahead_probe);
-            if (res.status == SearchStatus::Solved)
-              res.plan = eliminate(start, std::move(res.plan));
-          } else {
-            res = lazy_gbfs(start, opt, budget, opt.first_expansions);
-          }
-          if (res.status == SearchStatus::StepLimit && budget.stopped() == Budget::Stop::None) {
-            SearchOptions o2 = opt;
-            o2.helpful_achievers = true;
-            res = lazy_gbfs(start, o2, budget);
-          }
+          res = probing(opt) && opt.race && opt.supporter_ties == SearchOptions::Ties::Auto
+                    ? race(start, opt, budget)
+                    : portfolio(start, opt, budget);
         } else {
           res = lazy_gbfs(start, opt, budget);
         }

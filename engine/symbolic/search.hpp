@@ -95,6 +95,23 @@ struct SearchOptions {
   /// counts actions for costs (unit_cost_guidance): the lookahead is blind to costs
   /// (transport's plans cost a third more with it).
   double lookahead_probe = 20;
+  /// GBFS portfolio with the lookahead probe and the supporter ties left to Auto (the
+  /// satisficing default): once it has expanded race_after states without a plan, a second
+  /// configuration, the same portfolio with the first achiever's ties (FD's), races it for
+  /// the first plan as if started then, and the plan of the one that gets there in fewer
+  /// expansions so counted is kept (the first's on a tie), then improved. Either configuration
+  /// follows its ties chaotically on large plateaus, and the two rarely get stuck on the same
+  /// one (depot p06: 22 013 and 9 348 expansions to a first plan; README "Race"). Deterministic:
+  /// neither stops before it has expanded more than it could to win, so the outcome never depends
+  /// on which thread ran faster; `threads` only changes how long it takes.
+  bool race = true;
+  /// The first's expansions before the second starts: tasks solved within them run one
+  /// search (two searches at once slow each other down: on this project's machines each
+  /// runs about a third slower).
+  std::uint64_t race_after = 1000;
+  /// Threads for the race: 0 = two where the hardware runs two at once, else one; 1 = one
+  /// after the other (the second up to where it could still win: the same plan, later).
+  int threads = 0;
   /// After the first plan of GBFS / EHC: improve it by weighted A* phases (weights 5, 3, 2,
   /// 1.5, 1) pruned by the best cost, sharing one budget of evaluations, and by action
   /// elimination. A* results are already optimal (with an admissible heuristic).
@@ -156,6 +173,13 @@ struct SearchStats {
   double first_plan_seconds = 0;
   int improvement_phases = 0;
   std::uint64_t peak_bytes = 0;
+  /// SearchOptions::race: whether the second configuration ran, and whether its plan was
+  /// kept. The counts above are then the kept configuration's (with the improvement phases),
+  /// race_expansions its expansions to its plan; the other ran on until it could no longer
+  /// win, how far depending on the threads' speed, and is not counted.
+  bool raced = false;
+  bool race_second_won = false;
+  std::uint64_t race_expansions = 0;  ///< the kept configuration's expansions to its plan
 };
 
 struct SearchResult {

@@ -9,13 +9,16 @@
 //                     [--no-improve] [--no-type-exploration] [--no-novelty]
 //                     [--no-lookahead] [--helpful-achievers]
 //                     [--first-expansions N] [--improve-max N] [--improve-work W]
-//                     [--supporter-ties first|last] [--cost-guidance]
+//                     [--supporter-ties first|last] [--cost-guidance] [--no-race]
+//                     [--threads N] [--race-after N]
 //
 // --details adds a line per instance: the first plan's cost and time, evaluations, generated
 // and registered states, lookahead states, improvement phases, the initial heuristic value.
 // --cost-guidance: the first search's h_FF counts cost + 1 per action on tasks with action
 // costs, as before SearchOptions::unit_cost_guidance.
-// The last thirteen change the default configuration (symbolic::SearchOptions), for comparisons.
+// The last sixteen change the default configuration (symbolic::SearchOptions), for comparisons.
+// The default search races two configurations on two threads (SearchOptions::race): total_s
+// is the wall time, cpu_s both threads' CPU; --threads 1 runs them one after the other.
 //
 // --optimal runs A* with LM-cut (orbit search over object symmetries unless --no-symmetry)
 // on the instances with a listed optimum instead of the default configuration; the cost
@@ -130,13 +133,16 @@ int run_one(const std::string& suite, const Entry& e, double timeout, const Conf
   if (cfg.details) {
     std::printf(
         "  first plan: cost %.0f at %.4f s; evaluated %llu, generated %llu, states %llu, "
-        "lookaheads %llu, improvement phases %d, initial h %.0f\n",
+        "lookaheads %llu, improvement phases %d, initial h %.0f, race %s\n",
         r.stats.first_plan_cost, r.stats.first_plan_seconds,
         static_cast<unsigned long long>(r.stats.evaluated),
         static_cast<unsigned long long>(r.stats.generated),
         static_cast<unsigned long long>(r.stats.states),
         static_cast<unsigned long long>(r.stats.lookaheads), r.stats.improvement_phases,
-        r.stats.initial_h);
+        r.stats.initial_h,
+        !r.stats.raced            ? "none"
+        : r.stats.race_second_won ? "won by the second"
+                                  : "won by the first");
   }
   std::fflush(stdout);
   Totals t;
@@ -190,6 +196,12 @@ int main(int argc, char** argv) {
       cfg.opt.lookahead_probe = 0;
     else if (a == "--helpful-achievers")
       cfg.opt.helpful_achievers = true;
+    else if (a == "--no-race")
+      cfg.opt.race = false;
+    else if (a == "--threads" && i + 1 < argc)
+      cfg.opt.threads = std::atoi(argv[++i]);
+    else if (a == "--race-after" && i + 1 < argc)
+      cfg.opt.race_after = std::strtoull(argv[++i], nullptr, 10);
     else if (a == "--first-expansions" && i + 1 < argc)
       cfg.opt.first_expansions = std::strtoull(argv[++i], nullptr, 10);
     else if (a == "--improve-max" && i + 1 < argc)
@@ -208,7 +220,8 @@ int main(int argc, char** argv) {
           "       [--no-landmarks] [--reasonable-orders] [--no-landmark-preferred] [--no-improve] "
           "[--no-type-exploration] [--no-novelty] [--no-lookahead] [--helpful-achievers]\n"
           "       [--first-expansions N] [--improve-max N] [--improve-work W]\n"
-          "       [--supporter-ties first|last] [--cost-guidance]\n",
+          "       [--supporter-ties first|last] [--cost-guidance] [--no-race] [--threads N] "
+          "[--race-after N]\n",
           argv[0]);
       return 35;
     }

@@ -367,6 +367,7 @@ TEST(Search, FirstSearchCountsActionsOnCostedTasks) {
 SearchResult first_plan(const Task& t, double probe) {
   SearchOptions opt;
   opt.improve = false;
+  opt.race = false;  // the portfolio alone (the race: Search.RaceKeeps...)
   opt.lookahead_probe = probe;
   Budget budget;
   return t.searcher->solve(opt, budget);
@@ -423,6 +424,99 @@ TEST(Search, LookaheadProbeOutOfBudgetFallsBackToTheHelpfulActionsSearch) {
       EXPECT_GT(probed.stats.lookaheads, 0u);
     }
   }
+}
+
+// The race (SearchOptions::race): the default portfolio and, once it has expanded race_after
+// states, the same with the first achiever's supporter ties; the first plan of the one that
+// needs fewer expansions, the second's counted from race_after, is kept (the first's on a
+// tie) — the same with two threads as with one, where the second only runs up to where it
+// could still win. On these tasks each configuration wins somewhere.
+TEST(Search, RaceKeepsThePlanNeedingFewerExpansions) {
+  int second_won = 0, first_won = 0;
+  for (const auto& [dir, problem] : {std::pair{"blocks", "p01.pddl"},
+                                     {"bank", "p01.pddl"},
+                                     {"gripper", "p02.pddl"},
+                                     {"doors", "p01.pddl"},
+                                     {"briefcase", "p01.pddl"},
+                                     {"amphibian", "p01.pddl"}}) {
+    SCOPED_TRACE(std::string(dir) + "/" + problem);
+    auto t = make(dir, problem);
+    ASSERT_TRUE(t.l);
+    SearchOptions opt;
+    opt.improve = false;
+    opt.race = false;
+    auto solve = [&](const SearchOptions& o) {
+      Budget budget;
+      const SearchResult r = t.searcher->solve(o, budget);
+      EXPECT_EQ(r.status, SearchStatus::Solved);
+      return r;
+    };
+    const SearchResult first = solve(opt);
+    opt.supporter_ties = SearchOptions::Ties::First;
+    const SearchResult second = solve(opt);
+    EXPECT_FALSE(first.stats.raced);
+    opt.supporter_ties = SearchOptions::Ties::Auto;
+    opt.race = true;
+    for (std::uint64_t lag : {0, 3}) {
+      SCOPED_TRACE(lag);
+      opt.race_after = lag;
+      for (int threads : {2, 1, 0}) {
+        SCOPED_TRACE(threads);
+        opt.threads = threads;
+        const SearchResult raced = solve(opt);
+        // The second starts when the first's count has reached the lag between two
+        // expansions (a phase's start and a lookahead state add some at once): not at all on
+        // a task solved before, which keeps the first's plan.
+        if (first.stats.expanded <= lag) {
+          EXPECT_FALSE(raced.stats.raced);
+        }
+        if (first.stats.expanded > lag + 4) {
+          EXPECT_TRUE(raced.stats.raced);
+        }
+        const bool second_better =
+            raced.stats.raced && lag + second.stats.expanded < first.stats.expanded;
+        const SearchResult& expected = second_better ? second : first;
+        EXPECT_EQ(raced.stats.race_second_won, second_better);
+        EXPECT_EQ(raced.stats.race_expansions, expected.stats.expanded);
+        EXPECT_EQ(raced.stats.expanded, expected.stats.expanded);
+        EXPECT_EQ(raced.plan, expected.plan);
+        EXPECT_GT(validated_cost(t, raced), 0);
+        if (threads == 2 && raced.stats.raced) (second_better ? second_won : first_won)++;
+      }
+    }
+  }
+  EXPECT_GT(second_won, 0);
+  EXPECT_GT(first_won, 0);
+}
+
+// The race only where the probe runs and the ties are left to the default, and only past
+// race_after expansions: costed tasks (roads/p01), an explicit tie rule, the helpful-actions
+// search alone and gripper/p02 (374 expansions) with the default lag run one search.
+TEST(Search, RaceOnlyInTheProbingDefaultPastItsLag) {
+  auto t = make("roads");
+  ASSERT_TRUE(t.l);
+  SearchOptions opt;
+  opt.race_after = 0;
+  Budget b1;
+  EXPECT_FALSE(t.searcher->solve(opt, b1).stats.raced);
+  auto g = make("gripper", "p02.pddl");
+  ASSERT_TRUE(g.l);
+  opt.supporter_ties = SearchOptions::Ties::Last;
+  Budget b2;
+  EXPECT_FALSE(g.searcher->solve(opt, b2).stats.raced);
+  opt.supporter_ties = SearchOptions::Ties::Auto;
+  opt.helpful_achievers = true;
+  Budget b3;
+  EXPECT_FALSE(g.searcher->solve(opt, b3).stats.raced);
+  opt.helpful_achievers = false;
+  Budget b4;
+  EXPECT_TRUE(g.searcher->solve(opt, b4).stats.raced);
+  Budget b5, b6;
+  const SearchResult by_default = g.searcher->solve({}, b5);
+  EXPECT_FALSE(by_default.stats.raced);
+  SearchOptions alone;
+  alone.race = false;
+  EXPECT_EQ(by_default.plan, g.searcher->solve(alone, b6).plan);
 }
 
 // The lookahead follows relaxed plans, blind to action costs: tasks whose first search counts

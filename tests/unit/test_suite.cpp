@@ -16,6 +16,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -351,31 +352,76 @@ INSTANTIATE_TEST_SUITE_P(Ipc, SuiteOptimalLmCut, ::testing::ValuesIn(lmcut_optim
 // the first plan is that search's alone. The search preferring the relaxed plan's applicable
 // operators, which used to follow the probe, finds another plan there (10 549 expansions
 // against 1 258).
-TEST(SuiteProbe, OutOfBudgetGoesToTheHelpfulActionsSearch) {
-  const Instance* depot = nullptr;
-  for (const auto& i : instances()) {
-    if (i.dir == "depot" && i.problem == "p19.pddl") depot = &i;
+/// One instance of the suite, loaded, with a Searcher whose solve() runs under the suite's
+/// work limit and expects a plan; nullopt where the suite does not have it.
+struct SuiteSearch {
+  std::unique_ptr<Solved> s;
+  std::unique_ptr<symbolic::Transitions> tr;
+  std::unique_ptr<symbolic::Searcher> searcher;
+  symbolic::SearchResult solve(const symbolic::SearchOptions& opt) {
+    Budget b;
+    b.set_work_limit(kDefaultSearchWork);
+    symbolic::SearchResult r = searcher->solve(opt, b);
+    EXPECT_EQ(r.status, symbolic::SearchStatus::Solved);
+    return r;
   }
-  if (!depot) GTEST_SKIP() << skip_message();
-  auto s = load(*depot);
-  ASSERT_TRUE(s);
-  symbolic::Transitions tr(s->task);
-  symbolic::Searcher searcher(tr);
+};
+std::optional<SuiteSearch> suite_search(const std::string& dir, const std::string& problem) {
+  for (const auto& i : instances()) {
+    if (i.dir != dir || i.problem != problem) continue;
+    SuiteSearch out;
+    out.s = load(i);
+    if (!out.s) {
+      ADD_FAILURE() << "cannot load " << dir << "/" << problem;
+      return std::nullopt;
+    }
+    out.tr = std::make_unique<symbolic::Transitions>(out.s->task);
+    out.searcher = std::make_unique<symbolic::Searcher>(*out.tr);
+    return out;
+  }
+  return std::nullopt;
+}
+
+TEST(SuiteProbe, OutOfBudgetGoesToTheHelpfulActionsSearch) {
+  auto t = suite_search("depot", "p19.pddl");
+  if (!t) GTEST_SKIP() << skip_message();
   symbolic::SearchOptions opt;
   opt.improve = false;
-  Budget b1;
-  b1.set_work_limit(kDefaultSearchWork);
-  const symbolic::SearchResult probed = searcher.solve(opt, b1);
-  ASSERT_EQ(probed.status, symbolic::SearchStatus::Solved);
+  opt.race = false;  // the portfolio alone
+  const symbolic::SearchResult probed = t->solve(opt);
   EXPECT_GT(probed.stats.lookaheads, 0u);
   opt.helpful_achievers = true;
-  Budget b2;
-  b2.set_work_limit(kDefaultSearchWork);
-  const symbolic::SearchResult helpful = searcher.solve(opt, b2);
-  ASSERT_EQ(helpful.status, symbolic::SearchStatus::Solved);
+  const symbolic::SearchResult helpful = t->solve(opt);
   EXPECT_EQ(probed.plan, helpful.plan);
   EXPECT_GT(probed.stats.expanded, helpful.stats.expanded);
-  EXPECT_TRUE(validate(*s, probed.plan).has_value());
+  EXPECT_TRUE(validate(*t->s, probed.plan).has_value());
+}
+
+// depot p06: the default portfolio walks one plateau for some 16 000 expansions (22 013 to its
+// first plan); with the first achiever's supporter ties it finds one in under half as many.
+// The race keeps that plan (started after the first's race_after expansions, it still gets
+// there first), with one thread as with two.
+TEST(SuiteRace, DepotP06TakesTheFirstAchieverTiesPlan) {
+  auto t = suite_search("depot", "p06.pddl");
+  if (!t) GTEST_SKIP() << skip_message();
+  symbolic::SearchOptions opt;
+  opt.improve = false;
+  opt.race = false;
+  const symbolic::SearchResult first = t->solve(opt);
+  opt.supporter_ties = symbolic::SearchOptions::Ties::First;
+  const symbolic::SearchResult second = t->solve(opt);
+  EXPECT_LT(2 * second.stats.expanded, first.stats.expanded);
+  opt.supporter_ties = symbolic::SearchOptions::Ties::Auto;
+  opt.race = true;
+  for (int threads : {2, 1}) {
+    SCOPED_TRACE(threads);
+    opt.threads = threads;
+    const symbolic::SearchResult raced = t->solve(opt);
+    EXPECT_TRUE(raced.stats.race_second_won);
+    EXPECT_EQ(raced.stats.race_expansions, second.stats.expanded);
+    EXPECT_EQ(raced.plan, second.plan);
+    EXPECT_TRUE(validate(*t->s, raced.plan).has_value());
+  }
 }
 
 // ----------------------------------------------------------------------------- tally

@@ -16,6 +16,8 @@
 #include <vector>
 
 #include "collision/collision.hpp"
+#include "symbolic/search.hpp"
+#include "test_util.hpp"
 #include "world/mesh_loader.hpp"
 
 #ifndef ASYMOV_TEST_DATA
@@ -326,3 +328,41 @@ TEST(SharedMeshCache, ConcurrentLoads) {
 
 }  // namespace
 }  // namespace asymov::collision
+
+namespace asymov::symbolic {
+namespace {
+
+// The default PDDL search races two configurations on two threads (SearchOptions::race),
+// sharing one Transitions: the same plan, counts and winner every time, and the same as
+// with one thread (where the second runs after the first, up to its count).
+TEST(PddlRace, TwoThreadsGiveTheOneThreadAnswer) {
+  for (const auto& [dir, problem] :
+       {std::pair{"gripper", "p02.pddl"}, {"amphibian", "p01.pddl"}, {"bank", "p01.pddl"}}) {
+    SCOPED_TRACE(std::string(dir) + "/" + problem);
+    auto l = test::load_dir(dir, problem);
+    ASSERT_TRUE(l);
+    const Transitions tr(l->task);
+    Searcher searcher(tr);
+    SearchOptions opt;
+    opt.race_after = 0;  // tasks this small: the second configuration at once
+    opt.threads = 1;
+    Budget b1;
+    const SearchResult one = searcher.solve(opt, b1);
+    ASSERT_EQ(one.status, SearchStatus::Solved);
+    ASSERT_TRUE(one.stats.raced);
+    opt.threads = 2;
+    for (int run = 0; run < 8; ++run) {
+      Budget b2;
+      const SearchResult two = searcher.solve(opt, b2);
+      ASSERT_EQ(two.status, SearchStatus::Solved);
+      EXPECT_EQ(two.plan, one.plan);
+      EXPECT_EQ(two.stats.expanded, one.stats.expanded);
+      EXPECT_EQ(two.stats.evaluated, one.stats.evaluated);
+      EXPECT_EQ(two.stats.race_second_won, one.stats.race_second_won);
+      EXPECT_EQ(two.stats.race_expansions, one.stats.race_expansions);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace asymov::symbolic
