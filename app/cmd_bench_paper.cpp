@@ -19,6 +19,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <fstream>
@@ -99,8 +100,15 @@ nlohmann::json to_json(const Record& r, const std::string& host) {
 
 struct Cell {
   int runs = 0, solved = 0;
-  double steps = 0, time = 0, cpu = 0;
+  double steps = 0, steps2 = 0, time = 0, cpu = 0;  // sums over the solved runs (steps2: squares)
   std::map<std::string, int> kinds;
+  double mean_steps() const { return steps / std::max(1, solved); }
+  /// The standard error of mean_steps() (sample deviation / sqrt(n)); -1 under two runs.
+  double steps_se() const {
+    if (solved < 2) return -1;
+    const double n = solved, m = steps / n;
+    return std::sqrt(std::max(0.0, (steps2 - n * m * m) / (n - 1)) / n);
+  }
 };
 
 /// The tables of `records` (scenarios in first-seen order, settings in the table's order):
@@ -112,8 +120,8 @@ void print_tables(const std::vector<Record>& records) {
       names.push_back(r.scenario);
   for (const std::string& name : names) {
     std::printf("\n%s\n", name.c_str());
-    std::printf("  %-18s %9s %9s %9s %8s  %s\n", "setting", "steps", "time_s", "cpu_s", "solved",
-                "solutions");
+    std::printf("  %-18s %9s %7s %9s %9s %8s  %s\n", "setting", "steps", "(se)", "time_s", "cpu_s",
+                "solved", "solutions");
     std::map<std::string, Cell> cells;
     for (const Setting& st : kSettings) {
       Cell& c = cells[st.label];
@@ -123,6 +131,7 @@ void print_tables(const std::vector<Record>& records) {
         if (!r.solved()) continue;
         ++c.solved;
         c.steps += r.steps;
+        c.steps2 += static_cast<double>(r.steps) * r.steps;
         c.time += r.time_s;
         c.cpu += r.cpu_s;
         ++c.kinds[r.solution];
@@ -132,9 +141,27 @@ void print_tables(const std::vector<Record>& records) {
       for (const auto& [k, n] : c.kinds)
         kinds += (kinds.empty() ? "" : ", ") + k + " " + std::to_string(n);
       const double n = std::max(1, c.solved);
-      std::printf("  %-18s %9.1f %9.3f %9.3f %5d/%-2d  %s\n", st.label, c.steps / n, c.time / n,
-                  c.cpu / n, c.solved, c.runs, kinds.c_str());
+      char se[32] = "-";
+      if (c.steps_se() >= 0) std::snprintf(se, sizeof se, "%.1f", c.steps_se());
+      std::printf("  %-18s %9.1f %7s %9.3f %9.3f %5d/%-2d  %s\n", st.label, c.mean_steps(), se,
+                  c.time / n, c.cpu / n, c.solved, c.runs, kinds.c_str());
     }
+    // Whether the hybrid heuristic's mean differs from the symbolic one's by more than the
+    // seeds' spread explains: with learning one run's steps vary by a standard deviation of
+    // 55-130 (README), so ten seeds tell apart only large differences.
+    auto versus = [&](const char* hybrid, const char* symbolic) {
+      const Cell &a = cells[hybrid], &b = cells[symbolic];
+      if (a.steps_se() < 0 || b.steps_se() < 0) return;
+      const double d = a.mean_steps() - b.mean_steps();
+      const double se = std::hypot(a.steps_se(), b.steps_se());
+      std::printf("  hybrid - symbolic (%s): %+.1f steps, standard error %.1f (%s)\n",
+                  std::string(hybrid).substr(0, std::string(hybrid).find(',')).c_str(), d, se,
+                  std::abs(d) < 2 * se ? "within two: the seeds do not tell them apart"
+                  : d < 0              ? "hybrid fewer"
+                                       : "symbolic fewer");
+    };
+    versus("static, hybrid", "static, symbolic");
+    versus("learn, hybrid", "learn, symbolic");
     auto gain = [&](const char* with, const char* without) {
       const Cell &w = cells[with], &o = cells[without];
       if (!w.solved || !o.solved) return;

@@ -645,8 +645,8 @@ whole=$("$asymov" "${args[@]}" 2>/dev/null | grep 'learn, symbolic') || { echo "
 merged=$("$asymov" bench merge "$t/b.jsonl" "$t/a.jsonl") || { echo "FAIL: merge"; exit 1; }
 echo "$merged"
 m=$(grep 'learn, symbolic' <<<"$merged")
-# time columns differ run to run: compare steps, solved and solutions
-cut_cols() { awk '{ $4=""; $5=""; print }' <<<"$1"; }
+# time columns differ run to run: compare steps (and their standard error), solved and solutions
+cut_cols() { awk '{ $5=""; $6=""; print }' <<<"$1"; }
 [ "$(cut_cols "$whole")" = "$(cut_cols "$m")" ] || { echo "FAIL: merged '$m' != unsharded '$whole'"; exit 1; }
 out=$("$asymov" bench merge "$t/a.jsonl" "$t/a.jsonl" 2>&1); rc=$?
 [ "$rc" = 30 ] && grep -q "expected each run once" <<<"$out" || { echo "$out"; echo "FAIL: duplicate run"; exit 1; }
