@@ -1026,9 +1026,15 @@ struct Searcher::Impl {
     SearchOptions second = opt;
     second.supporter_ties = SearchOptions::Ties::First;
     const std::uint64_t lag = opt.race_after;
+    // Each its own copy of the budget (the same deadline, cancel flag and work left; half the
+    // memory limit); the caller's is charged the kept one's work afterwards, which is the same
+    // on every run, not the other's, which depends on how far it got before it stopped.
+    Budget budget1 = budget, budget2 = budget;
     const std::uint64_t limit = budget.memory_limit();
-    if (limit != kNone) budget.set_memory_limit_bytes(limit / 2);
-    Budget budget2 = budget;  // the same deadline and cancel flag, counters of its own
+    if (limit != kNone) {
+      budget1.set_memory_limit_bytes(limit / 2);
+      budget2.set_memory_limit_bytes(limit / 2);
+    }
     // Each stops once past what could still win: the first past lag + the second's count at
     // its plan, the second past the first's count at its plan - lag.
     std::atomic<std::uint64_t> bound_first{kNone}, bound_second{kNone};
@@ -1065,7 +1071,7 @@ struct Searcher::Impl {
     };
     race_bound = &bound_first;
     try {
-      mine = portfolio(start, opt, budget);
+      mine = portfolio(start, opt, budget1);
     } catch (...) {
       race_bound = nullptr;
       race_start = nullptr;
@@ -1085,10 +1091,11 @@ struct Searcher::Impl {
       run_second();  // one thread
     }
     if (failed) std::rethrow_exception(failed);
-    if (limit != kNone) budget.set_memory_limit_bytes(limit);
     const bool first_ok = mine.status == SearchStatus::Solved;
     const bool second_won = started && theirs.status == SearchStatus::Solved &&
                             (!first_ok || lag + theirs_at < mine_at);
+    budget.check((second_won ? budget2 : budget1).work() - budget.work());
+    budget.check_now();  // a deadline or cancel that stopped them stops the caller's too
     peak = std::max(peak, other.peak);
     if (second_won) {
       stats = other.stats;

@@ -445,15 +445,20 @@ TEST(Search, RaceKeepsThePlanNeedingFewerExpansions) {
     SearchOptions opt;
     opt.improve = false;
     opt.race = false;
+    // The budget's work afterwards too: the caller is charged the kept configuration's.
+    std::uint64_t work = 0;
     auto solve = [&](const SearchOptions& o) {
       Budget budget;
       const SearchResult r = t.searcher->solve(o, budget);
       EXPECT_EQ(r.status, SearchStatus::Solved);
+      work = budget.work();
       return r;
     };
     const SearchResult first = solve(opt);
+    const std::uint64_t first_work = work;
     opt.supporter_ties = SearchOptions::Ties::First;
     const SearchResult second = solve(opt);
+    const std::uint64_t second_work = work;
     EXPECT_FALSE(first.stats.raced);
     opt.supporter_ties = SearchOptions::Ties::Auto;
     opt.race = true;
@@ -477,6 +482,7 @@ TEST(Search, RaceKeepsThePlanNeedingFewerExpansions) {
             raced.stats.raced && lag + second.stats.expanded < first.stats.expanded;
         const SearchResult& expected = second_better ? second : first;
         EXPECT_EQ(raced.stats.race_second_won, second_better);
+        EXPECT_EQ(work, second_better ? second_work : first_work);
         EXPECT_EQ(raced.stats.race_expansions, expected.stats.expanded);
         EXPECT_EQ(raced.stats.expanded, expected.stats.expanded);
         EXPECT_EQ(raced.plan, expected.plan);
