@@ -315,7 +315,8 @@ int run_bench_paper(const PaperArgs& a) {
   }
   std::printf(
       "asymov bench paper: %d seeded runs per setting (seeds 1..%d), at most %d steps "
-      "and %.0f s each; time = search + post-processing (time_s), CPU seconds\n",
+      "and %.0f s each; time_s = search + post-processing, wall seconds (cpu_s: their CPU "
+      "seconds)\n",
       a.runs, a.runs, a.max_steps, a.timeout);
   if (a.shards > 1)
     std::printf("shard %d of %d: every %d-th run of the sweep; bench merge combines the shards\n",
