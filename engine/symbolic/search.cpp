@@ -1014,7 +1014,7 @@ struct Searcher::Impl {
   /// configuration's counts become this one's. Neither stops before it has expanded more than
   /// it could to win, so the outcome does not depend on the threads' speed; with one thread
   /// the second runs after the first, up to where it could still win. The memory limit is
-  /// shared out: each gets half.
+  /// shared out once the second starts: each gets half.
   SearchResult race(const std::uint64_t* start, const SearchOptions& opt, Budget& budget) {
     constexpr std::uint64_t kNone = std::numeric_limits<std::uint64_t>::max();
     auto lower = [](std::atomic<std::uint64_t>& a, std::uint64_t v) {
@@ -1027,14 +1027,12 @@ struct Searcher::Impl {
     second.supporter_ties = SearchOptions::Ties::First;
     const std::uint64_t lag = opt.race_after;
     // Each its own copy of the budget (the same deadline, cancel flag and work left; half the
-    // memory limit); the caller's is charged the kept one's work afterwards, which is the same
-    // on every run, not the other's, which depends on how far it got before it stopped.
+    // memory limit once both run); the caller's is charged the kept one's work afterwards,
+    // which is the same on every run, not the other's, which depends on how far it got before
+    // it stopped.
     Budget budget1 = budget, budget2 = budget;
     const std::uint64_t limit = budget.memory_limit();
-    if (limit != kNone) {
-      budget1.set_memory_limit_bytes(limit / 2);
-      budget2.set_memory_limit_bytes(limit / 2);
-    }
+    if (limit != kNone) budget2.set_memory_limit_bytes(limit / 2);
     // Each stops once past what could still win: the first past lag + the second's count at
     // its plan, the second past the first's count at its plan - lag.
     std::atomic<std::uint64_t> bound_first{kNone}, bound_second{kNone};
@@ -1053,8 +1051,9 @@ struct Searcher::Impl {
       lower(bound_first, lag + theirs_at);
     };
     race_start_at = lag;
-    race_start = [&] {
+    race_start = [&] {  // (on the first's thread)
       started = true;
+      if (limit != kNone) budget1.set_memory_limit_bytes(limit / 2);
       if (!two) return;
       try {
         t = std::thread([&] {

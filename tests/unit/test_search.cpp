@@ -525,6 +525,31 @@ TEST(Search, RaceOnlyInTheProbingDefaultPastItsLag) {
   EXPECT_EQ(by_default.plan, g.searcher->solve(alone, b6).plan);
 }
 
+// The race shares the memory limit out only once its second configuration starts: a task
+// solved before that keeps the whole limit (gripper/p02, 374 expansions, under the least limit
+// the search alone solves it with).
+TEST(Search, RaceKeepsTheWholeMemoryLimitUntilTheSecondStarts) {
+  auto t = make("gripper", "p02.pddl");
+  ASSERT_TRUE(t.l);
+  auto solves = [&](SearchOptions o, std::uint64_t limit) {
+    o.improve = false;
+    o.memory_limit = limit;
+    Budget budget;
+    return t.searcher->solve(o, budget).status == SearchStatus::Solved;
+  };
+  SearchOptions alone;
+  alone.race = false;
+  std::uint64_t lo = 1, hi = std::uint64_t{1} << 30;  // fails at lo, solves at hi
+  ASSERT_TRUE(solves(alone, hi));
+  ASSERT_FALSE(solves(alone, lo));
+  while (hi - lo > 1) {
+    const std::uint64_t mid = lo + (hi - lo) / 2;
+    (solves(alone, mid) ? hi : lo) = mid;
+  }
+  EXPECT_TRUE(solves({}, hi));
+  EXPECT_FALSE(solves({}, lo));
+}
+
 // The lookahead follows relaxed plans, blind to action costs: tasks whose first search counts
 // actions for costs (roads/p01) get no probe.
 TEST(Search, NoLookaheadProbeOnCostedTasks) {
