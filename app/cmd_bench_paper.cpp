@@ -149,19 +149,19 @@ void print_tables(const std::vector<Record>& records) {
     // Whether the hybrid heuristic's mean differs from the symbolic one's by more than the
     // seeds' spread explains: with learning one run's steps vary by a standard deviation of
     // 55-130 (README), so ten seeds tell apart only large differences.
-    auto versus = [&](const char* hybrid, const char* symbolic) {
-      const Cell &a = cells[hybrid], &b = cells[symbolic];
+    auto versus = [&](const std::string& roadmaps) {
+      const Cell &a = cells[roadmaps + ", hybrid"], &b = cells[roadmaps + ", symbolic"];
       if (a.steps_se() < 0 || b.steps_se() < 0) return;
       const double d = a.mean_steps() - b.mean_steps();
       const double se = std::hypot(a.steps_se(), b.steps_se());
       std::printf("  hybrid - symbolic (%s): %+.1f steps, standard error %.1f (%s)\n",
-                  std::string(hybrid).substr(0, std::string(hybrid).find(',')).c_str(), d, se,
+                  roadmaps.c_str(), d, se,
                   std::abs(d) < 2 * se ? "within two: the seeds do not tell them apart"
                   : d < 0              ? "hybrid fewer"
                                        : "symbolic fewer");
     };
-    versus("static, hybrid", "static, symbolic");
-    versus("learn, hybrid", "learn, symbolic");
+    versus("static");
+    versus("learn");
     auto gain = [&](const char* with, const char* without) {
       const Cell &w = cells[with], &o = cells[without];
       if (!w.solved || !o.solved) return;
