@@ -13,6 +13,7 @@
 #include <map>
 #include <sstream>
 #include <tuple>
+#include <utility>
 
 namespace asymov::collision {
 
@@ -529,7 +530,9 @@ struct Scratch {
   std::uint64_t metric_model = 0;  // CollisionModel::Impl::uid (0: none)
   world::Composition metric_of;
   world::SweptMetric metric;
-  Config held;  // motion_valid's joints-only motion
+  Config held;                                       // motion_valid's joints-only motion
+  std::vector<std::pair<int, int>> box_spans;        // its samples not yet covered
+  std::vector<std::pair<double, double>> box_cover;  // its gaps' reach along the motion
 };
 Scratch& scratch() {
   thread_local Scratch s;
@@ -1081,9 +1084,10 @@ MotionResult Checker::motion_valid(const Query& q, const Config& a, const Config
     }
     return res;
   }
-  // Box advancement: walk the same grid in order and skip the samples that cannot touch
-  // anything. The parts' boxes hold the parts, so the smallest gap g between the moving parts'
-  // boxes and the boxes of what they may hit (statics, the query's objects and robots) — for
+  // Box advancement: cover the grid's samples by gaps and skip those that cannot touch
+  // anything (against bodies alone from the middle out, below; with self-collision to sample
+  // too, in order). The parts' boxes hold the parts, so the smallest gap g between the moving
+  // parts' boxes and the boxes of what they may hit (statics, the query's objects and robots) — for
   // two box shapes the larger separating-axis gap (box_gap) — bounds the clearance from
   // below, and no point moves more than swept / n per sample: the next
   // floor(g n / swept) samples touch nothing. Every other sample is checked exactly, so the
@@ -1187,6 +1191,50 @@ MotionResult Checker::motion_valid(const Query& q, const Config& a, const Config
     if (gap > 0) return gap;
     return check(k) ? 0.0 : -1.0;
   };
+  if (!self) {
+    // Nothing to check but the gaps: each covers the samples within its reach on both sides
+    // of it, so the samples still uncovered are split round the middle of each span, in
+    // bisection order (breadth first: near an obstacle the middle finds most invalid motions
+    // with one gap). Every sample is covered by a gap or checked exactly, as in the walk below,
+    // so the answer is the grid's; a gap covers twice the samples it covers there.
+    std::vector<std::pair<int, int>>& spans = scratch().box_spans;
+    std::vector<std::pair<double, double>>& cover = scratch().box_cover;
+    spans.assign(1, {0, n});
+    cover.clear();
+    bool between = per_sample > 0;
+    for (std::size_t head = 0; head < spans.size(); ++head) {
+      const auto [lo, hi] = spans[head];
+      const int k = lo + (hi - lo) / 2;
+      // A gap of cap or more covers the whole span, and a sample beyond it on either side.
+      const double cap = per_sample > 0 ? (std::max(k - lo, hi - k) + 1) * per_sample
+                                        : std::numeric_limits<double>::infinity();
+      const double gap = gap_at(k, sample(k, gq), cap);
+      if (gap < 0) return res;
+      if (between) {
+        // The clearance at sample position x is at least gap - |x - k| per_sample.
+        const double reach = (gap - opts.clearance) / per_sample;
+        between = gap > opts.clearance;
+        cover.emplace_back(k - reach, k + reach);
+      }
+      // Samples k ± j with j * per_sample < gap are strictly clear (0: k checked exactly).
+      const int clear = gap == 0 ? 0
+                        : per_sample > 0
+                            ? static_cast<int>(std::ceil(std::min(gap / per_sample, 1e9))) - 1
+                            : n;
+      if (k - clear - 1 >= lo) spans.emplace_back(lo, k - clear - 1);
+      if (k + clear + 1 <= hi) spans.emplace_back(k + clear + 1, hi);
+    }
+    if (between) {
+      std::sort(cover.begin(), cover.end());
+      double reached = 0;  // the motion is covered from sample 0 up to here
+      for (const auto& [from, to] : cover) {
+        if (from > reached) break;
+        reached = std::max(reached, to);
+      }
+      res.clear_between = reached >= n;
+    }
+    return res;
+  }
   // The middle first: near an obstacle, it finds most invalid edges with one check, as
   // bisection does. Only whether its boxes touch anything matters there (cap: the least gap).
   if (n >= 2 && gap_at(n / 2, sample(n / 2, gq), std::numeric_limits<double>::min()) < 0)
@@ -1211,10 +1259,6 @@ MotionResult Checker::motion_valid(const Query& q, const Config& a, const Config
       // Samples k + j with j * per_sample < gap are strictly clear.
       free_until =
           per_sample > 0 ? k + static_cast<int>(std::ceil(std::min(gap / per_sample, 1e9))) - 1 : n;
-      if (!self) {  // nothing to check on the clear samples: jump past them
-        k = std::min(free_until, n);
-        continue;
-      }
     }
     if (k % stride != 0 && k != n) {  // clear, and no self-check due: on to the next one due
       k = std::min({(k / stride + 1) * stride, free_until + 1, n}) - 1;

@@ -156,6 +156,12 @@ namespace {
 struct MoverBound {
   bool planar = false;
   double rho = 0, zlo = 0, zhi = 0;
+  /// The footprint: the bounds' horizontal rectangle in the frame of the base coordinates
+  /// (x, y, θ), and circles of radius `disc` round `discs` that cover it (squares or nearly
+  /// along its longer side): far tighter than the cylinder round a long mover (a forklift).
+  Eigen::Vector2d foot_lo = Eigen::Vector2d::Zero(), foot_hi = Eigen::Vector2d::Zero();
+  std::vector<Eigen::Vector2d> discs;
+  double disc = 0;
 };
 
 /// The composition's vertical-cylinder bound, when its base is
@@ -189,6 +195,20 @@ MoverBound mover_bound(const world::World& w, const world::Composition& c) {
                                 k & 2 ? box.max().y() - origin.y() : box.min().y() - origin.y()));
   b.zlo = box.min().z() - origin.z();
   b.zhi = box.max().z() - origin.z();
+  b.foot_lo = box.min().head<2>();
+  b.foot_hi = box.max().head<2>();
+  const Eigen::Vector2d size = b.foot_hi - b.foot_lo;
+  const int along = size.x() >= size.y() ? 0 : 1;
+  const int pieces = static_cast<int>(
+      std::clamp(std::ceil(size[along] / std::max(size[1 - along], 1e-9) - 1e-9), 1.0, 4.0));
+  Eigen::Vector2d piece = size;
+  piece[along] /= pieces;
+  b.disc = 0.5 * piece.norm();
+  for (int k = 0; k < pieces; ++k) {
+    Eigen::Vector2d centre = b.foot_lo + 0.5 * piece;
+    centre[along] += k * piece[along];
+    b.discs.push_back(centre);
+  }
   return b;
 }
 
@@ -921,6 +941,28 @@ double segment_rect_distance(const Eigen::Vector2d& p, const Eigen::Vector2d& q,
     best = std::min(best, point_segment({c & 1 ? hi.x() : lo.x(), c & 2 ? hi.y() : lo.y()}));
   return best;
 }
+
+/// The least horizontal distance between the planar mover's footprint (mb) and the rectangle
+/// [lo, hi] along the motion qa -> qb as interpolate() makes it — x, y and θ linear in the
+/// motion parameter, θ the short way round — or a lower bound of it (negative: they may meet).
+/// A disc centre o of the footprint is at p(s) + R(θ(s)) o: the point at s of the segment
+/// between its ends, off it by at most |o| (1 - cos(Δθ / 2)) (the arc against its chord at the
+/// same parameter, largest half-way), so the disc stays within its radius plus that of the
+/// segment.
+double footprint_gap(const MoverBound& mb, const Config& qa, const Config& qb,
+                     const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) {
+  const double turn = std::remainder(qb[2] - qa[2], 2 * kPi);
+  // Half a turn either way: interpolate()'s side is a matter of rounding.
+  if (std::abs(turn) > kPi - 1e-3) return -1;
+  const Eigen::Rotation2Dd ra(qa[2]), rb(qb[2]);
+  const Eigen::Vector2d pa(qa[0], qa[1]), pb(qb[0], qb[1]);
+  const double bow = 1 - std::cos(0.5 * turn);
+  double gap = std::numeric_limits<double>::infinity();
+  for (const Eigen::Vector2d& o : mb.discs)
+    gap = std::min(
+        gap, segment_rect_distance(pa + ra * o, pb + rb * o, lo, hi) - mb.disc - o.norm() * bow);
+  return gap - 1e-9;
+}
 }  // namespace
 
 /// Validity against a set of standing bodies, node by node and edge by edge, through the
@@ -931,7 +973,8 @@ struct Roadmap::Constraint {
   std::vector<collision::Query> probes;
   /// Each body's bounds where it stands, and their bounding sphere: nodes and edges whose
   /// composition (reach() round the base point, or the vertical cylinder of a planar mover,
-  /// MoverBound) stays clear of them are valid against the body without an exact check.
+  /// MoverBound, then the discs of its footprint) stays clear of them are valid against the
+  /// body without an exact check.
   std::vector<Eigen::AlignedBox3d> bounds;
   std::vector<Eigen::Vector3d> centres;
   std::vector<double> radii;
@@ -976,7 +1019,12 @@ struct Roadmap::Constraint {
   }
   bool node_clear(int n, std::size_t i) const {
     const Eigen::Vector3d p = base_point(n);
-    if (rm->impl_->mover.planar) return cylinder_clear(p, i);
+    const MoverBound& mb = rm->impl_->mover;
+    if (mb.planar) {
+      if (cylinder_clear(p, i)) return true;
+      const Config& q = rm->nodes_[n].q;
+      return footprint_gap(mb, q, q, bounds[i].min().head<2>(), bounds[i].max().head<2>()) > 0;
+    }
     return (p - centres[i]).norm() > radii[i] + rm->reach_;
   }
   bool node_ok(int n) {
@@ -1117,6 +1165,13 @@ struct Roadmap::Constraint {
               pa.head<2>(), pb.head<2>(), bounds[i].min().head<2>(), bounds[i].max().head<2>());
           if (gap > mb.rho + 1e-6) {
             state = gap > mb.rho + c ? kSettled : 1;
+            continue;
+          }
+          // The footprint's discs, turning with the base, clear of the body all along.
+          const double foot = footprint_gap(mb, rm->nodes_[ed.a].q, rm->nodes_[ed.b].q,
+                                            bounds[i].min().head<2>(), bounds[i].max().head<2>());
+          if (foot > 0) {
+            state = foot > c ? kSettled : 1;
             continue;
           }
         }

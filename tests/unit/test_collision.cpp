@@ -1097,6 +1097,53 @@ TEST(CollisionMotion, BoxGapsCoveringTheMotionMeanTheContinuousCheckPasses) {
       c.motion_valid(alone, Config{0, 0, 0, 0.5}, Config{0, 0, 0, 0.5}, grid).clear_between);
 }
 
+TEST(CollisionMotion, BodiesOnlyBoxGapsCoverFromTheMiddleOut) {
+  // Against bodies alone (no statics, no self-collision: the roadmaps' checks per body), the
+  // gaps cover samples on both sides of each sample they are taken at, spans split round their
+  // middle: the grid's answer still (every sample in order), and motions certified clear
+  // between the samples pass the continuous check.
+  const World w = two_forklifts_world();
+  const CollisionModel m(w);
+  const Checker c(m);
+  std::mt19937 rng(13);
+  std::uniform_real_distribution<double> xy(-4.5, 4.5), th(-kPi, kPi), lift(0, 1.5),
+      step(-1.5, 1.5);
+  MotionOptions grid, all, continuous;
+  all.in_order = true;
+  continuous.continuous = true;
+  int certified = 0, invalid = 0;
+  for (int i = 0; i < 400; ++i) {
+    Query q = query_for(0, {});
+    if (i % 2) q.composition.grasp(w, 0);
+    q.statics = false;
+    q.self_collision = false;
+    q.check_bounds = false;
+    const Config a{xy(rng), xy(rng), th(rng), lift(rng)};
+    const Config b{a[0] + step(rng), a[1] + step(rng), a[2] + step(rng), lift(rng)};
+    // The other forklift, or the crate, near the motion's middle.
+    const double u = std::uniform_real_distribution<double>(0.2, 0.8)(rng);
+    const double x = a[0] + u * (b[0] - a[0]) + step(rng), y = a[1] + u * (b[1] - a[1]) + step(rng);
+    if (i % 4 < 2)
+      q.robots = {{world::Composition{1, {}}, Config{x, y, th(rng), lift(rng)}}};
+    else
+      q.objects = {{0, translation(x, y, 0.1), -1}};
+    const MotionResult g = c.motion_valid(q, a, b, grid), full = c.motion_valid(q, a, b, all);
+    ASSERT_EQ(g.valid, full.valid) << "motion " << i;
+    if (!g.valid) {
+      ++invalid;
+      EXPECT_FALSE(g.clear_between);
+      continue;
+    }
+    if (g.clear_between) {
+      ++certified;
+      EXPECT_TRUE(c.motion_valid(q, a, b, continuous).valid)
+          << "motion " << i << " certified but refused continuously";
+    }
+  }
+  EXPECT_GT(certified, 100);
+  EXPECT_GT(invalid, 50);
+}
+
 TEST(CollisionMotion, ContinuousChecksContactPairsWithWhatOtherRobotsCarry) {
   // A contact allowance (the mover's forks against the crate, as transit roadmaps give) is
   // left out of the distances the advancement steps by; between the end points it is checked

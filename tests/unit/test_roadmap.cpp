@@ -949,6 +949,62 @@ TEST(RoadmapAccessible, PlanarRobotBesideThinBodies) {
     for (int from : {0, rm.node_count() / 2, rm.node_count() - 1}) expect_accessible(rm, from, {o});
 }
 
+TEST(RoadmapAccessible, LongPlanarRobotCulledByItsFootprint) {
+  // A long planar robot (body and forks: 1 m by 0.3 m, a 0.81 m cylinder round its base) beside
+  // a post inside that cylinder: the discs covering its footprint, turning with the base,
+  // settle the motion with no check at all; in its way, or swept by the forks as the robot
+  // turns, the post is found as the brute force finds it.
+  World w;
+  w.name = "post-room";
+  w.robots = {lift_robot("lifter")};
+  world::Object post;
+  post.name = "post";
+  post.collision.push_back(box_geom(0.2, 0.2, 0.5, translation(0, 0, 0.25)));
+  w.objects.push_back(post);
+  const auto env = make_env(std::move(w));
+
+  Roadmap straight(*env->checker, world::Composition{0, {}}, RoadType::Transit, params_with(3));
+  ASSERT_EQ(straight.add_node({-0.6, 0, 0, 0}), 0);
+  ASSERT_EQ(straight.add_node({1, 0, 0, 0}), 1);
+  ASSERT_EQ(straight.edge_count(), 1);
+  const std::vector<ObjectAt> beside{{0, translation(0.5, 0.45, 0), -1}};
+  env->checker->reset_counters();
+  EXPECT_EQ(straight.accessible(0, beside), (std::vector<int>{0, 1}));
+  EXPECT_EQ(env->checker->counters().configurations, 0u) << "the footprint did not cull";
+  EXPECT_EQ(env->checker->counters().motions, 0u);
+  EXPECT_EQ(straight.bodies_settled({0, 1}, beside), (std::vector<char>{1}));
+  EXPECT_EQ(brute_accessible(straight, 0, beside), (std::vector<int>{0, 1}));
+  // Nearer, where the forks and the body pass: the motion is cut, both ends free.
+  const std::vector<ObjectAt> in_the_way{{0, translation(0.5, 0.2, 0), -1}};
+  EXPECT_EQ(brute_accessible(straight, 0, in_the_way), (std::vector<int>{0}));
+  EXPECT_EQ(brute_accessible(straight, 1, in_the_way), (std::vector<int>{1}));
+  expect_accessible(straight, 0, in_the_way);
+  expect_accessible(straight, 1, in_the_way);
+
+  // Turning on the spot: the forks sweep an arc the discs' segments do not hold.
+  Roadmap turn(*env->checker, world::Composition{0, {}}, RoadType::Transit, params_with(5));
+  ASSERT_EQ(turn.add_node({0, 0, 0, 0}), 0);
+  ASSERT_EQ(turn.add_node({0, 0, 1.4, 0}), 1);
+  ASSERT_EQ(turn.edge_count(), 1);
+  const std::vector<ObjectAt> swept{{0, translation(0.45, 0.45, 0), -1}};
+  EXPECT_EQ(brute_accessible(turn, 1, swept), (std::vector<int>{1})) << "the arc misses the post";
+  expect_accessible(turn, 0, swept);
+  expect_accessible(turn, 1, swept);
+  const std::vector<ObjectAt> outside{{0, translation(-0.6, -0.5, 0), -1}};
+  EXPECT_EQ(brute_accessible(turn, 0, outside), (std::vector<int>{0, 1}));
+  expect_accessible(turn, 0, outside);
+  // And along random roadmaps, wherever the post stands.
+  Roadmap rm = transit(*env, 31);
+  grow_until(rm, 50, 400, [&] { return rm.node_count() >= 150 && rm.component_count() == 1; });
+  ASSERT_EQ(rm.component_count(), 1);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> xy(-1.5, 1.5);
+  for (int k = 0; k < 6; ++k) {
+    const std::vector<ObjectAt> at{{0, translation(xy(rng), xy(rng), 0), -1}};
+    for (int from : {0, rm.node_count() / 2}) expect_accessible(rm, from, at);
+  }
+}
+
 // ---------------------------------------------------------------------------------------------
 // save() / load().
 
