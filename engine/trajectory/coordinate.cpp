@@ -41,6 +41,7 @@ using world::Composition;
 using world::World;
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
+constexpr double kPi = 3.14159265358979323846;
 
 /// A motion on its step's clock, with the dense samples that go into the tracks.
 struct MotionLayout {
@@ -83,6 +84,7 @@ struct ObjectLayout {
   int pre_support = -1;
   std::vector<Phase> phases;
   bool slides = false;
+  Eigen::AlignedBox3d rest;  ///< holds the object at every pose it rests at during the step
 };
 
 struct StepLayout {
@@ -126,6 +128,16 @@ Config motion_at(const World& w, const StepMotion& m, const MotionLayout& ml, do
   const double span = ml.tau[i + 1] - ml.tau[i];
   const double s = span > 0 ? (tau - ml.tau[i]) / span : 1.0;
   return world::interpolate(w.robots[m.robot], path[i], path[i + 1], s);
+}
+
+/// How far the base of robot r turns from a to b (radians; 0 for a fixed base).
+double base_turn(const world::Robot& r, const Config& a, const Config& b) {
+  if (r.base == world::BaseType::Planar) return std::abs(std::remainder(b[2] - a[2], 2 * kPi));
+  if (r.base == world::BaseType::Free) {
+    const Eigen::Quaterniond qa(a[6], a[3], a[4], a[5]), qb(b[6], b[3], b[4], b[5]);
+    return qa.normalized().angularDistance(qb.normalized());
+  }
+  return 0;
 }
 
 /// World pose of carried object `object` when motion m's robot is at q.
@@ -347,11 +359,12 @@ class Coordinator {
     }
     for (std::size_t i = 0; i < L.robots.size(); ++i)
       L.bounds.extend(world::composition_bounds(w_, Composition{L.robots[i], {}}, L.robot_pre[i]));
-    for (const ObjectLayout& ol : L.objects) {
+    for (ObjectLayout& ol : L.objects) {
       L.bounded = L.bounded && !ol.slides;
-      world::add_bounds(w_.objects[ol.object].collision, ol.pre, L.rest_bounds);
+      world::add_bounds(w_.objects[ol.object].collision, ol.pre, ol.rest);
       for (const Phase& ph : ol.phases)
-        world::add_bounds(w_.objects[ol.object].collision, ph.to, L.rest_bounds);
+        world::add_bounds(w_.objects[ol.object].collision, ph.to, ol.rest);
+      L.rest_bounds.extend(ol.rest);
     }
     L.bounds.extend(L.rest_bounds);
     const Eigen::Vector3d margin = Eigen::Vector3d::Constant(kStride * opt_.resolution + 1e-9);
@@ -440,12 +453,26 @@ class Coordinator {
     return s;
   }
 
-  /// Holds every body of side `s` of a step laid out as L: its robots (with what their
-  /// motions carry) where they are, its objects anywhere they rest during the step.
-  Eigen::AlignedBox3d side_box(const StepLayout& L, const Side& s) const {
+  /// The bounds of side `s`'s robots (with what their motions carry) where they are.
+  std::vector<Eigen::AlignedBox3d> robot_boxes(const Side& s) const {
+    std::vector<Eigen::AlignedBox3d> out;
+    for (const RobotAt& r : s.robots)
+      out.push_back(world::composition_bounds(w_, r.composition, r.q));
+    return out;
+  }
+  /// Holds every body of a side of a step laid out as L: its robots where they are (`robots`,
+  /// robot_boxes()), its objects anywhere they rest during the step.
+  static Eigen::AlignedBox3d side_box(const StepLayout& L,
+                                      const std::vector<Eigen::AlignedBox3d>& robots) {
     Eigen::AlignedBox3d box = L.rest_bounds;
-    for (const RobotAt& r : s.robots) box.extend(world::composition_bounds(w_, r.composition, r.q));
+    for (const Eigen::AlignedBox3d& r : robots) box.extend(r);
     return box;
+  }
+  /// Object o of side s of a step laid out as L: the bounds of every pose it rests at then.
+  static const Eigen::AlignedBox3d& rest_box(const StepLayout& L, const ObjectAt& o) {
+    for (const ObjectLayout& ol : L.objects)
+      if (ol.object == o.object) return ol.rest;
+    throw std::logic_error("coordinate: a side's object is not the step's");
   }
 
   /// Robot `a` (with what its motion carries) against `objects` and `robots`.
@@ -502,7 +529,21 @@ class Coordinator {
       const Side a = side(i, t - start_[i]);
       const Side b = side(j, t - s);
       if (advance) {
-        const double gap = side_box(A, a).exteriorDistance(side_box(B, b));
+        const std::vector<Eigen::AlignedBox3d> ra = robot_boxes(a), rb = robot_boxes(b);
+        double gap = side_box(A, ra).exteriorDistance(side_box(B, rb));
+        if (gap <= 0) {
+          // The pairs the checks below test, each body by its own bounds (an object by those of
+          // every pose it rests at during its step, as in side_box): the same argument.
+          gap = kInfinity;
+          for (const Eigen::AlignedBox3d& r : rb) {
+            for (const ObjectAt& o : a.objects)
+              gap = std::min(gap, r.exteriorDistance(rest_box(A, o)));
+            for (const Eigen::AlignedBox3d& q : ra) gap = std::min(gap, r.exteriorDistance(q));
+          }
+          for (const Eigen::AlignedBox3d& r : ra)
+            for (const ObjectAt& o : b.objects)
+              gap = std::min(gap, r.exteriorDistance(rest_box(B, o)));
+        }
         if (gap > 0) {
           clear_until = t + gap / (2 * opt_.speed);
           continue;
@@ -549,11 +590,28 @@ class Coordinator {
       RobotTrack& rt = tr.robots[r];
       int active = -1;
       push(rt.t, rt.q, S, robot_at(j, r, 0, &active));
+      // A robot's track needs only the waypoints, at their dense samples' times: between two
+      // of them sample() interpolates as the motion does (trajectory.hpp). A segment whose
+      // base turns by more than a quarter turn also gets its dense sample half-way (the first
+      // at u >= 1/2), so that no turn between two samples comes near the half turn, where the
+      // way round is a matter of rounding (the plan file's 8 decimals of a turn from π to 0
+      // would go the other way).
       for (std::size_t k = 0; k < step.motions.size(); ++k) {
-        if (step.motions[k].robot != r) continue;
+        const StepMotion& mo = step.motions[k];
+        if (mo.robot != r) continue;
         const MotionLayout& ml = L.motions[k];
-        for (std::size_t m = 0; m < ml.sample_tau.size(); ++m)
-          push(rt.t, rt.q, S + ml.sample_tau[m], sample(w_, step.motions[k], ml, m, buf));
+        std::vector<char> split(mo.path.size(), 0);  // 1: wants its half-way sample, 2: has it
+        for (std::size_t i = 0; i + 1 < mo.path.size(); ++i)
+          split[i] = base_turn(w_.robots[r], mo.path[i], mo.path[i + 1]) > 0.5 * kPi;
+        for (std::size_t m = 0; m < ml.sample_tau.size(); ++m) {
+          const int seg = ml.sample_seg[m];
+          if (seg >= 0 && ml.sample_u[m] != 1.0) {
+            char& sp = split[static_cast<std::size_t>(seg)];
+            if (sp != 1 || ml.sample_u[m] < 0.5) continue;
+            sp = 2;
+          }
+          push(rt.t, rt.q, S + ml.sample_tau[m], sample(w_, mo, ml, m, buf));
+        }
       }
       const Config q_end = robot_at(j, r, L.duration, &active);
       push(rt.t, rt.q, S + L.duration, q_end);

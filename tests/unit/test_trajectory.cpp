@@ -192,6 +192,48 @@ TEST_F(Lanes, PlanFileRoundTrip) {
             trajectories_json(w(), pf.trajectory));
 }
 
+TEST_F(Lanes, RobotTracksKeepTheWaypointsAndTheMiddleOfBigTurns) {
+  // Between two samples a robot moves as interpolate() makes it, so its track keeps only the
+  // motion's waypoints — and, where the base turns by more than a quarter turn, one sample
+  // half-way: a half turn from π to 0 goes the way interpolate() takes (round through -π/2),
+  // in the plan file too, whose 8 decimals of π would send it the other way.
+  const Config start = w().robots[kA].initial;
+  const std::vector<Config> path{start, {0.5, 1, kPi, 0.7}, {0.5, 1, 0, 0.7}};
+  const Coordinated c = coordinate(checker(), {step("(turn a)", {motion(kA, path)})});
+  const RobotTrack& tr = c.trajectory.robots[kA];
+  EXPECT_LT(tr.t.size(), 8u) << "dense samples in the track";
+  double t1 = -1, t2 = -1;  // when the robot reaches the last two waypoints
+  for (std::size_t i = 0; i < tr.t.size(); ++i) {
+    if (tr.q[i] == path[1]) t1 = tr.t[i];
+    if (tr.q[i] == path[2] && t2 < 0) t2 = tr.t[i];
+  }
+  ASSERT_GT(t1, 0);
+  ASSERT_GT(t2, t1);
+  int inside = 0;
+  for (std::size_t i = 0; i < tr.t.size(); ++i)
+    if (tr.t[i] > t1 && tr.t[i] < t2) {
+      ++inside;
+      EXPECT_NEAR(tr.q[i][2], -kPi / 2, 0.1);
+    }
+  EXPECT_EQ(inside, 1);
+  const double mid = 0.5 * (t1 + t2);
+  const Config q = sample(w(), c.trajectory, mid).robots[kA];
+  EXPECT_NEAR(q[0], 0.5, 1e-9);
+  EXPECT_NEAR(q[1], 1, 1e-9);
+  EXPECT_NEAR(q[2], -kPi / 2, 0.05);
+  // Through the plan file.
+  auto read = parse_plan(plan_json(w(), c), "plan.json", w());
+  ASSERT_TRUE(std::holds_alternative<PlanFile>(read)) << std::get<Diagnostic>(read).str();
+  const Trajectory& back = std::get<PlanFile>(read).trajectory;
+  for (double u : {0.25, 0.5, 0.75}) {
+    const double t = t1 + u * (t2 - t1);
+    const double yaw_mem = sample(w(), c.trajectory, t).robots[kA][2];
+    const double yaw_file = sample(w(), back, t).robots[kA][2];
+    EXPECT_NEAR(std::remainder(yaw_file - yaw_mem, 2 * kPi), 0, 1e-6) << u;
+  }
+  EXPECT_LT(sample(w(), back, t1 + 0.25 * (t2 - t1)).robots[kA][2], -kPi / 2);
+}
+
 /// The message of a plan text that must not load.
 std::string error_of(const world::World& w, const std::string& text) {
   auto r = parse_plan(text, "bad.json", w);
@@ -294,6 +336,26 @@ TEST_F(Lanes, RobotsThatMeetLateAreSerialisedWithoutCheckingTheInstantsBefore) {
     const ReplayResult r = replay(checker(), o2.trajectory, replay_step(w(), o2.trajectory, 0.01));
     EXPECT_TRUE(r.valid) << "b from x = " << x << ": " << r.message << " at t = " << r.time;
   }
+}
+
+TEST_F(Lanes, StepsApartBodyByBodyAreNotCheckedInstantByInstant) {
+  // a and b run along the west and east sides in one step, c down the middle in another: the
+  // bounds of the first step's bodies together hold c all along, but c stays 2 m from each
+  // of them, so the instants need no check, and c runs beside them.
+  const auto steps = std::vector<PlanStep>{
+      step("(sides a b)", {motion(kA, {{-3, 3, 0, 0.61}, {-3, -3, 0, 0.61}}),
+                           motion(kB, {{3, -3, kPi / 2, 0}, {3, 1.5, kPi / 2, 0}})}),
+      step("(middle c)", {motion(kC, {{0.5, 2.45, kPi, 0}, {0.5, -3, kPi, 0}})})};
+  const Coordinated c = coordinate(checker(), steps);
+  EXPECT_EQ(c.schedule[1].start, 0.0);
+  EXPECT_EQ(c.parallel_steps, 1);
+  EXPECT_EQ(c.checks, 0);
+  // Nearer (c's hand 2 cm from a's path): now each instant the boxes meet is checked.
+  auto near = steps;
+  near[1].motions[0].path = {{-2.07, 2.45, kPi, 0}, {-2.07, -3, kPi, 0}};
+  near[1].motions[0].path.insert(near[1].motions[0].path.begin(), {0.5, 2.45, kPi, 0});
+  const Coordinated n = coordinate(checker(), near);
+  EXPECT_GT(n.checks, 0);
 }
 
 TEST_F(Lanes, AStepThatEndsOnAnEarlierStepsWayWaitsForIt) {
