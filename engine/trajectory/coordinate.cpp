@@ -208,6 +208,22 @@ class Coordinator {
       apply(j, st, out.trajectory);
       out.schedule.push_back({step.action, start_[j], end_[j], 0, 0});
     }
+    // The tracks, once every step is scheduled: each reserved at once for all its samples
+    // (the carried objects' dense ones, hundreds of kilobytes of poses, would otherwise be
+    // copied and their pages touched again at every doubling).
+    std::vector<std::size_t> robot_n(w_.robots.size(), 0), object_n(w_.objects.size(), 0);
+    for (int j = 0; j < n; ++j) record(j, out.trajectory, &robot_n, &object_n);
+    for (std::size_t r = 0; r < robot_n.size(); ++r) {
+      RobotTrack& rt = out.trajectory.robots[r];
+      rt.t.reserve(rt.t.size() + robot_n[r]);
+      rt.q.reserve(rt.q.size() + robot_n[r]);
+    }
+    for (std::size_t o = 0; o < object_n.size(); ++o) {
+      ObjectTrack& ot = out.trajectory.objects[o];
+      ot.t.reserve(ot.t.size() + object_n[o]);
+      ot.pose.reserve(ot.pose.size() + object_n[o]);
+    }
+    for (int j = 0; j < n; ++j) record(j, out.trajectory);
     const double total = out.trajectory.duration();
     for (int o = 0; o < static_cast<int>(w_.objects.size()); ++o)
       if (st.carrier[o] >= 0)
@@ -580,16 +596,20 @@ class Coordinator {
     vs.push_back(v);
   }
 
-  /// Records step j (now scheduled) into the tracks and advances the plan-order state.
-  void apply(int j, State& st, Trajectory& tr) const {
+  /// Records step j (scheduled) into the tracks; with `robot_n` and `object_n`, only counts
+  /// the samples it would add to each track.
+  void record(int j, Trajectory& tr, std::vector<std::size_t>* robot_n = nullptr,
+              std::vector<std::size_t>* object_n = nullptr) const {
     const PlanStep& step = steps_[j];
     const StepLayout& L = layouts_[j];
     const double S = start_[j];
+    const bool count = robot_n != nullptr;
     Config buf;  // a dense sample
     for (int r : L.robots) {
       RobotTrack& rt = tr.robots[r];
+      std::size_t added = 2;
       int active = -1;
-      push(rt.t, rt.q, S, robot_at(j, r, 0, &active));
+      if (!count) push(rt.t, rt.q, S, robot_at(j, r, 0, &active));
       // A robot's track needs only the waypoints, at their dense samples' times: between two
       // of them sample() interpolates as the motion does (trajectory.hpp). A segment whose
       // base turns by more than a quarter turn also gets its dense sample half-way (the first
@@ -610,17 +630,25 @@ class Coordinator {
             if (sp != 1 || ml.sample_u[m] < 0.5) continue;
             sp = 2;
           }
-          push(rt.t, rt.q, S + ml.sample_tau[m], sample(w_, mo, ml, m, buf));
+          ++added;
+          if (!count) push(rt.t, rt.q, S + ml.sample_tau[m], sample(w_, mo, ml, m, buf));
         }
       }
-      const Config q_end = robot_at(j, r, L.duration, &active);
-      push(rt.t, rt.q, S + L.duration, q_end);
-      st.q[r] = q_end;
+      if (count)
+        (*robot_n)[static_cast<std::size_t>(r)] += added;
+      else
+        push(rt.t, rt.q, S + L.duration, robot_at(j, r, L.duration, &active));
     }
-    std::vector<Pose> poses = st.pose;
     for (const ObjectLayout& ol : L.objects) {
       const int o = ol.object;
       ObjectTrack& ot = tr.objects[o];
+      if (count) {
+        std::size_t added = 2;
+        for (const Phase& ph : ol.phases)
+          added += ph.kind == Phase::Kind::Carried ? L.motions[ph.motion].sample_tau.size() : 2;
+        (*object_n)[static_cast<std::size_t>(o)] += added;
+        continue;
+      }
       push(ot.t, ot.pose, S, ol.pre);
       for (const Phase& ph : ol.phases) {
         switch (ph.kind) {
@@ -642,10 +670,21 @@ class Coordinator {
             break;
         }
       }
-      const ObjectAt fin = object_at(j, ol, L.duration);
-      push(ot.t, ot.pose, S + L.duration, fin.pose);
-      poses[o] = fin.pose;
+      push(ot.t, ot.pose, S + L.duration, object_at(j, ol, L.duration).pose);
     }
+  }
+
+  /// Advances the plan-order state past step j (now scheduled), and records who holds what.
+  void apply(int j, State& st, Trajectory& tr) const {
+    const PlanStep& step = steps_[j];
+    const StepLayout& L = layouts_[j];
+    const double S = start_[j];
+    for (int r : L.robots) {
+      int active = -1;
+      st.q[r] = robot_at(j, r, L.duration, &active);
+    }
+    std::vector<Pose> poses = st.pose;
+    for (const ObjectLayout& ol : L.objects) poses[ol.object] = object_at(j, ol, L.duration).pose;
     // Who holds what: an Attach (or a motion that carries the object) opens an interval, a
     // Detach closes it.
     for (const ObjectLayout& ol : L.objects) {
