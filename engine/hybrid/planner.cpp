@@ -12,6 +12,7 @@
 #include <numeric>
 #include <set>
 #include <sstream>
+#include <unordered_map>
 
 #include "roadmap/grasp_placement.hpp"
 #include "symbolic/relaxed.hpp"
@@ -301,6 +302,19 @@ struct Planner::Impl {
     double distance = 0;
   };
   std::map<std::pair<int, int>, NearestFree> nearest_free;
+  /// The same for any other list of targets: the nearest one connected to a robot's node,
+  /// per roadmap version, node and list (the sibling states evaluate the same motions from
+  /// the same nodes). Keyed by a hash of all four, checked against them; emptied past 4096.
+  struct NearestTargets {
+    int rm = -1, node = -1;
+    std::uint64_t version = 0;
+    std::vector<int> targets;
+    double distance = 0;
+  };
+  std::unordered_map<std::uint64_t, NearestTargets> nearest_targets;
+  /// targets()' scans of a composite's grasp∩placements for one want (what satisfies() reads
+  /// is the key); emptied past 4096.
+  std::map<std::vector<std::uint64_t>, std::vector<int>> gp_scans;
   /// accessibility() answers per (state, chain step), with the roadmap version they hold for:
   /// the inspector asks for the selected state at every snapshot.
   std::map<std::pair<int, int>, std::pair<std::uint64_t, std::vector<int>>> access_cache;
@@ -839,11 +853,24 @@ struct Planner::Impl {
         if (wnt.kind == ObjectWant::Kind::Supports && generate && !opt.learning && !revalidating)
           sample_moved_supports(c, wnt, g);
         const std::uint64_t poses = wnt.kind == ObjectWant::Kind::AtPose ? 0 : poses_id(g);
-        for (int id : comp_gps[c]) {
-          const GP& gp = gps[id];
-          if (satisfies(gp, wnt, g, poses))
-            out.push_back(transit_side ? gp.transit_node : gp.transfer_node);
-        }
+        // What satisfies() reads: the want, the poses (by their id), which objects are carried
+        // or absent, and the composite's grasp∩placements so far.
+        std::vector<std::uint64_t> key{static_cast<std::uint64_t>(c), transit_side ? 1u : 0u,
+                                       static_cast<std::uint64_t>(wnt.kind), poses,
+                                       comp_gps[c].size()};
+        if (wnt.kind == ObjectWant::Kind::AtPose) put_pose(key, wnt.pose);
+        for (int sp : wnt.supports) key.push_back(static_cast<std::uint64_t>(sp));
+        key.push_back(~0ull);
+        for (const ObjectGeo& o : g.objects) key.push_back(o.carrier >= 0 || o.absent);
+        if (gp_scans.size() > 4096) gp_scans.clear();
+        auto [it, fresh] = gp_scans.try_emplace(std::move(key));
+        if (fresh)
+          for (int id : comp_gps[c]) {
+            const GP& gp = gps[id];
+            if (satisfies(gp, wnt, g, poses))
+              it->second.push_back(transit_side ? gp.transit_node : gp.transfer_node);
+          }
+        out.insert(out.end(), it->second.begin(), it->second.end());
       }
     };
     switch (pos.spec) {
@@ -2065,10 +2092,28 @@ struct Planner::Impl {
             scan = false;
           }
         }
+        NearestTargets* nt = nullptr;
+        if (scan && best > 0 && !nf) {
+          std::uint64_t h = 1469598103934665603ull;
+          auto mix = [&h](std::uint64_t v) { h = (h ^ v) * 1099511628211ull; };
+          mix(static_cast<std::uint64_t>(rm));
+          mix(static_cast<std::uint64_t>(rg.node));
+          mix(rms[rm].version());
+          for (int t : T) mix(static_cast<std::uint64_t>(t));
+          if (nearest_targets.size() > 4096) nearest_targets.clear();
+          nt = &nearest_targets[h];
+          if (nt->rm == rm && nt->node == rg.node && nt->version == rms[rm].version() &&
+              nt->targets == T) {
+            best = nt->distance;
+            nt = nullptr;
+            scan = false;
+          }
+        }
         for (std::size_t i = 0; scan && i < T.size() && best > 0; ++i)
           if (rms[rm].connected(rg.node, T[i]))
             best = std::min(best, rms[rm].distance(rms[rm].node(rg.node).q, rms[rm].node(T[i]).q));
         if (nf) *nf = {rms[rm].version() + 1, gps.size(), best};  // (version 0: never filled)
+        if (nt) *nt = {rm, rg.node, rms[rm].version(), T, best};
         if (best == kInf && placed_object_target(s, op) >= 0) {
           // Unreachable where an earlier action put the object: worth an expansion, which
           // tries another placement for it (adapt_placement).
