@@ -31,7 +31,12 @@
 //   the object rests at `pose` from the end of the step's last motion that carries it, or from
 //   the step's start when none does. The Trajectory's "carried" intervals record this;
 // * the synchronised checks leave out the static world and each step's own bodies (the planner
-//   validated those): only bodies of two different steps are tested against each other.
+//   validated those): only bodies of two different steps are tested against each other;
+// * a robot's track holds its motions' waypoints (between two samples a robot moves as
+//   interpolate() makes it), and a sample half-way through a segment whose base turns by more
+//   than a quarter turn (so that no turn between two samples nears the half turn, whose way
+//   round a plan file's rounding could change); a carried object's track holds a sample every
+//   `resolution` of its carrier's motion.
 // Deterministic: a pure function of its inputs. Throws std::invalid_argument on malformed
 // steps (a motion without a path or of no robot, `after` naming a later step).
 #pragma once
@@ -70,7 +75,7 @@ struct PlanStep {
 struct CoordinationOptions {
   double speed = 0.5;         ///< metres of swept distance per second
   double min_motion_s = 0.5;  ///< shortest motion
-  double resolution = 0.02;   ///< metres of swept distance between checks and track samples
+  double resolution = 0.02;   ///< metres of swept distance between checks (and carried poses)
   bool parallel = true;       ///< false: every step waits for the one before it
   double contact_tolerance = 0.005;
 };
