@@ -1085,8 +1085,8 @@ MotionResult Checker::motion_valid(const Query& q, const Config& a, const Config
     return res;
   }
   // Box advancement: cover the grid's samples by gaps and skip those that cannot touch
-  // anything (against bodies alone from the middle out, below; with self-collision to sample
-  // too, in order). The parts' boxes hold the parts, so the smallest gap g between the moving
+  // anything (from the middle out where there is no self-collision to sample, below; in order
+  // where there is). The parts' boxes hold the parts, so the smallest gap g between the moving
   // parts' boxes and the boxes of what they may hit (statics, the query's objects and robots) — for
   // two box shapes the larger separating-axis gap (box_gap) — bounds the clearance from
   // below, and no point moves more than swept / n per sample: the next

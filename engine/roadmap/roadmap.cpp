@@ -942,15 +942,16 @@ double segment_rect_distance(const Eigen::Vector2d& p, const Eigen::Vector2d& q,
   return best;
 }
 
-/// The least horizontal distance between the planar mover's footprint (mb) and the rectangle
-/// [lo, hi] along the motion qa -> qb as interpolate() makes it — x, y and θ linear in the
-/// motion parameter, θ the short way round — or a lower bound of it (negative: they may meet).
-/// A disc centre o of the footprint is at p(s) + R(θ(s)) o: the point at s of the segment
-/// between its ends, off it by at most |o| (1 - cos(Δθ / 2)) (the arc against its chord at the
-/// same parameter, largest half-way), so the disc stays within its radius plus that of the
+/// The least horizontal distance between the planar mover's footprint (mb) and the body's
+/// horizontal rectangle (of its bounds) along the motion qa -> qb as interpolate() makes it — x, y
+/// and θ linear in the motion parameter, θ the short way round — or a lower bound of it (negative:
+/// they may meet). A disc centre o of the footprint is at p(s) + R(θ(s)) o: the point at s of the
+/// segment between its ends, off it by at most |o| (1 - cos(Δθ / 2)) (the arc against its chord at
+/// the same parameter, largest half-way), so the disc stays within its radius plus that of the
 /// segment.
 double footprint_gap(const MoverBound& mb, const Config& qa, const Config& qb,
-                     const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) {
+                     const Eigen::AlignedBox3d& body) {
+  const Eigen::Vector2d lo = body.min().head<2>(), hi = body.max().head<2>();
   const double turn = std::remainder(qb[2] - qa[2], 2 * kPi);
   // Half a turn either way: interpolate()'s side is a matter of rounding.
   if (std::abs(turn) > kPi - 1e-3) return -1;
@@ -1023,7 +1024,7 @@ struct Roadmap::Constraint {
     if (mb.planar) {
       if (cylinder_clear(p, i)) return true;
       const Config& q = rm->nodes_[n].q;
-      return footprint_gap(mb, q, q, bounds[i].min().head<2>(), bounds[i].max().head<2>()) > 0;
+      return footprint_gap(mb, q, q, bounds[i]) > 0;
     }
     return (p - centres[i]).norm() > radii[i] + rm->reach_;
   }
@@ -1168,8 +1169,7 @@ struct Roadmap::Constraint {
             continue;
           }
           // The footprint's discs, turning with the base, clear of the body all along.
-          const double foot = footprint_gap(mb, rm->nodes_[ed.a].q, rm->nodes_[ed.b].q,
-                                            bounds[i].min().head<2>(), bounds[i].max().head<2>());
+          const double foot = footprint_gap(mb, rm->nodes_[ed.a].q, rm->nodes_[ed.b].q, bounds[i]);
           if (foot > 0) {
             state = foot > c ? kSettled : 1;
             continue;

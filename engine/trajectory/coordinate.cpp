@@ -683,8 +683,6 @@ class Coordinator {
       int active = -1;
       st.q[r] = robot_at(j, r, L.duration, &active);
     }
-    std::vector<Pose> poses = st.pose;
-    for (const ObjectLayout& ol : L.objects) poses[ol.object] = object_at(j, ol, L.duration).pose;
     // Who holds what: an Attach (or a motion that carries the object) opens an interval, a
     // Detach closes it.
     for (const ObjectLayout& ol : L.objects) {
@@ -715,10 +713,10 @@ class Coordinator {
       for (const StepChange& c : step.changes)
         if (c.object == o && c.kind == StepChange::Kind::Detach)
           close(S + (last_carry >= 0 ? last_carry : 0));
-      st.pose[o] = poses[o];
     }
     for (const ObjectLayout& ol : L.objects) {
       const ObjectAt fin = object_at(j, ol, L.duration);
+      st.pose[ol.object] = fin.pose;
       st.support[ol.object] = st.carrier[ol.object] >= 0 ? -1 : fin.support;
     }
   }

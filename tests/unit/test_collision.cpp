@@ -1051,6 +1051,25 @@ TEST(CollisionMotion, BoxAdvancementGivesTheGridsAnswer) {
   EXPECT_LT(exact, every / 2);
 }
 
+/// Motion i, a -> b, checked on the grid: found invalid (counted in `invalid`), it must not be
+/// certified clear between the samples; certified (counted in `certified`), the continuous
+/// check must pass it too.
+void expect_certificate_holds(const Checker& c, const Query& q, const Config& a, const Config& b,
+                              int i, int& certified, int& invalid) {
+  MotionOptions grid, continuous;
+  continuous.continuous = true;
+  const MotionResult g = c.motion_valid(q, a, b, grid);
+  if (!g.valid) {
+    ++invalid;
+    EXPECT_FALSE(g.clear_between) << "motion " << i;
+    return;
+  }
+  if (!g.clear_between) return;
+  ++certified;
+  EXPECT_TRUE(c.motion_valid(q, a, b, continuous).valid)
+      << "motion " << i << " certified but refused continuously";
+}
+
 TEST(CollisionMotion, BoxGapsCoveringTheMotionMeanTheContinuousCheckPasses) {
   // MotionResult::clear_between: the grid's boxes cover every configuration between the
   // samples, so the continuous check (which callers then skip) would find the motion valid.
@@ -1063,8 +1082,7 @@ TEST(CollisionMotion, BoxGapsCoveringTheMotionMeanTheContinuousCheckPasses) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> xy(-4.5, 4.5), th(-kPi, kPi), lift(0, 1.5),
       step(-0.6, 0.6);
-  MotionOptions grid, continuous;
-  continuous.continuous = true;
+  MotionOptions grid;
   int certified = 0, invalid_grid = 0;
   for (int i = 0; i < 400; ++i) {
     Query q = query_for(0, {});
@@ -1075,17 +1093,7 @@ TEST(CollisionMotion, BoxGapsCoveringTheMotionMeanTheContinuousCheckPasses) {
     // Short motions as often as long ones: those are the ones the boxes can cover.
     const Config b = i % 4 < 2 ? Config{a[0] + step(rng), a[1] + step(rng), a[2] + step(rng), a[3]}
                                : Config{xy(rng), xy(rng), th(rng), lift(rng)};
-    const MotionResult g = c.motion_valid(q, a, b, grid);
-    if (!g.valid) {
-      ++invalid_grid;
-      EXPECT_FALSE(g.clear_between);
-      continue;
-    }
-    const bool exact = c.motion_valid(q, a, b, continuous).valid;
-    if (g.clear_between) {
-      ++certified;
-      EXPECT_TRUE(exact) << "motion " << i << " certified but refused continuously";
-    }
+    expect_certificate_holds(c, q, a, b, i, certified, invalid_grid);
   }
   EXPECT_GT(certified, 100);  // 225 of 400 when written
   EXPECT_GT(invalid_grid, 50);
@@ -1108,9 +1116,8 @@ TEST(CollisionMotion, BodiesOnlyBoxGapsCoverFromTheMiddleOut) {
   std::mt19937 rng(13);
   std::uniform_real_distribution<double> xy(-4.5, 4.5), th(-kPi, kPi), lift(0, 1.5),
       step(-1.5, 1.5);
-  MotionOptions grid, all, continuous;
+  MotionOptions grid, all;
   all.in_order = true;
-  continuous.continuous = true;
   int certified = 0, invalid = 0;
   for (int i = 0; i < 400; ++i) {
     Query q = query_for(0, {});
@@ -1127,18 +1134,9 @@ TEST(CollisionMotion, BodiesOnlyBoxGapsCoverFromTheMiddleOut) {
       q.robots = {{world::Composition{1, {}}, Config{x, y, th(rng), lift(rng)}}};
     else
       q.objects = {{0, translation(x, y, 0.1), -1}};
-    const MotionResult g = c.motion_valid(q, a, b, grid), full = c.motion_valid(q, a, b, all);
-    ASSERT_EQ(g.valid, full.valid) << "motion " << i;
-    if (!g.valid) {
-      ++invalid;
-      EXPECT_FALSE(g.clear_between);
-      continue;
-    }
-    if (g.clear_between) {
-      ++certified;
-      EXPECT_TRUE(c.motion_valid(q, a, b, continuous).valid)
-          << "motion " << i << " certified but refused continuously";
-    }
+    ASSERT_EQ(c.motion_valid(q, a, b, grid).valid, c.motion_valid(q, a, b, all).valid)
+        << "motion " << i;
+    expect_certificate_holds(c, q, a, b, i, certified, invalid);
   }
   EXPECT_GT(certified, 100);
   EXPECT_GT(invalid, 50);

@@ -927,18 +927,24 @@ TEST(RoadmapAccessible, PlanarLiftRobotAmongBodiesAtEveryHeight) {
   expect_accessible(rm, 0, {other_shelf});
 }
 
+/// A world of one lift robot, "lifter", and one object of one box shape.
+World lifter_and(const std::string& name, const std::string& object, world::Geom shape) {
+  World w;
+  w.name = name;
+  w.robots = {lift_robot("lifter")};
+  world::Object o;
+  o.name = object;
+  o.collision.push_back(std::move(shape));
+  w.objects.push_back(o);
+  return w;
+}
+
 TEST(RoadmapAccessible, PlanarRobotBesideThinBodies) {
   // Thin bodies (a door, a wall panel, turned) have bounding circles far wider than their
   // rectangles: the edges whose cylinder misses the rectangle skip the exact check, and the
   // accessibility stays the brute force's wherever the body stands.
-  World w;
-  w.name = "thin-room";
-  w.robots = {lift_robot("lifter")};
-  world::Object panel;
-  panel.name = "panel";
-  panel.collision.push_back(box_geom(0.05, 2.4, 1.5, translation(0, 0, 0.75)));
-  w.objects.push_back(panel);
-  const auto env = make_env(std::move(w));
+  const auto env =
+      make_env(lifter_and("thin-room", "panel", box_geom(0.05, 2.4, 1.5, translation(0, 0, 0.75))));
   Roadmap rm = transit(*env, 29);
   grow_until(rm, 50, 400, [&] { return rm.node_count() >= 150 && rm.component_count() == 1; });
   ASSERT_EQ(rm.component_count(), 1);
@@ -954,14 +960,8 @@ TEST(RoadmapAccessible, LongPlanarRobotCulledByItsFootprint) {
   // a post inside that cylinder: the discs covering its footprint, turning with the base,
   // settle the motion with no check at all; in its way, or swept by the forks as the robot
   // turns, the post is found as the brute force finds it.
-  World w;
-  w.name = "post-room";
-  w.robots = {lift_robot("lifter")};
-  world::Object post;
-  post.name = "post";
-  post.collision.push_back(box_geom(0.2, 0.2, 0.5, translation(0, 0, 0.25)));
-  w.objects.push_back(post);
-  const auto env = make_env(std::move(w));
+  const auto env =
+      make_env(lifter_and("post-room", "post", box_geom(0.2, 0.2, 0.5, translation(0, 0, 0.25))));
 
   Roadmap straight(*env->checker, world::Composition{0, {}}, RoadType::Transit, params_with(3));
   ASSERT_EQ(straight.add_node({-0.6, 0, 0, 0}), 0);
