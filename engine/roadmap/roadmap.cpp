@@ -17,7 +17,6 @@
 #include <limits>
 #include <map>
 #include <optional>
-#include <queue>
 #include <type_traits>
 #include <unordered_map>
 #include <variant>
@@ -1240,25 +1239,22 @@ Roadmap::Constraint Roadmap::constraint(const std::vector<collision::ObjectAt>& 
   return c;
 }
 
-/// Breadth-first over the nodes and edges valid under `c` from `from` (which must be valid);
-/// `visit(u)` returning true stops the search.
+/// Each node is visited as it is reached, not as it leaves the queue: the order is the same (the
+/// queue's), and a search that stops at a node does not check the edges of those ahead of it.
 template <class Visit>
 void Roadmap::bfs(int from, Constraint& c, Visit&& visit) const {
   std::vector<char> seen(nodes_.size(), 0);
-  std::queue<int> todo;
-  todo.push(from);
+  std::vector<int> todo{from};
   seen[from] = 1;
-  while (!todo.empty()) {
-    const int u = todo.front();
-    todo.pop();
-    if (visit(u)) return;
-    for (const auto& [v, e] : adj_[u]) {
+  if (visit(from)) return;
+  for (std::size_t k = 0; k < todo.size(); ++k)
+    for (const auto& [v, e] : adj_[todo[k]]) {
       if (seen[v]) continue;
       if (!c.node_ok(v) || !c.edge_ok(e)) continue;
       seen[v] = 1;
-      todo.push(v);
+      todo.push_back(v);
+      if (visit(v)) return;
     }
-  }
 }
 
 std::vector<int> Roadmap::accessible(int from, const std::vector<collision::ObjectAt>& objects,

@@ -282,6 +282,9 @@ class Roadmap {
   /// The landmarks brought up to date with the edges added since they were last used (built
   /// on first use, rebuilt when the roadmap has doubled); nullptr on a small roadmap.
   const Landmarks* landmarks();
+  /// Breadth-first over the nodes and edges valid under `c` from `from` (valid): `visit(u)` on
+  /// each node as it is reached, in breadth-first order; true stops the search there (before
+  /// the nodes queued ahead of it are expanded).
   template <class Visit>
   void bfs(int from, Constraint& c, Visit&& visit) const;
   /// The shortest path a..b valid under `c`, checking only the candidates' own nodes and
