@@ -1015,7 +1015,7 @@ struct Roadmap::Constraint {
     if (p.z() + mb.zhi < b.min().z() || p.z() + mb.zlo > b.max().z()) return true;
     const double dx = std::max({b.min().x() - p.x(), 0.0, p.x() - b.max().x()});
     const double dy = std::max({b.min().y() - p.y(), 0.0, p.y() - b.max().y()});
-    return std::hypot(dx, dy) > mb.rho;
+    return dx * dx + dy * dy > mb.rho * mb.rho;  // (rho >= 0: hypot(dx, dy) > rho, no libm call)
   }
   bool node_clear(int n, std::size_t i) const {
     const Eigen::Vector3d p = base_point(n);

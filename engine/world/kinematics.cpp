@@ -261,7 +261,10 @@ SweptMetric::SweptMetric(const Robot& r, const std::vector<double>* link_extra) 
 double SweptMetric::operator()(const Config& a, const Config& b) const {
   double d = 0;
   if (base_ == BaseType::Planar) {
-    d += std::hypot(b[0] - a[0], b[1] - a[1]) + std::abs(wrap(b[2] - a[2])) * base_lever_;
+    // (sqrt of the sum of squares, not std::hypot: a base's coordinates are far from where
+    // their squares overflow, and the metric runs for every edge and A* relaxation.)
+    const double dx = b[0] - a[0], dy = b[1] - a[1];
+    d += std::sqrt(dx * dx + dy * dy) + std::abs(wrap(b[2] - a[2])) * base_lever_;
   } else if (base_ == BaseType::Free) {
     d += (Eigen::Vector3d(b[0], b[1], b[2]) - Eigen::Vector3d(a[0], a[1], a[2])).norm();
     d += quat(a).normalized().angularDistance(quat(b).normalized()) * base_lever_;
