@@ -71,6 +71,8 @@ struct Rng {
     return z ^ (z >> 31);
   }
   double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
+  /// The state after n more draws (each adds the same constant).
+  void skip(std::uint64_t n) { s += n * 0x9E3779B97F4A7C15ull; }
   int below(int n) { return n <= 0 ? 0 : static_cast<int>(next() % static_cast<std::uint64_t>(n)); }
 };
 
@@ -2410,6 +2412,26 @@ struct Planner::Impl {
     std::vector<int> ids(path.size());
     std::iota(ids.begin(), ids.end(), 0);
     std::set<std::pair<int, int>> failed;
+    // The resolution's check first (most candidates fail it early), then the exact one —
+    // unless the first one's gaps already cover the whole motion.
+    auto valid = [&](const Config& a, const Config& b) {
+      const collision::MotionResult grid = checker.motion_valid(q, a, b, mo);
+      return grid.valid && (grid.clear_between || checker.motion_valid(q, a, b, exact).valid);
+    };
+    // The whole middle in one straight motion first: where it is valid, no draw can do
+    // better (the fewest waypoints, and the shortest way between the kept edges), so the
+    // draws are skipped — each iteration below draws twice — and the motions after this one
+    // draw what they drew before. Where it is not, the draws below run as before (the pair
+    // is known invalid if drawn).
+    const int last = static_cast<int>(path.size()) - 1;
+    if (last >= 4) {
+      if (valid(path[1], path[last - 1])) {
+        path = {path[0], path[1], path[last - 1], path[last]};
+        rng.skip(2 * static_cast<std::uint64_t>(std::max(0, opt.shortcut_iterations)));
+        return path;
+      }
+      failed.insert({1, last - 1});
+    }
     for (int it = 0; it < opt.shortcut_iterations && path.size() > 2; ++it) {
       const int n = static_cast<int>(path.size());
       int i = rng.below(n), j = rng.below(n);
@@ -2418,11 +2440,7 @@ struct Planner::Impl {
       // Keep the first and last edges (approach, lift): they enter grasps straight.
       if (i == 0 || j == n - 1) continue;
       if (failed.count({ids[i], ids[j]})) continue;
-      // The resolution's check first (most candidates fail it early), then the exact one —
-      // unless the first one's gaps already cover the whole motion.
-      const collision::MotionResult grid = checker.motion_valid(q, path[i], path[j], mo);
-      if (!grid.valid ||
-          (!grid.clear_between && !checker.motion_valid(q, path[i], path[j], exact).valid)) {
+      if (!valid(path[i], path[j])) {
         failed.insert({ids[i], ids[j]});
         continue;
       }
