@@ -84,7 +84,10 @@ struct ObjectLayout {
   int pre_support = -1;
   std::vector<Phase> phases;
   bool slides = false;
-  Eigen::AlignedBox3d rest;  ///< holds the object at every pose it rests at during the step
+  /// Holds the object at every pose it rests at during the step, and all along a slide that
+  /// only translates it (then it stays within the hull of its two ends' bounds).
+  Eigen::AlignedBox3d rest;
+  bool turns = false;  ///< a slide turns it: `rest` does not hold it between the ends
 };
 
 struct StepLayout {
@@ -94,9 +97,9 @@ struct StepLayout {
   std::vector<Config> robot_pre;      ///< per involved robot: its configuration before the step
   std::vector<ObjectLayout> objects;  ///< handled objects, sorted by object
   /// Holds every body of the step at every instant (robots at every 32nd dense sample, widened
-  /// by 32 resolutions; objects where they rest), unless an object slides (`bounded` false).
-  /// Only an early answer for steps apart all along: where two steps' bounds meet, their
-  /// instants decide.
+  /// by 32 resolutions; objects where they rest or slide), unless an object turns as it
+  /// slides (`bounded` false). Only an early answer for steps apart all along: where two steps'
+  /// bounds meet, their instants decide.
   Eigen::AlignedBox3d bounds;
   bool bounded = true;
   /// Holds the step's objects wherever they rest during it (before, and after each phase):
@@ -376,10 +379,23 @@ class Coordinator {
     for (std::size_t i = 0; i < L.robots.size(); ++i)
       L.bounds.extend(world::composition_bounds(w_, Composition{L.robots[i], {}}, L.robot_pre[i]));
     for (ObjectLayout& ol : L.objects) {
-      L.bounded = L.bounded && !ol.slides;
       world::add_bounds(w_.objects[ol.object].collision, ol.pre, ol.rest);
-      for (const Phase& ph : ol.phases)
+      for (const Phase& ph : ol.phases) {
         world::add_bounds(w_.objects[ol.object].collision, ph.to, ol.rest);
+        // A translation (interpolate_pose() keeps the rotation): the bounds at each instant
+        // are those at `from` shifted along the segment to those at `to`, inside the hull of
+        // the two, which `rest` now holds (`from` is `pre` or an earlier phase's end), widened
+        // by a nanometre for the rounding of the shifted bounds.
+        if (ph.kind != Phase::Kind::Slide) continue;
+        if (ph.from.linear() != ph.to.linear()) {
+          ol.turns = true;
+          continue;
+        }
+        world::add_bounds(w_.objects[ol.object].collision, ph.from, ol.rest);
+        const Eigen::Vector3d nm = Eigen::Vector3d::Constant(1e-9);
+        ol.rest = Eigen::AlignedBox3d(ol.rest.min() - nm, ol.rest.max() + nm);
+      }
+      L.bounded = L.bounded && !ol.turns;
       L.rest_bounds.extend(ol.rest);
     }
     L.bounds.extend(L.rest_bounds);
@@ -534,9 +550,10 @@ class Coordinator {
     const int n = std::max(1, static_cast<int>(std::ceil((hi - lo) / dt_)));
     // Time advancement, as the box advancement of a motion check: no point of a step's bodies
     // moves faster than `speed` (a motion's swept distance over its duration; objects not
-    // carried rest at the poses of rest_bounds, none slides when both are bounded), so from an
-    // instant where the two sides' boxes are g apart, nothing touches for g / (2 speed) — the
-    // instants of the grid before then need no check: the answer is the grid's.
+    // carried rest at the poses of rest_bounds or slide within them, none turns sliding when
+    // both are bounded), so from an instant where the two sides' boxes are g apart, nothing
+    // touches for g / (2 speed) — the instants of the grid before then need no check: the
+    // answer is the grid's.
     const bool advance = A.bounded && B.bounded;
     double clear_until = -kInfinity;
     for (int k = 0; k <= n; ++k) {
@@ -559,6 +576,12 @@ class Coordinator {
           for (const Eigen::AlignedBox3d& r : ra)
             for (const ObjectAt& o : b.objects)
               gap = std::min(gap, r.exteriorDistance(rest_box(B, o)));
+          for (const ObjectAt& o : b.sliding)
+            for (const ObjectAt& p : a.objects)
+              gap = std::min(gap, rest_box(B, o).exteriorDistance(rest_box(A, p)));
+          for (const ObjectAt& o : a.sliding)
+            for (const ObjectAt& p : b.objects)
+              gap = std::min(gap, rest_box(A, o).exteriorDistance(rest_box(B, p)));
         }
         if (gap > 0) {
           clear_until = t + gap / (2 * opt_.speed);

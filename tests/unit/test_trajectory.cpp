@@ -498,6 +498,33 @@ TEST_F(Lanes, MoveSlidesAnObjectOverItsStep) {
   EXPECT_TRUE(c.trajectory.objects[kCrate].carried.empty());
 }
 
+TEST_F(Lanes, AnObjectSlidingStraightIsBoundedAllAlongItsSlide) {
+  // The crate pushed along the stand (a translation) while a runs down the west side, 3 m
+  // away: the hull of the crate's two ends holds it all along, so the steps are apart with no
+  // instant checked, and run at once.
+  PlanStep push = step("(push crate)", {});
+  push.duration = 4;
+  push.changes.push_back({StepChange::Kind::Move, kCrate, -1, at(0, 3.05, 0.5)});
+  const auto steps = std::vector<PlanStep>{
+      push, step("(goto a)", {motion(kA, {{-3, 3, 0, 0.61}, {-3, -3, 0, 0.61}})})};
+  const Coordinated c = coordinate(checker(), steps);
+  EXPECT_EQ(c.schedule[1].start, 0.0);
+  EXPECT_EQ(c.parallel_steps, 1);
+  EXPECT_EQ(c.checks, 0);
+  // Turning as it slides, it is checked instant by instant (and still clear of a).
+  auto turning = steps;
+  turning[0].changes[0].pose = at(0, 3.05, 0.5, 0.3);
+  const Coordinated t = coordinate(checker(), turning);
+  EXPECT_EQ(t.schedule[1].start, 0.0);
+  EXPECT_GT(t.checks, 0);
+  // Its plate across the crate's way, b waits for the push to end.
+  auto across = steps;
+  across[1] = step("(cross b)", {motion(kB, {{-2, 3.05, 0, 0.5}, {2, 3.05, 0, 0.5}})});
+  const Coordinated x = coordinate(checker(), across);
+  EXPECT_NEAR(x.schedule[1].start, x.schedule[0].end, 1e-12);
+  EXPECT_GT(x.checks, 0);
+}
+
 // --- replay -----------------------------------------------------------------------------------
 
 TEST_F(Lanes, ReplayPassesCoordinatedPlans) {
