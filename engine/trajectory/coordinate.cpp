@@ -383,15 +383,14 @@ class Coordinator {
       for (const Phase& ph : ol.phases) {
         world::add_bounds(w_.objects[ol.object].collision, ph.to, ol.rest);
         // A translation (interpolate_pose() keeps the rotation): the bounds at each instant
-        // are those at `from` shifted along the segment to those at `to`, inside the hull of
-        // the two, which `rest` now holds (`from` is `pre` or an earlier phase's end), widened
-        // by a nanometre for the rounding of the shifted bounds.
+        // are those at `from` (`pre`, already held) shifted along the segment to those at `to`,
+        // inside the hull of the two, which `rest` holds — widened by a nanometre for the
+        // rounding of the shifted bounds.
         if (ph.kind != Phase::Kind::Slide) continue;
         if (ph.from.linear() != ph.to.linear()) {
           ol.turns = true;
           continue;
         }
-        world::add_bounds(w_.objects[ol.object].collision, ph.from, ol.rest);
         const Eigen::Vector3d nm = Eigen::Vector3d::Constant(1e-9);
         ol.rest = Eigen::AlignedBox3d(ol.rest.min() - nm, ol.rest.max() + nm);
       }
