@@ -835,9 +835,10 @@ struct Planner::Impl {
   }
 
   // ------------------------------------------------------------------ targets (§3 meaning)
-  bool in_zone(int zone, const world::Robot& r, const Config& q) const {
+  /// `to_zone`: the inverse of the zone's frame (computed once for a scan of many nodes).
+  bool in_zone(int zone, const Pose& to_zone, const world::Robot& r, const Config& q) const {
     const world::Zone& z = w.zones[zone];
-    const Eigen::Vector3d p = z.frame.inverse() * world::base_pose(r, q).translation();
+    const Eigen::Vector3d p = to_zone * world::base_position(r, q);
     return p.x() >= z.min.x() - 1e-9 && p.x() <= z.max.x() + 1e-9 && p.y() >= z.min.y() - 1e-9 &&
            p.y() <= z.max.y() + 1e-9;
   }
@@ -884,8 +885,10 @@ struct Planner::Impl {
         break;
       case Position::Spec::Zone: {
         auto& [scanned, in] = zone_nodes[{rm, p}];
+        const Pose to_zone = w.zones[pos.zone].frame.inverse();
         for (; scanned < road.node_count(); ++scanned)
-          if (in_zone(pos.zone, w.robots[e.robot], road.node(scanned).q)) in.push_back(scanned);
+          if (in_zone(pos.zone, to_zone, w.robots[e.robot], road.node(scanned).q))
+            in.push_back(scanned);
         out = in;
         break;
       }

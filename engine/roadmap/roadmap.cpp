@@ -268,18 +268,11 @@ struct Roadmap::Impl {
   class EdgeStates {
    public:
     /// The entry of `e` (0 when it was not there: unknown).
+    /// (The growth out of line: the lookup, asked for every edge a search relaxes, stays
+    /// small.)
     std::int8_t& at(int e) {
       if ((size_ + 1) * 2 > keys_.size()) grow();
-      std::size_t i = slot(e);
-      while (keys_[i] != e) {
-        if (keys_[i] < 0) {
-          keys_[i] = e;
-          ++size_;
-          return values_[i];
-        }
-        i = (i + 1) & (keys_.size() - 1);
-      }
-      return values_[i];
+      return values_[probe(e)];
     }
     std::int8_t get(int e) const {
       if (keys_.empty()) return 0;
@@ -300,14 +293,27 @@ struct Roadmap::Impl {
     std::size_t slot(int e) const {
       return (static_cast<std::uint32_t>(e) * 0x9E3779B1u) & (keys_.size() - 1);
     }
-    void grow() {
+    /// The slot of e, taken for it when it was not there.
+    std::size_t probe(int e) {
+      std::size_t i = slot(e);
+      while (keys_[i] != e) {
+        if (keys_[i] < 0) {
+          keys_[i] = e;
+          ++size_;
+          return i;
+        }
+        i = (i + 1) & (keys_.size() - 1);
+      }
+      return i;
+    }
+    [[gnu::noinline]] void grow() {
       std::vector<int> keys = std::move(keys_);
       std::vector<std::int8_t> values = std::move(values_);
       keys_.assign(std::max<std::size_t>(64, keys.size() * 2), -1);
       values_.assign(keys_.size(), 0);
       size_ = 0;
       for (std::size_t i = 0; i < keys.size(); ++i)
-        if (keys[i] >= 0) at(keys[i]) = values[i];
+        if (keys[i] >= 0) values_[probe(keys[i])] = values[i];
     }
     std::vector<int> keys_;  // -1: empty
     std::vector<std::int8_t> values_;
@@ -350,6 +356,9 @@ struct Roadmap::Impl {
     /// The nodes and edges found invalid (2) above, in the order found: a constraint marks
     /// them in its memo at once instead of asking every cache about every entry it visits.
     std::vector<int> bad_nodes, bad_edges;
+    /// The body's bounds where it stands (a function of the key), once computed.
+    bool has_bounds = false;
+    Eigen::AlignedBox3d bounds;
   };
   std::map<BodyKey, BodyCache> caches;
   // graph_distance's scratch (growth is single-threaded, like every mutation of a roadmap).
@@ -992,16 +1001,19 @@ struct Roadmap::Constraint {
     return m[static_cast<std::size_t>(i)];
   }
 
-  Eigen::Vector3d base_point(int n) const {
-    std::vector<Eigen::Vector3d>& bp = rm->impl_->base_points;
-    if (static_cast<std::size_t>(n) >= bp.size()) {
-      const world::Robot& robot = rm->checker_->world().robots[rm->comp_.robot];
-      const std::size_t from = bp.size();
-      bp.resize(rm->nodes_.size());
-      for (std::size_t i = from; i < bp.size(); ++i)
-        bp[i] = world::base_pose(robot, rm->nodes_[i].q).translation();
-    }
+  [[gnu::always_inline]] const Eigen::Vector3d& base_point(int n) const {
+    const std::vector<Eigen::Vector3d>& bp = rm->impl_->base_points;
+    if (static_cast<std::size_t>(n) >= bp.size()) add_base_points();
     return bp[static_cast<std::size_t>(n)];
+  }
+  /// base_points for the nodes added since they were last computed (out of line).
+  [[gnu::noinline]] void add_base_points() const {
+    std::vector<Eigen::Vector3d>& bp = rm->impl_->base_points;
+    const world::Robot& robot = rm->checker_->world().robots[rm->comp_.robot];
+    const std::size_t from = bp.size();
+    bp.resize(rm->nodes_.size());
+    for (std::size_t i = from; i < bp.size(); ++i)
+      bp[i] = world::base_position(robot, rm->nodes_[i].q);
   }
   void add_body(const Eigen::AlignedBox3d& b) {
     bounds.push_back(b);
@@ -1069,15 +1081,16 @@ struct Roadmap::Constraint {
       for (int i : list(*c)) m[static_cast<std::size_t>(i)] = 2;
   }
   /// Known invalid (checked and cached) against one of the bodies; unknown counts as valid.
-  /// (The memo's answer inline, the searches ask for every node and edge they relax.)
-  bool node_bad(int n) const {
+  /// (The memo's answer inline, the searches ask for every node and edge they relax; the
+  /// lookup that fills it out of line, so that the answer stays small enough to inline.)
+  [[gnu::always_inline]] bool node_bad(int n) const {
     if (node_memo_full && static_cast<std::size_t>(n) < node_memo.size()) {
       const std::int8_t known = node_memo[static_cast<std::size_t>(n)];
       if (known != 0) return known == 2;
     }
     return node_bad_lookup(n);
   }
-  bool edge_bad(int e) const {
+  [[gnu::always_inline]] bool edge_bad(int e) const {
     if (rm->cut_[e] == kCut) return true;
     if (edge_memo_full && static_cast<std::size_t>(e) < edge_memo.size()) {
       const std::int8_t known = edge_memo[static_cast<std::size_t>(e)];
@@ -1085,7 +1098,7 @@ struct Roadmap::Constraint {
     }
     return edge_bad_lookup(e);
   }
-  bool node_bad_lookup(int n) const {
+  [[gnu::noinline]] bool node_bad_lookup(int n) const {
     if (!node_memo_full) {
       fill_memo(node_memo, rm->nodes_.size(),
                 [](const Impl::BodyCache& c) -> const std::vector<int>& { return c.bad_nodes; });
@@ -1094,7 +1107,7 @@ struct Roadmap::Constraint {
     return known_bad(node_memo, n, rm->nodes_.size(),
                      [n](const Impl::BodyCache& c) { return c.nodes.get(n); });
   }
-  bool edge_bad_lookup(int e) const {
+  [[gnu::noinline]] bool edge_bad_lookup(int e) const {
     if (!edge_memo_full) {
       fill_memo(edge_memo, rm->edges_.size(),
                 [](const Impl::BodyCache& c) -> const std::vector<int>& { return c.bad_edges; });
@@ -1218,9 +1231,11 @@ Roadmap::Constraint Roadmap::constraint(const std::vector<collision::ObjectAt>& 
     collision::Query q = collision::query_for(comp_.robot, {});
     q.objects = {o};
     c.probes.push_back(probe_for(std::move(q)));
-    Eigen::AlignedBox3d b;
-    world::add_bounds(w.objects.at(o.object).collision, o.pose, b);
-    c.add_body(b);
+    if (!cache.has_bounds) {
+      world::add_bounds(w.objects.at(o.object).collision, o.pose, cache.bounds);
+      cache.has_bounds = true;
+    }
+    c.add_body(cache.bounds);
   }
   for (const auto& r : robots) {
     BodyKey key{1, r.composition.robot, {}};
@@ -1234,7 +1249,11 @@ Roadmap::Constraint Roadmap::constraint(const std::vector<collision::ObjectAt>& 
     collision::Query q = collision::query_for(comp_.robot, {});
     q.robots = {r};
     c.probes.push_back(probe_for(std::move(q)));
-    c.add_body(world::composition_bounds(w, r.composition, r.q));
+    if (!cache.has_bounds) {
+      cache.bounds = world::composition_bounds(w, r.composition, r.q);
+      cache.has_bounds = true;
+    }
+    c.add_body(cache.bounds);
   }
   return c;
 }
@@ -1458,14 +1477,17 @@ std::vector<int> Roadmap::reach_random(int from, const std::vector<int>& targets
       if (!gave_up) {
         // Cut off: so is every target that no way through what is not known invalid reaches
         // (no check needed); the draw goes on among the others.
+        // (The queue written by index: each node enters it at most once.)
         std::vector<char> seen(nodes_.size(), 0);
-        std::vector<int> todo{from};
+        std::vector<int> todo(nodes_.size());
+        todo[0] = from;
+        std::size_t tail = 1;
         seen[from] = 1;
-        for (std::size_t k = 0; k < todo.size(); ++k)
+        for (std::size_t k = 0; k < tail; ++k)
           for (const auto& [v, e] : adj_[todo[k]])
             if (!seen[v] && !c.node_bad(v) && !c.edge_bad(e)) {
               seen[v] = 1;
-              todo.push_back(v);
+              todo[tail++] = v;
             }
         left.erase(
             std::remove_if(left.begin(), left.end(), [&](int u) { return !seen[u] || u == t; }),

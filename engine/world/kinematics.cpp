@@ -50,10 +50,13 @@ void add_bounds(const std::vector<Geom>& shapes, const Pose& at, Eigen::AlignedB
   constexpr double kRound = 1.02;
   for (const Geom& g : shapes) {
     const Pose p = at * g.origin;
+    // The box's eight corners, extreme along each world axis where every term of the rotation
+    // times the half sizes counts positively: the bounds of the corners without transforming
+    // them one by one.
     auto corners = [&](const Eigen::Vector3d& half) {
-      for (int k = 0; k < 8; ++k)
-        box.extend(p * Eigen::Vector3d(k & 1 ? half.x() : -half.x(), k & 2 ? half.y() : -half.y(),
-                                       k & 4 ? half.z() : -half.z()));
+      const Eigen::Vector3d ext = p.linear().cwiseAbs() * half;
+      box.extend(p.translation() - ext);
+      box.extend(p.translation() + ext);
     };
     std::visit(
         [&](const auto& s) {
@@ -125,6 +128,13 @@ Pose base_pose(const Robot& r, const Config& q) {
     p.rotate(quat(q).normalized());
   }
   return p;
+}
+
+Eigen::Vector3d base_position(const Robot& r, const Config& q) {
+  // base_pose()'s translation column for the planar base at the identity origin.
+  if (r.base == BaseType::Planar && is_identity(r.base_origin))
+    return {0.0 + q[0], 0.0 + q[1], 0.0};
+  return base_pose(r, q).translation();
 }
 
 void forward_kinematics(const Robot& r, const Config& q, std::vector<Pose>& out) {

@@ -15,6 +15,8 @@ using Config = std::vector<double>;
 
 /// Pose of the base link in the world for the base coordinates of q.
 Pose base_pose(const Robot& r, const Config& q);
+/// base_pose(r, q).translation(), bit for bit, without the rotation where it is not needed.
+Eigen::Vector3d base_position(const Robot& r, const Config& q);
 
 /// Pose of every link in the world (size r.links.size()), in link order.
 void forward_kinematics(const Robot& r, const Config& q, std::vector<Pose>& link_poses);

@@ -191,6 +191,52 @@ TEST(Kinematics, BasePosePlanarAtTheIdentityIsTheGeneralProductBitForBit) {
   EXPECT_EQ(differ, 0);
 }
 
+TEST(Kinematics, BasePositionIsBasePosesTranslationBitForBit) {
+  // base_position() skips the rotation of the planar base at the identity origin; every base
+  // gives base_pose()'s translation, the same three doubles.
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-6, 6);
+  Robot planar = chain_robot(), turned = chain_robot();
+  turned.base_origin = rot(kPi / 3, Eigen::Vector3d::UnitX()) * translation(0.5, -1, 2);
+  const Robot free = free_robot();
+  int differ = 0;
+  for (int i = 0; i < 5000; ++i) {
+    const Config q{i % 7 ? u(rng) : -0.0, u(rng), u(rng), 0, 0, 0};
+    for (const Robot* r : {&planar, &turned}) {
+      const Eigen::Vector3d a = base_position(*r, q), b = base_pose(*r, q).translation();
+      differ += std::memcmp(a.data(), b.data(), sizeof(double) * 3) != 0;
+    }
+    const Config f{u(rng), u(rng), u(rng), u(rng), u(rng), u(rng), u(rng)};
+    const Eigen::Vector3d a = base_position(free, f), b = base_pose(free, f).translation();
+    differ += std::memcmp(a.data(), b.data(), sizeof(double) * 3) != 0;
+  }
+  EXPECT_EQ(differ, 0);
+}
+
+TEST(Kinematics, AddBoundsIsTheHullOfTheBoxCorners) {
+  // add_bounds() takes a box's extent along each axis from the absolute rotation: the hull of
+  // its eight transformed corners, up to rounding, whatever the turn.
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-3, 3), size(0.01, 2);
+  for (int i = 0; i < 2000; ++i) {
+    Geom g;
+    g.shape = Box{Eigen::Vector3d(size(rng), size(rng), size(rng))};
+    g.origin = translation(u(rng), u(rng), u(rng)) *
+               rot(u(rng), Eigen::Vector3d(u(rng), u(rng), u(rng) + 1e-3).normalized());
+    const Pose at = translation(u(rng), u(rng), u(rng)) * rot(u(rng), Eigen::Vector3d::UnitZ());
+    Eigen::AlignedBox3d box;
+    add_bounds({g}, at, box);
+    const Pose p = at * g.origin;
+    const Eigen::Vector3d half = 0.5 * std::get<Box>(g.shape).size;
+    Eigen::AlignedBox3d hull;
+    for (int k = 0; k < 8; ++k)
+      hull.extend(p * Eigen::Vector3d(k & 1 ? half.x() : -half.x(), k & 2 ? half.y() : -half.y(),
+                                      k & 4 ? half.z() : -half.z()));
+    ASSERT_LT((box.min() - hull.min()).cwiseAbs().maxCoeff(), 1e-12) << i;
+    ASSERT_LT((box.max() - hull.max()).cwiseAbs().maxCoeff(), 1e-12) << i;
+  }
+}
+
 TEST(Kinematics, PoseProductIsEigensBitForBit) {
   // pose_product(a, b) spells out Eigen's a * b for the kinematic loops: the same 16 doubles
   // over random rigid poses (turned about any axis, or not at all, translated or not).
