@@ -469,6 +469,7 @@ struct Planner::Impl {
   // ------------------------------------------------------------------------- helpers
   std::vector<Pose> object_poses(const Geo& g) const {
     std::vector<Pose> p;
+    p.reserve(g.objects.size());
     for (const auto& o : g.objects) p.push_back(o.pose);
     return p;
   }

@@ -21,6 +21,7 @@
 #include <unordered_map>
 #include <variant>
 
+#include "common/pair_order.hpp"
 #include "roadmap/kd_nearest.hpp"
 #include "world/kinematics.hpp"
 
@@ -239,8 +240,12 @@ struct Roadmap::Landmarks {
     const double* dv = &dist[static_cast<std::size_t>(v) * static_cast<std::size_t>(k)];
     const double* dt = &dist[static_cast<std::size_t>(t) * static_cast<std::size_t>(k)];
     double best = 0;
-    for (int i = 0; i < k; ++i)
-      if (dv[i] != kInfinity && dt[i] != kInfinity) best = std::max(best, std::abs(dv[i] - dt[i]));
+    // (Where either distance is infinite the difference is infinite or NaN, and fails the
+    // test: the pairs of finite distances only, without a branch per landmark.)
+    for (int i = 0; i < k; ++i) {
+      const double x = std::abs(dv[i] - dt[i]);
+      best = x < kInfinity && x > best ? x : best;
+    }
     return best * (1 - 1e-12);
   }
 };
@@ -888,7 +893,7 @@ std::vector<int> Roadmap::astar(int a, int b, NodeOk&& node_ok, EdgeOk&& edge_ok
     }
     return h[v];
   };
-  const std::greater<> later;
+  const PairAfter later;
   const auto push = [&](double f, int v) {
     open.emplace_back(f, v);
     std::push_heap(open.begin(), open.end(), later);
@@ -1116,6 +1121,15 @@ struct Roadmap::Constraint {
     return known_bad(edge_memo, e, rm->edges_.size(),
                      [e](const Impl::BodyCache& c) { return c.edges.get(e); });
   }
+  /// Fills both memos now and says whether they cover every node and edge of the roadmap:
+  /// then node_bad(n) is node_memo[n] == 2 and edge_bad(e) is cut or edge_memo[e] == 2, which
+  /// the breadth-first rounds read without a branch per entry.
+  bool flat_memos() const {
+    if (!rm->nodes_.empty()) node_bad_lookup(0);
+    if (!rm->edges_.empty()) edge_bad_lookup(0);
+    return node_memo.size() == rm->nodes_.size() && edge_memo.size() == rm->edges_.size() &&
+           rm->cut_.size() == rm->edges_.size();
+  }
   /// Valid against every body (checked and cached); a cut edge is not, unless `even_cut`
   /// (whether the bodies block it, whatever the static world's continuous check said).
   bool edge_ok(int e, bool even_cut = false) {
@@ -1297,11 +1311,13 @@ int Roadmap::reach_any(int from, const std::vector<int>& targets,
   if (!c.node_ok(from)) return -1;
   std::vector<int> prev(nodes_.size());
   // The breadth-first queue: each node enters it at most once a round, so it is written by
-  // index into an array of the roadmap's size.
-  std::vector<int> todo(nodes_.size());
+  // index into an array of the roadmap's size (and one more: the branch-free round below
+  // writes every neighbour at the tail, and moves the tail past those it takes).
+  std::vector<int> todo(nodes_.size() + 1);
   std::vector<char> is_target(nodes_.size(), 0);
   for (int t : targets)
     if (t >= 0 && t < node_count()) is_target[static_cast<std::size_t>(t)] = 1;
+  const bool flat = c.flat_memos();
   for (int round = 0; round < kLazyRounds; ++round) {
     // Breadth-first through what is not known invalid: the candidate with the fewest edges.
     std::fill(prev.begin(), prev.end(), -2);
@@ -1314,6 +1330,20 @@ int Roadmap::reach_any(int from, const std::vector<int>& targets,
       if (is_target[static_cast<std::size_t>(u)]) {
         hit = u;
         break;
+      }
+      if (flat) {
+        // The same pushes in the same order, without a branch on the memos (they are as
+        // unpredictable as the roadmap): each neighbour is written at the tail, kept if taken.
+        const std::int8_t* nm = c.node_memo.data();
+        const std::int8_t* em = c.edge_memo.data();
+        const std::uint8_t* cut = cut_.data();
+        for (const auto& [v, e] : adj_[u]) {
+          const bool take = (prev[v] == -2) & (nm[v] != 2) & (em[e] != 2) & (cut[e] != kCut);
+          prev[v] = take ? u : prev[v];
+          todo[tail] = v;
+          tail += take;
+        }
+        continue;
       }
       for (const auto& [v, e] : adj_[u])
         if (prev[v] == -2 && !c.node_bad(v) && !c.edge_bad(e)) {

@@ -6,6 +6,8 @@
 #include <map>
 #include <string>
 
+#include "common/pair_order.hpp"
+
 namespace asymov::symbolic {
 
 // The greatest set of pairs that the initial state satisfies and every operator preserves
@@ -756,7 +758,7 @@ void LmCut::hmax(const std::uint64_t* s) {
   heap_.clear();
   auto push = [&](double c, int f) {
     heap_.emplace_back(c, f);
-    std::push_heap(heap_.begin(), heap_.end(), std::greater<>());
+    std::push_heap(heap_.begin(), heap_.end(), PairAfter());
   };
   for (int f = 0; f < goal_fact_; ++f) {
     if (StateLayout::test(s, f)) {
@@ -767,7 +769,7 @@ void LmCut::hmax(const std::uint64_t* s) {
   hmax_[start_fact_] = 0;
   push(0, start_fact_);
   while (!heap_.empty()) {
-    std::pop_heap(heap_.begin(), heap_.end(), std::greater<>());
+    std::pop_heap(heap_.begin(), heap_.end(), PairAfter());
     const auto [c, f] = heap_.back();
     heap_.pop_back();
     if (c > hmax_[f]) continue;
@@ -869,7 +871,7 @@ void LmCut::hmax_decrease() {
   heap_.clear();
   auto push = [&](double c, int f) {
     heap_.emplace_back(c, f);
-    std::push_heap(heap_.begin(), heap_.end(), std::greater<>());
+    std::push_heap(heap_.begin(), heap_.end(), PairAfter());
   };
   auto relax = [&](int o) {
     const double c2 = op_hmax_[o] + cost_[o];
@@ -883,7 +885,7 @@ void LmCut::hmax_decrease() {
   };
   for (int o : cut_) relax(o);
   while (!heap_.empty()) {
-    std::pop_heap(heap_.begin(), heap_.end(), std::greater<>());
+    std::pop_heap(heap_.begin(), heap_.end(), PairAfter());
     const auto [c, f] = heap_.back();
     heap_.pop_back();
     if (c > hmax_[f]) continue;

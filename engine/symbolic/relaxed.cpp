@@ -5,6 +5,8 @@
 #include <cstring>
 #include <functional>
 
+#include "common/pair_order.hpp"
+
 namespace asymov::symbolic {
 namespace {
 
@@ -269,7 +271,7 @@ inline void RelaxedHeuristic::push(double c, int node) {
     return;
   }
   heap_.emplace_back(c, node);
-  std::push_heap(heap_.begin(), heap_.end(), std::greater<>());
+  std::push_heap(heap_.begin(), heap_.end(), PairAfter());
 }
 
 void RelaxedHeuristic::set_rec_cost(int r, double c) {
@@ -669,7 +671,7 @@ double RelaxedHeuristic::evaluate(const std::uint64_t* s) {
     explore_buckets<false>();
   }
   while (!heap_.empty() && !goal_reached_) {
-    std::pop_heap(heap_.begin(), heap_.end(), std::greater<>());
+    std::pop_heap(heap_.begin(), heap_.end(), PairAfter());
     const auto [c, node] = heap_.back();
     heap_.pop_back();
     if (node >= num_nodes_) {

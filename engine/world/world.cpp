@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <vector>
 
 namespace asymov::world {
 
@@ -79,13 +81,17 @@ int World::resting_placement(int object, const Pose& pose, const std::vector<Pos
     if (!p.free_rotation) {
       // θ = 0, or a rotation the object's symmetry makes the same (a pallet turned round).
       const int sym = std::max(1, objects[object].symmetry);
+      // The sym turns' rotation matrices, computed once per order (the search asks for every
+      // grasp∩placement whose objects moved).
+      thread_local std::map<int, std::vector<Eigen::Matrix3d>> turns;
+      std::vector<Eigen::Matrix3d>& rzs = turns[sym];
+      if (rzs.empty())
+        for (int k = 0; k < sym; ++k)
+          rzs.push_back(
+              Eigen::AngleAxisd(2 * 3.14159265358979323846 * k / sym, Eigen::Vector3d::UnitZ())
+                  .toRotationMatrix());
       bool ok = false;
-      for (int k = 0; k < sym && !ok; ++k) {
-        const Eigen::Matrix3d rz =
-            Eigen::AngleAxisd(2 * 3.14159265358979323846 * k / sym, Eigen::Vector3d::UnitZ())
-                .toRotationMatrix();
-        ok = (local.linear() - rz).norm() <= tol;
-      }
+      for (int k = 0; k < sym && !ok; ++k) ok = (local.linear() - rzs[k]).norm() <= tol;
       if (!ok) continue;
     }
     if (!supports[p.support].contains(t.x(), t.y())) continue;
