@@ -281,8 +281,15 @@ struct Planner::Impl {
       return *relaxed;
     }
     std::unique_ptr<symbolic::RelaxedHeuristic> relaxed;
+    /// Drops what is built on the task (they refer to it), keeping the task's storage.
+    void release() {
+      relaxed.reset();
+      searcher.reset();
+      tr.reset();
+    }
   };
   std::unique_ptr<LearnedTask> learned_task;
+  std::unique_ptr<LearnedTask> spare_task;  ///< the one before it, released, for its storage
   std::map<std::vector<std::uint64_t>, std::vector<int>> candidate_cache;
   /// Per (roadmap, zone position): the nodes scanned so far and those in the zone (nodes are
   /// only ever appended, and a node's configuration never changes).
@@ -1333,7 +1340,11 @@ struct Planner::Impl {
     for (int c : conds)
       emit("\"event\": \"condition-learned\", \"action\": " + json_str(task.ops[op].name) +
            ", \"needs\": " + json_str(condition_text(c)));
-    auto lt = std::make_unique<LearnedTask>();
+    // The task of the learned task before the current one is assigned over (its operators'
+    // vectors and names keep their storage: no allocation per operator).
+    std::unique_ptr<LearnedTask> lt =
+        spare_task ? std::move(spare_task) : std::make_unique<LearnedTask>();
+    lt->negated.clear();
     lt->task = task;
     task::GroundTask& t = lt->task;
     std::map<int, int> neg;  // f -> its "(not f)" in t
@@ -1401,6 +1412,8 @@ struct Planner::Impl {
             return true;
           });
     }
+    if (learned_task) learned_task->release();
+    spare_task = std::move(learned_task);
     learned_task = std::move(lt);
     // A new condition of `op` changes only the estimates whose plan runs `op`: every other
     // plan is still one of the new task. Those are estimated again.

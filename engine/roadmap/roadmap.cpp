@@ -968,7 +968,10 @@ double footprint_gap(const MoverBound& mb, const Config& qa, const Config& qb,
   const double turn = std::remainder(qb[2] - qa[2], 2 * kPi);
   // Half a turn either way: interpolate()'s side is a matter of rounding.
   if (std::abs(turn) > kPi - 1e-3) return -1;
-  const Eigen::Rotation2Dd ra(qa[2]), rb(qb[2]);
+  // (The rotations' matrices once: Rotation2D's product takes the sine and cosine again at
+  // every disc. A node's two ends are the same configuration.)
+  const Eigen::Matrix2d ra = Eigen::Rotation2Dd(qa[2]).toRotationMatrix();
+  const Eigen::Matrix2d rb = &qa == &qb ? ra : Eigen::Rotation2Dd(qb[2]).toRotationMatrix();
   const Eigen::Vector2d pa(qa[0], qa[1]), pb(qb[0], qb[1]);
   const double bow = 1 - std::cos(0.5 * turn);
   double gap = std::numeric_limits<double>::infinity();

@@ -208,7 +208,9 @@ class NoveltyTable {
 /// stay deterministic.
 class TypeQueue {
  public:
-  explicit TypeQueue(std::uint64_t seed) : rng_(seed) {}
+  /// `seeded`: the engine as seeded (copied: seeding a 64-bit Mersenne twister runs through
+  /// its 312 words, at every search).
+  explicit TypeQueue(const std::mt19937_64& seeded) : rng_(seeded) {}
   bool empty() const { return buckets_.empty(); }
   std::size_t size() const { return size_; }
   void push(double h, double g, const QueueItem& e) {
@@ -549,7 +551,8 @@ struct Searcher::Impl {
     std::vector<int> pool;  // the operators of every run (RunQueue), in push order
     RunQueue open[5] = {RunQueue(pool), RunQueue(pool), RunQueue(pool), RunQueue(pool),
                         RunQueue(pool)};
-    TypeQueue typed(0x5eed);
+    static const std::mt19937_64 kTypeSeed(0x5eed);
+    TypeQueue typed(kTypeSeed);
     int prio[6] = {0, 0, 0, 0, 0, 0};
     const bool use_novelty = opt.novelty && opt.type_exploration;
     NoveltyTable novelty(tr.layout().fact_words());
