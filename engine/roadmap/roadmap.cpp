@@ -324,8 +324,9 @@ struct Roadmap::Impl {
     std::vector<std::int8_t> values_;
     std::size_t size_ = 0;
   };
-  /// Node id -> check result: sparse while few nodes are known, an array over the roadmap's
-  /// nodes once a sixteenth of them are (the caches the searches keep asking).
+  /// Node (or edge) id -> check result: sparse while few are known, an array over the
+  /// roadmap's nodes (edges) once a sixteenth of them are (the caches the searches keep
+  /// asking; the array takes no more room than the table it replaces).
   class NodeStates {
    public:
     std::int8_t get(int n) const {
@@ -357,7 +358,7 @@ struct Roadmap::Impl {
     /// The same per edge id, and kSettled: valid, and clear of the body by more than the
     /// continuous check's clearance all along the motion (its bound, or its check's boxes,
     /// say so).
-    EdgeStates edges;
+    NodeStates edges;
     /// The nodes and edges found invalid (2) above, in the order found: a constraint marks
     /// them in its memo at once instead of asking every cache about every entry it visits.
     std::vector<int> bad_nodes, bad_edges;
@@ -1138,7 +1139,7 @@ struct Roadmap::Constraint {
   bool edge_ok(int e, bool even_cut = false) {
     if (rm->cut_[e] == kCut && !even_cut) return false;
     for (std::size_t i = 0; i < caches.size(); ++i) {
-      std::int8_t& state = caches[i]->edges.at(e);
+      std::int8_t& state = caches[i]->edges.at(e, rm->edges_.size());
       if (state == 0) {
         const Edge& ed = rm->edges_[e];
         // Only the part of the motion whose base comes within reach of the body needs exact
