@@ -324,6 +324,7 @@ struct Planner::Impl {
   /// targets()' scans of a composite's grasp∩placements for one want (what satisfies() reads
   /// is the key); emptied past 4096.
   std::map<std::vector<std::uint64_t>, std::vector<int>> gp_scans;
+  std::vector<std::uint64_t> gp_key;  ///< targets()' key buffer
   /// accessibility() answers per (state, chain step), with the roadmap version they hold for:
   /// the inspector asks for the selected state at every snapshot.
   std::map<std::pair<int, int>, std::pair<std::uint64_t, std::vector<int>>> access_cache;
@@ -866,15 +867,18 @@ struct Planner::Impl {
         const std::uint64_t poses = wnt.kind == ObjectWant::Kind::AtPose ? 0 : poses_id(g);
         // What satisfies() reads: the want, the poses (by their id), which objects are carried
         // or absent, and the composite's grasp∩placements so far.
-        std::vector<std::uint64_t> key{static_cast<std::uint64_t>(c), transit_side ? 1u : 0u,
-                                       static_cast<std::uint64_t>(wnt.kind), poses,
-                                       comp_gps[c].size()};
+        // (Built in a buffer kept between calls: a key is copied only when it is new.)
+        std::vector<std::uint64_t>& key = gp_key;
+        key.assign({static_cast<std::uint64_t>(c), transit_side ? 1u : 0u,
+                    static_cast<std::uint64_t>(wnt.kind), poses, comp_gps[c].size()});
         if (wnt.kind == ObjectWant::Kind::AtPose) put_pose(key, wnt.pose);
         for (int sp : wnt.supports) key.push_back(static_cast<std::uint64_t>(sp));
         key.push_back(~0ull);
         for (const ObjectGeo& o : g.objects) key.push_back(o.carrier >= 0 || o.absent);
         if (gp_scans.size() > 4096) gp_scans.clear();
-        auto [it, fresh] = gp_scans.try_emplace(std::move(key));
+        auto it = gp_scans.find(key);
+        const bool fresh = it == gp_scans.end();
+        if (fresh) it = gp_scans.emplace(key, std::vector<int>{}).first;
         if (fresh)
           for (int id : comp_gps[c]) {
             const GP& gp = gps[id];
