@@ -1010,6 +1010,7 @@ struct Roadmap::Constraint {
     return m[static_cast<std::size_t>(i)];
   }
 
+  /// (A reference into base_points: good until the next node is added, so callers copy it.)
   [[gnu::always_inline]] const Eigen::Vector3d& base_point(int n) const {
     const std::vector<Eigen::Vector3d>& bp = rm->impl_->base_points;
     if (static_cast<std::size_t>(n) >= bp.size()) add_base_points();
