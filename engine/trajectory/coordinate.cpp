@@ -29,6 +29,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "common/populate.hpp"
+
 namespace asymov::trajectory {
 
 namespace {
@@ -216,15 +218,20 @@ class Coordinator {
     // copied and their pages touched again at every doubling).
     std::vector<std::size_t> robot_n(w_.robots.size(), 0), object_n(w_.objects.size(), 0);
     for (int j = 0; j < n; ++j) record(j, out.trajectory, &robot_n, &object_n);
+    // (Their pages mapped at once where the kernel can: populate_reserve().)
     for (std::size_t r = 0; r < robot_n.size(); ++r) {
       RobotTrack& rt = out.trajectory.robots[r];
       rt.t.reserve(rt.t.size() + robot_n[r]);
       rt.q.reserve(rt.q.size() + robot_n[r]);
+      populate_reserve(rt.t);
+      populate_reserve(rt.q);
     }
     for (std::size_t o = 0; o < object_n.size(); ++o) {
       ObjectTrack& ot = out.trajectory.objects[o];
       ot.t.reserve(ot.t.size() + object_n[o]);
       ot.pose.reserve(ot.pose.size() + object_n[o]);
+      populate_reserve(ot.t);
+      populate_reserve(ot.pose);
     }
     for (int j = 0; j < n; ++j) record(j, out.trajectory);
     const double total = out.trajectory.duration();

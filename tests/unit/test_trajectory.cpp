@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "collision/collision.hpp"
+#include "common/populate.hpp"
 #include "trajectory/coordinate.hpp"
 #include "trajectory/replay.hpp"
 #include "trajectory/trajectory.hpp"
@@ -124,6 +125,27 @@ TEST_F(Lanes, SampleInterpolatesRobotsAndObjectsAndClampsOutside) {
   const WorldState after = sample(w(), tr, 10);
   EXPECT_EQ(after.robots[kA], (Config{-1, 3, kPi / 2, 0.6}));
   EXPECT_TRUE(after.objects[kCrate].isApprox(at(2, 3, 0.7, kPi / 2), 1e-12));
+}
+
+TEST(Populate, LeavesWhatTheBufferHoldsAndAnyRange) {
+  // populate_for_writing() maps pages, never writes them: what a buffer holds stays, any range
+  // (empty, under a page, unaligned, many pages) is taken, and the reserve is used as before.
+  std::vector<double> v{1.5, -2.0, 3.25};
+  v.reserve(100000);
+  asymov::populate_reserve(v);
+  ASSERT_EQ(v.size(), 3u);
+  EXPECT_EQ(v[0], 1.5);
+  EXPECT_EQ(v[1], -2.0);
+  EXPECT_EQ(v[2], 3.25);
+  const double* before = v.data();
+  for (int i = 0; i < 99997; ++i) v.push_back(i);
+  EXPECT_EQ(v.data(), before);  // no reallocation: the capacity was kept
+  EXPECT_EQ(v[99999], 99996.0);
+  char small[10] = {'a'};
+  asymov::populate_for_writing(small, sizeof small);
+  asymov::populate_for_writing(small + 3, 0);
+  asymov::populate_for_writing(nullptr, 0);
+  EXPECT_EQ(small[0], 'a');
 }
 
 TEST(Carrier, ClosedIntervals) {
