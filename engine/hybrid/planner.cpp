@@ -877,14 +877,14 @@ struct Planner::Impl {
         for (const ObjectGeo& o : g.objects) key.push_back(o.carrier >= 0 || o.absent);
         if (gp_scans.size() > 4096) gp_scans.clear();
         auto it = gp_scans.find(key);
-        const bool fresh = it == gp_scans.end();
-        if (fresh) it = gp_scans.emplace(key, std::vector<int>{}).first;
-        if (fresh)
+        if (it == gp_scans.end()) {
+          it = gp_scans.emplace(key, std::vector<int>{}).first;
           for (int id : comp_gps[c]) {
             const GP& gp = gps[id];
             if (satisfies(gp, wnt, g, poses))
               it->second.push_back(transit_side ? gp.transit_node : gp.transfer_node);
           }
+        }
         out.insert(out.end(), it->second.begin(), it->second.end());
       }
     };

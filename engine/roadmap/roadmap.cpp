@@ -267,10 +267,10 @@ struct Roadmap::Impl {
   MoverBound mover;                    ///< the composition's vertical-cylinder bound
   /// Per node: where its base stands (the constraints' culling asks for it per edge and body).
   std::vector<Eigen::Vector3d> base_points;
-  /// Edge (or node) id -> check result, open addressing with linear probing: looked up for
-  /// every edge a constrained search relaxes (a fifth of the hybrid search's time went to the
-  /// chains of a node-based hash map).
-  class EdgeStates {
+  /// Id -> check result, open addressing with linear probing: IdStates' table while few ids
+  /// are known (a fifth of the hybrid search's time once went to the chains of a node-based
+  /// hash map).
+  class SparseStates {
    public:
     /// The entry of `e` (0 when it was not there: unknown).
     /// (The growth out of line: the lookup, asked for every edge a search relaxes, stays
@@ -327,7 +327,7 @@ struct Roadmap::Impl {
   /// Node (or edge) id -> check result: sparse while few are known, an array over the
   /// roadmap's nodes (edges) once a sixteenth of them are (the caches the searches keep
   /// asking; the array takes no more room than the table it replaces).
-  class NodeStates {
+  class IdStates {
    public:
     std::int8_t get(int n) const {
       if (dense_.empty()) return sparse_.get(n);
@@ -338,7 +338,7 @@ struct Roadmap::Impl {
       if (dense_.empty() && count >= 64 && sparse_.size() * 16 >= count) {
         dense_.assign(count, 0);
         sparse_.for_each([&](int k, std::int8_t v) { dense_[static_cast<std::size_t>(k)] = v; });
-        sparse_ = EdgeStates();
+        sparse_ = SparseStates();
       }
       if (dense_.empty()) return sparse_.at(n);
       if (static_cast<std::size_t>(n) >= dense_.size()) dense_.resize(count, 0);
@@ -346,7 +346,7 @@ struct Roadmap::Impl {
     }
 
    private:
-    EdgeStates sparse_;
+    SparseStates sparse_;
     std::vector<std::int8_t> dense_;
   };
   /// What one standing body (at one pose) leaves valid: only the nodes and edges checked
@@ -354,11 +354,11 @@ struct Roadmap::Impl {
   /// (hanoi-p0bis: thousands of caches beside roadmaps of thousands of nodes), so a cache
   /// takes nothing per node of the roadmap until it knows many of them.
   struct BodyCache {
-    NodeStates nodes;  // node id -> 0 unknown, 1 valid, 2 invalid
+    IdStates nodes;  // node id -> 0 unknown, 1 valid, 2 invalid
     /// The same per edge id, and kSettled: valid, and clear of the body by more than the
     /// continuous check's clearance all along the motion (its bound, or its check's boxes,
     /// say so).
-    NodeStates edges;
+    IdStates edges;
     /// The nodes and edges found invalid (2) above, in the order found: a constraint marks
     /// them in its memo at once instead of asking every cache about every entry it visits.
     std::vector<int> bad_nodes, bad_edges;
@@ -1126,15 +1126,6 @@ struct Roadmap::Constraint {
     return known_bad(edge_memo, e, rm->edges_.size(),
                      [e](const Impl::BodyCache& c) { return c.edges.get(e); });
   }
-  /// Fills both memos now and says whether they cover every node and edge of the roadmap:
-  /// then node_bad(n) is node_memo[n] == 2 and edge_bad(e) is cut or edge_memo[e] == 2, which
-  /// the breadth-first rounds read without a branch per entry.
-  bool flat_memos() const {
-    if (!rm->nodes_.empty()) node_bad_lookup(0);
-    if (!rm->edges_.empty()) edge_bad_lookup(0);
-    return node_memo.size() == rm->nodes_.size() && edge_memo.size() == rm->edges_.size() &&
-           rm->cut_.size() == rm->edges_.size();
-  }
   /// Valid against every body (checked and cached); a cut edge is not, unless `even_cut`
   /// (whether the bodies block it, whatever the static world's continuous check said).
   bool edge_ok(int e, bool even_cut = false) {
@@ -1316,13 +1307,11 @@ int Roadmap::reach_any(int from, const std::vector<int>& targets,
   if (!c.node_ok(from)) return -1;
   std::vector<int> prev(nodes_.size());
   // The breadth-first queue: each node enters it at most once a round, so it is written by
-  // index into an array of the roadmap's size (and one more: the branch-free round below
-  // writes every neighbour at the tail, and moves the tail past those it takes).
-  std::vector<int> todo(nodes_.size() + 1);
+  // index into an array of the roadmap's size.
+  std::vector<int> todo(nodes_.size());
   std::vector<char> is_target(nodes_.size(), 0);
   for (int t : targets)
     if (t >= 0 && t < node_count()) is_target[static_cast<std::size_t>(t)] = 1;
-  const bool flat = c.flat_memos();
   for (int round = 0; round < kLazyRounds; ++round) {
     // Breadth-first through what is not known invalid: the candidate with the fewest edges.
     std::fill(prev.begin(), prev.end(), -2);
@@ -1335,20 +1324,6 @@ int Roadmap::reach_any(int from, const std::vector<int>& targets,
       if (is_target[static_cast<std::size_t>(u)]) {
         hit = u;
         break;
-      }
-      if (flat) {
-        // The same pushes in the same order, without a branch on the memos (they are as
-        // unpredictable as the roadmap): each neighbour is written at the tail, kept if taken.
-        const std::int8_t* nm = c.node_memo.data();
-        const std::int8_t* em = c.edge_memo.data();
-        const std::uint8_t* cut = cut_.data();
-        for (const auto& [v, e] : adj_[u]) {
-          const bool take = (prev[v] == -2) & (nm[v] != 2) & (em[e] != 2) & (cut[e] != kCut);
-          prev[v] = take ? u : prev[v];
-          todo[tail] = v;
-          tail += take;
-        }
-        continue;
       }
       for (const auto& [v, e] : adj_[u])
         if (prev[v] == -2 && !c.node_bad(v) && !c.edge_bad(e)) {
