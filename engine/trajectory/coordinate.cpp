@@ -46,26 +46,46 @@ constexpr double kInfinity = std::numeric_limits<double>::infinity();
 constexpr double kPi = 3.14159265358979323846;
 
 /// A motion on its step's clock, with the dense samples that go into the tracks.
+///
+/// The dense samples (every `resolution` of swept distance) are not stored: sample 0 is the
+/// first waypoint at t0, then segment i (from waypoint i to i + 1) has pieces[i] of them, its
+/// k-th (1-based) at fraction u = k / pieces[i] — exactly waypoint i + 1 at the last — and at
+/// τ = tau[i] + u (tau[i + 1] - tau[i]). A one-waypoint path has two, both at that waypoint, at
+/// t0 and t1. The configurations are made when they are used (sample()): only every 32nd for
+/// the bounds, every one once for the tracks.
 struct MotionLayout {
   double t0 = 0, t1 = 0;
-  std::vector<double> tau;         ///< per waypoint
-  std::vector<double> sample_tau;  ///< dense samples (every `resolution` of swept distance)
-  /// Where each sample lies: on the path's segment sample_seg (from waypoint i to i + 1) at
-  /// fraction sample_u (exactly waypoint i + 1 where it is 1), or at the first waypoint (-1).
-  /// The configurations are made when they are used (sample()): only every 32nd for the
-  /// bounds, every one once for the tracks.
-  std::vector<int> sample_seg;
-  std::vector<double> sample_u;
+  std::vector<double> tau;  ///< per waypoint
+  std::vector<int> pieces;  ///< per segment
+  std::size_t count = 0;    ///< dense samples
+
+  /// Where dense sample k lies: on segment `seg` at fraction `u` (-1: the first waypoint).
+  struct At {
+    int seg = -1;
+    double u = 0, tau = 0;
+  };
+  /// Calls f(k, At) for each dense sample k in order.
+  template <class F>
+  void each_sample(F&& f) const {
+    std::size_t k = 0;
+    f(k++, At{-1, 0, t0});
+    for (std::size_t i = 0; i < pieces.size(); ++i)
+      for (int p = 1; p <= pieces[i]; ++p) f(k++, on(i, p));
+    if (pieces.empty()) f(k, At{-1, 0, t1});
+  }
+  /// Piece p (1-based) of segment i.
+  At on(std::size_t i, int p) const {
+    const double u = static_cast<double>(p) / pieces[i];  // 1 exactly at p == pieces[i]
+    return At{static_cast<int>(i), u, tau[i] + u * (tau[i + 1] - tau[i])};
+  }
 };
 
-/// Dense sample k of motion m (laid out as ml) into `out`.
-const Config& sample(const World& w, const StepMotion& m, const MotionLayout& ml, std::size_t k,
-                     Config& out) {
-  const int i = ml.sample_seg[k];
-  if (i < 0) return m.path.front();
-  const std::size_t a = static_cast<std::size_t>(i);
-  if (ml.sample_u[k] == 1.0) return m.path[a + 1];
-  world::interpolate(w.robots[m.robot], m.path[a], m.path[a + 1], ml.sample_u[k], out);
+/// Motion m's configuration at dense sample `at` (of its layout) into `out`.
+const Config& sample(const World& w, const StepMotion& m, const MotionLayout::At& at, Config& out) {
+  if (at.seg < 0) return m.path.front();
+  const std::size_t a = static_cast<std::size_t>(at.seg);
+  if (at.u == 1.0) return m.path[a + 1];
+  world::interpolate(w.robots[m.robot], m.path[a], m.path[a + 1], at.u, out);
   return out;
 }
 
@@ -279,23 +299,13 @@ class Coordinator {
         const double f = length > 0 ? cum / length : static_cast<double>(i + 1) / seg.size();
         ml.tau.push_back(i + 1 == seg.size() ? ml.t1 : t + d * f);
       }
-      ml.sample_tau.push_back(ml.t0);
-      ml.sample_seg.push_back(-1);
-      ml.sample_u.push_back(0);
-      for (std::size_t i = 0; i < seg.size(); ++i) {
-        const int pieces = std::max(1, static_cast<int>(std::ceil(seg[i] / opt_.resolution)));
-        for (int k = 1; k <= pieces; ++k) {
-          const double u = static_cast<double>(k) / pieces;  // 1 exactly at k == pieces
-          ml.sample_tau.push_back(ml.tau[i] + u * (ml.tau[i + 1] - ml.tau[i]));
-          ml.sample_seg.push_back(static_cast<int>(i));
-          ml.sample_u.push_back(u);
-        }
+      ml.pieces.reserve(seg.size());
+      ml.count = 1;
+      for (const double sd : seg) {
+        ml.pieces.push_back(std::max(1, static_cast<int>(std::ceil(sd / opt_.resolution))));
+        ml.count += static_cast<std::size_t>(ml.pieces.back());
       }
-      if (m.path.size() == 1) {
-        ml.sample_tau.push_back(ml.t1);
-        ml.sample_seg.push_back(-1);
-        ml.sample_u.push_back(0);
-      }
+      if (m.path.size() == 1) ml.count = 2;
       t = ml.t1;
       L.motions.push_back(std::move(ml));
     }
@@ -376,12 +386,10 @@ class Coordinator {
     for (std::size_t k = 0; k < step.motions.size(); ++k) {
       const StepMotion& m = step.motions[k];
       const MotionLayout& ml = L.motions[k];
-      const std::size_t count = ml.sample_tau.size();
-      for (std::size_t i = 0; i < count; i += kStride)
-        L.bounds.extend(world::composition_bounds(w_, m.composition, sample(w_, m, ml, i, buf)));
-      if (count > 0)
-        L.bounds.extend(
-            world::composition_bounds(w_, m.composition, sample(w_, m, ml, count - 1, buf)));
+      ml.each_sample([&](std::size_t i, const MotionLayout::At& at) {
+        if (i % kStride == 0 || i + 1 == ml.count)
+          L.bounds.extend(world::composition_bounds(w_, m.composition, sample(w_, m, at, buf)));
+      });
     }
     for (std::size_t i = 0; i < L.robots.size(); ++i)
       L.bounds.extend(world::composition_bounds(w_, Composition{L.robots[i], {}}, L.robot_pre[i]));
@@ -649,18 +657,20 @@ class Coordinator {
         const StepMotion& mo = step.motions[k];
         if (mo.robot != r) continue;
         const MotionLayout& ml = L.motions[k];
-        std::vector<char> split(mo.path.size(), 0);  // 1: wants its half-way sample, 2: has it
-        for (std::size_t i = 0; i + 1 < mo.path.size(); ++i)
-          split[i] = base_turn(w_.robots[r], mo.path[i], mo.path[i + 1]) > 0.5 * kPi;
-        for (std::size_t m = 0; m < ml.sample_tau.size(); ++m) {
-          const int seg = ml.sample_seg[m];
-          if (seg >= 0 && ml.sample_u[m] != 1.0) {
-            char& sp = split[static_cast<std::size_t>(seg)];
-            if (sp != 1 || ml.sample_u[m] < 0.5) continue;
-            sp = 2;
-          }
+        auto take = [&](const MotionLayout::At& at) {
           ++added;
-          if (!count) push(rt.t, rt.q, S + ml.sample_tau[m], sample(w_, mo, ml, m, buf));
+          if (!count) push(rt.t, rt.q, S + at.tau, sample(w_, mo, at, buf));
+        };
+        take(MotionLayout::At{-1, 0, ml.t0});
+        if (ml.pieces.empty()) take(MotionLayout::At{-1, 0, ml.t1});
+        for (std::size_t i = 0; i < ml.pieces.size(); ++i) {
+          const int pieces = ml.pieces[i];
+          if (base_turn(w_.robots[r], mo.path[i], mo.path[i + 1]) > 0.5 * kPi) {
+            int p = std::max(1, pieces / 2);
+            while (p < pieces && static_cast<double>(p) / pieces < 0.5) ++p;
+            if (p < pieces) take(ml.on(i, p));
+          }
+          take(ml.on(i, pieces));
         }
       }
       if (count)
@@ -674,7 +684,7 @@ class Coordinator {
       if (count) {
         std::size_t added = 2;
         for (const Phase& ph : ol.phases)
-          added += ph.kind == Phase::Kind::Carried ? L.motions[ph.motion].sample_tau.size() : 2;
+          added += ph.kind == Phase::Kind::Carried ? L.motions[ph.motion].count : 2;
         (*object_n)[static_cast<std::size_t>(o)] += added;
         continue;
       }
@@ -684,9 +694,9 @@ class Coordinator {
           case Phase::Kind::Carried: {
             const StepMotion& m = step.motions[ph.motion];
             const MotionLayout& ml = L.motions[ph.motion];
-            for (std::size_t k = 0; k < ml.sample_tau.size(); ++k)
-              push(ot.t, ot.pose, S + ml.sample_tau[k],
-                   carried_pose(w_, m, o, sample(w_, m, ml, k, buf)));
+            ml.each_sample([&](std::size_t, const MotionLayout::At& at) {
+              push(ot.t, ot.pose, S + at.tau, carried_pose(w_, m, o, sample(w_, m, at, buf)));
+            });
             break;
           }
           case Phase::Kind::Slide:
