@@ -9,6 +9,7 @@
 #include <functional>
 #include <limits>
 #include <map>
+#include <memory>
 #include <numeric>
 #include <set>
 #include <sstream>
@@ -104,6 +105,10 @@ struct Step {
   Geo before;
   Packed sym_before;
 };
+/// A state's realised steps. A step does not change once realised, so a state shares its
+/// parent's (and a revised history the unrevised prefix) instead of copying them: each step
+/// holds a geometric and a symbolic state.
+using Chain = std::vector<std::shared_ptr<const Step>>;
 
 struct Watch {
   int rm;
@@ -126,7 +131,7 @@ struct State {
   int id = -1, parent = -1, op = -1, depth = 0;
   Packed sym;
   Geo geo;
-  std::vector<Step> chain;
+  Chain chain;
   double h = 0, g = 0;
   bool goal = false, closed = false;
   int revision = 0;
@@ -1201,7 +1206,7 @@ struct Planner::Impl {
   /// A recorded motion's accessibility list ∩ its targets (§4.3): its candidates, or, where
   /// its target was drawn lazily, the list as the roadmaps stand now. Consumes no randomness.
   std::vector<int> accessibility(int state, int j) {
-    const Step& st = states[static_cast<std::size_t>(state)].chain[static_cast<std::size_t>(j)];
+    const Step& st = *states[static_cast<std::size_t>(state)].chain[static_cast<std::size_t>(j)];
     if (!st.candidates.empty() || st.kind != OpGeom::Kind::Motion || st.path.empty() || st.rm < 0)
       return st.candidates;
     roadmap::Roadmap& road = rms[st.rm];
@@ -1638,11 +1643,11 @@ struct Planner::Impl {
     // lists: every other robot and every object not carried or absent stood in its way.
     std::vector<int> last(static_cast<std::size_t>(R), -1);
     for (std::size_t j = 0; j < s.chain.size(); ++j)
-      if (s.chain[j].kind == OpGeom::Kind::Motion && s.chain[j].robot >= 0)
-        last[static_cast<std::size_t>(s.chain[j].robot)] = static_cast<int>(j);
+      if (s.chain[j]->kind == OpGeom::Kind::Motion && s.chain[j]->robot >= 0)
+        last[static_cast<std::size_t>(s.chain[j]->robot)] = static_cast<int>(j);
     for (int r = 0; r < R; ++r) {
       if (last[r] < 0) continue;
-      const Step& st = s.chain[static_cast<std::size_t>(last[r])];
+      const Step& st = *s.chain[static_cast<std::size_t>(last[r])];
       MotionInfo mi;
       mi.action = task.ops[st.op].name;
       mi.robot = w.robots[r].name;
@@ -1725,8 +1730,7 @@ struct Planner::Impl {
   }
 
   // ------------------------------------------------------------------ states
-  int add_state(const State& parent, int op, Outcome&& oc, std::vector<Step>&& chain,
-                int revision) {
+  int add_state(const State& parent, int op, Outcome&& oc, Chain&& chain, int revision) {
     State s;
     s.id = static_cast<int>(states.size());
     s.parent = parent.id;
@@ -1758,7 +1762,7 @@ struct Planner::Impl {
   /// A state's history as re-instantiation revises it: the chain of realised steps and the
   /// symbolic and geometric state after them.
   struct History {
-    std::vector<Step> chain;
+    Chain chain;
     Geo geo;
     Packed sym;
   };
@@ -1770,10 +1774,10 @@ struct Planner::Impl {
   /// history and `oc` the realisation of `op` after it.
   /// The step whose target placed body b: for an object, the composed robot's motion before
   /// the decomposition that left it; for a robot, its last motion. -1: it never moved.
-  int placing_step(const std::vector<Step>& chain, const Blocker& b) const {
+  int placing_step(const Chain& chain, const Blocker& b) const {
     int j = -1;
     for (int i = static_cast<int>(chain.size()) - 1; i >= 0 && j < 0; --i) {
-      const Step& st = chain[i];
+      const Step& st = *chain[i];
       if (b.kind == 1) {
         if (st.kind == OpGeom::Kind::Motion && st.robot == b.index) j = i;
         continue;
@@ -1781,7 +1785,7 @@ struct Planner::Impl {
       if (st.kind == OpGeom::Kind::Decompose &&
           m.composites[m.ops[st.op].composite].object == b.index) {
         for (int k = i - 1; k >= 0; --k)
-          if (chain[k].kind == OpGeom::Kind::Motion && chain[k].robot == st.robot) return k;
+          if (chain[k]->kind == OpGeom::Kind::Motion && chain[k]->robot == st.robot) return k;
         return -1;
       }
     }
@@ -1852,7 +1856,7 @@ struct Planner::Impl {
     if (j < 0) return false;
     // The accessibility list of that motion as the roadmaps stand now (learning grows it);
     // many descendants share the step, so the list is cached per roadmap version.
-    const Step& sj = h.chain[j];
+    const Step& sj = *h.chain[j];
     std::vector<std::uint64_t> ck{static_cast<std::uint64_t>(sj.op), rms[sj.rm].version()};
     for (const auto& r : sj.before.robots)
       for (double v : r.q) put_bits(ck, v);
@@ -1876,7 +1880,7 @@ struct Planner::Impl {
         "\"body\": " + json_str(b.kind == 0 ? w.objects[b.index].name : w.robots[b.index].name) +
         ", \"as\": " + (off_the_way ? "\"blocker\"" : "\"placement\"") +
         ", \"at_step\": " + std::to_string(j);
-    const Step& sj2 = h.chain[j];
+    const Step& sj2 = *h.chain[j];
     int tried = 0, filtered = 0;
     struct Revalidating {
       bool& flag;
@@ -1892,11 +1896,11 @@ struct Planner::Impl {
       ++tried;
       History rev;
       rev.chain.assign(h.chain.begin(), h.chain.begin() + j);
-      Geo g = h.chain[j].before;
-      Packed sym = h.chain[j].sym_before;
+      Geo g = h.chain[j]->before;
+      Packed sym = h.chain[j]->sym_before;
       bool ok = true;
       for (std::size_t i = static_cast<std::size_t>(j); i < h.chain.size() && ok; ++i) {
-        const Step& old = h.chain[i];
+        const Step& old = *h.chain[i];
         Outcome r = realize(g, sym, old.op, static_cast<int>(i) == j ? t : follow_support(old, g),
                             {}, static_cast<int>(i) != j ? Access::Probe : Access::Draw);
         if (r.kind != Outcome::Kind::Ok || (static_cast<int>(i) == j && r.step.target != t)) {
@@ -1907,7 +1911,7 @@ struct Planner::Impl {
         tr.apply(sym.data(), old.op, next.data(), scratch);
         sym = std::move(next);
         g = r.after;
-        rev.chain.push_back(std::move(r.step));
+        rev.chain.push_back(std::make_shared<const Step>(std::move(r.step)));
       }
       if (!ok) {
         ++fail_chain;
@@ -1920,7 +1924,7 @@ struct Planner::Impl {
       }
       ++counters.reinstantiations;
       emit("\"event\": \"reinstantiated\", " + which +
-           ", \"action\": " + json_str(task.ops[h.chain[j].op].name) +
+           ", \"action\": " + json_str(task.ops[h.chain[j]->op].name) +
            ", \"revalidated\": " + std::to_string(h.chain.size() - static_cast<std::size_t>(j)));
       rev.geo = std::move(g);
       rev.sym = std::move(sym);
@@ -1938,7 +1942,7 @@ struct Planner::Impl {
 
   /// Re-instantiates each body of a blocking set in turn (the others ignored while it is
   /// moved), then `op` must pass with every body standing.
-  bool adapt(const State& s, int op, const std::vector<Blocker>& blockers, std::vector<Step>& chain,
+  bool adapt(const State& s, int op, const std::vector<Blocker>& blockers, Chain& chain,
              Outcome& oc) {
     History h{s.chain, s.geo, s.sym};
     std::vector<Blocker> todo = blockers;
@@ -2001,7 +2005,7 @@ struct Planner::Impl {
   /// other forklift cannot take it from. That earlier action is re-instantiated to another
   /// placement of its accessibility list from which this motion can be done, and every motion
   /// after it is re-validated (the hand-over through the window, §6).
-  bool adapt_placement(const State& s, int op, std::vector<Step>& chain, Outcome& oc) {
+  bool adapt_placement(const State& s, int op, Chain& chain, Outcome& oc) {
     const int object = placed_object_target(s, op);
     if (object < 0) return false;
     History h{s.chain, s.geo, s.sym};
@@ -2263,7 +2267,7 @@ struct Planner::Impl {
     Outcome oc = realize(states[sid].geo, states[sid].sym, op, -1);
     counters.validate_s +=
         std::chrono::duration<double>(std::chrono::steady_clock::now() - tv).count();
-    std::vector<Step> chain;
+    Chain chain;
     int revision = 0;
     if (oc.kind == Outcome::Kind::Blocked) {
       std::string names;
@@ -2300,8 +2304,11 @@ struct Planner::Impl {
     }
     State& s = states[sid];
     if (oc.kind == Outcome::Kind::Ok) {
-      if (!revision) chain = s.chain;
-      chain.push_back(oc.step);
+      if (!revision) {
+        chain.reserve(s.chain.size() + 1);
+        chain.assign(s.chain.begin(), s.chain.end());
+      }
+      chain.push_back(std::make_shared<const Step>(std::move(oc.step)));
       s.tried.push_back(op);
       const int id = add_state(states[sid], op, std::move(oc), std::move(chain), revision);
       State& s2 = states[sid];
@@ -2339,9 +2346,9 @@ struct Planner::Impl {
     for (const Blocker& b : oc.blockers) {
       const int j = placing_step(s.chain, b);
       if (j < 0) continue;
-      const OpGeom& g = m.ops[s.chain[j].op];
-      pend.needs.push_back({s.chain[j].rm, g.to});
-      pend.watch.push_back({s.chain[j].rm, rms[s.chain[j].rm].version()});
+      const OpGeom& g = m.ops[s.chain[j]->op];
+      pend.needs.push_back({s.chain[j]->rm, g.to});
+      pend.watch.push_back({s.chain[j]->rm, rms[s.chain[j]->rm].version()});
     }
     s.pending.push_back(std::move(pend));
     touched.push_back(sid);
@@ -2481,7 +2488,7 @@ struct Planner::Impl {
     const State& goal = states[goal_state];
     std::vector<std::set<int>> bodies;  // per step: robots (index) and objects (~index)
     for (std::size_t i = 0; i < goal.chain.size(); ++i) {
-      const Step& st = goal.chain[i];
+      const Step& st = *goal.chain[i];
       res.ops.push_back(st.op);
       trajectory::PlanStep ps;
       ps.action = task.ops[st.op].name;
@@ -2512,7 +2519,7 @@ struct Planner::Impl {
                                                      : trajectory::StepChange::Kind::Detach;
           ch.object = comp.object;
           ch.robot = comp.robot;
-          const Geo& g_after = i + 1 < goal.chain.size() ? goal.chain[i + 1].before : goal.geo;
+          const Geo& g_after = i + 1 < goal.chain.size() ? goal.chain[i + 1]->before : goal.geo;
           ch.pose = g_after.objects[comp.object].pose;
           ps.changes.push_back(ch);
           ps.duration = 0.5;
@@ -2523,7 +2530,7 @@ struct Planner::Impl {
         case OpGeom::Kind::Impossible:
           break;
         case OpGeom::Kind::Symbolic: {
-          const Geo& g_after = i + 1 < goal.chain.size() ? goal.chain[i + 1].before : goal.geo;
+          const Geo& g_after = i + 1 < goal.chain.size() ? goal.chain[i + 1]->before : goal.geo;
           for (int o = 0; o < static_cast<int>(w.objects.size()); ++o) {
             const ObjectGeo &a = st.before.objects[o], &z = g_after.objects[o];
             if (same_pose(a.pose, z.pose) && a.absent == z.absent) continue;
@@ -2542,7 +2549,7 @@ struct Planner::Impl {
       // Causal order: shared bodies, or one action's effects touch the other's conditions.
       const task::Operator& oi = task.ops[st.op];
       for (std::size_t j = 0; j < i; ++j) {
-        const task::Operator& oj = task.ops[goal.chain[j].op];
+        const task::Operator& oj = task.ops[goal.chain[j]->op];
         bool dep = false;
         for (int x : bodies[j]) dep = dep || b.count(x);
         auto meets = [](const std::vector<int>& a, const std::vector<int>& c) {
@@ -2650,8 +2657,8 @@ std::vector<std::string> Planner::roadmap_names() const {
 std::vector<std::string> Planner::plan_actions() const {
   std::vector<std::string> out;
   if (impl_->goal_state < 0) return out;
-  for (const Step& st : impl_->states[impl_->goal_state].chain)
-    out.push_back(impl_->task.ops[st.op].name);
+  for (const auto& st : impl_->states[impl_->goal_state].chain)
+    out.push_back(impl_->task.ops[st->op].name);
   return out;
 }
 const std::string& Planner::error() const {
