@@ -250,6 +250,8 @@ struct Planner::Impl {
   std::vector<State> states;
   std::vector<int> touched;  ///< states changed after they were added (Planner::changed_states)
   std::map<std::vector<std::uint64_t>, int> seen;
+  std::vector<std::uint64_t> key_buf;  ///< step()'s lookups in `seen`
+  Packed next_buf;                     ///< step()'s successor symbolic states
   std::map<Packed, SymInfo> sym_cache;
   /// Conditions learned from validation (§5.4 feedback to the symbolic side): a motion found
   /// blocked by a body that a fact removes (a door absent while `(door-open)` holds) needs that
@@ -487,7 +489,11 @@ struct Planner::Impl {
     return p;
   }
   int support_of(int object, const Pose& pose, const Geo& g) const {
-    const int pl = w.resting_placement(object, pose, object_poses(g), 1e-4);
+    return support_in(object, pose, object_poses(g));
+  }
+  /// The same, `poses` being the objects' poses.
+  int support_in(int object, const Pose& pose, const std::vector<Pose>& poses) const {
+    const int pl = w.resting_placement(object, pose, poses, 1e-4);
     return pl >= 0 ? w.placements[pl].support : -1;
   }
   /// Objects whose pose follows the symbolic facts (links `facts`).
@@ -540,9 +546,16 @@ struct Planner::Impl {
   /// is: the same connected component of the same roadmap for a robot, the same support for a
   /// resting object. Which node within is an instantiation (§4.3), re-instantiable later; so
   /// a hybrid state is not duplicated for every node the same accessibility offers.
-  std::vector<std::uint64_t> key(const State& s) const { return key(s.sym, s.geo); }
-  std::vector<std::uint64_t> key(const Packed& sym, const Geo& g) const {
-    std::vector<std::uint64_t> k = sym;
+  std::vector<std::uint64_t> key(const State& s) const {
+    std::vector<std::uint64_t> k;
+    key(s.sym, s.geo, k);
+    return k;
+  }
+  /// The key of (sym, g) into k.
+  void key(const Packed& sym, const Geo& g, std::vector<std::uint64_t>& k) const {
+    k.clear();
+    k.reserve(sym.size() + 2 * (g.robots.size() + g.objects.size()));
+    k.insert(k.end(), sym.begin(), sym.end());
     for (int r = 0; r < R; ++r) {
       const RobotGeo& rg = g.robots[r];
       const int rm = rm_of(rg, r);
@@ -553,7 +566,6 @@ struct Planner::Impl {
       k.push_back(static_cast<std::uint64_t>(o.carrier + 1) * 2 + (o.absent ? 1 : 0));
       k.push_back(static_cast<std::uint64_t>(o.support + 1));
     }
-    return k;
   }
   bool holds(const Packed& sym, int fact) const {
     return symbolic::StateLayout::test(sym.data(), fact);
@@ -631,7 +643,9 @@ struct Planner::Impl {
     // not rest any more).
     if (gp.memo_poses != id) {
       gp.memo_poses = id;
-      gp.memo_support = support_of(object, gp.pose, g);
+      // (id_poses holds g's poses when id is the current id.)
+      gp.memo_support =
+          id == id_current ? support_in(object, gp.pose, id_poses) : support_of(object, gp.pose, g);
     }
     const int s = gp.memo_support;
     if (s < 0) return false;
@@ -1378,12 +1392,13 @@ struct Planner::Impl {
       if (std::find(pre.begin(), pre.end(), f) == pre.end()) pre.push_back(f);
     }
     // Every change of f changes its complement the other way.
+    // (Over the entries each list had before: what is appended is a complement.)
     const auto mirror = [&](std::vector<int>& add, std::vector<int>& del) {
-      const std::vector<int> a = add, d = del;
-      for (int f : a)
-        if (auto it = neg.find(f); it != neg.end()) del.push_back(it->second);
-      for (int f : d)
-        if (auto it = neg.find(f); it != neg.end()) add.push_back(it->second);
+      const std::size_t na = add.size(), nd = del.size();
+      for (std::size_t i = 0; i < na; ++i)
+        if (auto it = neg.find(add[i]); it != neg.end()) del.push_back(it->second);
+      for (std::size_t i = 0; i < nd; ++i)
+        if (auto it = neg.find(del[i]); it != neg.end()) add.push_back(it->second);
     };
     if (!neg.empty())
       for (task::Operator& o : t.ops) {
@@ -2174,7 +2189,8 @@ struct Planner::Impl {
         // problem 1 more steps with learning (226.7 against 180.0 mean, symbolic, 30 seeds).
         o.cost = 1;
       }
-      Packed next(states[sid].sym.size());
+      Packed& next = next_buf;  // (its storage kept from one action to the next)
+      next.resize(states[sid].sym.size());
       tr.apply(states[sid].sym.data(), op, next.data(), scratch);
       if (og.kind == OpGeom::Kind::Symbolic) {
         fact_geo = states[sid].geo;
@@ -2183,7 +2199,8 @@ struct Planner::Impl {
       }
       // A state already in the tree (a symbolic action whose effects already hold, a motion
       // back to where the robot was) is not worth a step.
-      if (auto it = after ? seen.find(key(next, *after)) : seen.end(); it != seen.end()) {
+      if (after) key(next, *after, key_buf);
+      if (auto it = after ? seen.find(key_buf) : seen.end(); it != seen.end()) {
         states[sid].tried.push_back(op);
         if (sink)
           evaluated += (evaluated.empty() ? "" : ", ") + std::string("{\"action\": ") +

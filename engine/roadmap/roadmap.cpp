@@ -367,6 +367,7 @@ struct Roadmap::Impl {
     Eigen::AlignedBox3d bounds;
   };
   std::map<BodyKey, BodyCache> caches;
+  BodyKey lookup{0, -1, {}};  ///< constraint()'s key buffer
   // graph_distance's scratch (growth is single-threaded, like every mutation of a roadmap).
   std::vector<double> gd_dist;
   std::vector<int> gd_touched;
@@ -988,6 +989,11 @@ double footprint_gap(const MoverBound& mb, const Config& qa, const Config& qb,
 struct Roadmap::Constraint {
   Roadmap* rm;
   std::vector<Impl::BodyCache*> caches;
+  /// Each body as the caller gave it (an object or a robot, the other null): a constraint
+  /// lives only within the Roadmap call that made it from the caller's lists.
+  std::vector<std::pair<const collision::ObjectAt*, const collision::RobotAt*>> bodies;
+  /// The query of each body's exact checks, made at its first (most constraints find every
+  /// answer in the caches or clear by bounds, and need none).
   std::vector<collision::Query> probes;
   /// Each body's bounds where it stands, and their bounding sphere: nodes and edges whose
   /// composition (reach() round the base point, or the vertical cylinder of a planar mover,
@@ -1003,6 +1009,22 @@ struct Roadmap::Constraint {
   /// edge_bad()); entries past the roadmap's size then are looked up one by one.
   mutable std::vector<std::int8_t> node_memo, edge_memo;
   mutable bool node_memo_full = false, edge_memo_full = false;
+
+  /// Body i's probe query (made at its first use).
+  collision::Query& probe(std::size_t i) {
+    if (probes.empty()) probes.resize(bodies.size());
+    collision::Query& q = probes[i];
+    if (q.composition.robot < 0) {
+      q.composition = rm->comp_;
+      q.contacts = rm->contacts_;
+      q.self_collision = false;
+      q.check_bounds = false;
+      q.statics = false;  // nodes and edges are already valid against the static world
+      if (bodies[i].first) q.objects = {*bodies[i].first};
+      if (bodies[i].second) q.robots = {*bodies[i].second};
+    }
+    return q;
+  }
 
   static std::int8_t& memo(std::vector<std::int8_t>& m, int i, std::size_t size) {
     if (static_cast<std::size_t>(i) >= m.size())
@@ -1058,8 +1080,9 @@ struct Roadmap::Constraint {
         if (node_clear(n, i)) {
           st = 1;
         } else {
-          probes[i].q = rm->nodes_[n].q;
-          st = rm->checker_->valid(probes[i]) ? 1 : 2;
+          collision::Query& pr = probe(i);
+          pr.q = rm->nodes_[n].q;
+          st = rm->checker_->valid(pr) ? 1 : 2;
           if (st == 2) caches[i]->bad_nodes.push_back(n);
         }
       }
@@ -1205,7 +1228,7 @@ struct Roadmap::Constraint {
         collision::MotionOptions mo;
         mo.segments = std::max(
             1, static_cast<int>(std::ceil(ed.length * (s1 - s0) / rm->params_.resolution)));
-        const collision::MotionResult res = rm->checker_->motion_valid(probes[i], a, b, mo);
+        const collision::MotionResult res = rm->checker_->motion_valid(probe(i), a, b, mo);
         // Outside [s0, s1] the body is beyond the bound's reach; inside, the boxes' gaps
         // (clear_between) cover every configuration by more than the clearance.
         state = !res.valid ? 2 : res.clear_between ? kSettled : 1;
@@ -1222,25 +1245,24 @@ struct Roadmap::Constraint {
 
 Roadmap::Constraint Roadmap::constraint(const std::vector<collision::ObjectAt>& objects,
                                         const std::vector<collision::RobotAt>& robots) {
-  Constraint c{this, {}, {}, {}, {}, {}, {}, {}, false, false};
+  Constraint c{this, {}, {}, {}, {}, {}, {}, {}, {}, false, false};
   const world::World& w = checker_->world();
-  auto probe_for = [&](collision::Query q) {
-    q.composition = comp_;
-    q.contacts = contacts_;
-    q.self_collision = false;
-    q.check_bounds = false;
-    q.statics = false;  // nodes and edges are already valid against the static world
-    return q;
-  };
+  const std::size_t n = objects.size() + robots.size();
+  c.caches.reserve(n);
+  c.bodies.reserve(n);
+  c.bounds.reserve(n);
+  c.centres.reserve(n);
+  c.radii.reserve(n);
+  BodyKey& key = impl_->lookup;  // (its bits keep their storage from one lookup to the next)
   for (const auto& o : objects) {
-    BodyKey key{0, o.object, {}};
+    key.kind = 0;
+    key.index = o.object;
+    key.bits.clear();
     for (int i = 0; i < 4; ++i)
       for (int j = 0; j < 4; ++j) put_bits(key.bits, o.pose.matrix()(i, j));
     auto& cache = impl_->caches[key];
     c.caches.push_back(&cache);
-    collision::Query q = collision::query_for(comp_.robot, {});
-    q.objects = {o};
-    c.probes.push_back(probe_for(std::move(q)));
+    c.bodies.emplace_back(&o, nullptr);
     if (!cache.has_bounds) {
       world::add_bounds(w.objects.at(o.object).collision, o.pose, cache.bounds);
       cache.has_bounds = true;
@@ -1248,7 +1270,9 @@ Roadmap::Constraint Roadmap::constraint(const std::vector<collision::ObjectAt>& 
     c.add_body(cache.bounds);
   }
   for (const auto& r : robots) {
-    BodyKey key{1, r.composition.robot, {}};
+    key.kind = 1;
+    key.index = r.composition.robot;
+    key.bits.clear();
     for (double v : r.q) put_bits(key.bits, v);
     for (const auto& a : r.composition.attachments) {
       put_bits(key.bits, a.object);
@@ -1256,9 +1280,7 @@ Roadmap::Constraint Roadmap::constraint(const std::vector<collision::ObjectAt>& 
     }
     auto& cache = impl_->caches[key];
     c.caches.push_back(&cache);
-    collision::Query q = collision::query_for(comp_.robot, {});
-    q.robots = {r};
-    c.probes.push_back(probe_for(std::move(q)));
+    c.bodies.emplace_back(nullptr, &r);
     if (!cache.has_bounds) {
       cache.bounds = world::composition_bounds(w, r.composition, r.q);
       cache.has_bounds = true;

@@ -113,8 +113,10 @@ class RunQueue {
       heads_.resize(k + 1, 0);
     }
     auto& b = buckets_[k];
-    if (b.size() == b.capacity()) bytes_ += b.capacity() * sizeof(Run);
+    const std::size_t cap = b.capacity();
+    if (cap == 0) b.reserve(kFirstRuns);
     b.push_back({parent, begin, end});
+    bytes_ += (b.capacity() - cap) * sizeof(Run);
     if (k < min_) min_ = k;
     size_ += end - begin;
   }
@@ -124,8 +126,13 @@ class RunQueue {
     Run& r = b[heads_[min_]];
     const QueueItem it{r.parent, pool_[r.begin++]};
     if (r.begin == r.end && ++heads_[min_] == b.size()) {
-      bytes_ -= b.capacity() * sizeof(Run);
-      std::vector<Run>().swap(b);
+      // A drained bucket keeps a small storage (the next run of that key reuses it).
+      if (b.capacity() > kFirstRuns) {
+        bytes_ -= b.capacity() * sizeof(Run);
+        std::vector<Run>().swap(b);
+      } else {
+        b.clear();
+      }
       heads_[min_] = 0;
     }
     --size_;
@@ -137,6 +144,8 @@ class RunQueue {
     StateId parent;
     std::uint32_t begin, end;
   };
+  /// A bucket's first storage, in runs (a few hundred bytes: most buckets hold a handful).
+  static constexpr std::size_t kFirstRuns = 16;
   const std::vector<int>& pool_;
   std::vector<std::vector<Run>> buckets_;
   std::vector<std::size_t> heads_;
