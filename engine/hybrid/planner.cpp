@@ -265,6 +265,11 @@ struct Planner::Impl {
     task::GroundTask task;
     /// The facts "(not f)" appended to the task for negative conditions: (new fact, f).
     std::vector<std::pair<int, int>> negated;
+    /// `task` is the domain's task with facts, complements and initial facts appended and
+    /// these operators changed (their preconditions or effects extended): made the domain's
+    /// again by those alone (`copied`: it was assigned the domain's task once).
+    std::vector<int> changed;
+    bool copied = false;
     /// sym in the learned task's layout: the complements appended, numeric values after them.
     const std::uint64_t* state(const Packed& sym, std::size_t fact_words, Packed& buf) const {
       if (negated.empty()) return sym.data();
@@ -1368,8 +1373,18 @@ struct Planner::Impl {
     std::unique_ptr<LearnedTask> lt =
         spare_task ? std::move(spare_task) : std::make_unique<LearnedTask>();
     lt->negated.clear();
-    lt->task = task;
     task::GroundTask& t = lt->task;
+    if (lt->copied) {
+      for (int o : lt->changed)
+        t.ops[static_cast<std::size_t>(o)] = task.ops[static_cast<std::size_t>(o)];
+      t.facts.resize(task.facts.size());
+      t.complement = task.complement;
+      t.init = task.init;
+    } else {
+      t = task;
+      lt->copied = true;
+    }
+    lt->changed.clear();
     std::map<int, int> neg;  // f -> its "(not f)" in t
     for (const auto& [o, c] : learned) {
       int f = c;
@@ -1389,7 +1404,10 @@ struct Planner::Impl {
         f = it->second;
       }
       std::vector<int>& pre = t.ops[o].pre;
-      if (std::find(pre.begin(), pre.end(), f) == pre.end()) pre.push_back(f);
+      if (std::find(pre.begin(), pre.end(), f) == pre.end()) {
+        pre.push_back(f);
+        lt->changed.push_back(o);
+      }
     }
     // Every change of f changes its complement the other way.
     // (Over the entries each list had before: what is appended is a complement.)
@@ -1399,11 +1417,14 @@ struct Planner::Impl {
         if (auto it = neg.find(add[i]); it != neg.end()) del.push_back(it->second);
       for (std::size_t i = 0; i < nd; ++i)
         if (auto it = neg.find(del[i]); it != neg.end()) add.push_back(it->second);
+      return add.size() != na || del.size() != nd;
     };
     if (!neg.empty())
-      for (task::Operator& o : t.ops) {
-        mirror(o.add, o.del);
-        for (task::CondEffect& ce : o.cond) mirror(ce.add, ce.del);
+      for (std::size_t i = 0; i < t.ops.size(); ++i) {
+        task::Operator& o = t.ops[i];
+        bool changed = mirror(o.add, o.del);
+        for (task::CondEffect& ce : o.cond) changed = mirror(ce.add, ce.del) || changed;
+        if (changed) lt->changed.push_back(static_cast<int>(i));
       }
     // (Built again with every new condition: without the applicability walk, which costs more
     // than it saves on these small tasks.)
