@@ -367,6 +367,27 @@ struct Roadmap::Impl {
     Eigen::AlignedBox3d bounds;
   };
   std::map<BodyKey, BodyCache> caches;
+  /// A constraint's per-node and per-edge memos (Constraint::memos): handed back, emptied,
+  /// when the constraint ends, and leased again by the next.
+  struct Memos {
+    std::vector<std::int8_t> node, edge;
+  };
+  struct MemoReturn {
+    std::vector<std::unique_ptr<Memos>>* spare;
+    void operator()(Memos* m) const {
+      m->node.clear();
+      m->edge.clear();
+      spare->emplace_back(m);
+    }
+  };
+  using MemoLease = std::unique_ptr<Memos, MemoReturn>;
+  std::vector<std::unique_ptr<Memos>> spare_memos;
+  MemoLease lease_memos() {
+    if (spare_memos.empty()) return MemoLease(new Memos, MemoReturn{&spare_memos});
+    Memos* m = spare_memos.back().release();
+    spare_memos.pop_back();
+    return MemoLease(m, MemoReturn{&spare_memos});
+  }
   BodyKey lookup{0, -1, {}};  ///< constraint()'s key buffer
   // graph_distance's scratch (growth is single-threaded, like every mutation of a roadmap).
   std::vector<double> gd_dist;
@@ -1007,7 +1028,8 @@ struct Roadmap::Constraint {
   /// own node_ok() and edge_ok() write the caches, which keep these in step. Filled whole from
   /// the caches' lists of what they found invalid when a search first asks (node_bad(),
   /// edge_bad()); entries past the roadmap's size then are looked up one by one.
-  mutable std::vector<std::int8_t> node_memo, edge_memo;
+  /// (Their storage leased from the roadmap: constraints are many, and most short-lived.)
+  Impl::MemoLease memos;
   mutable bool node_memo_full = false, edge_memo_full = false;
 
   /// Body i's probe query (made at its first use).
@@ -1087,7 +1109,7 @@ struct Roadmap::Constraint {
         }
       }
       if (st == 2) {
-        memo(node_memo, n, rm->nodes_.size()) = 2;
+        memo(memos->node, n, rm->nodes_.size()) = 2;
         return false;
       }
     }
@@ -1117,36 +1139,36 @@ struct Roadmap::Constraint {
   /// (The memo's answer inline, the searches ask for every node and edge they relax; the
   /// lookup that fills it out of line, so that the answer stays small enough to inline.)
   [[gnu::always_inline]] bool node_bad(int n) const {
-    if (node_memo_full && static_cast<std::size_t>(n) < node_memo.size()) {
-      const std::int8_t known = node_memo[static_cast<std::size_t>(n)];
+    if (node_memo_full && static_cast<std::size_t>(n) < memos->node.size()) {
+      const std::int8_t known = memos->node[static_cast<std::size_t>(n)];
       if (known != 0) return known == 2;
     }
     return node_bad_lookup(n);
   }
   [[gnu::always_inline]] bool edge_bad(int e) const {
     if (rm->cut_[e] == kCut) return true;
-    if (edge_memo_full && static_cast<std::size_t>(e) < edge_memo.size()) {
-      const std::int8_t known = edge_memo[static_cast<std::size_t>(e)];
+    if (edge_memo_full && static_cast<std::size_t>(e) < memos->edge.size()) {
+      const std::int8_t known = memos->edge[static_cast<std::size_t>(e)];
       if (known != 0) return known == 2;
     }
     return edge_bad_lookup(e);
   }
   [[gnu::noinline]] bool node_bad_lookup(int n) const {
     if (!node_memo_full) {
-      fill_memo(node_memo, rm->nodes_.size(),
+      fill_memo(memos->node, rm->nodes_.size(),
                 [](const Impl::BodyCache& c) -> const std::vector<int>& { return c.bad_nodes; });
       node_memo_full = true;
     }
-    return known_bad(node_memo, n, rm->nodes_.size(),
+    return known_bad(memos->node, n, rm->nodes_.size(),
                      [n](const Impl::BodyCache& c) { return c.nodes.get(n); });
   }
   [[gnu::noinline]] bool edge_bad_lookup(int e) const {
     if (!edge_memo_full) {
-      fill_memo(edge_memo, rm->edges_.size(),
+      fill_memo(memos->edge, rm->edges_.size(),
                 [](const Impl::BodyCache& c) -> const std::vector<int>& { return c.bad_edges; });
       edge_memo_full = true;
     }
-    return known_bad(edge_memo, e, rm->edges_.size(),
+    return known_bad(memos->edge, e, rm->edges_.size(),
                      [e](const Impl::BodyCache& c) { return c.edges.get(e); });
   }
   /// Valid against every body (checked and cached); a cut edge is not, unless `even_cut`
@@ -1235,7 +1257,7 @@ struct Roadmap::Constraint {
         if (state == 2) caches[i]->bad_edges.push_back(e);
       }
       if (state == 2) {
-        memo(edge_memo, e, rm->edges_.size()) = 2;
+        memo(memos->edge, e, rm->edges_.size()) = 2;
         return false;
       }
     }
@@ -1245,7 +1267,7 @@ struct Roadmap::Constraint {
 
 Roadmap::Constraint Roadmap::constraint(const std::vector<collision::ObjectAt>& objects,
                                         const std::vector<collision::RobotAt>& robots) {
-  Constraint c{this, {}, {}, {}, {}, {}, {}, {}, {}, false, false};
+  Constraint c{this, {}, {}, {}, {}, {}, {}, impl_->lease_memos(), false, false};
   const world::World& w = checker_->world();
   const std::size_t n = objects.size() + robots.size();
   c.caches.reserve(n);
