@@ -1812,7 +1812,8 @@ std::variant<Roadmap, Diagnostic> Roadmap::load(const std::string& path,
     e.b = static_cast<int>(u32());
     get(&e.length, 8);
     if (e.a < 0 || e.b < 0 || static_cast<std::uint64_t>(e.a) >= n ||
-        static_cast<std::uint64_t>(e.b) >= n || !std::isfinite(e.length))
+        static_cast<std::uint64_t>(e.b) >= n || e.a == e.b || !std::isfinite(e.length) ||
+        e.length < 0)
       return fail(Diagnostic::Kind::Syntax, "roadmap edge " + std::to_string(i) + " is malformed");
     const int id = static_cast<int>(rm.edges_.size());
     rm.edges_.push_back(e);

@@ -240,7 +240,8 @@ class Roadmap {
   /// Loads a roadmap saved for the same robot (name, dof) and road type in the same world (the
   /// same world_fingerprint(): a roadmap learned on one problem is reused on another in the
   /// same world, §5.3; in another world it is refused, with both fingerprints named); every
-  /// node and edge is taken as saved.
+  /// node and edge is taken as saved. An edge must join two different nodes with a finite,
+  /// non-negative length.
   static std::variant<Roadmap, Diagnostic> load(const std::string& path,
                                                 const collision::Checker& checker,
                                                 world::Composition composition, RoadType type,

@@ -1279,6 +1279,31 @@ TEST(RoadmapSaveLoad, RefusesStructurallyBrokenFilesBehindAValidChecksum) {
   poke<double>(f, at_edges + 8, std::numeric_limits<double>::quiet_NaN());
   refused(f, "edge of length NaN");
   f = bytes;
+  poke<double>(f, at_edges + 8, -0.5);
+  refused(f, "edge of negative length");  // (the searches' costs must not fall along a path)
+  f = bytes;
+  {
+    std::uint32_t a = 0;
+    std::memcpy(&a, f.data() + at_edges, 4);
+    poke<std::uint32_t>(f, at_edges + 4, a);
+  }
+  refused(f, "edge from a node to itself");
+  {
+    // Both named as edge 0, not found out later by the component labels.
+    write_bytes(bad, resigned(f));
+    auto r = load_transit(*env, bad);
+    const Diagnostic* d = std::get_if<Diagnostic>(&r);
+    ASSERT_NE(d, nullptr);
+    EXPECT_NE(d->message.find("roadmap edge 0 is malformed"), std::string::npos) << d->str();
+    f = bytes;
+    poke<double>(f, at_edges + 8, -0.5);
+    write_bytes(bad, resigned(f));
+    r = load_transit(*env, bad);
+    d = std::get_if<Diagnostic>(&r);
+    ASSERT_NE(d, nullptr);
+    EXPECT_NE(d->message.find("roadmap edge 0 is malformed"), std::string::npos) << d->str();
+  }
+  f = bytes;
   {
     std::uint32_t label = 0;
     std::memcpy(&label, f.data() + at_labels + 4 * (n - 1), 4);
