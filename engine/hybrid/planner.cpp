@@ -1368,8 +1368,8 @@ struct Planner::Impl {
     for (int c : conds)
       emit("\"event\": \"condition-learned\", \"action\": " + json_str(task.ops[op].name) +
            ", \"needs\": " + json_str(condition_text(c)));
-    // The task of the learned task before the current one is assigned over (its operators'
-    // vectors and names keep their storage: no allocation per operator).
+    // The learned task before the current one is reused: made the domain's task again by
+    // restoring what it changed (LearnedTask::changed), then given this set of conditions.
     std::unique_ptr<LearnedTask> lt =
         spare_task ? std::move(spare_task) : std::make_unique<LearnedTask>();
     lt->negated.clear();

@@ -666,8 +666,7 @@ class Coordinator {
         for (std::size_t i = 0; i < ml.pieces.size(); ++i) {
           const int pieces = ml.pieces[i];
           if (base_turn(w_.robots[r], mo.path[i], mo.path[i + 1]) > 0.5 * kPi) {
-            int p = std::max(1, pieces / 2);
-            while (p < pieces && static_cast<double>(p) / pieces < 0.5) ++p;
+            const int p = (pieces + 1) / 2;  // the first piece at u >= 1/2
             if (p < pieces) take(ml.on(i, p));
           }
           take(ml.on(i, pieces));

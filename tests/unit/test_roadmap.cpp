@@ -1278,31 +1278,25 @@ TEST(RoadmapSaveLoad, RefusesStructurallyBrokenFilesBehindAValidChecksum) {
   f = bytes;
   poke<double>(f, at_edges + 8, std::numeric_limits<double>::quiet_NaN());
   refused(f, "edge of length NaN");
+  // Refused as edge 0 itself, not found out later by the component labels.
+  auto refused_edge0 = [&](const std::string& file, const std::string& what) {
+    refused(file, what);
+    write_bytes(bad, resigned(file));
+    auto r = load_transit(*env, bad);
+    const Diagnostic* d = std::get_if<Diagnostic>(&r);
+    ASSERT_NE(d, nullptr) << what;
+    EXPECT_NE(d->message.find("roadmap edge 0 is malformed"), std::string::npos) << d->str();
+  };
   f = bytes;
   poke<double>(f, at_edges + 8, -0.5);
-  refused(f, "edge of negative length");  // (the searches' costs must not fall along a path)
+  refused_edge0(f, "edge of negative length");  // (the searches' costs must not fall along a path)
   f = bytes;
   {
     std::uint32_t a = 0;
     std::memcpy(&a, f.data() + at_edges, 4);
     poke<std::uint32_t>(f, at_edges + 4, a);
   }
-  refused(f, "edge from a node to itself");
-  {
-    // Both named as edge 0, not found out later by the component labels.
-    write_bytes(bad, resigned(f));
-    auto r = load_transit(*env, bad);
-    const Diagnostic* d = std::get_if<Diagnostic>(&r);
-    ASSERT_NE(d, nullptr);
-    EXPECT_NE(d->message.find("roadmap edge 0 is malformed"), std::string::npos) << d->str();
-    f = bytes;
-    poke<double>(f, at_edges + 8, -0.5);
-    write_bytes(bad, resigned(f));
-    r = load_transit(*env, bad);
-    d = std::get_if<Diagnostic>(&r);
-    ASSERT_NE(d, nullptr);
-    EXPECT_NE(d->message.find("roadmap edge 0 is malformed"), std::string::npos) << d->str();
-  }
+  refused_edge0(f, "edge from a node to itself");
   f = bytes;
   {
     std::uint32_t label = 0;
