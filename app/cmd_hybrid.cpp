@@ -62,7 +62,7 @@ bool parse_hybrid_options(const HybridArgs& a, const world::PlannerDefaults& def
 std::string plan_json(const hybrid::Problem& p, const hybrid::Planner& planner,
                       const hybrid::PlanResult& res, double time_s) {
   nlohmann::json j;
-  j["schema"] = "asymov-plan/1";
+  j["schema"] = "asymov-plan/2";
   j["scenario"] = p.scenario.name;
   j["status"] = hybrid::to_string(res.status);
   const auto& c = planner.counters();

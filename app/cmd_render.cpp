@@ -46,8 +46,8 @@ struct RenderFailure {
 };
 
 /// The trajectory a timed render or a video shows. With `plan_path` it is the plan file's
-/// (asymov-plan/1, trajectory/trajectory.hpp). Without one the scenario is planned first by the
-/// hybrid planner with seed `seed` (the scenario's other planner defaults), as `asymov plan`
+/// (asymov-plan/2 or /1, trajectory/trajectory.hpp). Without one the scenario is planned first by
+/// the hybrid planner with seed `seed` (the scenario's other planner defaults), as `asymov plan`
 /// would, and its coordinated trajectory is used.
 std::variant<trajectory::Trajectory, RenderFailure> trajectory_for_video(
     const world::Scenario& sc, const std::string& plan_path, std::uint64_t seed) {
@@ -455,7 +455,8 @@ int run_export(const ViewArgs& a) {
 void add_view_options(CLI::App& app, const std::shared_ptr<ViewArgs>& a) {
   app.add_option("scenario", a->scenario, "Scenario YAML (or a world YAML)")->required();
   app.add_option("--size", a->size, "Image size WIDTHxHEIGHT")->capture_default_str();
-  app.add_option("--plan", a->plan, "Plan file (asymov-plan/1 JSON) whose trajectory to show");
+  app.add_option("--plan", a->plan,
+                 "Plan file (asymov-plan/2 or /1 JSON) whose trajectory to show");
   app.add_option("--seed", a->seed,
                  "Seed of the planning run when no --plan is given (and of the roadmaps overlay)");
   app.add_option("--camera", a->camera, "Camera: scenario, top, iso, front")->capture_default_str();

@@ -28,7 +28,7 @@ struct HybridArgs {
 bool parse_hybrid_options(const HybridArgs& a, const world::PlannerDefaults& defaults,
                           hybrid::PlannerOptions& o, std::string& error);
 int run_hybrid_plan(const HybridArgs& a);
-/// The plan file (asymov-plan/1) of a finished run.
+/// The plan file (asymov-plan/2) of a finished run.
 std::string plan_json(const hybrid::Problem& p, const hybrid::Planner& planner,
                       const hybrid::PlanResult& res, double time_s);
 

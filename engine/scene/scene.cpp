@@ -339,6 +339,7 @@ void add_trajectory(Scene& scene, const world::World& w, const trajectory::Traje
     if (track.object < 0 || track.object >= static_cast<int>(w.objects.size())) continue;
     bool moving = false;
     for (const auto& p : track.pose) moving = moving || !p.isApprox(track.pose.front(), 1e-9);
+    for (const auto& c : track.carried) moving = moving || (c.link >= 0 && c.from < c.to);
     if (!moving) continue;
     LineSet path;
     path.name = "path:" + w.objects[static_cast<std::size_t>(track.object)].name;

@@ -29,8 +29,6 @@
 #include <limits>
 #include <stdexcept>
 
-#include "common/populate.hpp"
-
 namespace asymov::trajectory {
 
 namespace {
@@ -45,14 +43,15 @@ using world::World;
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 constexpr double kPi = 3.14159265358979323846;
 
-/// A motion on its step's clock, with the dense samples that go into the tracks.
+/// A motion on its step's clock, with its dense samples (the checks' instants; the robots'
+/// tracks take the waypoints among them).
 ///
 /// The dense samples (every `resolution` of swept distance) are not stored: sample 0 is the
 /// first waypoint at t0, then segment i (from waypoint i to i + 1) has pieces[i] of them, its
 /// k-th (1-based) at fraction u = k / pieces[i] — exactly waypoint i + 1 at the last — and at
 /// τ = tau[i] + u (tau[i + 1] - tau[i]). A one-waypoint path has two, both at that waypoint, at
-/// t0 and t1. The configurations are made when they are used (sample()): only every 32nd for
-/// the bounds, every one once for the tracks.
+/// t0 and t1. The configurations are made when they are used (sample()): every 32nd for the
+/// bounds, the waypoints (and the half-way sample of big turns) for the tracks.
 struct MotionLayout {
   double t0 = 0, t1 = 0;
   std::vector<double> tau;  ///< per waypoint
@@ -136,6 +135,8 @@ struct State {
   std::vector<int> support;
   std::vector<int> carrier;   ///< robot holding the object, or -1
   std::vector<double> since;  ///< when that carry began (global time)
+  std::vector<int> link;      ///< the carrier's link it hangs on (-1: no motion has carried it yet)
+  std::vector<Pose> offset;   ///< its pose in that link's frame
 };
 
 int support_of(const World& w, int object, const Pose& pose, const std::vector<Pose>& poses) {
@@ -175,6 +176,24 @@ Pose carried_pose(const World& w, const StepMotion& m, int object, const Config&
   throw std::logic_error("coordinate: motion does not carry the object");
 }
 
+/// Where motion m's robot holds `object`: the link it hangs on (through the objects it is
+/// stacked on) and its pose in that link's frame, which the motion keeps.
+std::pair<int, Pose> hold_of(const World& w, const StepMotion& m, int object) {
+  const std::vector<world::Attachment>& at = m.composition.attachments;
+  for (std::size_t i = 0; i < at.size(); ++i) {
+    if (at[i].object != object) continue;
+    std::size_t root = i;
+    while (at[root].parent_attachment >= 0)
+      root = static_cast<std::size_t>(at[root].parent_attachment);
+    std::vector<Pose> links;
+    world::forward_kinematics(w.robots[m.robot], m.path.front(), links);
+    const int link = at[root].link;
+    return {link, links.at(static_cast<std::size_t>(link)).inverse() *
+                      carried_pose(w, m, object, m.path.front())};
+  }
+  throw std::logic_error("coordinate: motion does not carry the object");
+}
+
 class Coordinator {
  public:
   Coordinator(const Checker& checker, const std::vector<PlanStep>& steps,
@@ -195,6 +214,8 @@ class Coordinator {
       st.support.push_back(support_of(w_, o, st.pose[o], st.pose));
     st.carrier.assign(w_.objects.size(), -1);
     st.since.assign(w_.objects.size(), 0.0);
+    st.link.assign(w_.objects.size(), -1);
+    st.offset.assign(w_.objects.size(), Pose::Identity());
 
     const int n = static_cast<int>(steps_.size());
     layouts_.reserve(n);
@@ -233,31 +254,15 @@ class Coordinator {
       apply(j, st, out.trajectory);
       out.schedule.push_back({step.action, start_[j], end_[j], 0, 0});
     }
-    // The tracks, once every step is scheduled: each reserved at once for all its samples
-    // (the carried objects' dense ones, hundreds of kilobytes of poses, would otherwise be
-    // copied and their pages touched again at every doubling).
-    std::vector<std::size_t> robot_n(w_.robots.size(), 0), object_n(w_.objects.size(), 0);
-    for (int j = 0; j < n; ++j) record(j, out.trajectory, &robot_n, &object_n);
-    // (Their pages mapped at once where the kernel can: populate_reserve().)
-    for (std::size_t r = 0; r < robot_n.size(); ++r) {
-      RobotTrack& rt = out.trajectory.robots[r];
-      rt.t.reserve(rt.t.size() + robot_n[r]);
-      rt.q.reserve(rt.q.size() + robot_n[r]);
-      populate_reserve(rt.t);
-      populate_reserve(rt.q);
-    }
-    for (std::size_t o = 0; o < object_n.size(); ++o) {
-      ObjectTrack& ot = out.trajectory.objects[o];
-      ot.t.reserve(ot.t.size() + object_n[o]);
-      ot.pose.reserve(ot.pose.size() + object_n[o]);
-      populate_reserve(ot.t);
-      populate_reserve(ot.pose);
-    }
+    // The tracks, once every step is scheduled: waypoints for the robots, and for the objects
+    // where they rest, slide, and where each carrying motion begins and ends (in between they
+    // are on their carrier's link: Carried).
     for (int j = 0; j < n; ++j) record(j, out.trajectory);
     const double total = out.trajectory.duration();
     for (int o = 0; o < static_cast<int>(w_.objects.size()); ++o)
       if (st.carrier[o] >= 0)
-        out.trajectory.objects[o].carried.push_back({st.carrier[o], st.since[o], total});
+        out.trajectory.objects[o].carried.push_back(
+            {st.carrier[o], st.since[o], total, st.link[o], st.offset[o]});
     return out;
   }
 
@@ -633,20 +638,16 @@ class Coordinator {
     vs.push_back(v);
   }
 
-  /// Records step j (scheduled) into the tracks; with `robot_n` and `object_n`, only counts
-  /// the samples it would add to each track.
-  void record(int j, Trajectory& tr, std::vector<std::size_t>* robot_n = nullptr,
-              std::vector<std::size_t>* object_n = nullptr) const {
+  /// Records step j (scheduled) into the tracks.
+  void record(int j, Trajectory& tr) const {
     const PlanStep& step = steps_[j];
     const StepLayout& L = layouts_[j];
     const double S = start_[j];
-    const bool count = robot_n != nullptr;
     Config buf;  // a dense sample
     for (int r : L.robots) {
       RobotTrack& rt = tr.robots[r];
-      std::size_t added = 2;
       int active = -1;
-      if (!count) push(rt.t, rt.q, S, robot_at(j, r, 0, &active));
+      push(rt.t, rt.q, S, robot_at(j, r, 0, &active));
       // A robot's track needs only the waypoints, at their dense samples' times: between two
       // of them sample() interpolates as the motion does (trajectory.hpp). A segment whose
       // base turns by more than a quarter turn also gets its dense sample half-way (the first
@@ -658,8 +659,7 @@ class Coordinator {
         if (mo.robot != r) continue;
         const MotionLayout& ml = L.motions[k];
         auto take = [&](const MotionLayout::At& at) {
-          ++added;
-          if (!count) push(rt.t, rt.q, S + at.tau, sample(w_, mo, at, buf));
+          push(rt.t, rt.q, S + at.tau, sample(w_, mo, at, buf));
         };
         take(MotionLayout::At{-1, 0, ml.t0});
         if (ml.pieces.empty()) take(MotionLayout::At{-1, 0, ml.t1});
@@ -672,30 +672,18 @@ class Coordinator {
           take(ml.on(i, pieces));
         }
       }
-      if (count)
-        (*robot_n)[static_cast<std::size_t>(r)] += added;
-      else
-        push(rt.t, rt.q, S + L.duration, robot_at(j, r, L.duration, &active));
+      push(rt.t, rt.q, S + L.duration, robot_at(j, r, L.duration, &active));
     }
     for (const ObjectLayout& ol : L.objects) {
       const int o = ol.object;
       ObjectTrack& ot = tr.objects[o];
-      if (count) {
-        std::size_t added = 2;
-        for (const Phase& ph : ol.phases)
-          added += ph.kind == Phase::Kind::Carried ? L.motions[ph.motion].count : 2;
-        (*object_n)[static_cast<std::size_t>(o)] += added;
-        continue;
-      }
       push(ot.t, ot.pose, S, ol.pre);
       for (const Phase& ph : ol.phases) {
         switch (ph.kind) {
-          case Phase::Kind::Carried: {
+          case Phase::Kind::Carried: {  // in between, on its carrier's link (apply())
             const StepMotion& m = step.motions[ph.motion];
-            const MotionLayout& ml = L.motions[ph.motion];
-            ml.each_sample([&](std::size_t, const MotionLayout::At& at) {
-              push(ot.t, ot.pose, S + at.tau, carried_pose(w_, m, o, sample(w_, m, at, buf)));
-            });
+            push(ot.t, ot.pose, S + ph.t0, carried_pose(w_, m, o, m.path.front()));
+            push(ot.t, ot.pose, S + ph.t1, ph.to);
             break;
           }
           case Phase::Kind::Slide:
@@ -728,7 +716,8 @@ class Coordinator {
       ObjectTrack& ot = tr.objects[o];
       auto close = [&](double t) {
         if (st.carrier[o] < 0) return;
-        ot.carried.push_back({st.carrier[o], st.since[o], std::max(t, st.since[o])});
+        ot.carried.push_back(
+            {st.carrier[o], st.since[o], std::max(t, st.since[o]), st.link[o], st.offset[o]});
         st.carrier[o] = -1;
       };
       auto open = [&](int r, double t) {
@@ -736,6 +725,7 @@ class Coordinator {
         close(t);
         st.carrier[o] = r;
         st.since[o] = t;
+        st.link[o] = -1;
       };
       double first_carry = -1, last_carry = -1;
       for (const Phase& ph : ol.phases)
@@ -746,8 +736,21 @@ class Coordinator {
       for (const StepChange& c : step.changes)
         if (c.object == o && c.kind == StepChange::Kind::Attach)
           open(c.robot, S + (first_carry >= 0 ? first_carry : L.duration));
-      for (const Phase& ph : ol.phases)
-        if (ph.kind == Phase::Kind::Carried) open(step.motions[ph.motion].robot, S + ph.t0);
+      for (const Phase& ph : ol.phases) {
+        if (ph.kind != Phase::Kind::Carried) continue;
+        const StepMotion& m = step.motions[ph.motion];
+        open(m.robot, S + ph.t0);
+        // The link and offset this motion holds it at; a motion that holds it otherwise than
+        // the interval's earlier ones (not made by the planner: it detaches first) begins a
+        // new interval.
+        const auto [link, offset] = hold_of(w_, m, o);
+        if (st.link[o] >= 0 && (st.link[o] != link || !st.offset[o].isApprox(offset, 1e-12))) {
+          close(S + ph.t0);
+          open(m.robot, S + ph.t0);
+        }
+        st.link[o] = link;
+        st.offset[o] = offset;
+      }
       for (const StepChange& c : step.changes)
         if (c.object == o && c.kind == StepChange::Kind::Detach)
           close(S + (last_carry >= 0 ? last_carry : 0));

@@ -35,8 +35,10 @@
 // * a robot's track holds its motions' waypoints (between two samples a robot moves as
 //   interpolate() makes it), and a sample half-way through a segment whose base turns by more
 //   than a quarter turn (so that no turn between two samples nears the half turn, whose way
-//   round a plan file's rounding could change); a carried object's track holds a sample every
-//   `resolution` of its carrier's motion.
+//   round a plan file's rounding could change); an object's track holds where it rests or
+//   slides and where each motion that carries it begins and ends: its "carried" interval
+//   names the carrier's link it hangs on and its offset from that link, and sample() puts it
+//   there in between (trajectory.hpp).
 // Deterministic: a pure function of its inputs. Throws std::invalid_argument on malformed
 // steps (a motion without a path or of no robot, `after` naming a later step).
 #pragma once
@@ -75,7 +77,7 @@ struct PlanStep {
 struct CoordinationOptions {
   double speed = 0.5;         ///< metres of swept distance per second
   double min_motion_s = 0.5;  ///< shortest motion
-  double resolution = 0.02;   ///< metres of swept distance between checks (and carried poses)
+  double resolution = 0.02;   ///< metres of swept distance between checks
   bool parallel = true;       ///< false: every step waits for the one before it
   double contact_tolerance = 0.005;
 };

@@ -192,9 +192,25 @@ double replay_step(const World& w, const Trajectory& tr, double resolution) {
   for (const RobotTrack& rt : tr.robots) {
     if (rt.robot < 0) continue;
     const world::SweptMetric metric(w.robots[rt.robot]);
+    // Where it holds objects on its links (Carried with a link), those are part of it: its
+    // metric then has their reach (one metric for all of them, the largest reach per link).
+    Composition held{rt.robot, {}};
+    std::vector<const Carried*> spans;
+    for (const ObjectTrack& ot : tr.objects)
+      for (const Carried& c : ot.carried)
+        if (c.robot == rt.robot && c.link >= 0 && ot.object >= 0) {
+          held.attachments.push_back({ot.object, c.link, -1, c.offset});
+          spans.push_back(&c);
+        }
+    const std::vector<double> extra = world::attachment_reach(w, held);
+    const world::SweptMetric holding(w.robots[rt.robot], &extra);
     for (std::size_t i = 1; i < rt.t.size(); ++i) {
       const double span = rt.t[i] - rt.t[i - 1];
-      if (span > 0) v = std::max(v, metric(rt.q[i - 1], rt.q[i]) / span);
+      if (!(span > 0)) continue;
+      const bool holds = std::any_of(spans.begin(), spans.end(), [&](const Carried* c) {
+        return c->from < rt.t[i] && rt.t[i - 1] < c->to;
+      });
+      v = std::max(v, (holds ? holding : metric)(rt.q[i - 1], rt.q[i]) / span);
     }
   }
   for (const ObjectTrack& ot : tr.objects) {

@@ -42,7 +42,8 @@ ReplayResult replay(const collision::Checker& checker, const Trajectory& tr, dou
 
 /// The time step at which no point of any body moves more than `resolution` metres between
 /// two instants: resolution / the fastest swept speed found in the tracks (robots by their
-/// swept_bound, objects by translation + rotation × radius). Never below duration / 1e6; the
+/// swept_bound, with the reach of the objects they hold on a link while they do; objects by
+/// translation + rotation × radius between their samples). Never below duration / 1e6; the
 /// whole duration (or 1 s) when nothing moves.
 double replay_step(const world::World& w, const Trajectory& tr, double resolution);
 

@@ -31,6 +31,21 @@ void put(std::ostringstream& o, double v) {
   o << buf;
 }
 
+/// [x, y, z, qw, qx, qy, qz], qw >= 0.
+void put(std::ostringstream& o, const Pose& pose) {
+  const Eigen::Vector3d p = pose.translation();
+  Eigen::Quaterniond q(pose.linear());
+  q.normalize();
+  if (q.w() < 0) q.coeffs() = -q.coeffs();
+  const double v[7] = {p.x(), p.y(), p.z(), q.w(), q.x(), q.y(), q.z()};
+  o << "[";
+  for (int k = 0; k < 7; ++k) {
+    if (k) o << ", ";
+    put(o, v[k]);
+  }
+  o << "]";
+}
+
 // --- reading (yaml-cpp parses JSON and keeps line/column marks) -------------------------------
 
 struct Bad {
@@ -83,14 +98,27 @@ std::vector<double> times(const YAML::Node& n) {
   return t;
 }
 
+/// [x, y, z, qw, qx, qy, qz]
+Pose pose_of(const YAML::Node& p) {
+  const std::vector<double> v = numbers(p, "a pose [x, y, z, qw, qx, qy, qz]", 7);
+  Eigen::Quaterniond q(v[3], v[4], v[5], v[6]);
+  if (std::abs(q.norm() - 1) > 1e-3) fail(p, "expected a unit quaternion (qw, qx, qy, qz)");
+  Pose pose = Pose::Identity();
+  pose.translation() = Eigen::Vector3d(v[0], v[1], v[2]);
+  pose.linear() = q.normalized().toRotationMatrix();
+  return pose;
+}
+
 PlanFile parse_root(const YAML::Node& root, const world::World& w) {
   PlanFile pf;
   if (!root.IsMap())  // an empty document has no mark: its error is at 1:1
     throw Bad{root.Mark().is_null() ? YAML::Mark() : root.Mark(),
               "expected a JSON object at the top level"};
-  const YAML::Node schema = need(root, "schema", "\"asymov-plan/1\"");
-  if (!schema.IsScalar() || schema.Scalar() != "asymov-plan/1")
-    fail(schema, "unknown plan schema; expected \"asymov-plan/1\"");
+  const YAML::Node schema = need(root, "schema", "\"asymov-plan/2\"");
+  if (!schema.IsScalar() ||
+      (schema.Scalar() != "asymov-plan/1" && schema.Scalar() != "asymov-plan/2"))
+    fail(schema, "unknown plan schema; expected \"asymov-plan/2\" (or \"asymov-plan/1\")");
+  pf.schema = schema.Scalar();
   if (const YAML::Node n = root["scenario"]) pf.scenario = n.IsScalar() ? n.Scalar() : "";
   if (const YAML::Node n = root["status"]) pf.status = n.IsScalar() ? n.Scalar() : "";
   if (const YAML::Node n = root["duration_s"]) pf.duration_s = number(n, "'duration_s'");
@@ -154,15 +182,7 @@ PlanFile parse_root(const YAML::Node& root, const world::World& w) {
       const YAML::Node ps = need(o, "pose", "a list of poses");
       if (!ps.IsSequence() || ps.size() != ot.t.size())
         fail(ps, "expected one pose per time (" + std::to_string(ot.t.size()) + ")");
-      for (const auto& p : ps) {
-        const std::vector<double> v = numbers(p, "a pose [x, y, z, qw, qx, qy, qz]", 7);
-        Eigen::Quaterniond q(v[3], v[4], v[5], v[6]);
-        if (std::abs(q.norm() - 1) > 1e-3) fail(p, "expected a unit quaternion (qw, qx, qy, qz)");
-        Pose pose = Pose::Identity();
-        pose.translation() = Eigen::Vector3d(v[0], v[1], v[2]);
-        pose.linear() = q.normalized().toRotationMatrix();
-        ot.pose.push_back(pose);
-      }
+      for (const auto& p : ps) ot.pose.push_back(pose_of(p));
       if (const YAML::Node cs = o["carried"]) {
         if (!cs.IsSequence()) fail(cs, "expected a list of {robot, from, to} for 'carried'");
         for (const auto& c : cs) {
@@ -176,6 +196,18 @@ PlanFile parse_root(const YAML::Node& root, const world::World& w) {
           k.from = number(need(c, "from", "a time in seconds"), "'from'");
           k.to = number(need(c, "to", "a time in seconds"), "'to'");
           if (k.to < k.from) fail(c, "'to' is before 'from'; expected from <= to");
+          const YAML::Node ln = c["link"], off = c["offset"];
+          if (ln || off) {
+            if (!ln) fail(c, "an 'offset' without a 'link'; expected both or neither");
+            if (!off) fail(c, "a 'link' without an 'offset'; expected both or neither");
+            const world::Robot& robot = w.robots[static_cast<std::size_t>(k.robot)];
+            for (std::size_t l = 0; ln.IsScalar() && l < robot.links.size(); ++l)
+              if (robot.links[l].name == ln.Scalar()) k.link = static_cast<int>(l);
+            if (k.link < 0)
+              fail(ln, "unknown link '" + (ln.IsScalar() ? ln.Scalar() : "") +
+                           "'; expected a link of robot '" + robot.name + "'");
+            k.offset = pose_of(off);
+          }
           if (!ot.carried.empty() && k.from < ot.carried.back().to)
             fail(c,
                  "carried intervals overlap or are out of order; expected 'from' >= the "
@@ -234,9 +266,20 @@ WorldState sample(const world::World& w, const Trajectory& tr, double t) {
       return world::interpolate(robot, a, b, u);
     });
   }
+  std::vector<Pose> links;  // of robot `fk`, at its configuration at t
+  int fk = -1;
   for (const auto& o : tr.objects) {
     if (o.object < 0 || o.t.empty()) continue;
-    s.objects[o.object] = at_time(o.t, o.pose, t, interpolate_pose);
+    const Carried* c = held_on_link(o, t);
+    if (c == nullptr || c->robot < 0 || c->robot >= static_cast<int>(w.robots.size())) {
+      s.objects[o.object] = at_time(o.t, o.pose, t, interpolate_pose);
+      continue;
+    }
+    if (fk != c->robot) {
+      world::forward_kinematics(w.robots[c->robot], s.robots[c->robot], links);
+      fk = c->robot;
+    }
+    s.objects[o.object] = links.at(static_cast<std::size_t>(c->link)) * c->offset;
   }
   return s;
 }
@@ -245,6 +288,12 @@ int carrier(const ObjectTrack& o, double t) {
   for (const Carried& c : o.carried)
     if (c.from <= t && t <= c.to) return c.robot;
   return -1;
+}
+
+const Carried* held_on_link(const ObjectTrack& o, double t) {
+  for (const Carried& c : o.carried)
+    if (c.link >= 0 && c.from < t && t < c.to) return &c;
+  return nullptr;
 }
 
 std::string trajectories_json(const world::World& w, const Trajectory& tr) {
@@ -282,17 +331,8 @@ std::string trajectories_json(const world::World& w, const Trajectory& tr) {
     }
     o << "], \"pose\": [";
     for (std::size_t i = 0; i < ob.pose.size(); ++i) {
-      const Eigen::Vector3d p = ob.pose[i].translation();
-      Eigen::Quaterniond q(ob.pose[i].linear());
-      q.normalize();
-      if (q.w() < 0) q.coeffs() = -q.coeffs();
-      o << (i ? ", [" : "[");
-      const double v[7] = {p.x(), p.y(), p.z(), q.w(), q.x(), q.y(), q.z()};
-      for (int k = 0; k < 7; ++k) {
-        if (k) o << ", ";
-        put(o, v[k]);
-      }
-      o << "]";
+      if (i) o << ", ";
+      put(o, ob.pose[i]);
     }
     o << "]";
     if (!ob.carried.empty()) {
@@ -303,6 +343,10 @@ std::string trajectories_json(const world::World& w, const Trajectory& tr) {
         put(o, c.from);
         o << ", \"to\": ";
         put(o, c.to);
+        if (c.link >= 0) {
+          o << ", \"link\": \"" << w.robots.at(c.robot).links.at(c.link).name << "\", \"offset\": ";
+          put(o, c.offset);
+        }
         o << "}";
       }
       o << "]";
@@ -324,7 +368,7 @@ std::variant<PlanFile, Diagnostic> parse_plan(const std::string& text, const std
                           b.message);
   } catch (const YAML::Exception& e) {
     return Diagnostic::at(Diagnostic::Kind::Syntax, file, e.mark.line + 1, e.mark.column + 1,
-                          "not valid JSON: " + e.msg + "; expected a plan file (asymov-plan/1)");
+                          "not valid JSON: " + e.msg + "; expected a plan file (asymov-plan/2)");
   }
 }
 

@@ -1,25 +1,33 @@
 // Timed trajectories of a hybrid plan (seed §5.1's post-processing output) and the plan file.
 //
 // A Trajectory holds one track per robot (times and configurations) and one per object (times
-// and world poses; a carried object's pose is recorded along its carrier's motion). Between two
-// samples a robot moves along kinematics' interpolate() and an object along a straight line
-// with slerped rotation; before the first sample and after the last a body stands still. So
-// `sample(t)` gives the whole world at any time t — the renderer, the video export, the editor's
-// scrubbing and `asymov validate` all read it.
+// and world poses). Between two samples a robot moves along kinematics' interpolate() and an
+// object along a straight line with slerped rotation; before the first sample and after the
+// last a body stands still. While a robot holds an object (a `Carried` interval that knows the
+// link it hangs on), the object goes where that link takes it: its track records its poses
+// where the interval begins and ends, not along the carrier's motion. So `sample(t)` gives the
+// whole world at any time t — the renderer, the video export, the editor's scrubbing and
+// `asymov validate` all read it.
 //
-// The plan file (`asymov plan --json`) is JSON with a versioned schema, "asymov-plan/1":
-//   { "schema": "asymov-plan/1", "scenario": NAME, "status": "solved" | "no-plan" | ...,
+// The plan file (`asymov plan --json`) is JSON with a versioned schema, "asymov-plan/2":
+//   { "schema": "asymov-plan/2", "scenario": NAME, "status": "solved" | "no-plan" | ...,
 //     "steps": N, "time_s": S, "load_s": S, "duration_s": D,
 //     "plan": [ { "action": "(goto forklift-1 p1 p2)", "start": T0, "end": T1 }, ... ],
 //     "trajectories": {
 //       "robots":  [ { "name": ROBOT,  "t": [T, ...], "q":    [[q0, q1, ...], ...] }, ... ],
 //       "objects": [ { "name": OBJECT, "t": [T, ...], "pose": [[x, y, z, qw, qx, qy, qz], ...],
-//                      "carried": [ { "robot": ROBOT, "from": T0, "to": T1 }, ... ] } ]
+//                      "carried": [ { "robot": ROBOT, "from": T0, "to": T1,
+//                                     "link": LINK, "offset": [x, y, z, qw, qx, qy, qz] },
+//                                   ... ] } ]
 //     },
 //     ... further fields (statistics) are ignored by readers }
 // Times are seconds, non-decreasing per track; names are the world's. "carried" (optional)
 // lists when a robot holds the object: during [from, to] the object is part of that robot's
-// composition (its recorded poses follow the robot); intervals are sorted and do not overlap.
+// composition; intervals are sorted and do not overlap. "link" (a link of that robot) and
+// "offset" (the object's pose in that link's frame) come together or not at all: with them,
+// strictly between from and to the object is at link * offset and the track's poses there
+// are not used; without them (and in files of schema "asymov-plan/1", which recorded a held
+// object's poses all along its carrier's motion) the recorded poses are followed.
 #pragma once
 
 #include <string>
@@ -45,6 +53,10 @@ struct RobotTrack {
 struct Carried {
   int robot = -1;
   double from = 0, to = 0;
+  /// Where the robot holds it, when known: on link `link`, at `offset` in that link's frame
+  /// (then sample() puts it there strictly between from and to). -1: the track's poses say.
+  int link = -1;
+  Pose offset = Pose::Identity();
 };
 
 struct ObjectTrack {
@@ -84,6 +96,10 @@ Pose interpolate_pose(const Pose& a, const Pose& b, double s);
 /// The robot that holds object track `o` at time t (closed intervals), or -1.
 int carrier(const ObjectTrack& o, double t);
 
+/// The interval of `o` strictly inside which t lies and that knows its link, or null: where
+/// sample() puts the object on its carrier's link rather than on its track.
+const Carried* held_on_link(const ObjectTrack& o, double t);
+
 struct PlannedAction {
   std::string action;  ///< the ground PDDL action, "(name arg ...)"
   double start = 0, end = 0;
@@ -92,7 +108,7 @@ struct PlannedAction {
 
 /// What a plan file holds (the fields readers use).
 struct PlanFile {
-  std::string schema = "asymov-plan/1";
+  std::string schema = "asymov-plan/2";
   std::string scenario;
   std::string status;
   std::vector<PlannedAction> plan;
@@ -103,7 +119,9 @@ struct PlanFile {
 /// Reads a plan file for world `w`: every track must name a body of `w`, have as many times as
 /// samples, non-decreasing finite times and configurations of the robot's size within its
 /// bounds; "carried" intervals must name a robot, have from <= to and be sorted without
-/// overlap. Errors are located (`file:line:col: what; expected`).
+/// overlap, and name a link of that robot with a unit-quaternion offset where they give one.
+/// Schemas "asymov-plan/1" and "asymov-plan/2" are read. Errors are located
+/// (`file:line:col: what; expected`).
 std::variant<PlanFile, Diagnostic> read_plan(const std::string& path, const world::World& w);
 /// Parses plan-file text (`file` names it in messages).
 std::variant<PlanFile, Diagnostic> parse_plan(const std::string& text, const std::string& file,

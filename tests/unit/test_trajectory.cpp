@@ -10,7 +10,6 @@
 #include <vector>
 
 #include "collision/collision.hpp"
-#include "common/populate.hpp"
 #include "trajectory/coordinate.hpp"
 #include "trajectory/replay.hpp"
 #include "trajectory/trajectory.hpp"
@@ -127,42 +126,26 @@ TEST_F(Lanes, SampleInterpolatesRobotsAndObjectsAndClampsOutside) {
   EXPECT_TRUE(after.objects[kCrate].isApprox(at(2, 3, 0.7, kPi / 2), 1e-12));
 }
 
-TEST(Populate, LeavesWhatTheBufferHoldsAndAnyRange) {
-  // populate_for_writing() maps pages, never writes them: what a buffer holds stays, any range
-  // (empty, under a page, unaligned, many pages) is taken, and the reserve is used as before.
-  std::vector<double> v{1.5, -2.0, 3.25};
-  v.reserve(100000);
-  asymov::populate_reserve(v);
-  ASSERT_EQ(v.size(), 3u);
-  EXPECT_EQ(v[0], 1.5);
-  EXPECT_EQ(v[1], -2.0);
-  EXPECT_EQ(v[2], 3.25);
-  const double* before = v.data();
-  for (int i = 0; i < 99997; ++i) v.push_back(i);
-  EXPECT_EQ(v.data(), before);  // no reallocation: the capacity was kept
-  EXPECT_EQ(v[99999], 99996.0);
-  char small[10] = {'a'};
-  asymov::populate_for_writing(small, sizeof small);
-  asymov::populate_for_writing(small + 3, 0);
-  asymov::populate_for_writing(nullptr, 0);
-  EXPECT_EQ(small[0], 'a');
-}
-
 TEST(Carrier, ClosedIntervals) {
   ObjectTrack o;
-  o.carried = {{1, 2, 4}, {0, 4, 5}};
+  o.carried = {{1, 2, 4, -1, Pose::Identity()}, {0, 4, 5, 1, Pose::Identity()}};
   EXPECT_EQ(carrier(o, 1.9), -1);
   EXPECT_EQ(carrier(o, 2), 1);
   EXPECT_EQ(carrier(o, 3), 1);
   EXPECT_EQ(carrier(o, 4.5), 0);
   EXPECT_EQ(carrier(o, 5.1), -1);
+  // On a link only strictly inside an interval that knows its link.
+  EXPECT_EQ(held_on_link(o, 3), nullptr);
+  EXPECT_EQ(held_on_link(o, 4), nullptr);
+  EXPECT_EQ(held_on_link(o, 4.5), &o.carried[1]);
+  EXPECT_EQ(held_on_link(o, 5), nullptr);
 }
 
 // --- the plan file ----------------------------------------------------------------------------
 
 std::string plan_json(const world::World& w, const Coordinated& c) {
   std::string s =
-      "{\"schema\": \"asymov-plan/1\", \"scenario\": \"lanes\", \"status\": \"solved\",\n";
+      "{\"schema\": \"asymov-plan/2\", \"scenario\": \"lanes\", \"status\": \"solved\",\n";
   s += " \"plan\": [\n";
   for (std::size_t i = 0; i < c.schedule.size(); ++i) {
     s += std::string(i ? ",\n" : "") + "  {\"action\": \"" + c.schedule[i].action +
@@ -204,6 +187,14 @@ TEST_F(Lanes, PlanFileRoundTrip) {
   EXPECT_EQ(ob.carried[0].robot, kA);
   EXPECT_NEAR(ob.carried[0].from, oa.carried[0].from, 1e-6);
   EXPECT_NEAR(ob.carried[0].to, oa.carried[0].to, 1e-6);
+  EXPECT_EQ(ob.carried[0].link, 1);  // the plate
+  EXPECT_TRUE(ob.carried[0].offset.isApprox(oa.carried[0].offset, 1e-7));
+  // The file's world is the memory's at every instant, the carried crate's too.
+  for (int k = 0; k <= 100; ++k) {
+    const double t = a.duration() * k / 100.0;
+    const WorldState sa = sample(w(), a, t), sb = sample(w(), b, t);
+    EXPECT_TRUE(sb.objects[kCrate].isApprox(sa.objects[kCrate], 1e-6)) << t;
+  }
   // Written again, it reads the same (the schema's numbers are stable).
   Coordinated again;
   again.trajectory = pf.trajectory;
@@ -264,8 +255,9 @@ std::string error_of(const world::World& w, const std::string& text) {
 }
 
 TEST_F(Lanes, PlanFileErrorsAreLocated) {
-  EXPECT_EQ(error_of(w(), "{\"schema\": \"asymov-plan/2\"}"),
-            "bad.json:1:12: unknown plan schema; expected \"asymov-plan/1\"");
+  EXPECT_EQ(error_of(w(), "{\"schema\": \"asymov-plan/3\"}"),
+            "bad.json:1:12: unknown plan schema; expected \"asymov-plan/2\" (or "
+            "\"asymov-plan/1\")");
   EXPECT_EQ(error_of(w(), "[1, 2]"), "bad.json:1:1: expected a JSON object at the top level");
   const std::string head = "{\"schema\": \"asymov-plan/1\",\n \"trajectories\": {\"robots\": [\n";
   EXPECT_EQ(error_of(w(), head + "  {\"name\": \"zed\", \"t\": [0], \"q\": [[0, 0, 0, 0]]}]}}"),
@@ -289,6 +281,17 @@ TEST_F(Lanes, PlanFileErrorsAreLocated) {
             "the previous interval's 'to'");
   EXPECT_EQ(error_of(w(), obj + "   \"carried\": [{\"robot\": \"a\", \"from\": 2, \"to\": 1}]}]}}"),
             "bad.json:4:16: 'to' is before 'from'; expected from <= to");
+  const std::string held = obj + "   \"carried\": [{\"robot\": \"a\", \"from\": 0, \"to\": 1";
+  EXPECT_EQ(error_of(w(), held + ", \"link\": \"mast\",\n \"offset\": [0, 0, 0, 1, 0, 0, 0]}]}]}}"),
+            "bad.json:4:59: unknown link 'mast'; expected a link of robot 'a'");
+  EXPECT_EQ(error_of(w(), held + ", \"link\": \"forks\"}]}]}}"),
+            "bad.json:4:16: a 'link' without an 'offset'; expected both or neither");
+  EXPECT_EQ(error_of(w(), held + ", \"offset\": [0, 0, 0, 1, 0, 0, 0]}]}]}}"),
+            "bad.json:4:16: an 'offset' without a 'link'; expected both or neither");
+  EXPECT_EQ(error_of(w(), held + ", \"link\": \"forks\", \"offset\": [0, 0, 0, 2, 0, 0, 0]}]}]}}"),
+            "bad.json:4:78: expected a unit quaternion (qw, qx, qy, qz)");
+  EXPECT_EQ(error_of(w(), held + ", \"link\": \"forks\", \"offset\": [0, 0, 0, 1, 0, 0, 0]}]}]}}"),
+            "loaded");
   const std::string not_json = error_of(w(), "{\"schema\": \"asymov-plan/1\",\n \"plan\": [}");
   EXPECT_EQ(not_json.rfind("bad.json:2:", 0), 0u) << not_json;
   EXPECT_NE(not_json.find("not valid JSON"), std::string::npos) << not_json;
@@ -432,17 +435,17 @@ TEST_F(Lanes, CarriedObjectFollowsTheForks) {
   EXPECT_TRUE(sample(w(), c.trajectory, 0.5 * e0)
                   .objects[kCrate]
                   .isApprox(w().objects[kCrate].initial, 1e-12));
-  // While carried, it is where the plate holds it, also between samples (within 2 mm).
+  // While carried, it is where the plate holds it, at every instant: its track keeps where
+  // the carrying motion begins and ends, the interval the plate and the offset.
+  EXPECT_EQ(crate.carried[0].link, 1);
+  EXPECT_LT(crate.t.size(), 10u) << "dense samples in the carried crate's track";
   const world::Composition& hold = steps[1].motions[0].composition;
-  double worst = 0;
+  EXPECT_TRUE(crate.carried[0].offset.isApprox(hold.attachments[0].transform, 1e-12));
   for (int k = 0; k <= 200; ++k) {
     const double t = e0 + (e1 - e0) * k / 200.0;
     const WorldState s = sample(w(), c.trajectory, t);
-    worst = std::max(
-        worst,
-        (s.objects[kCrate].translation() - crate_at(hold, s.robots[kA]).translation()).norm());
+    EXPECT_TRUE(s.objects[kCrate].isApprox(crate_at(hold, s.robots[kA]), 1e-12)) << t;
   }
-  EXPECT_LT(worst, 2e-3);
   // It turned with the robot, and rests where it was put.
   const Pose put = steps[1].changes[0].pose;
   const WorldState end = sample(w(), c.trajectory, c.trajectory.duration());
@@ -584,29 +587,56 @@ TEST_F(Lanes, ReplaySeesWhatRobotsCarry) {
   // a carries the crate towards the stand: at lift 0.55 the crate's bottom (z 0.44) is below
   // the stand's top (0.5) and hits it first (the plate and the robot pass clear); at lift 0.7
   // it passes over.
-  for (const double lift : {0.55, 0.7}) {
-    const Config q0{-2, 3, 0, lift}, q1{-0.6, 3, 0, lift};
-    const world::Composition c = holding(kA, q0, at(-2 + 0.56, 3, lift - 0.11));
-    Trajectory tr = standing(w());
-    tr.robots[kA] = {kA, {0, 2.8}, {q0, q1}};
-    ObjectTrack& o = tr.objects[kCrate];
-    o.t.clear();
-    o.pose.clear();
-    for (int k = 0; k <= 70; ++k) {
-      const double s = k / 70.0;
-      o.t.push_back(2.8 * s);
-      o.pose.push_back(crate_at(c, world::interpolate(w().robots[kA], q0, q1, s)));
+  // Either way a track may hold it: its poses recorded all along (a schema-1 file), or the
+  // plate's link and the offset, with only the ends recorded.
+  for (const bool on_link : {false, true})
+    for (const double lift : {0.55, 0.7}) {
+      const Config q0{-2, 3, 0, lift}, q1{-0.6, 3, 0, lift};
+      const world::Composition c = holding(kA, q0, at(-2 + 0.56, 3, lift - 0.11));
+      Trajectory tr = standing(w());
+      tr.robots[kA] = {kA, {0, 2.8}, {q0, q1}};
+      ObjectTrack& o = tr.objects[kCrate];
+      o.t.clear();
+      o.pose.clear();
+      const int n = on_link ? 1 : 70;
+      for (int k = 0; k <= n; ++k) {
+        const double s = static_cast<double>(k) / n;
+        o.t.push_back(2.8 * s);
+        o.pose.push_back(crate_at(c, world::interpolate(w().robots[kA], q0, q1, s)));
+      }
+      o.carried = {
+          {kA, 0, 2.8, on_link ? 1 : -1, on_link ? c.attachments[0].transform : Pose::Identity()}};
+      SCOPED_TRACE(on_link ? "on its link" : "recorded poses");
+      const ReplayResult r = replay(checker(), tr, replay_step(w(), tr, 0.005));
+      if (lift < 0.6) {
+        ASSERT_FALSE(r.valid);
+        EXPECT_EQ(r.message, "object 'crate' collides with static body 'stand'");
+        // The crate's front face (robot x + 0.66) reaches the stand (x -0.2) at robot x -0.86.
+        EXPECT_NEAR(r.time, 2.8 * (-0.86 + 2) / 1.4, 0.03);
+      } else {
+        EXPECT_TRUE(r.valid) << r.message << " at t = " << r.time;
+      }
     }
-    o.carried = {{kA, 0, 2.8}};
-    const ReplayResult r = replay(checker(), tr, replay_step(w(), tr, 0.005));
-    if (lift < 0.6) {
-      ASSERT_FALSE(r.valid);
-      EXPECT_EQ(r.message, "object 'crate' collides with static body 'stand'");
-      // The crate's front face (robot x + 0.66) reaches the stand (x -0.2) at robot x -0.86.
-      EXPECT_NEAR(r.time, 2.8 * (-0.86 + 2) / 1.4, 0.03);
-    } else {
-      EXPECT_TRUE(r.valid) << r.message << " at t = " << r.time;
-    }
+}
+
+TEST_F(Lanes, ReplayStepCountsWhatARobotHoldsOnALink) {
+  // a turns a quarter turn on the spot holding the crate on its plate, 0.56 m ahead: the crate
+  // sweeps faster than the robot's own bodies, and the step must follow it, though its track
+  // records only where the turn begins and ends.
+  const Config q0{0, 0, 0, 0.7}, q1{0, 0, kPi / 2, 0.7};
+  const world::Composition c = holding(kA, q0, at(0.56, 0, 0.59));
+  Trajectory tr = standing(w());
+  tr.robots[kA] = {kA, {0, 1}, {q0, q1}};
+  tr.objects[kCrate] = {kCrate, {0, 1}, {crate_at(c, q0), crate_at(c, q1)}, {}};
+  const double alone = replay_step(w(), tr, 0.01);
+  tr.objects[kCrate].carried = {{kA, 0, 1, 1, c.attachments[0].transform}};
+  const double holding_it = replay_step(w(), tr, 0.01);
+  EXPECT_LT(holding_it, alone);
+  // No point of the crate moves more than 0.01 between two instants of that step.
+  const double h = holding_it;
+  for (double t = 0; t + h <= 1; t += h) {
+    const Pose a = sample(w(), tr, t).objects[kCrate], b = sample(w(), tr, t + h).objects[kCrate];
+    EXPECT_LE((a.translation() - b.translation()).norm(), 0.01 + 1e-9) << t;
   }
 }
 
