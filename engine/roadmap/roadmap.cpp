@@ -265,7 +265,8 @@ struct Roadmap::Impl {
   std::vector<double> kd_f, kd_g;      ///< scratch: a query's two embeddings
   double epsilon = 0;                  ///< Params::nn_epsilon
   MoverBound mover;                    ///< the composition's vertical-cylinder bound
-  /// Per node: where its base stands (the constraints' culling asks for it per edge and body).
+  /// Per node: where its base stands (the constraints' culling asks for it per edge and body),
+  /// made with the node (add_node_record()).
   std::vector<Eigen::Vector3d> base_points;
   /// Id -> check result, open addressing with linear probing: IdStates' table while few ids
   /// are known (a fifth of the hybrid search's time once went to the chains of a node-based
@@ -587,6 +588,12 @@ bool Roadmap::edge_valid(const Config& a, const Config& b, ExtendStats* s, bool*
   return r.valid;
 }
 
+void Roadmap::add_node_record(Config q) {
+  impl_->base_points.push_back(world::base_position(checker_->world().robots[comp_.robot], q));
+  nodes_.push_back({std::move(q)});
+  adj_.emplace_back();
+}
+
 int Roadmap::insert(const Config& q, ExtendStats* s) {
   const int id = static_cast<int>(nodes_.size());
   const int n = id;
@@ -598,8 +605,7 @@ int Roadmap::insert(const Config& q, ExtendStats* s) {
   }
   std::vector<int> near;
   if (n > 0) impl_->nearest(q, static_cast<std::size_t>(k), near);
-  nodes_.push_back({q});
-  adj_.emplace_back();
+  add_node_record(q);
   parent_.push_back(id);
   leaf_.push_back(0);
   ++components_;
@@ -687,8 +693,7 @@ int Roadmap::add_leaf(const Config& q, int to, ExtendStats* s) {
   bool exact = false;
   if (!edge_valid(nodes_[to].q, q, s, &exact)) return -1;
   const int id = static_cast<int>(nodes_.size());
-  nodes_.push_back({q});
-  adj_.emplace_back();
+  add_node_record(q);
   parent_.push_back(id);
   leaf_.push_back(1);
   ++components_;
@@ -1055,19 +1060,8 @@ struct Roadmap::Constraint {
   }
 
   /// (A reference into base_points: good until the next node is added, so callers copy it.)
-  [[gnu::always_inline]] const Eigen::Vector3d& base_point(int n) const {
-    const std::vector<Eigen::Vector3d>& bp = rm->impl_->base_points;
-    if (static_cast<std::size_t>(n) >= bp.size()) add_base_points();
-    return bp[static_cast<std::size_t>(n)];
-  }
-  /// base_points for the nodes added since they were last computed (out of line).
-  [[gnu::noinline]] void add_base_points() const {
-    std::vector<Eigen::Vector3d>& bp = rm->impl_->base_points;
-    const world::Robot& robot = rm->checker_->world().robots[rm->comp_.robot];
-    const std::size_t from = bp.size();
-    bp.resize(rm->nodes_.size());
-    for (std::size_t i = from; i < bp.size(); ++i)
-      bp[i] = world::base_position(robot, rm->nodes_[i].q);
+  const Eigen::Vector3d& base_point(int n) const {
+    return rm->impl_->base_points[static_cast<std::size_t>(n)];
   }
   void add_body(const Eigen::AlignedBox3d& b) {
     bounds.push_back(b);
@@ -1796,8 +1790,7 @@ std::variant<Roadmap, Diagnostic> Roadmap::load(const std::string& path,
     Config q(dof);
     get(q.data(), dof * sizeof(double));
     const int id = static_cast<int>(i);
-    rm.nodes_.push_back({std::move(q)});
-    rm.adj_.emplace_back();
+    rm.add_node_record(std::move(q));
     rm.parent_.push_back(id);
     rm.leaf_.push_back(0);
     ++rm.components_;

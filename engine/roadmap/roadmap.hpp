@@ -249,6 +249,8 @@ class Roadmap {
 
  private:
   struct Impl;
+  /// Appends node q with its (empty) adjacency list and its base point.
+  void add_node_record(Config q);
   const collision::Checker* checker_;
   world::Composition comp_;
   RoadType type_;
