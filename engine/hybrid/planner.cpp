@@ -293,15 +293,8 @@ struct Planner::Impl {
       return *relaxed;
     }
     std::unique_ptr<symbolic::RelaxedHeuristic> relaxed;
-    /// Drops what is built on the task (they refer to it), keeping the task's storage.
-    void release() {
-      relaxed.reset();
-      searcher.reset();
-      tr.reset();
-    }
   };
   std::unique_ptr<LearnedTask> learned_task;
-  std::unique_ptr<LearnedTask> spare_task;  ///< the one before it, released, for its storage
   std::map<std::vector<std::uint64_t>, std::vector<int>> candidate_cache;
   /// Per (roadmap, zone position): the nodes scanned so far and those in the zone (nodes are
   /// only ever appended, and a node's configuration never changes).
@@ -1368,10 +1361,15 @@ struct Planner::Impl {
     for (int c : conds)
       emit("\"event\": \"condition-learned\", \"action\": " + json_str(task.ops[op].name) +
            ", \"needs\": " + json_str(condition_text(c)));
-    // The learned task before the current one is reused: made the domain's task again by
-    // restoring what it changed (LearnedTask::changed), then given this set of conditions.
-    std::unique_ptr<LearnedTask> lt =
-        spare_task ? std::move(spare_task) : std::make_unique<LearnedTask>();
+    // The learned task is made again in place: the domain's task again by restoring what it
+    // changed (LearnedTask::changed), then given this set of conditions. What was built on it
+    // is set aside until the new searcher has taken over its kept evaluations (which read
+    // only that searcher's own records, never the task).
+    if (!learned_task) learned_task = std::make_unique<LearnedTask>();
+    LearnedTask* lt = learned_task.get();
+    lt->relaxed.reset();
+    const std::unique_ptr<symbolic::Transitions> old_tr = std::move(lt->tr);
+    std::unique_ptr<symbolic::Searcher> old_searcher = std::move(lt->searcher);
     lt->negated.clear();
     task::GroundTask& t = lt->task;
     if (lt->copied) {
@@ -1436,10 +1434,9 @@ struct Planner::Impl {
     {
       std::vector<char> conditioned(task.ops.size(), 0);
       for (const auto& [o, c] : learned) conditioned[static_cast<std::size_t>(o)] = 1;
-      const symbolic::Searcher& old = learned_task ? *learned_task->searcher : searcher;
+      const symbolic::Searcher& old = old_searcher ? *old_searcher : searcher;
       const std::size_t dom_words = tr.layout().fact_words();
-      const std::size_t old_words =
-          learned_task ? learned_task->tr->layout().fact_words() : dom_words;
+      const std::size_t old_words = old_tr ? old_tr->layout().fact_words() : dom_words;
       const std::size_t values = tr.layout().words() - dom_words;
       const std::size_t new_words = lt->tr->layout().words();
       const std::size_t F = task.facts.size();
@@ -1457,9 +1454,7 @@ struct Planner::Impl {
             return true;
           });
     }
-    if (learned_task) learned_task->release();
-    spare_task = std::move(learned_task);
-    learned_task = std::move(lt);
+    old_searcher.reset();  // (before the transitions it was built on)
     // A new condition of `op` changes only the estimates whose plan runs `op`: every other
     // plan is still one of the new task. Those are estimated again.
     for (auto it = sym_cache.begin(); it != sym_cache.end();) {
