@@ -1,6 +1,7 @@
 #include "hybrid/planner.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -336,7 +337,10 @@ struct Planner::Impl {
   /// clears() answers: a pure function of the wanted path and where the body would stand (a
   /// grasp∩placement record's pose, or a roadmap node), asked again and again as the same
   /// blocked action is retried from the states that share the step.
-  std::map<std::vector<std::uint64_t>, bool> clears_cache;
+  /// (Keyed by the wanted path's index in wanted_ids, not its nodes.)
+  std::map<std::array<std::uint64_t, 5>, bool> clears_cache;
+  /// Wanted paths met so far ({robot, roadmap, nodes...}) -> index.
+  std::map<std::vector<int>, int> wanted_ids;
   Rng rng;
   Status status = Status::Running;
   int goal_state = -1;
@@ -1826,7 +1830,13 @@ struct Planner::Impl {
   struct WantedPath {
     int robot = -1, rm = -1;
     std::vector<int> nodes;
+    int id = -1;  ///< its index in wanted_ids (identify())
   };
+  void identify(WantedPath& wp) {
+    std::vector<int> key{wp.robot, wp.rm};
+    key.insert(key.end(), wp.nodes.begin(), wp.nodes.end());
+    wp.id = wanted_ids.emplace(std::move(key), static_cast<int>(wanted_ids.size())).first->second;
+  }
   /// The roadmap path a motion would take with every other body away (to its nearest target).
   WantedPath wanted_path(const History& h, int op) {
     WantedPath wp;
@@ -1854,14 +1864,13 @@ struct Planner::Impl {
   }
   /// Whether body b, re-instantiated at node t of step sj's roadmap, stays off the path.
   bool clears(const WantedPath& wp, const Blocker& b, const Step& sj, int t) {
-    std::vector<std::uint64_t> key{
-        static_cast<std::uint64_t>(wp.robot), static_cast<std::uint64_t>(wp.rm),
-        static_cast<std::uint64_t>(b.kind),   static_cast<std::uint64_t>(b.index),
-        static_cast<std::uint64_t>(sj.rm),    static_cast<std::uint64_t>(t)};
-    for (int n : wp.nodes) key.push_back(static_cast<std::uint64_t>(n));
+    const std::array<std::uint64_t, 5> key{
+        static_cast<std::uint64_t>(wp.id), static_cast<std::uint64_t>(b.kind),
+        static_cast<std::uint64_t>(b.index), static_cast<std::uint64_t>(sj.rm),
+        static_cast<std::uint64_t>(t)};
     if (auto it = clears_cache.find(key); it != clears_cache.end()) return it->second;
     const bool ok = clears_uncached(wp, b, sj, t);
-    clears_cache.emplace(std::move(key), ok);
+    clears_cache.emplace(key, ok);
     return ok;
   }
   bool clears_uncached(const WantedPath& wp, const Blocker& b, const Step& sj, int t) {
@@ -1905,7 +1914,8 @@ struct Planner::Impl {
     int fail_chain = 0, fail_op = 0;
     // The way the action wants to go (its roadmap path as if alone): a candidate that leaves
     // the body on it cannot help, and is skipped before any history is re-validated.
-    const WantedPath wp = off_the_way ? wanted_path(h, op) : WantedPath{};
+    WantedPath wp = off_the_way ? wanted_path(h, op) : WantedPath{};
+    if (!wp.nodes.empty()) identify(wp);
     // The trace events' body, what it is re-instantiated as, and the step.
     const std::string which =
         "\"body\": " + json_str(b.kind == 0 ? w.objects[b.index].name : w.robots[b.index].name) +
