@@ -1601,6 +1601,7 @@ std::vector<Config> Roadmap::densify(const std::vector<Config>& path, double ste
 std::size_t Roadmap::memory_bytes() const {
   std::size_t b = sizeof(*this) + sizeof(Impl);
   for (const Node& n : nodes_) b += sizeof(Node) + n.q.capacity() * sizeof(double);
+  b += impl_->base_points.capacity() * sizeof(Eigen::Vector3d);
   b += edges_.capacity() * sizeof(Edge);
   for (const auto& a : adj_) b += sizeof(a) + a.capacity() * sizeof(a[0]);
   b += parent_.capacity() * sizeof(int);

@@ -226,7 +226,8 @@ class Roadmap {
   double distance(const Config& a, const Config& b) const;
   const collision::Checker& checker() const { return *checker_; }
 
-  /// Bytes held by nodes, edges, adjacency and the neighbour structure (reported).
+  /// Bytes held by nodes (with their base points), edges, adjacency and the neighbour structure
+  /// (reported).
   std::size_t memory_bytes() const;
 
   /// Binary, versioned; atomic (temporary file renamed into place). Components survive. The
