@@ -297,6 +297,37 @@ TEST_F(Lanes, PlanFileErrorsAreLocated) {
   EXPECT_NE(not_json.find("not valid JSON"), std::string::npos) << not_json;
 }
 
+TEST_F(Lanes, HeldObjectsFollowTheirLinkOrTheirRecordedPoses) {
+  // a stands still holding the crate; the track records the crate at two poses 1 m apart. In a
+  // schema-1 file (no link) those poses are followed; with the link and an offset the crate
+  // stays on the plate, strictly inside the interval, and the recorded poses hold at its ends.
+  const std::string head =
+      "\"trajectories\": {\"robots\": [{\"name\": \"a\", \"t\": [0, 2], \"q\": [[0, 0, 0, "
+      "0.7], [0, 0, 0, 0.7]]}],\n \"objects\": [{\"name\": \"crate\", \"t\": [0, 2],\n"
+      "   \"pose\": [[0, 0, 1, 1, 0, 0, 0], [1, 0, 1, 1, 0, 0, 0]],\n"
+      "   \"carried\": [{\"robot\": \"a\", \"from\": 0, \"to\": 2";
+  auto read = [&](const std::string& schema, const std::string& hold) {
+    auto r = parse_plan("{\"schema\": \"asymov-plan/" + schema + "\",\n " + head + hold + "}]}]}}",
+                        "plan.json", w());
+    EXPECT_TRUE(std::holds_alternative<PlanFile>(r)) << std::get<Diagnostic>(r).str();
+    return std::get<PlanFile>(r).trajectory;
+  };
+  const Trajectory recorded = read("1", "");
+  EXPECT_TRUE(sample(w(), recorded, 1)
+                  .objects[kCrate]
+                  .translation()
+                  .isApprox(Eigen::Vector3d(0.5, 0, 1), 1e-12));
+  const Trajectory on_link =
+      read("2", ", \"link\": \"forks\", \"offset\": [0.5, 0, 0.1, 1, 0, 0, 0]");
+  const std::vector<Pose> links = world::forward_kinematics(w().robots[kA], {0, 0, 0, 0.7});
+  Pose offset = Pose::Identity();
+  offset.translation() = Eigen::Vector3d(0.5, 0, 0.1);
+  for (double t : {0.5, 1.0, 1.5})
+    EXPECT_TRUE(sample(w(), on_link, t).objects[kCrate].isApprox(links[1] * offset, 1e-12)) << t;
+  EXPECT_TRUE(sample(w(), on_link, 0).objects[kCrate].isApprox(at(0, 0, 1), 1e-12));
+  EXPECT_TRUE(sample(w(), on_link, 2).objects[kCrate].isApprox(at(1, 0, 1), 1e-12));
+}
+
 TEST_F(Lanes, MissingPlanFileIsAnIoError) {
   auto r = read_plan("no/such/plan.json", w());
   ASSERT_TRUE(std::holds_alternative<Diagnostic>(r));
