@@ -29,6 +29,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "world/pose_product.hpp"
+
 namespace asymov::trajectory {
 
 namespace {
@@ -177,19 +179,18 @@ Pose carried_pose(const World& w, const StepMotion& m, int object, const Config&
 }
 
 /// Where motion m's robot holds `object`: the link it hangs on (through the objects it is
-/// stacked on) and its pose in that link's frame, which the motion keeps.
-std::pair<int, Pose> hold_of(const World& w, const StepMotion& m, int object) {
+/// stacked on) and its pose in that link's frame (the attachments' transforms, chained).
+std::pair<int, Pose> hold_of(const StepMotion& m, int object) {
   const std::vector<world::Attachment>& at = m.composition.attachments;
   for (std::size_t i = 0; i < at.size(); ++i) {
     if (at[i].object != object) continue;
+    Pose offset = at[i].transform;
     std::size_t root = i;
-    while (at[root].parent_attachment >= 0)
+    while (at[root].parent_attachment >= 0) {
       root = static_cast<std::size_t>(at[root].parent_attachment);
-    std::vector<Pose> links;
-    world::forward_kinematics(w.robots[m.robot], m.path.front(), links);
-    const int link = at[root].link;
-    return {link, links.at(static_cast<std::size_t>(link)).inverse() *
-                      carried_pose(w, m, object, m.path.front())};
+      offset = world::pose_product(at[root].transform, offset);
+    }
+    return {at[root].link, offset};
   }
   throw std::logic_error("coordinate: motion does not carry the object");
 }
@@ -743,7 +744,7 @@ class Coordinator {
         // The link and offset this motion holds it at; a motion that holds it otherwise than
         // the interval's earlier ones (not made by the planner: it detaches first) begins a
         // new interval.
-        const auto [link, offset] = hold_of(w_, m, o);
+        const auto [link, offset] = hold_of(m, o);
         if (st.link[o] >= 0 && (st.link[o] != link || !st.offset[o].isApprox(offset, 1e-12))) {
           close(S + ph.t0);
           open(m.robot, S + ph.t0);

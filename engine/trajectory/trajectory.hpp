@@ -26,8 +26,8 @@
 // composition; intervals are sorted and do not overlap. "link" (a link of that robot) and
 // "offset" (the object's pose in that link's frame) come together or not at all: with them,
 // strictly between from and to the object is at link * offset and the track's poses there
-// are not used; without them (and in files of schema "asymov-plan/1", which recorded a held
-// object's poses all along its carrier's motion) the recorded poses are followed.
+// are not used; without them — as in files of schema "asymov-plan/1", which recorded a held
+// object's poses all along its carrier's motion — the recorded poses are followed.
 #pragma once
 
 #include <string>
